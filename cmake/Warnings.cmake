@@ -1,0 +1,13 @@
+# One warnings target that every project target links (STYLE.md point 8).
+add_library(caustics_warnings INTERFACE)
+target_compile_options(caustics_warnings INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wcast-align -Woverloaded-virtual
+  -Wnull-dereference -Wdouble-promotion -Wimplicit-fallthrough)
+
+# Release flags shared by all targets. -ffast-math is avoided on purpose: the CPU reference must
+# round like the GPU's IEEE floats, and NaN checks must keep working.
+add_library(caustics_options INTERFACE)
+target_compile_options(caustics_options INTERFACE $<$<CONFIG:Release>:-O3>)
+if(CAUSTICS_NATIVE)
+  target_compile_options(caustics_options INTERFACE -march=native)
+endif()
