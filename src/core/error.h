@@ -1,0 +1,69 @@
+// The error policy (see docs/errors.md):
+//   - InputError: the user gave something wrong (scene file, option, a size the GPU cannot hold).
+//     One line that names what is wrong and where; the CLI prints it and exits with code 2.
+//   - RuntimeError: the environment failed (cannot write a file, GL/CL failure). Exit code 1.
+//   - CAUSTICS_CHECK: invariants of the program itself; prints both sides and aborts.
+// Per-photon and per-pixel code (src/shared) never throws: it marks photons invalid instead.
+#pragma once
+
+#include <cstdio>
+#include <cstdlib>
+#include <stdexcept>
+#include <string>
+
+namespace caustics {
+
+class InputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class RuntimeError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// A scene-file error: "<file>:<line>: <field>: <message>".
+class SceneError : public InputError {
+ public:
+  SceneError(const std::string& file, int line, const std::string& field, const std::string& what)
+      : InputError(format(file, line, field, what)), file_(file), line_(line), field_(field) {}
+  const std::string& file() const { return file_; }
+  int line() const { return line_; }
+  const std::string& field() const { return field_; }
+
+ private:
+  static std::string format(const std::string& file, int line, const std::string& field,
+                            const std::string& what) {
+    std::string s = file;
+    if (line > 0) s += ":" + std::to_string(line);
+    s += ": ";
+    if (!field.empty()) s += field + ": ";
+    return s + what;
+  }
+  std::string file_;
+  int line_;
+  std::string field_;
+};
+
+}  // namespace caustics
+
+#define CAUSTICS_CHECK(cond)                                                           \
+  do {                                                                                 \
+    if (!(cond)) {                                                                     \
+      std::fprintf(stderr, "%s:%d: internal check failed: %s\n", __FILE__, __LINE__, #cond); \
+      std::abort();                                                                    \
+    }                                                                                  \
+  } while (0)
+
+#define CAUSTICS_CHECK_EQ(a, b)                                                                \
+  do {                                                                                         \
+    auto caustics_a_ = (a);                                                                    \
+    auto caustics_b_ = (b);                                                                    \
+    if (!(caustics_a_ == caustics_b_)) {                                                       \
+      std::fprintf(stderr, "%s:%d: internal check failed: %s == %s (%s vs %s)\n", __FILE__,  \
+                   __LINE__, #a, #b, std::to_string(caustics_a_).c_str(),                      \
+                   std::to_string(caustics_b_).c_str());                                       \
+      std::abort();                                                                            \
+    }                                                                                          \
+  } while (0)

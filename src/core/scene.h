@@ -1,0 +1,73 @@
+// The scene model: what a scene file or a built-in scene describes, held in the shared GPU
+// layouts (src/shared/types.h) so that every backend uploads the same arrays unchanged.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "shared/types.h"
+
+namespace caustics {
+
+// Camera as the user writes it; make_camera() turns it into the shared Camera frame.
+struct CameraDesc {
+  vec3 position{0.0f, 5.0f, 9.0f};
+  vec3 target{0.0f, 2.0f, 0.0f};
+  vec3 up{0.0f, 1.0f, 0.0f};
+  float fov_y_degrees = 50.0f;  // vertical field of view
+};
+
+// Per-scene defaults of the render settings; the CLI overrides each.
+struct RenderDefaults {
+  float eps = 0.04f;  // gather radius = voxel side, scene units
+  uint max_depth = 5u;
+  uint kernel = KERNEL_LINEAR;
+  uint image_width = 1920u;
+  uint image_height = 1080u;
+  float exposure = 1.0f;  // linear scale before tone mapping
+};
+
+struct Scene {
+  std::string name;    // built-in name or file path
+  std::string source;  // file the scene came from ("" for built-ins), for messages
+
+  std::vector<Material> materials;
+  std::vector<std::string> material_names;  // same order as materials
+  std::vector<Shape> shapes;
+  std::vector<Blob> blobs;    // referenced by metaball shapes (first_blob, blob_count)
+  std::vector<Light> lights;  // first_photon is filled by finalize_scene()
+
+  CameraDesc camera;
+  RenderDefaults defaults;
+  vec3 ambient{0.02f};     // constant term (times albedo) so that shadows are not black
+  vec3 background{0.0f};   // radiance of rays that leave the scene
+
+  // Scene bounding box: the voxel grid covers it. Given by the file, or the union of the finite
+  // shapes' boxes (planes are infinite and add nothing).
+  bool has_bounds = false;
+  vec3 bounds_min{0.0f};
+  vec3 bounds_max{0.0f};
+};
+
+// Fills derived fields (blob inv_radius2, metaball bounding boxes, lights' first_photon, the
+// bounds when not given) and checks what the loader cannot check field by field. Throws
+// InputError. Idempotent: call again after changing the lights' grids.
+void finalize_scene(Scene& scene);
+
+// Photons emitted per frame: the sum of the lights' grids.
+uint emitted_photon_count(const Scene& scene);
+
+// Sets every light's photon grid (the CLI's --photons), then re-finalises.
+void set_photon_grid(Scene& scene, uint grid_x, uint grid_y);
+
+Camera make_camera(const CameraDesc& desc, uint image_width, uint image_height);
+
+// A built-in scene by name ("metaballs", the paper's test and the default, ...), a scene file
+// (a path ending in .json), or InputError naming the unknown name and the known ones.
+Scene load_scene(const std::string& name_or_path);
+Scene load_scene_file(const std::string& path);  // throws SceneError (file, line, field)
+Scene load_scene_json(const std::string& text, const std::string& file_name);
+Scene builtin_scene(const std::string& name);
+std::vector<std::string> builtin_scene_names();
+
+}  // namespace caustics

@@ -1,0 +1,55 @@
+// The CPU reference pipeline: the paper's four passes, multithreaded, on the shared code of
+// src/shared. It is the ground truth the GPU passes are tested against, and the renderer where
+// no GPU is available.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "core/image.h"
+#include "core/scene.h"
+#include "core/settings.h"
+
+namespace caustics::cpu {
+
+// The scene's arrays, uploaded as-is (a view, like the GPU's storage blocks).
+SceneBuffers scene_buffers(const Scene& scene, const FrameParams& frame);
+
+// Pass 1: one entry per emitted photon (frame.emitted_photons), invalid where the photon left
+// the scene, was absorbed, or never met a specular surface (unless FRAME_STORE_DIRECT).
+std::vector<Photon> trace_photons(const SceneBuffers& scene, unsigned threads);
+
+// A photon map in gather order: the valid photons first, sorted, then the invalid ones.
+struct SortedMap {
+  std::vector<Photon> photons;
+  std::vector<uint> keys;  // voxel keys (voxel sort) or empty (lexicographic)
+  uint valid_count = 0;
+};
+
+// Pass 2: sort by voxel key (formula 4), a stable LSD radix sort.
+SortedMap sort_by_voxel(const std::vector<Photon>& map, const VoxelGrid& grid, unsigned threads);
+// The lexicographic alternative: sort by (x, y, z).
+SortedMap sort_lexicographic(const std::vector<Photon>& map, unsigned threads);
+
+// Pass 3: the voxel array (first/last index of each voxel's run), as the paper fills it.
+std::vector<VoxelRange> build_voxel_array(const std::vector<uint>& sorted_keys,
+                                          uint64_t cell_count, unsigned threads);
+
+// Pass 4: ray trace the image, gathering the caustic at diffuse hits. `progress` (may be empty)
+// is called with the fraction done.
+Image render(const SceneBuffers& scene, unsigned threads,
+             const std::function<void(double)>& progress = {});
+
+// The whole frame with timings (milliseconds) of each pass.
+struct FrameResult {
+  Image image;
+  uint emitted = 0;
+  uint stored = 0;
+  uint64_t voxels_used = 0;
+  double trace_ms = 0, sort_ms = 0, build_ms = 0, render_ms = 0, total_ms = 0;
+};
+FrameResult render_frame(const Scene& scene, const RenderSettings& settings, unsigned threads,
+                         const std::function<void(double)>& progress = {});
+
+}  // namespace caustics::cpu

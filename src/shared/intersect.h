@@ -1,0 +1,371 @@
+// Ray intersection of every shape type, and of the whole scene.
+//
+// Metaballs are intersected exactly, without marching: along a ray each blob's kernel
+// w (1 - r^2/R^2)^3 is a degree-6 polynomial in t inside the blob's support interval, so between
+// consecutive interval ends (where the set of contributing blobs changes) the field minus the
+// threshold is ONE polynomial. Its Bernstein coefficients over the segment bound it (convex-hull
+// property): all of one sign means no root; exactly one sign change means exactly one root,
+// which a safeguarded Newton iteration then polishes. Otherwise the segment is halved, left half
+// first, so the first root is always the one found. Thin necks and grazing hits are caught
+// because the test is a bound, not a sample.
+#ifndef CAUSTICS_SHARED_INTERSECT_H
+#define CAUSTICS_SHARED_INTERSECT_H
+
+#include "types.h"
+
+CAUSTICS_BEGIN
+
+CONST float RAY_EPSILON = 1e-4f;  // offset of secondary rays from their surface, scene units
+CONST float T_INFINITY = 1e30f;
+
+Ray make_ray(vec3 origin, vec3 dir, float tmin, float tmax) {
+  Ray r = {origin, tmin, dir, tmax};
+  return r;
+}
+
+// A ray leaving surface point p in direction d, lifted off the surface along normal n to the
+// side d goes to, so that it does not hit the surface it starts on.
+Ray spawn_ray(vec3 p, vec3 n, vec3 d) {
+  vec3 offset = (dot(d, n) >= 0.0f ? RAY_EPSILON : -RAY_EPSILON) * n;
+  return make_ray(p + offset, d, RAY_EPSILON, T_INFINITY);
+}
+
+// ---- Analytic shapes -----------------------------------------------------------------------------
+
+bool intersect_plane(vec4 plane, Ray ray, OUT(float) t, OUT(vec3) normal) {
+  vec3 n = vec3(plane);
+  float denom = dot(n, ray.dir);
+  t = 0.0f;
+  normal = n;
+  if (abs(denom) < 1e-12f) return false;
+  t = (plane.w - dot(n, ray.origin)) / denom;
+  return t > ray.tmin && t < ray.tmax;
+}
+
+// Slab test; the interval [t_near, t_far] where the ray is inside the box.
+bool box_interval(vec3 lo, vec3 hi, Ray ray, OUT(float) t_near, OUT(float) t_far) {
+  vec3 inv = vec3(1.0f) / ray.dir;
+  vec3 a = (lo - ray.origin) * inv;
+  vec3 b = (hi - ray.origin) * inv;
+  vec3 near3 = min(a, b);
+  vec3 far3 = max(a, b);
+  t_near = max(max(near3.x, near3.y), near3.z);
+  t_far = min(min(far3.x, far3.y), far3.z);
+  return t_near <= t_far && t_far > ray.tmin && t_near < ray.tmax;
+}
+
+// Box seen from outside (its entry) or from inside (its exit: a room's walls).
+bool intersect_box(vec3 lo, vec3 hi, Ray ray, OUT(float) t, OUT(vec3) normal) {
+  float t_near;
+  float t_far;
+  normal = vec3(0.0f);
+  t = 0.0f;
+  if (!box_interval(lo, hi, ray, t_near, t_far)) return false;
+  t = t_near > ray.tmin ? t_near : t_far;
+  if (t >= ray.tmax) return false;
+  // The face hit is the one the point lies on; pick the axis of largest relative offset.
+  vec3 p = ray.origin + t * ray.dir;
+  vec3 c = 0.5f * (lo + hi);
+  vec3 h = max(0.5f * (hi - lo), vec3(1e-20f));
+  vec3 q = (p - c) / h;
+  vec3 aq = abs(q);
+  if (aq.x >= aq.y && aq.x >= aq.z) {
+    normal = vec3(sign(q.x), 0.0f, 0.0f);
+  } else if (aq.y >= aq.z) {
+    normal = vec3(0.0f, sign(q.y), 0.0f);
+  } else {
+    normal = vec3(0.0f, 0.0f, sign(q.z));
+  }
+  return true;
+}
+
+bool intersect_sphere(vec4 sphere, Ray ray, OUT(float) t, OUT(vec3) normal) {
+  vec3 c = vec3(sphere);
+  vec3 oc = ray.origin - c;
+  float b = dot(oc, ray.dir);
+  float cc = dot(oc, oc) - sphere.w * sphere.w;
+  float disc = b * b - cc;
+  t = 0.0f;
+  normal = vec3(0.0f, 1.0f, 0.0f);
+  if (disc < 0.0f) return false;
+  float s = sqrt(disc);
+  t = -b - s;
+  if (t <= ray.tmin) t = -b + s;
+  if (t <= ray.tmin || t >= ray.tmax) return false;
+  normal = (ray.origin + t * ray.dir - c) / sphere.w;
+  return true;
+}
+
+// ---- Metaballs -------------------------------------------------------------------------------------
+
+// A degree-6 polynomial, as power coefficients c[j] of s^j or as Bernstein coefficients.
+struct Poly6 {
+  float c[7];
+};
+
+float poly6_eval(Poly6 p, float s) {
+  float v = p.c[6];
+  for (int j = 5; j >= 0; --j) v = v * s + p.c[j];
+  return v;
+}
+
+float poly6_derivative(Poly6 p, float s) {
+  float v = 6.0f * p.c[6];
+  for (int j = 5; j >= 1; --j) v = v * s + float(j) * p.c[j];
+  return v;
+}
+
+// Power basis on [0,1] to Bernstein basis: b_k = sum_{j<=k} C(k,j) / C(6,j) a_j.
+Poly6 poly6_to_bernstein(Poly6 a) {
+  Poly6 b;
+  for (int k = 0; k <= 6; ++k) {
+    float sum = 0.0f;
+    float c_kj = 1.0f;  // C(k, j)
+    float c_6j = 1.0f;  // C(6, j)
+    for (int j = 0; j <= k; ++j) {
+      sum += c_kj / c_6j * a.c[j];
+      c_kj = c_kj * float(k - j) / float(j + 1);
+      c_6j = c_6j * float(6 - j) / float(j + 1);
+    }
+    b.c[k] = sum;
+  }
+  return b;
+}
+
+// Bernstein coefficients of the same polynomial restricted to [lo, hi] within [0, 1]
+// (two de Casteljau splits: keep [0, hi], then its part from lo/hi on).
+Poly6 bernstein_restrict(Poly6 b, float lo, float hi) {
+  Poly6 left;
+  Poly6 w = b;
+  for (int k = 0; k <= 6; ++k) {
+    left.c[k] = w.c[0];
+    for (int i = 0; i < 6 - k; ++i) w.c[i] = mix(w.c[i], w.c[i + 1], hi);
+  }
+  float u = hi > 0.0f ? lo / hi : 0.0f;
+  Poly6 right;
+  w = left;
+  for (int k = 0; k <= 6; ++k) {
+    right.c[6 - k] = w.c[6 - k];
+    for (int i = 0; i < 6 - k; ++i) w.c[i] = mix(w.c[i], w.c[i + 1], u);
+  }
+  return right;
+}
+
+int bernstein_sign_changes(Poly6 b) {
+  int changes = 0;
+  float last = b.c[0];
+  for (int k = 1; k <= 6; ++k) {
+    if (b.c[k] == 0.0f) continue;
+    if (last != 0.0f && (b.c[k] > 0.0f) != (last > 0.0f)) changes++;
+    last = b.c[k];
+  }
+  return changes;
+}
+
+// The single root of `power` in [lo, hi], where it changes sign: Newton steps kept inside a
+// shrinking bracket, bisection when a step leaves it.
+float poly6_polish_root(Poly6 power, float lo, float hi) {
+  float f_lo = poly6_eval(power, lo);
+  float s = 0.5f * (lo + hi);
+  for (int it = 0; it < 40; ++it) {
+    float f = poly6_eval(power, s);
+    if (f == 0.0f) return s;
+    if ((f > 0.0f) == (f_lo > 0.0f)) {
+      lo = s;
+      f_lo = f;
+    } else {
+      hi = s;
+    }
+    if (hi - lo < 1e-7f) break;
+    float df = poly6_derivative(power, s);
+    float next = df != 0.0f ? s - f / df : 0.5f * (lo + hi);
+    if (!(next > lo && next < hi)) next = 0.5f * (lo + hi);
+    s = next;
+  }
+  return 0.5f * (lo + hi);
+}
+
+CONST int BERNSTEIN_STACK = 24;
+CONST float BERNSTEIN_MIN_WIDTH = 1e-6f;  // relative to the segment: a touching (double) root
+
+// First root in [0, 1] of the polynomial with power coefficients `power`, or -1.
+float poly6_first_root(Poly6 power) {
+  Poly6 bern = poly6_to_bernstein(power);
+  float stack_lo[BERNSTEIN_STACK];
+  float stack_hi[BERNSTEIN_STACK];
+  int top = 0;
+  stack_lo[0] = 0.0f;
+  stack_hi[0] = 1.0f;
+  top = 1;
+  while (top > 0) {
+    --top;
+    float lo = stack_lo[top];
+    float hi = stack_hi[top];
+    Poly6 b = bernstein_restrict(bern, lo, hi);
+    float bmin = b.c[0];
+    float bmax = b.c[0];
+    for (int k = 1; k <= 6; ++k) {
+      bmin = min(bmin, b.c[k]);
+      bmax = max(bmax, b.c[k]);
+    }
+    if (bmin > 0.0f || bmax < 0.0f) continue;  // no root in [lo, hi]
+    if (b.c[0] == 0.0f) return lo;
+    bool ends_differ = (b.c[0] > 0.0f) != (b.c[6] > 0.0f) && b.c[6] != 0.0f;
+    if (ends_differ && bernstein_sign_changes(b) == 1) return poly6_polish_root(power, lo, hi);
+    if (hi - lo < BERNSTEIN_MIN_WIDTH || top + 2 > BERNSTEIN_STACK) {
+      if (ends_differ) return poly6_polish_root(power, lo, hi);
+      if (b.c[6] == 0.0f) return hi;
+      return 0.5f * (lo + hi);  // tangent contact: the interval has shrunk to the touching point
+    }
+    float mid = 0.5f * (lo + hi);
+    stack_lo[top] = mid;  // right half waits below the left half
+    stack_hi[top] = hi;
+    stack_lo[top + 1] = lo;
+    stack_hi[top + 1] = mid;
+    top += 2;
+  }
+  return -1.0f;
+}
+
+// Support interval [t0, t1] of one blob along the ray (unclipped).
+bool blob_interval(Blob blob, Ray ray, OUT(float) t0, OUT(float) t1) {
+  vec3 oc = ray.origin - blob.center;
+  float b = dot(oc, ray.dir);
+  float c = dot(oc, oc) - blob.radius * blob.radius;
+  float disc = b * b - c;
+  t0 = 0.0f;
+  t1 = 0.0f;
+  if (disc <= 0.0f) return false;
+  float s = sqrt(disc);
+  t0 = -b - s;
+  t1 = -b + s;
+  return true;
+}
+
+// Field value sum_i w_i (1 - r_i^2 / R_i^2)^3 of a metaball shape at p, and its gradient.
+float metaball_field(SCENE_IN Shape shape, vec3 p, OUT(vec3) gradient) {
+  float f = 0.0f;
+  gradient = vec3(0.0f);
+  for (uint i = 0u; i < shape.blob_count; ++i) {
+    Blob blob = BLOB(shape.first_blob + i);
+    vec3 d = p - blob.center;
+    float q = 1.0f - dot(d, d) * blob.inv_radius2;
+    if (q <= 0.0f) continue;
+    f += blob.weight * q * q * q;
+    gradient += blob.weight * 3.0f * q * q * (-2.0f * blob.inv_radius2) * d;
+  }
+  return f;
+}
+
+bool intersect_metaballs(SCENE_IN Shape shape, Ray ray, OUT(float) t, OUT(vec3) normal) {
+  t = 0.0f;
+  normal = vec3(0.0f, 1.0f, 0.0f);
+  float box_near;
+  float box_far;
+  if (!box_interval(vec3(shape.p0), vec3(shape.p1), ray, box_near, box_far)) return false;
+  float t_cur = max(ray.tmin, box_near);
+  float t_end = min(ray.tmax, box_far);
+  float threshold = shape.p0.w;
+  // Walk the segments between consecutive support-interval ends.
+  for (uint segment = 0u; segment < 2u * MAX_BLOBS_PER_SHAPE + 1u && t_cur < t_end; ++segment) {
+    float t_next = t_end;
+    Poly6 field;  // in tau = t - t_cur: coefficients of tau^j
+    for (int j = 0; j <= 6; ++j) field.c[j] = 0.0f;
+    field.c[0] = -threshold;
+    bool active = false;
+    for (uint i = 0u; i < shape.blob_count; ++i) {
+      Blob blob = BLOB(shape.first_blob + i);
+      float t0;
+      float t1;
+      if (!blob_interval(blob, ray, t0, t1)) continue;
+      if (t0 > t_cur) {
+        t_next = min(t_next, t0);
+        continue;
+      }
+      if (t1 <= t_cur) continue;
+      t_next = min(t_next, t1);
+      active = true;
+      // q(tau) = 1 - |m + tau d|^2 / R^2 = q0 + q1 tau + q2 tau^2, with m the offset at t_cur.
+      vec3 m = ray.origin + t_cur * ray.dir - blob.center;
+      float q0 = 1.0f - dot(m, m) * blob.inv_radius2;
+      float q1 = -2.0f * dot(m, ray.dir) * blob.inv_radius2;
+      float q2 = -blob.inv_radius2;
+      float w = blob.weight;
+      field.c[0] += w * q0 * q0 * q0;
+      field.c[1] += w * 3.0f * q0 * q0 * q1;
+      field.c[2] += w * 3.0f * q0 * (q0 * q2 + q1 * q1);
+      field.c[3] += w * q1 * (q1 * q1 + 6.0f * q0 * q2);
+      field.c[4] += w * 3.0f * q2 * (q0 * q2 + q1 * q1);
+      field.c[5] += w * 3.0f * q1 * q2 * q2;
+      field.c[6] += w * q2 * q2 * q2;
+    }
+    if (active) {
+      // Rescale tau = s * L to s in [0, 1], where the Bernstein bound is taken.
+      float len = t_next - t_cur;
+      float scale = 1.0f;
+      for (int j = 1; j <= 6; ++j) {
+        scale *= len;
+        field.c[j] *= scale;
+      }
+      float s = poly6_first_root(field);
+      if (s >= 0.0f) {
+        t = t_cur + s * len;
+        vec3 gradient;
+        metaball_field(SCENE shape, ray.origin + t * ray.dir, gradient);
+        float g = length(gradient);
+        normal = g > 0.0f ? -gradient / g : -ray.dir;
+        return t > ray.tmin && t < ray.tmax;
+      }
+    }
+    t_cur = t_next;
+  }
+  return false;
+}
+
+// ---- The scene -------------------------------------------------------------------------------------
+
+bool intersect_shape(SCENE_IN Shape shape, Ray ray, OUT(float) t, OUT(vec3) normal) {
+  if (shape.type == SHAPE_PLANE) return intersect_plane(shape.p0, ray, t, normal);
+  if (shape.type == SHAPE_BOX) return intersect_box(vec3(shape.p0), vec3(shape.p1), ray, t, normal);
+  if (shape.type == SHAPE_SPHERE) return intersect_sphere(shape.p0, ray, t, normal);
+  if (shape.type == SHAPE_METABALLS) return intersect_metaballs(SCENE shape, ray, t, normal);
+  t = 0.0f;
+  normal = vec3(0.0f);
+  return false;
+}
+
+// Closest hit along the ray within (tmin, tmax).
+bool intersect_scene(SCENE_IN Ray ray, OUT(Hit) hit) {
+  bool found = false;
+  Hit best = {vec3(0.0f), ray.tmax, vec3(0.0f), 0u, 0u, 0u, 0u, 0u};
+  for (uint i = 0u; i < FRAME.shape_count; ++i) {
+    Shape shape = SHAPE(i);
+    float t;
+    vec3 n;
+    Ray clipped = make_ray(ray.origin, ray.dir, ray.tmin, best.t);
+    if (intersect_shape(SCENE shape, clipped, t, n)) {
+      found = true;
+      best.t = t;
+      best.normal = n;
+      best.material = shape.material;
+      best.shape = i;
+    }
+  }
+  best.position = ray.origin + best.t * ray.dir;
+  hit = best;
+  return found;
+}
+
+// Whether anything blocks the ray within (tmin, tmax): shadow rays.
+bool occluded(SCENE_IN Ray ray) {
+  for (uint i = 0u; i < FRAME.shape_count; ++i) {
+    float t;
+    vec3 n;
+    if (intersect_shape(SCENE SHAPE(i), ray, t, n)) return true;
+  }
+  return false;
+}
+
+CAUSTICS_END
+
+#endif  // CAUSTICS_SHARED_INTERSECT_H

@@ -1,0 +1,67 @@
+// Specular optics: reflection, Snell refraction with total internal reflection, the exact
+// unpolarised Fresnel reflectance of a dielectric, and Beer-Lambert absorption.
+#ifndef CAUSTICS_SHARED_OPTICS_H
+#define CAUSTICS_SHARED_OPTICS_H
+
+#include "prelude.h"
+
+CAUSTICS_BEGIN
+
+CONST float PI = 3.14159265358979f;
+
+// Mirror direction of unit `d` about unit normal `n` (either orientation of n).
+vec3 reflect_dir(vec3 d, vec3 n) { return d - 2.0f * dot(d, n) * n; }
+
+// Refracted direction by Snell's law. `n` is the unit normal on the side the ray comes from
+// (dot(d, n) < 0); eta = n_incident / n_transmitted. Returns false on total internal reflection.
+bool refract_dir(vec3 d, vec3 n, float eta, OUT(vec3) refracted) {
+  float cos_i = -dot(d, n);
+  float sin2_t = eta * eta * max(0.0f, 1.0f - cos_i * cos_i);
+  if (sin2_t >= 1.0f) {
+    refracted = vec3(0.0f);
+    return false;
+  }
+  float cos_t = sqrt(1.0f - sin2_t);
+  refracted = normalize(eta * d + (eta * cos_i - cos_t) * n);
+  return true;
+}
+
+// Fresnel reflectance of unpolarised light at a smooth dielectric boundary, for the cosine of
+// the angle of incidence (>= 0) and eta = n_incident / n_transmitted. 1 under total internal
+// reflection.
+float fresnel_dielectric(float cos_i, float eta) {
+  cos_i = clamp(cos_i, 0.0f, 1.0f);
+  float sin2_t = eta * eta * (1.0f - cos_i * cos_i);
+  if (sin2_t >= 1.0f) return 1.0f;
+  float cos_t = sqrt(1.0f - sin2_t);
+  float rs = (eta * cos_i - cos_t) / (eta * cos_i + cos_t);
+  float rp = (cos_i - eta * cos_t) / (cos_i + eta * cos_t);
+  return 0.5f * (rs * rs + rp * rp);
+}
+
+// The two sides of a glass surface as a ray meets it. `outward` is the shape's outward normal.
+struct Interface {
+  vec3 normal;    // unit normal facing the incoming ray
+  float eta;      // n_incident / n_transmitted
+  float cos_i;    // cosine of the angle of incidence
+  bool entering;  // the ray goes from outside into the glass
+};
+
+Interface glass_interface(vec3 dir, vec3 outward, float ior) {
+  float c = dot(dir, outward);
+  Interface s = {outward, 1.0f / ior, -c, true};
+  if (c > 0.0f) {
+    s.normal = -outward;
+    s.eta = ior;
+    s.cos_i = c;
+    s.entering = false;
+  }
+  return s;
+}
+
+// Fraction of power left after travelling `dist` through a medium of absorption `sigma`.
+vec3 beer_lambert(vec3 sigma, float dist) { return exp(-sigma * dist); }
+
+CAUSTICS_END
+
+#endif  // CAUSTICS_SHARED_OPTICS_H
