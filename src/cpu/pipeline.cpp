@@ -1,0 +1,1 @@
+int caustics_cpu_placeholder;
