@@ -1,0 +1,38 @@
+// The subcommands of the `caustics` CLI. main.cpp parses the options (CLI11) and calls these;
+// each returns the process exit code (0 ok, 1 runtime failure, 2 bad input).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/settings.h"
+
+namespace caustics::app {
+
+// Options common to render and bench.
+struct CommonOptions {
+  std::string scene = "metaballs";  // built-in name or .json path
+  std::string backend = "auto";     // cpu | gl | auto
+  unsigned threads = 0;             // CPU threads, 0 = all cores
+  bool photons_given = false;
+  uint photons_x = 256, photons_y = 256;
+};
+
+struct BenchOptions {
+  CommonOptions common;
+  RenderSettings settings;            // image size, eps, depth, kernel (gather is swept)
+  std::vector<uint> photon_grids;     // grid sides to sweep (128 = 128x128 photons)
+  std::vector<std::string> methods;   // which methods to run; empty = all
+  unsigned warmup = 5;
+  unsigned frames = 50;
+  std::string json_path;              // write results as JSON ("" = no)
+  std::string chart_path;             // write an SVG chart ("" = no)
+  double brute_budget_s = 60.0;       // skip brute force where its estimate exceeds this
+};
+
+int bench_cpu(const BenchOptions& options);
+#ifdef CAUSTICS_HAVE_GL
+int bench_gl(const BenchOptions& options);  // apps/bench_gl.cpp
+#endif
+
+}  // namespace caustics::app
