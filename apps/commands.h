@@ -23,8 +23,9 @@ struct BenchOptions {
   RenderSettings settings;            // image size, eps, depth, kernel (gather is swept)
   std::vector<uint> photon_grids;     // grid sides to sweep (128 = 128x128 photons)
   std::vector<std::string> methods;   // which methods to run; empty = all
-  unsigned warmup = 5;
-  unsigned frames = 50;
+  unsigned warmup = 0;                // warm-up frames per row; 0 = the backend's default
+  unsigned frames = 0;                // timed frames per row (median); 0 = backend default
+                                      // (CPU: 1 and 3; GL: 5 and 50)
   std::string json_path;              // write results as JSON ("" = no)
   std::string chart_path;             // write an SVG chart ("" = no)
   double brute_budget_s = 60.0;       // skip brute force where its estimate exceeds this

@@ -1,1 +1,264 @@
-int main() { return 0; }
+// caustics: real-time caustics by GPU photon mapping (the CLI).
+//   caustics render [SCENE] [options]   render one frame to PNG / PFM
+//   caustics bench  [options]           time every pass per photon count and gather method
+// Exit codes: 0 ok, 1 runtime failure, 2 bad input (options, scene file, sizes).
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "apps/commands.h"
+#include "core/error.h"
+#include "cpu/parallel.h"
+#include "cpu/pipeline.h"
+
+namespace caustics::app {
+namespace {
+
+// "256x256" or "256" (square) into a grid; "1920x1080" into an image size.
+bool parse_pair(const std::string& text, uint& a, uint& b) {
+  unsigned long x = 0, y = 0;
+  char sep = 0, extra = 0;
+  std::istringstream in(text);
+  if (!(in >> x)) return false;
+  if (in >> sep) {
+    if ((sep != 'x' && sep != 'X') || !(in >> y) || (in >> extra)) return false;
+  } else {
+    y = x;
+  }
+  if (x == 0 || y == 0 || x > 65536 || y > 65536) return false;
+  a = uint(x);
+  b = uint(y);
+  return true;
+}
+
+CLI::Validator pair_validator(const std::string& what) {
+  return CLI::Validator(
+      [what](std::string& s) -> std::string {
+        uint a, b;
+        return parse_pair(s, a, b) ? "" : what + " must look like 256x256 or 256 (got '" + s + "')";
+      },
+      "WxH", what);
+}
+
+// What `render` and `bench` both take; values the user did not give keep the scene's defaults.
+struct RawOptions {
+  std::string photons, size, kernel, gather, depth_text;
+  float eps = 0.0f, exposure = 0.0f;
+  unsigned depth = 0;
+  uint seed = 0;
+  bool store_direct = false, roulette = false, jitter = false;
+  uint64_t max_voxels = 0;
+};
+
+void add_common_options(CLI::App& cmd, CommonOptions& common, RawOptions& raw) {
+  cmd.add_option("--scene,-s", common.scene, "built-in scene name or scene .json file")
+      ->capture_default_str();
+  cmd.add_option("--backend,-b", common.backend, "cpu, gl, or auto (gl on a hardware GPU)")
+      ->check(CLI::IsMember({"cpu", "gl", "auto"}))
+      ->capture_default_str();
+  cmd.add_option("--threads,-j", common.threads, "CPU threads (0 = all cores)");
+  cmd.add_option("--eps,-e", raw.eps, "gather radius = voxel side, scene units (scene default)")
+      ->check(CLI::PositiveNumber);
+  cmd.add_option("--kernel,-k", raw.kernel, "gather kernel: linear (formula 1) or smoothstep (2)")
+      ->check(CLI::IsMember({"linear", "smoothstep"}));
+  cmd.add_option("--depth,-d", raw.depth, "trace depth: ray segments per path (scene default, 5)")
+      ->check(CLI::Range(1u, MAX_TRACE_DEPTH));
+  cmd.add_option("--seed", raw.seed, "seed for --roulette and --jitter");
+  cmd.add_flag("--store-direct", raw.store_direct,
+               "store photons at direct diffuse hits too (the paper's literal text)");
+  cmd.add_flag("--roulette", raw.roulette,
+               "at glass, pick reflection or refraction at random by Fresnel (default: refract, "
+               "carrying the transmitted fraction)");
+  cmd.add_flag("--jitter", raw.jitter, "jitter photons inside their grid cells");
+  cmd.add_option("--max-voxels", raw.max_voxels, "largest voxel grid accepted (default 256^3)");
+}
+
+// Scene + settings from the raw options; throws InputError.
+void resolve(CommonOptions& common, const RawOptions& raw, Scene& scene, RenderSettings& s) {
+  scene = load_scene(common.scene);
+  if (!raw.photons.empty()) {
+    parse_pair(raw.photons, common.photons_x, common.photons_y);
+    common.photons_given = true;
+    set_photon_grid(scene, common.photons_x, common.photons_y);
+  }
+  s = default_settings(scene);
+  if (!raw.size.empty()) parse_pair(raw.size, s.image_width, s.image_height);
+  if (raw.eps > 0.0f) s.eps = raw.eps;
+  if (raw.exposure > 0.0f) s.exposure = raw.exposure;
+  if (!raw.kernel.empty()) s.kernel = parse_kernel(raw.kernel);
+  if (!raw.gather.empty()) s.gather = parse_gather(raw.gather);
+  if (raw.depth > 0) s.max_depth = raw.depth;
+  s.seed = raw.seed;
+  if (raw.store_direct) s.flags |= FRAME_STORE_DIRECT;
+  if (raw.roulette) s.flags |= FRAME_PHOTON_ROULETTE;
+  if (raw.jitter) s.flags |= FRAME_JITTER;
+  if (raw.max_voxels > 0) s.max_voxels = raw.max_voxels;
+}
+
+class ProgressBar {
+ public:
+  explicit ProgressBar(bool enabled) : enabled_(enabled) {}
+  void operator()(double fraction) const {
+    if (!enabled_) return;
+    int filled = int(fraction * 40.0 + 0.5);
+    std::fprintf(stderr, "\rrendering [%.*s%.*s] %3d%%", filled,
+                 "########################################", 40 - filled,
+                 "                                        ", int(fraction * 100.0 + 0.5));
+    if (fraction >= 1.0) std::fprintf(stderr, "\n");
+    std::fflush(stderr);
+  }
+
+ private:
+  bool enabled_;
+};
+
+struct RenderOptions {
+  CommonOptions common;
+  RawOptions raw;
+  std::string output = "caustics.png";
+  std::string hdr_output;
+  bool stats = false;
+  bool quiet = false;
+  bool progress = false;
+};
+
+int run_render(RenderOptions& o) {
+  Scene scene;
+  RenderSettings s;
+  resolve(o.common, o.raw, scene, s);
+  // Check the outputs before spending the render time on them.
+  if (!is_supported_image_path(o.output))
+    throw InputError("--output '" + o.output + "': unsupported image type (use .png or .pfm)");
+  if (!o.hdr_output.empty() && !is_supported_image_path(o.hdr_output))
+    throw InputError("--hdr '" + o.hdr_output + "': unsupported image type (use .pfm or .png)");
+
+  std::string backend = o.common.backend;
+  if (backend == "auto") {
+    backend = "cpu";
+    if (!o.quiet) std::fprintf(stderr, "backend: cpu (no GL backend in this build)\n");
+  }
+  if (backend == "gl") throw InputError("--backend gl: the GL backend is not built in");
+
+  unsigned threads = cpu::resolve_threads(o.common.threads);
+  bool show_progress = !o.quiet && (o.progress || isatty(STDERR_FILENO));
+  ProgressBar bar(show_progress);
+  cpu::FrameResult r = cpu::render_frame(scene, s, threads, [&](double f) { bar(f); });
+  write_image(r.image, o.output, s.exposure);
+  if (!o.hdr_output.empty()) write_image(r.image, o.hdr_output, s.exposure);
+
+  if (o.stats) {
+    nlohmann::json j = {
+        {"scene", scene.name},
+        {"backend", backend},
+        {"threads", threads},
+        {"image", {s.image_width, s.image_height}},
+        {"eps", s.eps},
+        {"depth", s.max_depth},
+        {"kernel", kernel_name(s.kernel)},
+        {"gather", gather_name(s.gather)},
+        {"photons_emitted", r.emitted},
+        {"photons_stored", r.stored},
+        {"voxels_used", r.voxels_used},
+        {"times_ms",
+         {{"trace", r.trace_ms},
+          {"sort", r.sort_ms},
+          {"build", r.build_ms},
+          {"render", r.render_ms},
+          {"total", r.total_ms}}},
+        {"output", o.output}};
+    std::cout << j.dump() << std::endl;
+  } else if (!o.quiet) {
+    std::fprintf(stderr, "wrote %s (%u x %u, %u of %u photons stored, %.0f ms)\n",
+                 o.output.c_str(), s.image_width, s.image_height, r.stored, r.emitted,
+                 r.total_ms);
+  }
+  return 0;
+}
+
+int run(int argc, char** argv) {
+  CLI::App app{"caustics: real-time caustics by GPU photon mapping (Sorokin 2010, extended)"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "caustics 0.1.0");
+
+  RenderOptions ro;
+  CLI::App* render = app.add_subcommand("render", "render one frame to an image");
+  add_common_options(*render, ro.common, ro.raw);
+  render->add_option("scene", ro.common.scene, "built-in scene name or scene .json file");
+  render->add_option("--photons,-p", ro.raw.photons, "photon grid per light, PXxPY (or N for NxN)")
+      ->check(pair_validator("--photons"));
+  render->add_option("--size", ro.raw.size, "image size WxH (scene default 1920x1080)")
+      ->check(pair_validator("--size"));
+  render->add_option("--gather,-g", ro.raw.gather, "brute, lexicographic, voxel (default) or none")
+      ->check(CLI::IsMember({"brute", "lexicographic", "voxel", "none"}));
+  render->add_option("--output,-o", ro.output, "output image (.png tone mapped, .pfm linear HDR)")
+      ->capture_default_str();
+  render->add_option("--hdr", ro.hdr_output, "also write the linear image here (.pfm)");
+  render->add_option("--exposure", ro.raw.exposure, "linear scale before tone mapping")
+      ->check(CLI::PositiveNumber);
+  render->add_flag("--stats", ro.stats, "print a JSON line: photons, voxels, each pass's time");
+  render->add_flag("--quiet,-q", ro.quiet, "no progress bar or summary");
+  render->add_flag("--progress", ro.progress, "progress bar even when stderr is not a terminal");
+
+  BenchOptions bo;
+  RawOptions braw;
+  std::string bench_size;
+  CLI::App* bench = app.add_subcommand("bench", "time each pass per photon count and method");
+  add_common_options(*bench, bo.common, braw);
+  bench->add_option("--size", bench_size, "image size WxH (default 1920x1080)")
+      ->check(pair_validator("--size"));
+  bench->add_option("--grids", bo.photon_grids, "photon grid sides to sweep (default per backend)")
+      ->check(CLI::Range(1u, 65536u));
+  bench->add_option("--methods", bo.methods, "methods to run (default: all)");
+  bench->add_option("--warmup", bo.warmup, "warm-up frames per row (CPU 1, GL 5)");
+  bench->add_option("--frames", bo.frames, "timed frames per row, median reported (CPU 3, GL 50)");
+  bench->add_option("--json", bo.json_path, "write the results as JSON");
+  bench->add_option("--chart", bo.chart_path, "write an SVG chart of fps against photons");
+  bench->add_option("--brute-budget", bo.brute_budget_s,
+                    "skip brute force where its estimated frame time exceeds this (s)")
+      ->capture_default_str();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::string what = e.what();
+    std::fprintf(stderr, "caustics: error: %s (see caustics --help)\n", what.c_str());
+    return 2;
+  }
+
+  try {
+    if (*render) return run_render(ro);
+    Scene scene;
+    braw.size = bench_size;
+    resolve(bo.common, braw, scene, bo.settings);
+    std::string backend = bo.common.backend == "auto" ? "cpu" : bo.common.backend;
+    if (backend == "gl") {
+#ifdef CAUSTICS_HAVE_GL
+      return bench_gl(bo);
+#else
+      throw InputError("--backend gl: the GL backend is not built in");
+#endif
+    }
+    return bench_cpu(bo);
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "caustics: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "caustics: error: %s\n", e.what());
+    return 1;
+  }
+}
+
+}  // namespace
+}  // namespace caustics::app
+
+int main(int argc, char** argv) { return caustics::app::run(argc, argv); }

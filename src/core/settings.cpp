@@ -1,1 +1,101 @@
 #include "core/settings.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "core/error.h"
+
+namespace caustics {
+
+RenderSettings default_settings(const Scene& scene) {
+  RenderSettings s;
+  s.image_width = scene.defaults.image_width;
+  s.image_height = scene.defaults.image_height;
+  s.eps = scene.defaults.eps;
+  s.max_depth = scene.defaults.max_depth;
+  s.kernel = scene.defaults.kernel;
+  s.exposure = scene.defaults.exposure;
+  return s;
+}
+
+VoxelGrid make_voxel_grid(const Scene& scene, float eps, uint64_t max_voxels) {
+  if (!(eps > 0.0f) || !std::isfinite(eps))
+    throw InputError("eps must be a positive number (got " + std::to_string(eps) + ")");
+  vec3 size = scene.bounds_max - scene.bounds_min;
+  float pad = 1e-3f * std::max({size.x, size.y, size.z, 1e-3f});
+  VoxelGrid grid;
+  grid.origin = scene.bounds_min - vec3(pad);
+  grid.eps = eps;
+  vec3 extent = size + vec3(2.0f * pad);
+  double cells = 1.0;
+  uint dims[3];
+  for (int a = 0; a < 3; ++a) {
+    double n = std::max(1.0, std::ceil(double(extent[a]) / double(eps)));
+    cells *= n;
+    dims[a] = n < 4e9 ? uint(n) : 0xffffffffu;
+  }
+  if (cells > double(max_voxels) || cells >= double(VOXEL_KEY_INVALID)) {
+    std::ostringstream msg;
+    msg << "voxel grid of " << dims[0] << " x " << dims[1] << " x " << dims[2] << " = "
+        << uint64_t(cells) << " cells exceeds the limit of " << max_voxels
+        << " cells (scene bounds " << size.x << " x " << size.y << " x " << size.z << ", eps "
+        << eps << "); raise eps or --max-voxels";
+    throw InputError(msg.str());
+  }
+  grid.dims = uvec3(dims[0], dims[1], dims[2]);
+  return grid;
+}
+
+FrameParams make_frame_params(const Scene& scene, const RenderSettings& s, const VoxelGrid& grid) {
+  if (s.image_width == 0 || s.image_height == 0)
+    throw InputError("image size must be at least 1 x 1");
+  if (s.max_depth < 1 || s.max_depth > MAX_TRACE_DEPTH)
+    throw InputError("depth must be between 1 and " + std::to_string(MAX_TRACE_DEPTH) +
+                     " (got " + std::to_string(s.max_depth) + ")");
+  FrameParams f{};
+  f.camera = make_camera(scene.camera, s.image_width, s.image_height);
+  f.image_size = uvec2(s.image_width, s.image_height);
+  f.max_depth = s.max_depth;
+  f.kernel = s.kernel;
+  f.gather = s.gather;
+  f.shape_count = uint(scene.shapes.size());
+  f.light_count = uint(scene.lights.size());
+  f.photon_count = 0;
+  f.grid_origin = grid.origin;
+  f.eps = grid.eps;
+  f.grid_dims = grid.dims;
+  f.flags = s.flags;
+  f.ambient = scene.ambient;
+  f.seed = s.seed;
+  f.background = scene.background;
+  f.emitted_photons = emitted_photon_count(scene);
+  return f;
+}
+
+uint parse_kernel(const std::string& name) {
+  if (name == "linear") return KERNEL_LINEAR;
+  if (name == "smoothstep") return KERNEL_SMOOTHSTEP;
+  throw InputError("unknown kernel '" + name + "' (linear, smoothstep)");
+}
+
+uint parse_gather(const std::string& name) {
+  if (name == "brute") return GATHER_BRUTE;
+  if (name == "lexicographic") return GATHER_LEXICOGRAPHIC;
+  if (name == "voxel") return GATHER_VOXEL;
+  if (name == "none") return GATHER_NONE;
+  throw InputError("unknown gather method '" + name + "' (brute, lexicographic, voxel, none)");
+}
+
+const char* kernel_name(uint kernel) { return kernel == KERNEL_SMOOTHSTEP ? "smoothstep" : "linear"; }
+
+const char* gather_name(uint gather) {
+  switch (gather) {
+    case GATHER_BRUTE: return "brute";
+    case GATHER_LEXICOGRAPHIC: return "lexicographic";
+    case GATHER_VOXEL: return "voxel";
+    default: return "none";
+  }
+}
+
+}  // namespace caustics

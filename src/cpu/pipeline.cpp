@@ -1,1 +1,219 @@
-int caustics_cpu_placeholder;
+#include "cpu/pipeline.h"
+
+#include <algorithm>
+#include <chrono>
+#include <mutex>
+#include <numeric>
+
+#include "cpu/parallel.h"
+#include "shared/trace.h"
+
+namespace caustics::cpu {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+// Stable LSD radix sort of `keys` (values below `key_limit`), returning the permutation.
+// Each pass sorts RADIX_BITS bits with per-thread histograms, so it stays stable in parallel.
+std::vector<uint> radix_sort_order(const std::vector<uint>& keys, uint64_t key_limit,
+                                   unsigned threads) {
+  constexpr uint RADIX_BITS = 11;
+  constexpr uint BUCKETS = 1u << RADIX_BITS;
+  size_t n = keys.size();
+  std::vector<uint> order(n), next(n), cur_keys(keys), next_keys(n);
+  std::iota(order.begin(), order.end(), 0u);
+  uint bits = 0;
+  while (bits < 32 && (uint64_t(1) << bits) < key_limit) ++bits;
+  unsigned parts = unsigned(std::clamp<size_t>(n / 65536, 1, resolve_threads(threads)));
+  std::vector<std::vector<size_t>> offsets(parts, std::vector<size_t>(BUCKETS));
+  for (uint shift = 0; shift < bits; shift += RADIX_BITS) {
+    parallel_parts(n, parts, [&](unsigned p, size_t b, size_t e) {
+      auto& h = offsets[p];
+      std::fill(h.begin(), h.end(), 0);
+      for (size_t i = b; i < e; ++i) h[(cur_keys[i] >> shift) & (BUCKETS - 1)]++;
+    });
+    size_t running = 0;
+    for (uint d = 0; d < BUCKETS; ++d)
+      for (unsigned p = 0; p < parts; ++p) {
+        size_t c = offsets[p][d];
+        offsets[p][d] = running;
+        running += c;
+      }
+    parallel_parts(n, parts, [&](unsigned p, size_t b, size_t e) {
+      auto& o = offsets[p];
+      for (size_t i = b; i < e; ++i) {
+        size_t dst = o[(cur_keys[i] >> shift) & (BUCKETS - 1)]++;
+        next[dst] = order[i];
+        next_keys[dst] = cur_keys[i];
+      }
+    });
+    order.swap(next);
+    cur_keys.swap(next_keys);
+  }
+  return order;
+}
+
+}  // namespace
+
+SceneBuffers scene_buffers(const Scene& scene, const FrameParams& frame) {
+  SceneBuffers b;
+  b.frame = frame;
+  b.shapes = scene.shapes.data();
+  b.materials = scene.materials.data();
+  b.blobs = scene.blobs.data();
+  b.lights = scene.lights.data();
+  return b;
+}
+
+std::vector<Photon> trace_photons(const SceneBuffers& scene, unsigned threads) {
+  std::vector<Photon> map(scene.frame.emitted_photons);
+  parallel_for(map.size(), 1024, threads, [&](size_t b, size_t e) {
+    for (size_t i = b; i < e; ++i) map[i] = trace_photon(scene, uint(i));
+  });
+  return map;
+}
+
+SortedMap sort_by_voxel(const std::vector<Photon>& map, const VoxelGrid& grid, unsigned threads) {
+  // Keys of formula (4); invalid photons get key cell_count, one past every voxel, and so sort
+  // last (VOXEL_KEY_INVALID itself would need all 32 bits of passes).
+  uint64_t cells = grid.cell_count();
+  std::vector<uint> keys(map.size());
+  parallel_for(map.size(), 8192, threads, [&](size_t b, size_t e) {
+    for (size_t i = b; i < e; ++i) {
+      uint k = photon_voxel_key(map[i].position, map[i].flags, grid.origin, grid.eps, grid.dims);
+      keys[i] = k == VOXEL_KEY_INVALID ? uint(cells) : k;
+    }
+  });
+  std::vector<uint> order = radix_sort_order(keys, cells + 1, threads);
+  SortedMap out;
+  out.photons.resize(map.size());
+  out.keys.resize(map.size());
+  parallel_for(map.size(), 8192, threads, [&](size_t b, size_t e) {
+    for (size_t i = b; i < e; ++i) {
+      uint k = keys[order[i]];
+      out.photons[i] = map[order[i]];
+      out.keys[i] = k == uint(cells) ? VOXEL_KEY_INVALID : k;
+    }
+  });
+  out.valid_count = uint(std::lower_bound(out.keys.begin(), out.keys.end(), VOXEL_KEY_INVALID) -
+                         out.keys.begin());
+  return out;
+}
+
+SortedMap sort_lexicographic(const std::vector<Photon>& map, unsigned threads) {
+  SortedMap out;
+  out.photons.reserve(map.size());
+  for (const Photon& p : map)
+    if (p.flags & PHOTON_VALID) out.photons.push_back(p);
+  out.valid_count = uint(out.photons.size());
+  auto less = [](const Photon& a, const Photon& b) {
+    if (a.position.x != b.position.x) return a.position.x < b.position.x;
+    if (a.position.y != b.position.y) return a.position.y < b.position.y;
+    return a.position.z < b.position.z;
+  };
+  // Sort the halves on two threads, then merge: enough for the cores this runs on.
+  auto mid = out.photons.begin() + out.photons.size() / 2;
+  if (resolve_threads(threads) > 1 && out.photons.size() > 65536) {
+    std::thread left([&] { std::sort(out.photons.begin(), mid, less); });
+    std::sort(mid, out.photons.end(), less);
+    left.join();
+    std::inplace_merge(out.photons.begin(), mid, out.photons.end(), less);
+  } else {
+    std::sort(out.photons.begin(), out.photons.end(), less);
+  }
+  for (const Photon& p : map)
+    if (!(p.flags & PHOTON_VALID)) out.photons.push_back(p);
+  return out;
+}
+
+std::vector<VoxelRange> build_voxel_array(const std::vector<uint>& keys, uint64_t cell_count,
+                                          unsigned threads) {
+  std::vector<VoxelRange> voxels(cell_count);
+  parallel_for(voxels.size(), size_t(1) << 20, threads, [&](size_t b, size_t e) {
+    std::fill(voxels.begin() + ptrdiff_t(b), voxels.begin() + ptrdiff_t(e),
+              VoxelRange{VOXEL_EMPTY, VOXEL_EMPTY});
+  });
+  uint n = uint(keys.size());
+  parallel_for(keys.size(), 16384, threads, [&](size_t b, size_t e) {
+    for (size_t s = b; s < e; ++s) {
+      uint i = uint(s);
+      uint key = keys[i];
+      if (voxel_run_first(i, key, i > 0 ? keys[i - 1] : key)) voxels[key].first = i;
+      if (voxel_run_last(i, n, key, i + 1 < n ? keys[i + 1] : key)) voxels[key].last = i;
+    }
+  });
+  return voxels;
+}
+
+Image render(const SceneBuffers& scene, unsigned threads,
+             const std::function<void(double)>& progress) {
+  uint w = scene.frame.image_size.x, h = scene.frame.image_size.y;
+  Image image(w, h);
+  std::atomic<size_t> rows_done{0};
+  std::mutex progress_mutex;
+  auto last_report = Clock::now();
+  parallel_for(h, 4, threads, [&](size_t b, size_t e) {
+    for (size_t y = b; y < e; ++y)
+      for (uint x = 0; x < w; ++x) image.at(x, uint(y)) = shade_pixel(scene, uvec2(x, uint(y)));
+    size_t done = rows_done.fetch_add(e - b) + (e - b);
+    if (progress) {
+      std::lock_guard<std::mutex> lock(progress_mutex);
+      if (std::chrono::duration<double>(Clock::now() - last_report).count() > 0.1 || done == h) {
+        last_report = Clock::now();
+        progress(double(done) / h);
+      }
+    }
+  });
+  return image;
+}
+
+FrameResult render_frame(const Scene& scene, const RenderSettings& settings, unsigned threads,
+                         const std::function<void(double)>& progress) {
+  FrameResult r;
+  auto t_frame = Clock::now();
+  VoxelGrid grid = make_voxel_grid(scene, settings.eps, settings.max_voxels);
+  FrameParams frame = make_frame_params(scene, settings, grid);
+  SceneBuffers buffers = scene_buffers(scene, frame);
+
+  auto t0 = Clock::now();
+  std::vector<Photon> map = trace_photons(buffers, threads);
+  r.trace_ms = ms_since(t0);
+  r.emitted = uint(map.size());
+
+  SortedMap sorted;
+  std::vector<VoxelRange> voxels;
+  t0 = Clock::now();
+  if (settings.gather == GATHER_VOXEL) {
+    sorted = sort_by_voxel(map, grid, threads);
+    r.sort_ms = ms_since(t0);
+    t0 = Clock::now();
+    voxels = build_voxel_array(sorted.keys, grid.cell_count(), threads);
+    r.build_ms = ms_since(t0);
+    for (uint i = 0; i < sorted.valid_count; ++i)
+      r.voxels_used += voxel_run_first(i, sorted.keys[i], i > 0 ? sorted.keys[i - 1] : 0u);
+    buffers.photons = sorted.photons.data();
+    buffers.voxels = voxels.data();
+    buffers.frame.photon_count = sorted.valid_count;
+  } else if (settings.gather == GATHER_LEXICOGRAPHIC) {
+    sorted = sort_lexicographic(map, threads);
+    r.sort_ms = ms_since(t0);
+    buffers.photons = sorted.photons.data();
+    buffers.frame.photon_count = sorted.valid_count;
+  } else {
+    buffers.photons = map.data();
+    buffers.frame.photon_count = uint(map.size());
+  }
+  r.stored = uint(std::count_if(map.begin(), map.end(),
+                                [](const Photon& p) { return (p.flags & PHOTON_VALID) != 0; }));
+
+  t0 = Clock::now();
+  r.image = render(buffers, threads, progress);
+  r.render_ms = ms_since(t0);
+  r.total_ms = ms_since(t_frame);
+  return r;
+}
+
+}  // namespace caustics::cpu

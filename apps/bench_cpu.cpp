@@ -1,0 +1,88 @@
+// `caustics bench --backend cpu`: the CPU reference's passes per photon count and gather method.
+#include <chrono>
+#include <cstdio>
+
+#include "apps/bench_report.h"
+#include "apps/commands.h"
+#include "core/error.h"
+#include "cpu/parallel.h"
+#include "cpu/pipeline.h"
+
+namespace caustics::app {
+
+int bench_cpu(const BenchOptions& o) {
+  Scene scene = load_scene(o.common.scene);
+  unsigned threads = cpu::resolve_threads(o.common.threads);
+  std::vector<unsigned> grids(o.photon_grids.begin(), o.photon_grids.end());
+  if (grids.empty()) grids = {128, 256, 512, 1024};
+  std::vector<std::string> methods = o.methods;
+  if (methods.empty()) methods = {"brute", "lexicographic", "voxel"};
+  unsigned warmup = o.warmup ? o.warmup : 1, frames = o.frames ? o.frames : 3;
+
+  BenchHeader header{"cpu (" + std::to_string(threads) + " threads)",
+                     scene.name,
+                     o.settings.image_width,
+                     o.settings.image_height,
+                     o.settings.eps,
+                     o.settings.max_depth,
+                     warmup,
+                     frames};
+  std::vector<BenchRow> rows;
+  for (unsigned grid : grids) {
+    set_photon_grid(scene, grid, grid);
+    for (const std::string& method : methods) {
+      RenderSettings s = o.settings;
+      s.gather = parse_gather(method);
+      BenchRow row;
+      row.grid = grid;
+      row.photons = grid * grid;
+      row.method = method;
+      if (s.gather == GATHER_BRUTE) {
+        // Estimate from a frame at 1/8 of the resolution on each axis before committing to it.
+        RenderSettings small = s;
+        small.image_width = std::max(1u, s.image_width / 8);
+        small.image_height = std::max(1u, s.image_height / 8);
+        cpu::FrameResult probe = cpu::render_frame(scene, small, threads);
+        double estimate_s = probe.render_ms * (double(s.image_width) * s.image_height) /
+                            (double(small.image_width) * small.image_height) / 1000.0;
+        if (estimate_s * (warmup + frames) > o.brute_budget_s) {
+          row.skipped = true;
+          char note[160];
+          std::snprintf(note, sizeof note,
+                        "skipped: estimated %.0f s a frame (over --brute-budget %.0f s for %u "
+                        "frames)",
+                        estimate_s, o.brute_budget_s, warmup + frames);
+          row.note = note;
+          rows.push_back(row);
+          continue;
+        }
+      }
+      std::vector<double> trace, sort, build, render, frame;
+      for (unsigned f = 0; f < warmup + frames; ++f) {
+        cpu::FrameResult r = cpu::render_frame(scene, s, threads);
+        if (f < warmup) continue;
+        trace.push_back(r.trace_ms);
+        sort.push_back(r.sort_ms);
+        build.push_back(r.build_ms);
+        render.push_back(r.render_ms);
+        frame.push_back(r.total_ms);
+        row.stored = r.stored;
+      }
+      row.trace_ms = median(trace);
+      row.sort_ms = median(sort);
+      row.build_ms = median(build);
+      row.render_ms = median(render);
+      row.frame_ms = median(frame);
+      row.fps = 1000.0 / row.frame_ms;
+      rows.push_back(row);
+      std::fprintf(stderr, "  %u photons, %s: %.1f ms\n", row.photons, method.c_str(),
+                   row.frame_ms);
+    }
+  }
+  print_bench_table(header, rows);
+  if (!o.json_path.empty()) write_bench_json(o.json_path, header, rows);
+  if (!o.chart_path.empty()) write_bench_chart(o.chart_path, header, rows);
+  return 0;
+}
+
+}  // namespace caustics::app

@@ -1,0 +1,175 @@
+#include "apps/bench_report.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "core/error.h"
+
+namespace caustics::app {
+namespace {
+
+// The paper's frame rates (fps) at 1920x1080, eps 0.04, depth 5.
+struct PaperPoint {
+  const char* series;
+  unsigned photons;
+  double fps;
+};
+const PaperPoint kPaper[] = {
+    {"paper lexicographic, HD 5870", 16384, 20},   {"paper lexicographic, HD 5870", 65536, 8},
+    {"paper lexicographic, HD 5870", 262144, 3},   {"paper voxel, HD 5870", 16384, 49.5},
+    {"paper voxel, HD 5870", 65536, 35.8},         {"paper voxel, HD 5870", 262144, 18.2},
+    {"paper voxel, HD 5870", 1048576, 5.2},        {"paper voxel, FX 5600", 16384, 19.5},
+    {"paper voxel, FX 5600", 65536, 14.5},         {"paper voxel, FX 5600", 262144, 6.5},
+    {"paper voxel, FX 5600", 1048576, 1.8},
+};
+
+void write_file(const std::string& path, const std::string& text) {
+  std::string tmp = path + ".partial";
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    out << text;
+    if (!out) throw RuntimeError("cannot write '" + path + "'");
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw RuntimeError("cannot write '" + path + "'");
+}
+
+}  // namespace
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+void print_bench_table(const BenchHeader& h, const std::vector<BenchRow>& rows) {
+  std::printf("caustics bench: backend %s, scene %s, %ux%u, eps %g, depth %u, median of %u frames "
+              "after %u warm-up\n",
+              h.backend.c_str(), h.scene.c_str(), h.width, h.height, double(h.eps), h.depth,
+              h.frames, h.warmup);
+  std::printf("%-9s %-9s %-16s %10s %10s %10s %10s %10s %9s\n", "photons", "stored", "method",
+              "trace ms", "sort ms", "build ms", "render ms", "frame ms", "fps");
+  for (const BenchRow& r : rows) {
+    if (r.skipped) {
+      std::printf("%-9u %-9s %-16s %s\n", r.photons, "-", r.method.c_str(), r.note.c_str());
+      continue;
+    }
+    std::printf("%-9u %-9u %-16s %10.3f %10.3f %10.3f %10.3f %10.3f %9.2f%s%s\n", r.photons,
+                r.stored, r.method.c_str(), r.trace_ms, r.sort_ms, r.build_ms, r.render_ms,
+                r.frame_ms, r.fps, r.note.empty() ? "" : "  ", r.note.c_str());
+  }
+  std::fflush(stdout);
+}
+
+void write_bench_json(const std::string& path, const BenchHeader& h,
+                      const std::vector<BenchRow>& rows) {
+  nlohmann::json j;
+  j["backend"] = h.backend;
+  j["scene"] = h.scene;
+  j["image"] = {h.width, h.height};
+  j["eps"] = h.eps;
+  j["depth"] = h.depth;
+  j["warmup"] = h.warmup;
+  j["frames"] = h.frames;
+  for (const BenchRow& r : rows) {
+    nlohmann::json row = {{"grid", r.grid},       {"photons", r.photons}, {"stored", r.stored},
+                          {"method", r.method},   {"skipped", r.skipped}, {"note", r.note}};
+    if (!r.skipped)
+      row["ms"] = {{"trace", r.trace_ms}, {"sort", r.sort_ms},   {"build", r.build_ms},
+                   {"render", r.render_ms}, {"frame", r.frame_ms}},
+      row["fps"] = r.fps;
+    j["rows"].push_back(row);
+  }
+  write_file(path, j.dump(2) + "\n");
+}
+
+void write_bench_chart(const std::string& path, const BenchHeader& h,
+                       const std::vector<BenchRow>& rows) {
+  // Series: method -> (photons, fps), ours then the paper's.
+  std::map<std::string, std::vector<std::pair<double, double>>> series;
+  for (const BenchRow& r : rows)
+    if (!r.skipped && r.fps > 0) series[r.method].push_back({double(r.photons), r.fps});
+  std::map<std::string, std::vector<std::pair<double, double>>> paper;
+  for (const PaperPoint& p : kPaper) paper[p.series].push_back({double(p.photons), p.fps});
+
+  double xmin = 1e4, xmax = 2e7, ymin = 0.1, ymax = 10.0;
+  for (auto* s : {&series, &paper})
+    for (auto& [name, pts] : *s)
+      for (auto& [x, y] : pts) {
+        xmin = std::min(xmin, x), xmax = std::max(xmax, x);
+        ymin = std::min(ymin, y), ymax = std::max(ymax, y);
+      }
+  ymin = std::pow(10.0, std::floor(std::log10(ymin)));
+  ymax = std::pow(10.0, std::ceil(std::log10(ymax)));
+  const double W = 900, H = 560, L = 70, R = 260, T = 40, B = 60;
+  auto px = [&](double x) { return L + (std::log10(x) - std::log10(xmin)) /
+                                           (std::log10(xmax) - std::log10(xmin)) * (W - L - R); };
+  auto py = [&](double y) { return H - B - (std::log10(y) - std::log10(ymin)) /
+                                               (std::log10(ymax) - std::log10(ymin)) * (H - T - B); };
+  const char* colours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e",
+                           "#17becf", "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22"};
+  std::string svg;
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "<svg xmlns='http://www.w3.org/2000/svg' width='%g' height='%g' "
+                "font-family='sans-serif' font-size='12'>\n<rect width='100%%' height='100%%' "
+                "fill='white'/>\n<text x='%g' y='24' font-size='15'>caustics bench (%s, %s, "
+                "%ux%u): frames per second against photons</text>\n",
+                W, H, L, h.backend.c_str(), h.scene.c_str(), h.width, h.height);
+  svg += buf;
+  for (double y = ymin; y <= ymax * 1.0001; y *= 10) {
+    std::snprintf(buf, sizeof buf,
+                  "<line x1='%g' x2='%g' y1='%g' y2='%g' stroke='#ddd'/><text x='%g' y='%g' "
+                  "text-anchor='end'>%g</text>\n",
+                  L, W - R, py(y), py(y), L - 6, py(y) + 4, y);
+    svg += buf;
+  }
+  for (double x = 16384; x <= xmax * 1.0001; x *= 4) {
+    std::snprintf(buf, sizeof buf,
+                  "<line x1='%g' x2='%g' y1='%g' y2='%g' stroke='#ddd'/><text x='%g' y='%g' "
+                  "text-anchor='middle'>%gK</text>\n",
+                  px(x), px(x), T, H - B, px(x), H - B + 16, x / 1024);
+    svg += buf;
+  }
+  std::snprintf(buf, sizeof buf,
+                "<text x='%g' y='%g' text-anchor='middle'>photons</text><text x='16' y='%g' "
+                "transform='rotate(-90 16 %g)' text-anchor='middle'>fps</text>\n",
+                (L + W - R) / 2, H - 20, (T + H - B) / 2, (T + H - B) / 2);
+  svg += buf;
+  int index = 0;
+  auto draw = [&](const std::string& name, const std::vector<std::pair<double, double>>& pts,
+                  bool dashed) {
+    const char* c = colours[index % 10];
+    std::string d;
+    for (auto& [x, y] : pts) {
+      std::snprintf(buf, sizeof buf, "%s%g,%g", d.empty() ? "" : " ", px(x), py(y));
+      d += buf;
+    }
+    std::snprintf(buf, sizeof buf,
+                  "<polyline points='%s' fill='none' stroke='%s' stroke-width='2'%s/>\n",
+                  d.c_str(), c, dashed ? " stroke-dasharray='6 4'" : "");
+    svg += buf;
+    for (auto& [x, y] : pts) {
+      std::snprintf(buf, sizeof buf, "<circle cx='%g' cy='%g' r='3' fill='%s'/>\n", px(x), py(y), c);
+      svg += buf;
+    }
+    std::snprintf(buf, sizeof buf,
+                  "<line x1='%g' x2='%g' y1='%g' y2='%g' stroke='%s' stroke-width='2'%s/><text "
+                  "x='%g' y='%g'>%s</text>\n",
+                  W - R + 12, W - R + 36, T + 10 + 18.0 * index, T + 10 + 18.0 * index, c,
+                  dashed ? " stroke-dasharray='6 4'" : "", W - R + 42, T + 14 + 18.0 * index,
+                  name.c_str());
+    svg += buf;
+    ++index;
+  };
+  for (auto& [name, pts] : series) draw(name, pts, false);
+  for (auto& [name, pts] : paper) draw(name, pts, true);
+  svg += "</svg>\n";
+  write_file(path, svg);
+}
+
+}  // namespace caustics::app

@@ -1,0 +1,40 @@
+// Benchmark rows and their reports (table, JSON, SVG chart), shared by every backend's bench.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace caustics::app {
+
+struct BenchRow {
+  unsigned grid = 0;         // photon grid side (photons = grid^2)
+  unsigned photons = 0;      // emitted photons
+  unsigned stored = 0;       // photons in the map
+  std::string method;        // e.g. "brute", "lexicographic", "voxel", "voxel/radix", "raster"
+  double trace_ms = 0, sort_ms = 0, build_ms = 0, render_ms = 0, frame_ms = 0;
+  double fps = 0;
+  bool skipped = false;
+  std::string note;          // why skipped, or anything the reader should know
+};
+
+struct BenchHeader {
+  std::string backend;  // "cpu (2 threads)", "gl (NVIDIA H100 ...)"
+  std::string scene;
+  unsigned width = 0, height = 0;
+  float eps = 0;
+  unsigned depth = 0;
+  unsigned warmup = 0, frames = 0;
+};
+
+void print_bench_table(const BenchHeader& header, const std::vector<BenchRow>& rows);
+void write_bench_json(const std::string& path, const BenchHeader& header,
+                      const std::vector<BenchRow>& rows);
+// fps against photon count (log-log), one line per method, with the paper's figures
+// (Radeon HD 5870 and Quadro FX 5600, Tables 1 and 2) beside them.
+void write_bench_chart(const std::string& path, const BenchHeader& header,
+                       const std::vector<BenchRow>& rows);
+
+// Median of the samples (the mean of the two middle ones for an even count).
+double median(std::vector<double> samples);
+
+}  // namespace caustics::app

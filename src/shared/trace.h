@@ -1,0 +1,353 @@
+// Pass 1 (photon emission and tracing) and pass 4 (ray tracing with the photon gather), written
+// once for the CPU reference and the GPU shaders. Both passes share the scene intersection and
+// the optics; neither recurses (GLSL cannot): photons follow one path, camera rays keep an
+// explicit stack of pending branches.
+#ifndef CAUSTICS_SHARED_TRACE_H
+#define CAUSTICS_SHARED_TRACE_H
+
+#include "intersect.h"
+#include "kernels.h"
+#include "optics.h"
+#include "sampling.h"
+#include "types.h"
+#include "voxel.h"
+
+CAUSTICS_BEGIN
+
+// ---- Pass 1: photons ---------------------------------------------------------------------------
+
+// Light that emits photon `index`, or FRAME.light_count when none does.
+uint photon_light(SCENE_IN uint index) {
+  for (uint l = 0u; l < FRAME.light_count; ++l) {
+    Light light = LIGHT(l);
+    if (index >= light.first_photon && index - light.first_photon < light.grid_x * light.grid_y)
+      return l;
+  }
+  return FRAME.light_count;
+}
+
+// Origin, direction and power of photon `index`: node (i, j) of its light's grid, at the
+// cell's centre or jittered inside it (FRAME_JITTER). The power of a photon is its share of the
+// light's power, so that the photon count does not change the picture's brightness:
+//   aimed point light: intensity power/(4 pi) times the solid angle of its cell of the aim
+//   rectangle (cell area * cos / distance^2);
+//   omni point light: equal-area sphere map, power / N;
+//   rect light: cosine-weighted direction from a low-discrepancy sequence, power / N.
+bool emit_photon(SCENE_IN uint index, OUT(Ray) ray, OUT(vec3) power) {
+  ray = make_ray(vec3(0.0f), vec3(0.0f, 0.0f, 1.0f), 0.0f, T_INFINITY);
+  power = vec3(0.0f);
+  uint l = photon_light(SCENE index);
+  if (l >= FRAME.light_count) return false;
+  Light light = LIGHT(l);
+  uint local = index - light.first_photon;
+  uint i = local % light.grid_x;
+  uint j = local / light.grid_x;
+  vec2 jitter = vec2(0.5f);
+  if ((FRAME.flags & FRAME_JITTER) != 0u) {
+    uint h = hash2_u32(index, FRAME.seed);
+    jitter = vec2(u01(h), u01(hash_u32(h)));
+  }
+  float u = (float(i) + jitter.x) / float(light.grid_x);
+  float v = (float(j) + jitter.y) / float(light.grid_y);
+  float count = float(light.grid_x) * float(light.grid_y);
+
+  if (light.type == LIGHT_POINT_AIMED) {
+    vec3 target = light.corner + u * light.edge_u + v * light.edge_v;
+    vec3 to = target - light.position;
+    float dist2 = dot(to, to);
+    if (dist2 <= 0.0f) return false;
+    vec3 dir = to * inversesqrt(dist2);
+    vec3 area_normal = cross(light.edge_u, light.edge_v);  // |area_normal| = rectangle area
+    float solid_angle = abs(dot(dir, area_normal)) / (count * dist2);
+    power = light.power * (solid_angle / (4.0f * PI));
+    ray = make_ray(light.position, dir, 0.0f, T_INFINITY);
+    return true;
+  }
+  if (light.type == LIGHT_POINT) {
+    power = light.power / count;
+    ray = make_ray(light.position, sphere_direction(u, v), 0.0f, T_INFINITY);
+    return true;
+  }
+  if (light.type == LIGHT_RECT) {
+    vec3 n = normalize(cross(light.edge_u, light.edge_v));
+    // R2 sequence (Roberts 2018) decorrelated from the position grid by the index order.
+    uint h = hash2_u32(l, FRAME.seed);
+    float a = fract(u01(h) + float(local) * 0.7548776662f);
+    float b = fract(u01(hash_u32(h)) + float(local) * 0.5698402910f);
+    vec3 origin = light.corner + u * light.edge_u + v * light.edge_v;
+    power = light.power / count;
+    ray = make_ray(origin + RAY_EPSILON * n, cosine_direction(n, a, b), 0.0f, T_INFINITY);
+    return true;
+  }
+  return false;
+}
+
+// Traces photon `index` through mirrors and glass to the first diffuse surface. Stored (valid)
+// only after at least one specular bounce, a caustic photon, unless FRAME_STORE_DIRECT; invalid
+// when it leaves the scene, is absorbed, or runs out of depth (FRAME.max_depth segments).
+Photon trace_photon(SCENE_IN uint index) {
+  Photon photon = {vec3(0.0f), 0u, vec3(0.0f), 0.0f};
+  Ray ray;
+  vec3 power;
+  if (!emit_photon(SCENE index, ray, power)) return photon;
+  uint bounces = 0u;
+  for (uint depth = 0u; depth < FRAME.max_depth; ++depth) {
+    Hit hit;
+    if (!intersect_scene(SCENE ray, hit)) return photon;
+    Material m = MATERIAL(hit.material);
+    if (m.type == MATERIAL_DIFFUSE) {
+      if (bounces > 0u || (FRAME.flags & FRAME_STORE_DIRECT) != 0u) {
+        photon.position = hit.position;
+        photon.flags = PHOTON_VALID | (min(bounces, 255u) << 8u);
+        photon.power = power;
+      }
+      return photon;
+    }
+    vec3 dir;
+    if (m.type == MATERIAL_MIRROR) {
+      power *= m.color;
+      dir = reflect_dir(ray.dir, hit.normal);
+    } else {
+      Interface side = glass_interface(ray.dir, hit.normal, m.ior);
+      if (!side.entering) power *= beer_lambert(m.absorption, hit.t);
+      vec3 refracted;
+      bool reflects = !refract_dir(ray.dir, side.normal, side.eta, refracted);  // TIR
+      if (!reflects) {
+        float fresnel = fresnel_dielectric(side.cos_i, side.eta);
+        if ((FRAME.flags & FRAME_PHOTON_ROULETTE) != 0u) {
+          reflects = u01(hash2_u32(index * 16u + depth, FRAME.seed)) < fresnel;
+        } else {
+          power *= 1.0f - fresnel;
+        }
+      }
+      dir = reflects ? reflect_dir(ray.dir, side.normal) : refracted;
+    }
+    if (max(max(power.x, power.y), power.z) <= 0.0f) return photon;
+    ray = spawn_ray(hit.position, hit.normal, dir);
+    bounces++;
+  }
+  return photon;
+}
+
+// ---- Pass 4: gather --------------------------------------------------------------------------
+
+// First index in [0, count) whose photon has position.x >= x (the map is sorted by x first).
+uint lower_bound_x(SCENE_IN uint count, float x) {
+  uint lo = 0u;
+  uint hi = count;
+  while (lo < hi) {
+    uint mid = (lo + hi) / 2u;
+    if (PHOTON(mid).position.x < x) {
+      lo = mid + 1u;
+    } else {
+      hi = mid;
+    }
+  }
+  return lo;
+}
+
+vec3 photon_contribution(Photon photon, vec3 p, uint kernel, float eps) {
+  vec3 d = p - photon.position;
+  float r2 = dot(d, d);
+  if (r2 >= eps * eps) return vec3(0.0f);
+  return photon.power * kernel_profile(kernel, sqrt(r2), eps);
+}
+
+// Sum of power * profile over the photons [first, last] of the map.
+vec3 gather_run(SCENE_IN uint first, uint last, vec3 p) {
+  vec3 sum = vec3(0.0f);
+  for (uint i = first; i <= last; ++i) sum += photon_contribution(PHOTON(i), p, FRAME.kernel, FRAME.eps);
+  return sum;
+}
+
+// Caustic irradiance at p: sum_i power_i K(|p - p_i|) over the photons within eps, found by
+// FRAME.gather (the three methods give the same sum up to float rounding).
+vec3 caustic_irradiance(SCENE_IN vec3 p) {
+  float eps = FRAME.eps;
+  uint count = FRAME.photon_count;
+  vec3 sum = vec3(0.0f);
+  if (count == 0u || FRAME.gather == GATHER_NONE) return sum;
+  if (FRAME.gather == GATHER_BRUTE) {
+    for (uint i = 0u; i < count; ++i) {
+      Photon photon = PHOTON(i);
+      if ((photon.flags & PHOTON_VALID) != 0u) sum += photon_contribution(photon, p, FRAME.kernel, eps);
+    }
+  } else if (FRAME.gather == GATHER_LEXICOGRAPHIC) {
+    // Formula (3): the contiguous run of photons with x in [p.x - eps, p.x + eps].
+    uint first = lower_bound_x(SCENE count, p.x - eps);
+    uint end = lower_bound_x(SCENE count, p.x + eps);
+    if (first < end) sum = gather_run(SCENE first, end - 1u, p);
+  } else {
+    // Formula (5): the 27 voxels around p's voxel. The three voxels (x, y, z-1..z+1) have
+    // consecutive keys, so their photons form one run: 9 runs in all.
+    ivec3 v = voxel_coords(p, FRAME.grid_origin, eps);
+    ivec3 dims = ivec3(FRAME.grid_dims);
+    int z0 = max(v.z - 1, 0);
+    int z1 = min(v.z + 1, dims.z - 1);
+    if (z0 > z1) return sum;
+    for (int dx = -1; dx <= 1; ++dx) {
+      int x = v.x + dx;
+      if (x < 0 || x >= dims.x) continue;
+      for (int dy = -1; dy <= 1; ++dy) {
+        int y = v.y + dy;
+        if (y < 0 || y >= dims.y) continue;
+        uint base = voxel_index(uvec3(uint(x), uint(y), uint(z0)), FRAME.grid_dims);
+        uint first = VOXEL_EMPTY;
+        uint last = 0u;
+        for (uint k = 0u; k <= uint(z1 - z0); ++k) {
+          VoxelRange range = VOXEL(base + k);
+          if (range.first == VOXEL_EMPTY) continue;
+          if (first == VOXEL_EMPTY) first = range.first;
+          last = range.last;
+        }
+        if (first != VOXEL_EMPTY) sum += gather_run(SCENE first, last, p);
+      }
+    }
+  }
+  return sum * kernel_normalization(FRAME.kernel, eps);
+}
+
+// ---- Pass 4: direct light ------------------------------------------------------------------
+
+// Irradiance at p (unit normal n facing the viewer) from the lights, with shadow rays. Glass
+// and mirrors cast shadows here; the light they redirect arrives as the caustic term.
+vec3 direct_irradiance(SCENE_IN vec3 p, vec3 n) {
+  vec3 irradiance = vec3(0.0f);
+  for (uint l = 0u; l < FRAME.light_count; ++l) {
+    Light light = LIGHT(l);
+    if (light.type == LIGHT_RECT) {
+      vec3 area_normal = cross(light.edge_u, light.edge_v);
+      vec3 ln = normalize(area_normal);
+      uint s = max(light.shadow_samples, 1u);
+      // Stratified samples, jittered by a hash of the point: noise instead of banding.
+      uint h = hash_u32(floatBitsToUint(p.x) ^ hash_u32(floatBitsToUint(p.y) ^
+                                                        hash_u32(floatBitsToUint(p.z))));
+      for (uint a = 0u; a < s; ++a) {
+        for (uint b = 0u; b < s; ++b) {
+          h = hash_u32(h);
+          float u = (float(a) + u01(h)) / float(s);
+          float v = (float(b) + u01(hash_u32(h + 1u))) / float(s);
+          vec3 to = light.corner + u * light.edge_u + v * light.edge_v - p;
+          float dist2 = dot(to, to);
+          vec3 dir = to * inversesqrt(dist2);
+          float cos_surface = dot(n, dir);
+          float cos_light = -dot(ln, dir);
+          if (cos_surface <= 0.0f || cos_light <= 0.0f) continue;
+          Ray shadow = spawn_ray(p, n, dir);
+          shadow.tmax = sqrt(dist2) - 2.0f * RAY_EPSILON;
+          if (occluded(SCENE shadow)) continue;
+          // Radiance power / (pi A) times the sample's solid angle A cos_light / (s^2 dist2).
+          irradiance += light.power * (cos_surface * cos_light / (PI * float(s * s) * dist2));
+        }
+      }
+    } else {
+      vec3 to = light.position - p;
+      float dist2 = dot(to, to);
+      vec3 dir = to * inversesqrt(dist2);
+      float cos_surface = dot(n, dir);
+      if (cos_surface <= 0.0f) continue;
+      Ray shadow = spawn_ray(p, n, dir);
+      shadow.tmax = sqrt(dist2) - 2.0f * RAY_EPSILON;
+      if (occluded(SCENE shadow)) continue;
+      irradiance += light.power * (cos_surface / (4.0f * PI * dist2));
+    }
+  }
+  return irradiance;
+}
+
+// Outgoing radiance of a diffuse hit towards `wo`: albedo / pi times the direct and caustic
+// irradiance, plus the scene's ambient term.
+vec3 diffuse_radiance(SCENE_IN Hit hit, Material m, vec3 wo) {
+  vec3 n = dot(hit.normal, wo) < 0.0f ? -hit.normal : hit.normal;
+  vec3 irradiance = direct_irradiance(SCENE hit.position, n) + caustic_irradiance(SCENE hit.position);
+  return m.color * (irradiance / PI + FRAME.ambient);
+}
+
+// ---- Pass 4: the ray tree ------------------------------------------------------------------
+
+#ifndef TRACE_STACK_SIZE
+#define TRACE_STACK_SIZE 17  // MAX_TRACE_DEPTH + 1: depth-first, one pending branch per level
+#endif
+CONST float MIN_PATH_WEIGHT = 1e-3f;  // branches weaker than this are not traced
+
+struct PathVertex {
+  Ray ray;
+  vec3 weight;  // product of the Fresnel, reflectance and absorption factors so far
+  uint depth;   // segments traced before this ray
+};
+
+// Camera ray through the centre of pixel (x, y), y = 0 at the top of the image.
+Ray camera_ray(Camera camera, uvec2 pixel, uvec2 size) {
+  float sx = (2.0f * (float(pixel.x) + 0.5f) / float(size.x) - 1.0f) * camera.tan_half_fov * camera.aspect;
+  float sy = (1.0f - 2.0f * (float(pixel.y) + 0.5f) / float(size.y)) * camera.tan_half_fov;
+  return make_ray(camera.position, normalize(camera.forward + sx * camera.right + sy * camera.up), 0.0f,
+                  T_INFINITY);
+}
+
+bool path_weight_matters(vec3 w) { return max(max(w.x, w.y), w.z) >= MIN_PATH_WEIGHT; }
+
+// Radiance along a camera ray: reflection and refraction split with Fresnel weights (TIR sends
+// everything back), up to FRAME.max_depth segments per path.
+vec3 trace_radiance(SCENE_IN Ray primary) {
+  PathVertex stack[TRACE_STACK_SIZE];
+  stack[0].ray = primary;
+  stack[0].weight = vec3(1.0f);
+  stack[0].depth = 0u;
+  int top = 1;
+  vec3 radiance = vec3(0.0f);
+  while (top > 0) {
+    --top;
+    PathVertex vertex = stack[top];
+    Hit hit;
+    if (!intersect_scene(SCENE vertex.ray, hit)) {
+      radiance += vertex.weight * FRAME.background;
+      continue;
+    }
+    Material m = MATERIAL(hit.material);
+    if (m.type == MATERIAL_DIFFUSE) {
+      radiance += vertex.weight * diffuse_radiance(SCENE hit, m, -vertex.ray.dir);
+      continue;
+    }
+    uint depth = vertex.depth + 1u;
+    if (depth >= FRAME.max_depth || top + 2 > TRACE_STACK_SIZE) continue;
+    if (m.type == MATERIAL_MIRROR) {
+      vec3 w = vertex.weight * m.color;
+      if (path_weight_matters(w)) {
+        stack[top].ray = spawn_ray(hit.position, hit.normal, reflect_dir(vertex.ray.dir, hit.normal));
+        stack[top].weight = w;
+        stack[top].depth = depth;
+        top++;
+      }
+      continue;
+    }
+    Interface side = glass_interface(vertex.ray.dir, hit.normal, m.ior);
+    vec3 w = vertex.weight;
+    if (!side.entering) w *= beer_lambert(m.absorption, hit.t);
+    vec3 refracted;
+    bool can_refract = refract_dir(vertex.ray.dir, side.normal, side.eta, refracted);
+    float fresnel = can_refract ? fresnel_dielectric(side.cos_i, side.eta) : 1.0f;
+    vec3 w_reflect = w * fresnel;
+    if (path_weight_matters(w_reflect)) {
+      stack[top].ray = spawn_ray(hit.position, hit.normal, reflect_dir(vertex.ray.dir, side.normal));
+      stack[top].weight = w_reflect;
+      stack[top].depth = depth;
+      top++;
+    }
+    vec3 w_refract = w * (1.0f - fresnel);
+    if (can_refract && path_weight_matters(w_refract)) {
+      stack[top].ray = spawn_ray(hit.position, hit.normal, refracted);
+      stack[top].weight = w_refract;
+      stack[top].depth = depth;
+      top++;
+    }
+  }
+  return radiance;
+}
+
+vec3 shade_pixel(SCENE_IN uvec2 pixel) {
+  return trace_radiance(SCENE camera_ray(FRAME.camera, pixel, FRAME.image_size));
+}
+
+CAUSTICS_END
+
+#endif  // CAUSTICS_SHARED_TRACE_H

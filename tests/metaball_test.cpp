@@ -1,0 +1,203 @@
+// The exact metaball intersection against a very fine brute-force march (double precision).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "shared/intersect.h"
+
+using namespace caustics;
+
+namespace {
+
+struct BlobScene {
+  std::vector<Blob> blobs;
+  Shape shape{};
+  SceneBuffers buffers;
+
+  BlobScene(std::vector<Blob> b, float threshold) : blobs(std::move(b)) {
+    vec3 lo(1e30f), hi(-1e30f);
+    for (Blob& blob : blobs) {
+      blob.inv_radius2 = 1.0f / (blob.radius * blob.radius);
+      lo = min(lo, blob.center - vec3(blob.radius));
+      hi = max(hi, blob.center + vec3(blob.radius));
+    }
+    shape.type = SHAPE_METABALLS;
+    shape.first_blob = 0;
+    shape.blob_count = uint(blobs.size());
+    shape.p0 = vec4(lo, threshold);
+    shape.p1 = vec4(hi, 0.0f);
+    buffers.blobs = blobs.data();
+  }
+
+  double field(const glm::dvec3& p) const {
+    double f = 0.0;
+    for (const Blob& b : blobs) {
+      glm::dvec3 d = p - glm::dvec3(b.center);
+      double q = 1.0 - glm::dot(d, d) / (double(b.radius) * b.radius);
+      if (q > 0.0) f += b.weight * q * q * q;
+    }
+    return f - shape.p0.w;
+  }
+
+  // First sign change of the field along the ray, marching in steps of h; also the largest
+  // field value met (to tell a grazing near-miss from a real disagreement).
+  bool march(const Ray& ray, double h, double& t_hit, double& peak) const {
+    glm::dvec3 o(ray.origin), d(ray.dir);
+    double t_near = 0, t_far = 0;
+    float tn, tf;
+    peak = -1e30;
+    if (!box_interval(vec3(shape.p0), vec3(shape.p1), ray, tn, tf)) return false;
+    t_near = std::max<double>(ray.tmin, tn);
+    t_far = std::min<double>(ray.tmax, tf);
+    double f0 = field(o + t_near * d);
+    peak = f0;
+    for (double t = t_near + h; t <= t_far + h; t += h) {
+      double te = std::min(t, t_far);
+      double f1 = field(o + te * d);
+      peak = std::max(peak, f1);
+      if ((f0 > 0) != (f1 > 0)) {
+        double a = te - h, b = te;
+        for (int i = 0; i < 60; ++i) {
+          double m = 0.5 * (a + b);
+          if ((field(o + m * d) > 0) == (f0 > 0)) a = m; else b = m;
+        }
+        t_hit = 0.5 * (a + b);
+        return true;
+      }
+      f0 = f1;
+    }
+    return false;
+  }
+};
+
+std::vector<Blob> cluster() {
+  return {{vec3(0.0f, 2.2f, 0.0f), 1.4f, 1.0f, 0, 0, 0},
+          {vec3(0.9f, 2.0f, 0.3f), 1.2f, 1.0f, 0, 0, 0},
+          {vec3(-0.8f, 2.5f, -0.4f), 1.3f, 1.0f, 0, 0, 0},
+          {vec3(0.2f, 3.0f, 0.8f), 1.1f, 1.0f, 0, 0, 0},
+          {vec3(-0.3f, 1.6f, 0.9f), 1.2f, 0.8f, 0, 0, 0},
+          {vec3(0.5f, 2.6f, -0.9f), 1.15f, 1.2f, 0, 0, 0}};
+}
+
+}  // namespace
+
+TEST(Metaballs, AgreesWithFineMarchOnRandomRays) {
+  BlobScene s(cluster(), 0.25f);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  int hits = 0, disagreements = 0, grazing = 0;
+  const int rays = 3000;
+  for (int i = 0; i < rays; ++i) {
+    // From a sphere of radius 6 around the cluster towards a random point inside its box;
+    // a third of the rays start inside the box (as refracted rays do).
+    vec3 target(u(rng) * 1.8f, 2.3f + u(rng) * 1.6f, u(rng) * 1.8f);
+    vec3 origin = vec3(0.0f, 2.3f, 0.0f) + 6.0f * normalize(vec3(u(rng), u(rng), u(rng)));
+    if (i % 3 == 0) origin = vec3(u(rng) * 0.7f, 2.3f + u(rng) * 0.7f, u(rng) * 0.7f);
+    Ray ray = make_ray(origin, normalize(target - origin + vec3(0.01f, 0.0f, 0.0f)), 0.0f, 1e30f);
+    float t;
+    vec3 n;
+    bool hit = intersect_metaballs(s.buffers, s.shape, ray, t, n);
+    double t_ref, peak;
+    bool ref = s.march(ray, 2e-4, t_ref, peak);
+    hits += hit;
+    if (hit && ref && std::abs(t - t_ref) < 1e-3) continue;
+    if (!hit && !ref) continue;
+    // A disagreement only counts where the field clearly crosses the threshold: a ray that
+    // touches the surface within float rounding may go either way.
+    if (std::abs(peak) < 1e-4 || (hit && ref && std::abs(t - t_ref) < 1e-2)) {
+      grazing++;
+      continue;
+    }
+    disagreements++;
+    ADD_FAILURE() << "ray " << i << ": exact " << hit << " t=" << t << ", march " << ref
+                  << " t=" << t_ref << " peak=" << peak;
+    if (disagreements > 5) break;
+  }
+  EXPECT_EQ(disagreements, 0);
+  EXPECT_GT(hits, rays / 3);  // the test exercises hits, not only misses
+  EXPECT_LT(grazing, rays / 100);
+}
+
+TEST(Metaballs, NormalIsTheFieldGradient) {
+  BlobScene s(cluster(), 0.25f);
+  Ray ray = make_ray(vec3(0.1f, 8.0f, 0.2f), vec3(0.0f, -1.0f, 0.0f), 0.0f, 1e30f);
+  float t;
+  vec3 n;
+  ASSERT_TRUE(intersect_metaballs(s.buffers, s.shape, ray, t, n));
+  glm::dvec3 p = glm::dvec3(ray.origin) + double(t) * glm::dvec3(ray.dir);
+  EXPECT_NEAR(s.field(p), 0.0, 1e-5);  // on the surface
+  const double h = 1e-5;
+  glm::dvec3 g((s.field(p + glm::dvec3(h, 0, 0)) - s.field(p - glm::dvec3(h, 0, 0))) / (2 * h),
+               (s.field(p + glm::dvec3(0, h, 0)) - s.field(p - glm::dvec3(0, h, 0))) / (2 * h),
+               (s.field(p + glm::dvec3(0, 0, h)) - s.field(p - glm::dvec3(0, 0, h))) / (2 * h));
+  glm::dvec3 want = -glm::normalize(g);  // outward: the field decreases outwards
+  EXPECT_NEAR(n.x, want.x, 1e-3);
+  EXPECT_NEAR(n.y, want.y, 1e-3);
+  EXPECT_NEAR(n.z, want.z, 1e-3);
+  EXPECT_GT(n.y, 0.0f);  // a ray from above meets the top
+}
+
+// A single blob is a sphere of radius R sqrt(1 - (T/w)^(1/3)): rays just inside its silhouette
+// hit, rays just outside miss, at grazing incidence.
+TEST(Metaballs, GrazingRaysAtTheSilhouette) {
+  BlobScene s({{vec3(0.0f), 1.0f, 1.0f, 0, 0, 0}}, 0.25f);
+  float rs = std::sqrt(1.0f - std::cbrt(0.25f));
+  for (float offset : {-1e-3f, -1e-4f}) {
+    Ray ray = make_ray(vec3(-3.0f, rs + offset, 0.0f), vec3(1.0f, 0.0f, 0.0f), 0.0f, 1e30f);
+    float t;
+    vec3 n;
+    EXPECT_TRUE(intersect_metaballs(s.buffers, s.shape, ray, t, n)) << offset;
+    EXPECT_NEAR(t, 3.0f - std::sqrt(rs * rs - (rs + offset) * (rs + offset)), 2e-3f);
+  }
+  for (float offset : {1e-4f, 1e-3f}) {
+    Ray ray = make_ray(vec3(-3.0f, rs + offset, 0.0f), vec3(1.0f, 0.0f, 0.0f), 0.0f, 1e30f);
+    float t;
+    vec3 n;
+    EXPECT_FALSE(intersect_metaballs(s.buffers, s.shape, ray, t, n)) << offset;
+  }
+}
+
+// Two blobs joined by a thin neck: a ray through the neck, perpendicular to the axis, must not
+// step over it (a marcher with a coarse step does).
+TEST(Metaballs, ThinNeckIsFound) {
+  // Centres 1.9 apart, radius 1: at the midpoint each contributes (1 - 0.9025)^3 ≈ 9.27e-4;
+  // a threshold just under their sum leaves a neck of a few thousandths.
+  float mid_field = 2.0f * std::pow(1.0f - 0.95f * 0.95f, 3.0f);
+  BlobScene s({{vec3(-0.95f, 0.0f, 0.0f), 1.0f, 1.0f, 0, 0, 0},
+               {vec3(0.95f, 0.0f, 0.0f), 1.0f, 1.0f, 0, 0, 0}},
+              mid_field * 0.98f);
+  Ray ray = make_ray(vec3(0.0f, 3.0f, 0.0f), vec3(0.0f, -1.0f, 0.0f), 0.0f, 1e30f);
+  float t;
+  vec3 n;
+  ASSERT_TRUE(intersect_metaballs(s.buffers, s.shape, ray, t, n));
+  double t_ref, peak;
+  ASSERT_TRUE(s.march(ray, 1e-5, t_ref, peak));
+  EXPECT_NEAR(t, t_ref, 1e-4);
+  EXPECT_GT(3.0f - t, 0.0f);
+  EXPECT_LT(3.0f - t, 0.05f);  // the neck is thin
+}
+
+TEST(Metaballs, RayStartingInsideFindsTheExit) {
+  BlobScene s({{vec3(0.0f), 1.0f, 1.0f, 0, 0, 0}}, 0.25f);
+  float rs = std::sqrt(1.0f - std::cbrt(0.25f));
+  Ray ray = make_ray(vec3(0.0f), vec3(0.0f, 0.0f, 1.0f), 0.0f, 1e30f);
+  float t;
+  vec3 n;
+  ASSERT_TRUE(intersect_metaballs(s.buffers, s.shape, ray, t, n));
+  EXPECT_NEAR(t, rs, 1e-5f);
+  EXPECT_NEAR(n.z, 1.0f, 1e-4f);  // outward normal, along the ray
+}
+
+TEST(Metaballs, BernsteinRootFinderFindsTheFirstOfSeveral) {
+  // (s - 0.2)(s - 0.5)(s - 0.9): roots 0.2, 0.5, 0.9; the first is wanted.
+  Poly6 p = {{-0.09f, 0.73f, -1.6f, 1.0f, 0.0f, 0.0f, 0.0f}};
+  EXPECT_NEAR(poly6_first_root(p), 0.2f, 1e-5f);
+  // A double root (touching zero) at 0.6: (s - 0.6)^2 - nothing below it.
+  Poly6 q = {{0.36f, -1.2f, 1.0f, 0.0f, 0.0f, 0.0f, 0.0f}};
+  EXPECT_NEAR(poly6_first_root(q), 0.6f, 1e-3f);
+  // No root: s^2 + 0.1.
+  Poly6 r = {{0.1f, 0.0f, 1.0f, 0.0f, 0.0f, 0.0f, 0.0f}};
+  EXPECT_LT(poly6_first_root(r), 0.0f);
+}
