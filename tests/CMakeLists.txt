@@ -2,6 +2,9 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+if(NOT TARGET caustics_gl)
+  list(FILTER TEST_SOURCES EXCLUDE REGEX "/gl_[^/]*_test\\.cpp$")
+endif()
 add_executable(caustics_tests ${TEST_SOURCES})
 target_link_libraries(caustics_tests PRIVATE caustics_cpu GTest::gtest GTest::gtest_main
                       caustics_warnings caustics_options)

@@ -18,21 +18,21 @@ CAUSTICS_BEGIN
 CONST float RAY_EPSILON = 1e-4f;  // offset of secondary rays from their surface, scene units
 CONST float T_INFINITY = 1e30f;
 
-Ray make_ray(vec3 origin, vec3 dir, float tmin, float tmax) {
+INLINE Ray make_ray(vec3 origin, vec3 dir, float tmin, float tmax) {
   Ray r = {origin, tmin, dir, tmax};
   return r;
 }
 
 // A ray leaving surface point p in direction d, lifted off the surface along normal n to the
 // side d goes to, so that it does not hit the surface it starts on.
-Ray spawn_ray(vec3 p, vec3 n, vec3 d) {
+INLINE Ray spawn_ray(vec3 p, vec3 n, vec3 d) {
   vec3 offset = (dot(d, n) >= 0.0f ? RAY_EPSILON : -RAY_EPSILON) * n;
   return make_ray(p + offset, d, RAY_EPSILON, T_INFINITY);
 }
 
 // ---- Analytic shapes -----------------------------------------------------------------------------
 
-bool intersect_plane(vec4 plane, Ray ray, OUT(float) t, OUT(vec3) normal) {
+INLINE bool intersect_plane(vec4 plane, Ray ray, OUT(float) t, OUT(vec3) normal) {
   vec3 n = vec3(plane);
   float denom = dot(n, ray.dir);
   t = 0.0f;
@@ -43,7 +43,7 @@ bool intersect_plane(vec4 plane, Ray ray, OUT(float) t, OUT(vec3) normal) {
 }
 
 // Slab test; the interval [t_near, t_far] where the ray is inside the box.
-bool box_interval(vec3 lo, vec3 hi, Ray ray, OUT(float) t_near, OUT(float) t_far) {
+INLINE bool box_interval(vec3 lo, vec3 hi, Ray ray, OUT(float) t_near, OUT(float) t_far) {
   vec3 inv = vec3(1.0f) / ray.dir;
   vec3 a = (lo - ray.origin) * inv;
   vec3 b = (hi - ray.origin) * inv;
@@ -55,7 +55,7 @@ bool box_interval(vec3 lo, vec3 hi, Ray ray, OUT(float) t_near, OUT(float) t_far
 }
 
 // Box seen from outside (its entry) or from inside (its exit: a room's walls).
-bool intersect_box(vec3 lo, vec3 hi, Ray ray, OUT(float) t, OUT(vec3) normal) {
+INLINE bool intersect_box(vec3 lo, vec3 hi, Ray ray, OUT(float) t, OUT(vec3) normal) {
   float t_near;
   float t_far;
   normal = vec3(0.0f);
@@ -79,7 +79,7 @@ bool intersect_box(vec3 lo, vec3 hi, Ray ray, OUT(float) t, OUT(vec3) normal) {
   return true;
 }
 
-bool intersect_sphere(vec4 sphere, Ray ray, OUT(float) t, OUT(vec3) normal) {
+INLINE bool intersect_sphere(vec4 sphere, Ray ray, OUT(float) t, OUT(vec3) normal) {
   vec3 c = vec3(sphere);
   vec3 oc = ray.origin - c;
   float b = dot(oc, ray.dir);
@@ -103,20 +103,20 @@ struct Poly6 {
   float c[7];
 };
 
-float poly6_eval(Poly6 p, float s) {
+INLINE float poly6_eval(Poly6 p, float s) {
   float v = p.c[6];
   for (int j = 5; j >= 0; --j) v = v * s + p.c[j];
   return v;
 }
 
-float poly6_derivative(Poly6 p, float s) {
+INLINE float poly6_derivative(Poly6 p, float s) {
   float v = 6.0f * p.c[6];
   for (int j = 5; j >= 1; --j) v = v * s + float(j) * p.c[j];
   return v;
 }
 
 // Power basis on [0,1] to Bernstein basis: b_k = sum_{j<=k} C(k,j) / C(6,j) a_j.
-Poly6 poly6_to_bernstein(Poly6 a) {
+INLINE Poly6 poly6_to_bernstein(Poly6 a) {
   Poly6 b;
   for (int k = 0; k <= 6; ++k) {
     float sum = 0.0f;
@@ -134,7 +134,7 @@ Poly6 poly6_to_bernstein(Poly6 a) {
 
 // Bernstein coefficients of the same polynomial restricted to [lo, hi] within [0, 1]
 // (two de Casteljau splits: keep [0, hi], then its part from lo/hi on).
-Poly6 bernstein_restrict(Poly6 b, float lo, float hi) {
+INLINE Poly6 bernstein_restrict(Poly6 b, float lo, float hi) {
   Poly6 left;
   Poly6 w = b;
   for (int k = 0; k <= 6; ++k) {
@@ -151,7 +151,7 @@ Poly6 bernstein_restrict(Poly6 b, float lo, float hi) {
   return right;
 }
 
-int bernstein_sign_changes(Poly6 b) {
+INLINE int bernstein_sign_changes(Poly6 b) {
   int changes = 0;
   float last = b.c[0];
   for (int k = 1; k <= 6; ++k) {
@@ -164,7 +164,7 @@ int bernstein_sign_changes(Poly6 b) {
 
 // The single root of `power` in [lo, hi], where it changes sign: Newton steps kept inside a
 // shrinking bracket, bisection when a step leaves it.
-float poly6_polish_root(Poly6 power, float lo, float hi) {
+INLINE float poly6_polish_root(Poly6 power, float lo, float hi) {
   float f_lo = poly6_eval(power, lo);
   float s = 0.5f * (lo + hi);
   for (int it = 0; it < 40; ++it) {
@@ -189,7 +189,7 @@ CONST int BERNSTEIN_STACK = 24;
 CONST float BERNSTEIN_MIN_WIDTH = 1e-6f;  // relative to the segment: a touching (double) root
 
 // First root in [0, 1] of the polynomial with power coefficients `power`, or -1.
-float poly6_first_root(Poly6 power) {
+INLINE float poly6_first_root(Poly6 power) {
   Poly6 bern = poly6_to_bernstein(power);
   float stack_lo[BERNSTEIN_STACK];
   float stack_hi[BERNSTEIN_STACK];
@@ -228,7 +228,7 @@ float poly6_first_root(Poly6 power) {
 }
 
 // Support interval [t0, t1] of one blob along the ray (unclipped).
-bool blob_interval(Blob blob, Ray ray, OUT(float) t0, OUT(float) t1) {
+INLINE bool blob_interval(Blob blob, Ray ray, OUT(float) t0, OUT(float) t1) {
   vec3 oc = ray.origin - blob.center;
   float b = dot(oc, ray.dir);
   float c = dot(oc, oc) - blob.radius * blob.radius;
@@ -243,7 +243,7 @@ bool blob_interval(Blob blob, Ray ray, OUT(float) t0, OUT(float) t1) {
 }
 
 // Field value sum_i w_i (1 - r_i^2 / R_i^2)^3 of a metaball shape at p, and its gradient.
-float metaball_field(SCENE_IN Shape shape, vec3 p, OUT(vec3) gradient) {
+INLINE float metaball_field(SCENE_IN Shape shape, vec3 p, OUT(vec3) gradient) {
   float f = 0.0f;
   gradient = vec3(0.0f);
   for (uint i = 0u; i < shape.blob_count; ++i) {
@@ -257,7 +257,7 @@ float metaball_field(SCENE_IN Shape shape, vec3 p, OUT(vec3) gradient) {
   return f;
 }
 
-bool intersect_metaballs(SCENE_IN Shape shape, Ray ray, OUT(float) t, OUT(vec3) normal) {
+INLINE bool intersect_metaballs(SCENE_IN Shape shape, Ray ray, OUT(float) t, OUT(vec3) normal) {
   t = 0.0f;
   normal = vec3(0.0f, 1.0f, 0.0f);
   float box_near;
@@ -324,7 +324,7 @@ bool intersect_metaballs(SCENE_IN Shape shape, Ray ray, OUT(float) t, OUT(vec3) 
 
 // ---- The scene -------------------------------------------------------------------------------------
 
-bool intersect_shape(SCENE_IN Shape shape, Ray ray, OUT(float) t, OUT(vec3) normal) {
+INLINE bool intersect_shape(SCENE_IN Shape shape, Ray ray, OUT(float) t, OUT(vec3) normal) {
   if (shape.type == SHAPE_PLANE) return intersect_plane(shape.p0, ray, t, normal);
   if (shape.type == SHAPE_BOX) return intersect_box(vec3(shape.p0), vec3(shape.p1), ray, t, normal);
   if (shape.type == SHAPE_SPHERE) return intersect_sphere(shape.p0, ray, t, normal);
@@ -335,7 +335,7 @@ bool intersect_shape(SCENE_IN Shape shape, Ray ray, OUT(float) t, OUT(vec3) norm
 }
 
 // Closest hit along the ray within (tmin, tmax).
-bool intersect_scene(SCENE_IN Ray ray, OUT(Hit) hit) {
+INLINE bool intersect_scene(SCENE_IN Ray ray, OUT(Hit) hit) {
   bool found = false;
   Hit best = {vec3(0.0f), ray.tmax, vec3(0.0f), 0u, 0u, 0u, 0u, 0u};
   for (uint i = 0u; i < FRAME.shape_count; ++i) {
@@ -357,7 +357,7 @@ bool intersect_scene(SCENE_IN Ray ray, OUT(Hit) hit) {
 }
 
 // Whether anything blocks the ray within (tmin, tmax): shadow rays.
-bool occluded(SCENE_IN Ray ray) {
+INLINE bool occluded(SCENE_IN Ray ray) {
   for (uint i = 0u; i < FRAME.shape_count; ++i) {
     float t;
     vec3 n;

@@ -12,14 +12,14 @@
 CAUSTICS_BEGIN
 
 // Unnormalised profile, 1 at r = 0 and 0 from r = eps on.
-float kernel_profile(uint kernel, float r, float eps) {
+INLINE float kernel_profile(uint kernel, float r, float eps) {
   if (r >= eps) return 0.0f;
   if (kernel == KERNEL_SMOOTHSTEP) return 1.0f - smoothstep(0.0f, eps, r);
   return 1.0f - r / eps;
 }
 
 // 1 / (integral of the profile over the disc).
-float kernel_normalization(uint kernel, float eps) {
+INLINE float kernel_normalization(uint kernel, float eps) {
   float area = PI * eps * eps;
   if (kernel == KERNEL_SMOOTHSTEP) return 10.0f / (3.0f * area);
   return 3.0f / area;

@@ -10,11 +10,11 @@ CAUSTICS_BEGIN
 CONST float PI = 3.14159265358979f;
 
 // Mirror direction of unit `d` about unit normal `n` (either orientation of n).
-vec3 reflect_dir(vec3 d, vec3 n) { return d - 2.0f * dot(d, n) * n; }
+INLINE vec3 reflect_dir(vec3 d, vec3 n) { return d - 2.0f * dot(d, n) * n; }
 
 // Refracted direction by Snell's law. `n` is the unit normal on the side the ray comes from
 // (dot(d, n) < 0); eta = n_incident / n_transmitted. Returns false on total internal reflection.
-bool refract_dir(vec3 d, vec3 n, float eta, OUT(vec3) refracted) {
+INLINE bool refract_dir(vec3 d, vec3 n, float eta, OUT(vec3) refracted) {
   float cos_i = -dot(d, n);
   float sin2_t = eta * eta * max(0.0f, 1.0f - cos_i * cos_i);
   if (sin2_t >= 1.0f) {
@@ -29,7 +29,7 @@ bool refract_dir(vec3 d, vec3 n, float eta, OUT(vec3) refracted) {
 // Fresnel reflectance of unpolarised light at a smooth dielectric boundary, for the cosine of
 // the angle of incidence (>= 0) and eta = n_incident / n_transmitted. 1 under total internal
 // reflection.
-float fresnel_dielectric(float cos_i, float eta) {
+INLINE float fresnel_dielectric(float cos_i, float eta) {
   cos_i = clamp(cos_i, 0.0f, 1.0f);
   float sin2_t = eta * eta * (1.0f - cos_i * cos_i);
   if (sin2_t >= 1.0f) return 1.0f;
@@ -47,7 +47,7 @@ struct Interface {
   bool entering;  // the ray goes from outside into the glass
 };
 
-Interface glass_interface(vec3 dir, vec3 outward, float ior) {
+INLINE Interface glass_interface(vec3 dir, vec3 outward, float ior) {
   float c = dot(dir, outward);
   Interface s = {outward, 1.0f / ior, -c, true};
   if (c > 0.0f) {
@@ -60,7 +60,7 @@ Interface glass_interface(vec3 dir, vec3 outward, float ior) {
 }
 
 // Fraction of power left after travelling `dist` through a medium of absorption `sigma`.
-vec3 beer_lambert(vec3 sigma, float dist) { return exp(-sigma * dist); }
+INLINE vec3 beer_lambert(vec3 sigma, float dist) { return exp(-sigma * dist); }
 
 CAUSTICS_END
 

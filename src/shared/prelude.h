@@ -11,6 +11,7 @@
 //   - structs are built with initializer lists in declarations (`Ray r = {o, d, 0.0f, 1e30f};`),
 //     which GLSL 4.20+ and C++ aggregates both accept; no constructors.
 //   - no swizzles beyond .x/.y/.z/.w; vec3(v4) and vec4(v3, w) for conversions.
+//   - every function is declared INLINE (C++ inline: the headers are included by many units).
 //   - file-scope constants are CONST (constexpr in C++, const in GLSL).
 //   - scene buffers are reached through the accessor macros below (SHAPE(i), PHOTON(i), ...),
 //     and a function that uses them takes SCENE_IN as its first parameter and is called with
@@ -65,6 +66,7 @@ using glm::sin;
 #define CONST constexpr
 #define OUT(T) T&
 #define INOUT(T) T&
+#define INLINE inline  // shared functions live in headers
 #define CAUSTICS_BEGIN namespace caustics {
 #define CAUSTICS_END }
 
@@ -73,6 +75,7 @@ using glm::sin;
 #define CONST const
 #define OUT(T) out T
 #define INOUT(T) inout T
+#define INLINE
 #define CAUSTICS_BEGIN
 #define CAUSTICS_END
 

@@ -7,19 +7,19 @@
 CAUSTICS_BEGIN
 
 // PCG-style integer hash (Jarzynski and Olano, "Hash Functions for GPU Rendering", 2020).
-uint hash_u32(uint v) {
+INLINE uint hash_u32(uint v) {
   uint state = v * 747796405u + 2891336453u;
   uint word = ((state >> ((state >> 28u) + 4u)) ^ state) * 277803737u;
   return (word >> 22u) ^ word;
 }
 
-uint hash2_u32(uint a, uint b) { return hash_u32(a ^ hash_u32(b)); }
+INLINE uint hash2_u32(uint a, uint b) { return hash_u32(a ^ hash_u32(b)); }
 
 // Uniform float in [0, 1) from the top 24 bits.
-float u01(uint h) { return float(h >> 8u) * (1.0f / 16777216.0f); }
+INLINE float u01(uint h) { return float(h >> 8u) * (1.0f / 16777216.0f); }
 
 // Orthonormal basis around unit n (Duff et al. 2017, "Building an Orthonormal Basis, Revisited").
-void orthonormal_basis(vec3 n, OUT(vec3) t, OUT(vec3) b) {
+INLINE void orthonormal_basis(vec3 n, OUT(vec3) t, OUT(vec3) b) {
   float s = n.z >= 0.0f ? 1.0f : -1.0f;
   float a = -1.0f / (s + n.z);
   float c = n.x * n.y * a;
@@ -28,7 +28,7 @@ void orthonormal_basis(vec3 n, OUT(vec3) t, OUT(vec3) b) {
 }
 
 // Cosine-weighted direction about unit n for (u1, u2) in [0,1)^2.
-vec3 cosine_direction(vec3 n, float u1, float u2) {
+INLINE vec3 cosine_direction(vec3 n, float u1, float u2) {
   float r = sqrt(u1);
   float phi = 2.0f * PI * u2;
   vec3 t;
@@ -39,7 +39,7 @@ vec3 cosine_direction(vec3 n, float u1, float u2) {
 
 // Uniform direction on the sphere for (u1, u2) in [0,1)^2 (equal-area map, so a regular grid
 // of (u1, u2) gives photons of equal solid angle).
-vec3 sphere_direction(float u1, float u2) {
+INLINE vec3 sphere_direction(float u1, float u2) {
   float z = 1.0f - 2.0f * u1;
   float r = sqrt(max(0.0f, 1.0f - z * z));
   float phi = 2.0f * PI * u2;

@@ -17,7 +17,7 @@ CAUSTICS_BEGIN
 // ---- Pass 1: photons ---------------------------------------------------------------------------
 
 // Light that emits photon `index`, or FRAME.light_count when none does.
-uint photon_light(SCENE_IN uint index) {
+INLINE uint photon_light(SCENE_IN uint index) {
   for (uint l = 0u; l < FRAME.light_count; ++l) {
     Light light = LIGHT(l);
     if (index >= light.first_photon && index - light.first_photon < light.grid_x * light.grid_y)
@@ -33,7 +33,7 @@ uint photon_light(SCENE_IN uint index) {
 //   rectangle (cell area * cos / distance^2);
 //   omni point light: equal-area sphere map, power / N;
 //   rect light: cosine-weighted direction from a low-discrepancy sequence, power / N.
-bool emit_photon(SCENE_IN uint index, OUT(Ray) ray, OUT(vec3) power) {
+INLINE bool emit_photon(SCENE_IN uint index, OUT(Ray) ray, OUT(vec3) power) {
   ray = make_ray(vec3(0.0f), vec3(0.0f, 0.0f, 1.0f), 0.0f, T_INFINITY);
   power = vec3(0.0f);
   uint l = photon_light(SCENE index);
@@ -85,7 +85,7 @@ bool emit_photon(SCENE_IN uint index, OUT(Ray) ray, OUT(vec3) power) {
 // Traces photon `index` through mirrors and glass to the first diffuse surface. Stored (valid)
 // only after at least one specular bounce, a caustic photon, unless FRAME_STORE_DIRECT; invalid
 // when it leaves the scene, is absorbed, or runs out of depth (FRAME.max_depth segments).
-Photon trace_photon(SCENE_IN uint index) {
+INLINE Photon trace_photon(SCENE_IN uint index) {
   Photon photon = {vec3(0.0f), 0u, vec3(0.0f), 0.0f};
   Ray ray;
   vec3 power;
@@ -132,7 +132,7 @@ Photon trace_photon(SCENE_IN uint index) {
 // ---- Pass 4: gather --------------------------------------------------------------------------
 
 // First index in [0, count) whose photon has position.x >= x (the map is sorted by x first).
-uint lower_bound_x(SCENE_IN uint count, float x) {
+INLINE uint lower_bound_x(SCENE_IN uint count, float x) {
   uint lo = 0u;
   uint hi = count;
   while (lo < hi) {
@@ -146,7 +146,7 @@ uint lower_bound_x(SCENE_IN uint count, float x) {
   return lo;
 }
 
-vec3 photon_contribution(Photon photon, vec3 p, uint kernel, float eps) {
+INLINE vec3 photon_contribution(Photon photon, vec3 p, uint kernel, float eps) {
   vec3 d = p - photon.position;
   float r2 = dot(d, d);
   if (r2 >= eps * eps) return vec3(0.0f);
@@ -154,7 +154,7 @@ vec3 photon_contribution(Photon photon, vec3 p, uint kernel, float eps) {
 }
 
 // Sum of power * profile over the photons [first, last] of the map.
-vec3 gather_run(SCENE_IN uint first, uint last, vec3 p) {
+INLINE vec3 gather_run(SCENE_IN uint first, uint last, vec3 p) {
   vec3 sum = vec3(0.0f);
   for (uint i = first; i <= last; ++i) sum += photon_contribution(PHOTON(i), p, FRAME.kernel, FRAME.eps);
   return sum;
@@ -162,7 +162,7 @@ vec3 gather_run(SCENE_IN uint first, uint last, vec3 p) {
 
 // Caustic irradiance at p: sum_i power_i K(|p - p_i|) over the photons within eps, found by
 // FRAME.gather (the three methods give the same sum up to float rounding).
-vec3 caustic_irradiance(SCENE_IN vec3 p) {
+INLINE vec3 caustic_irradiance(SCENE_IN vec3 p) {
   float eps = FRAME.eps;
   uint count = FRAME.photon_count;
   vec3 sum = vec3(0.0f);
@@ -211,7 +211,7 @@ vec3 caustic_irradiance(SCENE_IN vec3 p) {
 
 // Irradiance at p (unit normal n facing the viewer) from the lights, with shadow rays. Glass
 // and mirrors cast shadows here; the light they redirect arrives as the caustic term.
-vec3 direct_irradiance(SCENE_IN vec3 p, vec3 n) {
+INLINE vec3 direct_irradiance(SCENE_IN vec3 p, vec3 n) {
   vec3 irradiance = vec3(0.0f);
   for (uint l = 0u; l < FRAME.light_count; ++l) {
     Light light = LIGHT(l);
@@ -257,7 +257,7 @@ vec3 direct_irradiance(SCENE_IN vec3 p, vec3 n) {
 
 // Outgoing radiance of a diffuse hit towards `wo`: albedo / pi times the direct and caustic
 // irradiance, plus the scene's ambient term.
-vec3 diffuse_radiance(SCENE_IN Hit hit, Material m, vec3 wo) {
+INLINE vec3 diffuse_radiance(SCENE_IN Hit hit, Material m, vec3 wo) {
   vec3 n = dot(hit.normal, wo) < 0.0f ? -hit.normal : hit.normal;
   vec3 irradiance = direct_irradiance(SCENE hit.position, n) + caustic_irradiance(SCENE hit.position);
   return m.color * (irradiance / PI + FRAME.ambient);
@@ -277,18 +277,18 @@ struct PathVertex {
 };
 
 // Camera ray through the centre of pixel (x, y), y = 0 at the top of the image.
-Ray camera_ray(Camera camera, uvec2 pixel, uvec2 size) {
+INLINE Ray camera_ray(Camera camera, uvec2 pixel, uvec2 size) {
   float sx = (2.0f * (float(pixel.x) + 0.5f) / float(size.x) - 1.0f) * camera.tan_half_fov * camera.aspect;
   float sy = (1.0f - 2.0f * (float(pixel.y) + 0.5f) / float(size.y)) * camera.tan_half_fov;
   return make_ray(camera.position, normalize(camera.forward + sx * camera.right + sy * camera.up), 0.0f,
                   T_INFINITY);
 }
 
-bool path_weight_matters(vec3 w) { return max(max(w.x, w.y), w.z) >= MIN_PATH_WEIGHT; }
+INLINE bool path_weight_matters(vec3 w) { return max(max(w.x, w.y), w.z) >= MIN_PATH_WEIGHT; }
 
 // Radiance along a camera ray: reflection and refraction split with Fresnel weights (TIR sends
 // everything back), up to FRAME.max_depth segments per path.
-vec3 trace_radiance(SCENE_IN Ray primary) {
+INLINE vec3 trace_radiance(SCENE_IN Ray primary) {
   PathVertex stack[TRACE_STACK_SIZE];
   stack[0].ray = primary;
   stack[0].weight = vec3(1.0f);
@@ -344,7 +344,7 @@ vec3 trace_radiance(SCENE_IN Ray primary) {
   return radiance;
 }
 
-vec3 shade_pixel(SCENE_IN uvec2 pixel) {
+INLINE vec3 shade_pixel(SCENE_IN uvec2 pixel) {
   return trace_radiance(SCENE camera_ray(FRAME.camera, pixel, FRAME.image_size));
 }
 

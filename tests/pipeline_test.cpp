@@ -1,0 +1,278 @@
+// The CPU reference pipeline: hand-made photon maps through passes 2 and 3, the analytic
+// ball-lens scene, power conservation, and agreement of the three gather methods.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.h"
+#include "cpu/pipeline.h"
+#include "shared/trace.h"
+
+using namespace caustics;
+
+namespace {
+
+Photon photon_at(vec3 p, bool valid = true, vec3 power = vec3(1.0f)) {
+  return Photon{p, valid ? PHOTON_VALID : 0u, power, 0.0f};
+}
+
+Material diffuse(vec3 albedo) { return Material{albedo, MATERIAL_DIFFUSE, vec3(0.0f), 1.0f}; }
+Material glass(float ior) { return Material{vec3(1.0f), MATERIAL_GLASS, vec3(0.0f), ior}; }
+
+// A glass sphere of radius 1 (centre height `centre_y`) over a floor at y = 0, under an aimed
+// point light 1000 units up whose photons cover the square [-a, a]^2 at the sphere's top.
+Scene ball_lens(float centre_y, float aperture, uint grid) {
+  Scene s;
+  s.name = "test-ball-lens";
+  s.materials = {diffuse(vec3(0.8f)), glass(1.5f)};
+  s.material_names = {"floor", "glass"};
+  s.shapes.push_back(Shape{SHAPE_PLANE, 0, 0, 0, vec4(0.0f, 1.0f, 0.0f, 0.0f), vec4(0.0f)});
+  s.shapes.push_back(Shape{SHAPE_SPHERE, 1, 0, 0, vec4(0.0f, centre_y, 0.0f, 1.0f), vec4(0.0f)});
+  Light l{};
+  l.type = LIGHT_POINT_AIMED;
+  l.grid_x = l.grid_y = grid;
+  l.position = vec3(0.0f, 1000.0f, 0.0f);
+  l.power = vec3(4.0f * PI * 1000.0f * 1000.0f);  // 1 W per unit area at the sphere
+  l.corner = vec3(-aperture, centre_y + 1.0f, -aperture);
+  l.edge_u = vec3(2.0f * aperture, 0.0f, 0.0f);
+  l.edge_v = vec3(0.0f, 0.0f, 2.0f * aperture);
+  s.lights.push_back(l);
+  s.has_bounds = true;
+  s.bounds_min = vec3(-4.0f, 0.0f, -4.0f);
+  s.bounds_max = vec3(4.0f, 8.0f, 4.0f);
+  s.camera.position = vec3(0.0f, 6.0f, 6.0f);
+  s.camera.target = vec3(0.0f);
+  finalize_scene(s);
+  return s;
+}
+
+RenderSettings small_settings(uint gather, uint w = 64, uint h = 36) {
+  RenderSettings r;
+  r.image_width = w;
+  r.image_height = h;
+  r.gather = gather;
+  return r;
+}
+
+}  // namespace
+
+TEST(VoxelPasses, SortAndFillOnAHandMadeMap) {
+  Scene scene = ball_lens(1.5f, 0.5f, 4);
+  VoxelGrid grid = make_voxel_grid(scene, 1.0f, 1u << 20);
+  ASSERT_EQ(grid.dims, uvec3(9u, 9u, 9u));  // 8 units + padding, cells of 1
+  // Photons in three voxels, out of order, with an invalid one and one outside the grid.
+  std::vector<Photon> map = {
+      photon_at(vec3(0.5f, 0.5f, 0.5f)),   photon_at(vec3(-3.5f, 0.5f, 0.5f)),
+      photon_at(vec3(0.0f), false),        photon_at(vec3(0.6f, 0.4f, 0.55f)),
+      photon_at(vec3(9.0f, 0.5f, 0.5f)),   photon_at(vec3(0.5f, 0.5f, 1.5f)),
+      photon_at(vec3(-3.6f, 0.45f, 0.45f)), photon_at(vec3(0.7f, 0.3f, 0.2f))};
+  cpu::SortedMap sorted = cpu::sort_by_voxel(map, grid, 2);
+  ASSERT_EQ(sorted.valid_count, 6u);
+  ASSERT_EQ(sorted.keys.size(), map.size());
+  EXPECT_TRUE(std::is_sorted(sorted.keys.begin(), sorted.keys.end()));
+  EXPECT_EQ(sorted.keys[6], VOXEL_KEY_INVALID);
+  EXPECT_EQ(sorted.keys[7], VOXEL_KEY_INVALID);
+  // Stable: photons of the same voxel keep their input order.
+  EXPECT_FLOAT_EQ(sorted.photons[0].position.x, -3.5f);
+  EXPECT_FLOAT_EQ(sorted.photons[1].position.x, -3.6f);
+
+  std::vector<VoxelRange> voxels = cpu::build_voxel_array(sorted.keys, grid.cell_count(), 2);
+  auto key_of = [&](vec3 p) { return photon_voxel_key(p, PHOTON_VALID, grid.origin, grid.eps, grid.dims); };
+  VoxelRange a = voxels[key_of(vec3(-3.5f, 0.5f, 0.5f))];
+  VoxelRange b = voxels[key_of(vec3(0.5f, 0.5f, 0.5f))];
+  VoxelRange c = voxels[key_of(vec3(0.5f, 0.5f, 1.5f))];
+  EXPECT_EQ(a.first, 0u);
+  EXPECT_EQ(a.last, 1u);
+  EXPECT_EQ(b.first, 2u);
+  EXPECT_EQ(b.last, 4u);
+  EXPECT_EQ(c.first, 5u);
+  EXPECT_EQ(c.last, 5u);
+  size_t used = std::count_if(voxels.begin(), voxels.end(),
+                              [](const VoxelRange& r) { return r.first != VOXEL_EMPTY; });
+  EXPECT_EQ(used, 3u);
+}
+
+TEST(VoxelPasses, RadixSortMatchesStdStableSortOnManyKeys) {
+  Scene scene = ball_lens(1.5f, 0.5f, 4);
+  VoxelGrid grid = make_voxel_grid(scene, 0.05f, 1u << 24);
+  std::vector<Photon> map;
+  for (uint i = 0; i < 200000; ++i) {
+    uint h = hash_u32(i);
+    vec3 p(u01(h) * 8.0f - 4.0f, u01(hash_u32(h)) * 8.0f, u01(hash_u32(h + 7u)) * 8.0f - 4.0f);
+    map.push_back(photon_at(p, (h & 15u) != 0u));
+  }
+  cpu::SortedMap sorted = cpu::sort_by_voxel(map, grid, 2);
+  std::vector<std::pair<uint, uint>> want;
+  for (uint i = 0; i < map.size(); ++i)
+    want.push_back({photon_voxel_key(map[i].position, map[i].flags, grid.origin, grid.eps, grid.dims), i});
+  std::stable_sort(want.begin(), want.end(),
+                   [](auto& x, auto& y) { return x.first < y.first; });
+  for (uint i = 0; i < map.size(); ++i) {
+    ASSERT_EQ(sorted.keys[i], want[i].first) << i;
+    ASSERT_EQ(sorted.photons[i].position, map[want[i].second].position) << i;
+  }
+}
+
+TEST(VoxelPasses, GridOverTheLimitIsRefusedWithTheNumbers) {
+  Scene scene = ball_lens(1.5f, 0.5f, 4);
+  try {
+    make_voxel_grid(scene, 0.01f, 256ull * 256 * 256);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    std::string m = e.what();
+    EXPECT_NE(m.find("802 x 802 x 802"), std::string::npos) << m;
+    EXPECT_NE(m.find("16777216"), std::string::npos) << m;
+  }
+  EXPECT_THROW(make_voxel_grid(scene, -1.0f, 1u << 20), InputError);
+}
+
+// Paraxial optics: a ball lens of index n and radius R focuses parallel light at
+// f = nR / (2(n - 1)) from its centre (1.5 for n = 1.5, R = 1). Move the floor and find where
+// the spot of near-axis photons is smallest.
+TEST(Optics, BallLensFocusesWhereParaxialOpticsSays) {
+  const float f = 1.5f * 1.0f / (2.0f * (1.5f - 1.0f));
+  float best_height = 0, best_rms = 1e9f;
+  for (float c = 1.1f; c <= 1.9f; c += 0.02f) {  // sphere centre above the floor
+    Scene scene = ball_lens(c, 0.08f, 16);
+    RenderSettings s = small_settings(GATHER_NONE);
+    FrameParams frame = make_frame_params(scene, s, make_voxel_grid(scene, 0.1f, 1u << 24));
+    std::vector<Photon> map = cpu::trace_photons(cpu::scene_buffers(scene, frame), 1);
+    double sum2 = 0;
+    int n = 0;
+    for (const Photon& p : map) {
+      if (!(p.flags & PHOTON_VALID)) continue;
+      sum2 += p.position.x * p.position.x + p.position.z * p.position.z;
+      n++;
+    }
+    ASSERT_GT(n, 200);
+    float rms = float(std::sqrt(sum2 / n));
+    if (rms < best_rms) best_rms = rms, best_height = c;
+  }
+  EXPECT_NEAR(best_height, f, 0.03f);
+  EXPECT_LT(best_rms, 0.005f);
+}
+
+// What the photons carry onto the floor comes back, integrated over the floor, as the
+// caustic's total power: the kernels integrate to one.
+TEST(Energy, CausticPowerOnTheReceiverEqualsStoredPhotonPower) {
+  Scene scene = ball_lens(2.0f, 0.9f, 48);
+  RenderSettings s = small_settings(GATHER_VOXEL);
+  s.eps = 0.1f;
+  for (uint kernel : {KERNEL_LINEAR, KERNEL_SMOOTHSTEP}) {
+    s.kernel = kernel;
+    VoxelGrid grid = make_voxel_grid(scene, s.eps, 1u << 24);
+    FrameParams frame = make_frame_params(scene, s, grid);
+    SceneBuffers b = cpu::scene_buffers(scene, frame);
+    std::vector<Photon> map = cpu::trace_photons(b, 2);
+    vec3 stored(0.0f);
+    for (const Photon& p : map)
+      if (p.flags & PHOTON_VALID) stored += p.power;
+    ASSERT_GT(stored.x, 0.0f);
+    cpu::SortedMap sorted = cpu::sort_by_voxel(map, grid, 2);
+    std::vector<VoxelRange> voxels = cpu::build_voxel_array(sorted.keys, grid.cell_count(), 2);
+    b.photons = sorted.photons.data();
+    b.voxels = voxels.data();
+    b.frame.photon_count = sorted.valid_count;
+    const float step = 0.01f;
+    double integral = 0;
+    for (float x = -3.0f; x < 3.0f; x += step)
+      for (float z = -3.0f; z < 3.0f; z += step)
+        integral += caustic_irradiance(b, vec3(x + 0.5f * step, 0.0f, z + 0.5f * step)).x * step * step;
+    EXPECT_NEAR(integral / stored.x, 1.0, 0.01) << kernel_name(kernel);
+  }
+}
+
+// The photon count and eps change the noise and blur of the caustic, not its brightness.
+TEST(Energy, BrightnessDoesNotDependOnPhotonCountOrEps) {
+  auto mean_irradiance = [](uint grid_side, float eps) {
+    Scene scene = ball_lens(2.0f, 0.9f, grid_side);
+    RenderSettings s = small_settings(GATHER_VOXEL);
+    s.eps = eps;
+    VoxelGrid grid = make_voxel_grid(scene, eps, 1u << 24);
+    SceneBuffers b = cpu::scene_buffers(scene, make_frame_params(scene, s, grid));
+    std::vector<Photon> map = cpu::trace_photons(b, 2);
+    cpu::SortedMap sorted = cpu::sort_by_voxel(map, grid, 2);
+    std::vector<VoxelRange> voxels = cpu::build_voxel_array(sorted.keys, grid.cell_count(), 2);
+    b.photons = sorted.photons.data();
+    b.voxels = voxels.data();
+    b.frame.photon_count = sorted.valid_count;
+    // Mean over a ring of the out-of-focus disc (floor 2 below the centre: defocused).
+    double sum = 0;
+    int n = 0;
+    for (float x = -0.5f; x <= 0.5f; x += 0.02f)
+      for (float z = -0.5f; z <= 0.5f; z += 0.02f, ++n) sum += caustic_irradiance(b, vec3(x, 0.0f, z)).x;
+    return sum / n;
+  };
+  double base = mean_irradiance(64, 0.05f);
+  ASSERT_GT(base, 0.0);
+  EXPECT_NEAR(mean_irradiance(128, 0.05f) / base, 1.0, 0.03);
+  EXPECT_NEAR(mean_irradiance(64, 0.1f) / base, 1.0, 0.05);
+}
+
+TEST(Gather, ThreeMethodsAgreeOnTheDefaultScene) {
+  Scene scene = load_scene("metaballs");
+  set_photon_grid(scene, 96, 96);
+  Image images[3];
+  uint stored = 0;
+  for (uint g : {GATHER_BRUTE, GATHER_LEXICOGRAPHIC, GATHER_VOXEL}) {
+    cpu::FrameResult r = cpu::render_frame(scene, small_settings(g, 96, 54), 2);
+    images[g] = r.image;
+    stored = r.stored;
+  }
+  ASSERT_GT(stored, 1000u);
+  Image direct = cpu::render_frame(scene, small_settings(GATHER_NONE, 96, 54), 2).image;
+  double caustic = 0, diff_lex = 0, diff_vox = 0;
+  for (size_t i = 0; i < images[0].pixels.size(); ++i) {
+    for (int c = 0; c < 3; ++c) {
+      caustic += std::max(0.0f, images[0].pixels[i][c] - direct.pixels[i][c]);
+      double scale = 1e-4 * std::max(1.0f, images[0].pixels[i][c]);
+      EXPECT_NEAR(images[1].pixels[i][c], images[0].pixels[i][c], scale) << i;
+      EXPECT_NEAR(images[2].pixels[i][c], images[0].pixels[i][c], scale) << i;
+      diff_lex = std::max<double>(diff_lex, std::abs(images[1].pixels[i][c] - images[0].pixels[i][c]));
+      diff_vox = std::max<double>(diff_vox, std::abs(images[2].pixels[i][c] - images[0].pixels[i][c]));
+    }
+  }
+  EXPECT_GT(caustic, 1.0);  // the caustic term is there to agree on
+}
+
+TEST(Photons, StoredOnlyAfterASpecularBounceUnlessAskedForDirect) {
+  Scene scene = ball_lens(2.0f, 1.5f, 32);
+  RenderSettings s = small_settings(GATHER_NONE);
+  VoxelGrid grid = make_voxel_grid(scene, 0.1f, 1u << 24);
+  auto count = [&](uint flags, uint& direct) {
+    s.flags = flags;
+    std::vector<Photon> map =
+        cpu::trace_photons(cpu::scene_buffers(scene, make_frame_params(scene, s, grid)), 2);
+    uint valid = 0;
+    direct = 0;
+    for (const Photon& p : map) {
+      valid += (p.flags & PHOTON_VALID) != 0;
+      direct += (p.flags & PHOTON_VALID) && ((p.flags >> 8) & 255u) == 0;
+    }
+    return valid;
+  };
+  uint direct_a, direct_b;
+  uint caustic_only = count(0u, direct_a);
+  uint with_direct = count(FRAME_STORE_DIRECT, direct_b);
+  EXPECT_EQ(direct_a, 0u);
+  EXPECT_GT(direct_b, 0u);
+  EXPECT_EQ(with_direct, caustic_only + direct_b);
+  EXPECT_GT(with_direct, 32u * 32u * 95u / 100u);  // nearly all reach the floor somehow
+}
+
+TEST(Photons, RouletteAndWeightingCarryTheSamePowerOnAverage) {
+  Scene scene = ball_lens(2.0f, 0.9f, 128);
+  RenderSettings s = small_settings(GATHER_NONE);
+  VoxelGrid grid = make_voxel_grid(scene, 0.1f, 1u << 24);
+  auto total = [&](uint flags) {
+    s.flags = flags;
+    std::vector<Photon> map =
+        cpu::trace_photons(cpu::scene_buffers(scene, make_frame_params(scene, s, grid)), 2);
+    double sum = 0;
+    for (const Photon& p : map)
+      if (p.flags & PHOTON_VALID) sum += p.power.x;
+    return sum;
+  };
+  EXPECT_NEAR(total(FRAME_PHOTON_ROULETTE) / total(0u), 1.0, 0.02);
+}
