@@ -2,7 +2,8 @@
 add_library(caustics_warnings INTERFACE)
 target_compile_options(caustics_warnings INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wcast-align -Woverloaded-virtual
-  -Wnull-dereference -Wdouble-promotion -Wimplicit-fallthrough)
+  -Wdouble-promotion -Wimplicit-fallthrough)
+# -Wnull-dereference is left out: GCC 12 reports it inside libstdc++ at -O3 (false positives).
 
 # Release flags shared by all targets. -ffast-math is avoided on purpose: the CPU reference must
 # round like the GPU's IEEE floats, and NaN checks must keep working.

@@ -12,6 +12,8 @@ if(TARGET caustics_gl)
   target_link_libraries(caustics_tests PRIVATE caustics_gl)
   target_compile_definitions(caustics_tests PRIVATE CAUSTICS_HAVE_GL=1)
 endif()
+# Tests compute references in double on purpose (source options come after the targets').
+set_source_files_properties(${TEST_SOURCES} PROPERTIES COMPILE_OPTIONS -Wno-double-promotion)
 target_compile_definitions(caustics_tests PRIVATE
   CAUSTICS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" CAUSTICS_BINARY="$<TARGET_FILE:caustics>")
 gtest_discover_tests(caustics_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)

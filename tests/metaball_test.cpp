@@ -99,7 +99,7 @@ TEST(Metaballs, AgreesWithFineMarchOnRandomRays) {
     float t;
     vec3 n;
     bool hit = intersect_metaballs(s.buffers, s.shape, ray, t, n);
-    double t_ref, peak;
+    double t_ref = 0, peak = 0;
     bool ref = s.march(ray, 2e-4, t_ref, peak);
     hits += hit;
     if (hit && ref && std::abs(t - t_ref) < 1e-3) continue;

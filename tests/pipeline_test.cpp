@@ -77,19 +77,20 @@ TEST(VoxelPasses, SortAndFillOnAHandMadeMap) {
   EXPECT_FLOAT_EQ(sorted.photons[0].position.x, -3.5f);
   EXPECT_FLOAT_EQ(sorted.photons[1].position.x, -3.6f);
 
-  std::vector<VoxelRange> voxels = cpu::build_voxel_array(sorted.keys, grid.cell_count(), 2);
+  cpu::VoxelArray voxels = cpu::build_voxel_array(sorted.keys, grid.cell_count(), 2);
   auto key_of = [&](vec3 p) { return photon_voxel_key(p, PHOTON_VALID, grid.origin, grid.eps, grid.dims); };
   VoxelRange a = voxels[key_of(vec3(-3.5f, 0.5f, 0.5f))];
   VoxelRange b = voxels[key_of(vec3(0.5f, 0.5f, 0.5f))];
   VoxelRange c = voxels[key_of(vec3(0.5f, 0.5f, 1.5f))];
-  EXPECT_EQ(a.first, 0u);
-  EXPECT_EQ(a.last, 1u);
-  EXPECT_EQ(b.first, 2u);
-  EXPECT_EQ(b.last, 4u);
-  EXPECT_EQ(c.first, 5u);
-  EXPECT_EQ(c.last, 5u);
+  // [begin, end): the paper's first and last index are begin and end - 1.
+  EXPECT_EQ(a.begin, 0u);
+  EXPECT_EQ(a.end, 2u);
+  EXPECT_EQ(b.begin, 2u);
+  EXPECT_EQ(b.end, 5u);
+  EXPECT_EQ(c.begin, 5u);
+  EXPECT_EQ(c.end, 6u);
   size_t used = std::count_if(voxels.begin(), voxels.end(),
-                              [](const VoxelRange& r) { return r.first != VOXEL_EMPTY; });
+                              [](const VoxelRange& r) { return r.begin != r.end; });
   EXPECT_EQ(used, 3u);
 }
 
@@ -170,7 +171,7 @@ TEST(Energy, CausticPowerOnTheReceiverEqualsStoredPhotonPower) {
       if (p.flags & PHOTON_VALID) stored += p.power;
     ASSERT_GT(stored.x, 0.0f);
     cpu::SortedMap sorted = cpu::sort_by_voxel(map, grid, 2);
-    std::vector<VoxelRange> voxels = cpu::build_voxel_array(sorted.keys, grid.cell_count(), 2);
+    cpu::VoxelArray voxels = cpu::build_voxel_array(sorted.keys, grid.cell_count(), 2);
     b.photons = sorted.photons.data();
     b.voxels = voxels.data();
     b.frame.photon_count = sorted.valid_count;
@@ -193,7 +194,7 @@ TEST(Energy, BrightnessDoesNotDependOnPhotonCountOrEps) {
     SceneBuffers b = cpu::scene_buffers(scene, make_frame_params(scene, s, grid));
     std::vector<Photon> map = cpu::trace_photons(b, 2);
     cpu::SortedMap sorted = cpu::sort_by_voxel(map, grid, 2);
-    std::vector<VoxelRange> voxels = cpu::build_voxel_array(sorted.keys, grid.cell_count(), 2);
+    cpu::VoxelArray voxels = cpu::build_voxel_array(sorted.keys, grid.cell_count(), 2);
     b.photons = sorted.photons.data();
     b.voxels = voxels.data();
     b.frame.photon_count = sorted.valid_count;

@@ -36,10 +36,10 @@ class SceneError : public InputError {
   static std::string format(const std::string& file, int line, const std::string& field,
                             const std::string& what) {
     std::string s = file;
-    if (line > 0) s += ":" + std::to_string(line);
-    s += ": ";
-    if (!field.empty()) s += field + ": ";
-    return s + what;
+    if (line > 0) s.append(":").append(std::to_string(line));
+    s.append(": ");
+    if (!field.empty()) s.append(field).append(": ");
+    return s.append(what);
   }
   std::string file_;
   int line_;

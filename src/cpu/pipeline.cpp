@@ -129,20 +129,16 @@ SortedMap sort_lexicographic(const std::vector<Photon>& map, unsigned threads) {
   return out;
 }
 
-std::vector<VoxelRange> build_voxel_array(const std::vector<uint>& keys, uint64_t cell_count,
-                                          unsigned threads) {
-  std::vector<VoxelRange> voxels(cell_count);
-  parallel_for(voxels.size(), size_t(1) << 20, threads, [&](size_t b, size_t e) {
-    std::fill(voxels.begin() + ptrdiff_t(b), voxels.begin() + ptrdiff_t(e),
-              VoxelRange{VOXEL_EMPTY, VOXEL_EMPTY});
-  });
+VoxelArray build_voxel_array(const std::vector<uint>& keys, uint64_t cell_count,
+                             unsigned threads) {
+  VoxelArray voxels(cell_count);
   uint n = uint(keys.size());
   parallel_for(keys.size(), 16384, threads, [&](size_t b, size_t e) {
     for (size_t s = b; s < e; ++s) {
       uint i = uint(s);
       uint key = keys[i];
-      if (voxel_run_first(i, key, i > 0 ? keys[i - 1] : key)) voxels[key].first = i;
-      if (voxel_run_last(i, n, key, i + 1 < n ? keys[i + 1] : key)) voxels[key].last = i;
+      if (voxel_run_first(i, key, i > 0 ? keys[i - 1] : key)) voxels[key].begin = i;
+      if (voxel_run_last(i, n, key, i + 1 < n ? keys[i + 1] : key)) voxels[key].end = i + 1;
     }
   });
   return voxels;
@@ -184,7 +180,7 @@ FrameResult render_frame(const Scene& scene, const RenderSettings& settings, uns
   r.emitted = uint(map.size());
 
   SortedMap sorted;
-  std::vector<VoxelRange> voxels;
+  VoxelArray voxels(0);
   t0 = Clock::now();
   if (settings.gather == GATHER_VOXEL) {
     sorted = sort_by_voxel(map, grid, threads);

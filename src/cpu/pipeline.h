@@ -4,7 +4,10 @@
 #pragma once
 
 #include <cstdint>
+#include <cstdlib>
 #include <functional>
+#include <memory>
+#include <new>
 #include <vector>
 
 #include "core/image.h"
@@ -32,9 +35,36 @@ SortedMap sort_by_voxel(const std::vector<Photon>& map, const VoxelGrid& grid, u
 // The lexicographic alternative: sort by (x, y, z).
 SortedMap sort_lexicographic(const std::vector<Photon>& map, unsigned threads);
 
-// Pass 3: the voxel array (first/last index of each voxel's run), as the paper fills it.
-std::vector<VoxelRange> build_voxel_array(const std::vector<uint>& sorted_keys,
-                                          uint64_t cell_count, unsigned threads);
+// The voxel array, in zeroed memory from calloc: a zero cell is an empty one, and pages that no
+// photon's voxel falls in are never touched, so a 16M-cell grid (128 MB) costs what its
+// photons cost, not what its size does.
+class VoxelArray {
+ public:
+  explicit VoxelArray(uint64_t cells)
+      : cells_(static_cast<VoxelRange*>(std::calloc(cells ? cells : 1, sizeof(VoxelRange)))),
+        size_(cells) {
+    if (!cells_) throw std::bad_alloc();
+  }
+  uint64_t size() const { return size_; }
+  VoxelRange* data() { return cells_.get(); }
+  const VoxelRange* data() const { return cells_.get(); }
+  VoxelRange& operator[](uint64_t i) { return cells_.get()[i]; }
+  const VoxelRange& operator[](uint64_t i) const { return cells_.get()[i]; }
+  const VoxelRange* begin() const { return data(); }
+  const VoxelRange* end() const { return data() + size_; }
+
+ private:
+  struct Free {
+    void operator()(VoxelRange* p) const { std::free(p); }
+  };
+  std::unique_ptr<VoxelRange, Free> cells_;
+  uint64_t size_;
+};
+
+// Pass 3: each voxel's run [begin, end) in the sorted map, filled as the paper does: every
+// element looks at its neighbours' keys.
+VoxelArray build_voxel_array(const std::vector<uint>& sorted_keys, uint64_t cell_count,
+                             unsigned threads);
 
 // Pass 4: ray trace the image, gathering the caustic at diffuse hits. `progress` (may be empty)
 // is called with the fraction done.

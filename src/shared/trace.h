@@ -153,10 +153,10 @@ INLINE vec3 photon_contribution(Photon photon, vec3 p, uint kernel, float eps) {
   return photon.power * kernel_profile(kernel, sqrt(r2), eps);
 }
 
-// Sum of power * profile over the photons [first, last] of the map.
-INLINE vec3 gather_run(SCENE_IN uint first, uint last, vec3 p) {
+// Sum of power * profile over the photons [begin, end) of the map.
+INLINE vec3 gather_run(SCENE_IN uint begin, uint end, vec3 p) {
   vec3 sum = vec3(0.0f);
-  for (uint i = first; i <= last; ++i) sum += photon_contribution(PHOTON(i), p, FRAME.kernel, FRAME.eps);
+  for (uint i = begin; i < end; ++i) sum += photon_contribution(PHOTON(i), p, FRAME.kernel, FRAME.eps);
   return sum;
 }
 
@@ -174,9 +174,9 @@ INLINE vec3 caustic_irradiance(SCENE_IN vec3 p) {
     }
   } else if (FRAME.gather == GATHER_LEXICOGRAPHIC) {
     // Formula (3): the contiguous run of photons with x in [p.x - eps, p.x + eps].
-    uint first = lower_bound_x(SCENE count, p.x - eps);
+    uint begin = lower_bound_x(SCENE count, p.x - eps);
     uint end = lower_bound_x(SCENE count, p.x + eps);
-    if (first < end) sum = gather_run(SCENE first, end - 1u, p);
+    sum = gather_run(SCENE begin, end, p);
   } else {
     // Formula (5): the 27 voxels around p's voxel. The three voxels (x, y, z-1..z+1) have
     // consecutive keys, so their photons form one run: 9 runs in all.
@@ -192,15 +192,15 @@ INLINE vec3 caustic_irradiance(SCENE_IN vec3 p) {
         int y = v.y + dy;
         if (y < 0 || y >= dims.y) continue;
         uint base = voxel_index(uvec3(uint(x), uint(y), uint(z0)), FRAME.grid_dims);
-        uint first = VOXEL_EMPTY;
-        uint last = 0u;
+        uint begin = 0u;
+        uint end = 0u;
         for (uint k = 0u; k <= uint(z1 - z0); ++k) {
           VoxelRange range = VOXEL(base + k);
-          if (range.first == VOXEL_EMPTY) continue;
-          if (first == VOXEL_EMPTY) first = range.first;
-          last = range.last;
+          if (range.begin == range.end) continue;
+          if (begin == end) begin = range.begin;
+          end = range.end;
         }
-        if (first != VOXEL_EMPTY) sum += gather_run(SCENE first, last, p);
+        sum += gather_run(SCENE begin, end, p);
       }
     }
   }

@@ -138,14 +138,15 @@ struct Photon {
   float wavelength;  // nm, for spectral photons; 0 for RGB photons
 };
 
-CONST uint VOXEL_EMPTY = 0xffffffffu;
 CONST uint VOXEL_KEY_INVALID = 0xffffffffu;  // key of an invalid photon: sorts after all others
 
-// First and last index (inclusive) of a voxel's run in the voxel-sorted map; first ==
-// VOXEL_EMPTY where the voxel holds no photon.
+// A voxel's run in the voxel-sorted map: photons [begin, end). The paper stores the first and
+// last index; end = last + 1 holds the same, and makes an all-zero array all-empty
+// (begin == end), so a fresh zeroed buffer needs no fill pass and a counting sort's prefix sums
+// are the ranges themselves.
 struct VoxelRange {
-  uint first;
-  uint last;
+  uint begin;
+  uint end;
 };
 
 // ---- Rays and hits -------------------------------------------------------------------------------

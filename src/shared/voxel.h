@@ -27,9 +27,9 @@ INLINE uint photon_voxel_key(vec3 position, uint flags, vec3 origin, float eps, 
   return voxel_index(uvec3(v), dims);
 }
 
-// Pass 3: element i of the sorted keys starts its voxel's run where the previous key differs,
-// and ends it where the next one does. Each voxel has exactly one of each, so the parallel
-// writes never collide.
+// Pass 3: element i of the sorted keys starts its voxel's run where the previous key differs
+// (it writes begin = i), and ends it where the next one does (it writes end = i + 1). Each voxel
+// has exactly one of each, so the parallel writes never collide.
 INLINE bool voxel_run_first(uint i, uint key, uint prev_key) {
   return key != VOXEL_KEY_INVALID && (i == 0u || prev_key != key);
 }
