@@ -1,0 +1,309 @@
+// The scene model's derived fields and checks (finalize_scene), the camera frame, and the
+// dispatch from a scene name to a built-in or a file.
+//
+// finalize_scene is the one gate every scene passes, whether the JSON loader built it or C++ code
+// did: the loader checks fields where it knows their lines, and this checks again (without lines)
+// so that a scene assembled in code cannot upload something the shaders would misread.
+#include "core/scene.h"
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <string>
+
+#include "core/error.h"
+
+namespace caustics {
+
+namespace {
+
+std::string scene_label(const Scene& scene) {
+  return "scene '" + (scene.name.empty() ? std::string("(unnamed)") : scene.name) + "'";
+}
+
+[[noreturn]] void fail(const Scene& scene, const std::string& what) {
+  throw InputError(scene_label(scene) + ": " + what);
+}
+
+bool finite(vec3 v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+const char* shape_type_name(uint type) {
+  switch (type) {
+    case SHAPE_PLANE:
+      return "plane";
+    case SHAPE_BOX:
+      return "box";
+    case SHAPE_SPHERE:
+      return "sphere";
+    case SHAPE_METABALLS:
+      return "metaballs";
+    default:
+      return "unknown";
+  }
+}
+
+std::string shape_label(const Scene& scene, size_t i) {
+  return "shape " + std::to_string(i) + " (" + shape_type_name(scene.shapes[i].type) + ")";
+}
+
+void check_materials(const Scene& scene) {
+  if (scene.materials.empty()) fail(scene, "no materials");
+  for (size_t i = 0; i < scene.materials.size(); ++i) {
+    const Material& m = scene.materials[i];
+    std::string label = "material " + std::to_string(i);
+    if (i < scene.material_names.size()) label += " ('" + scene.material_names[i] + "')";
+    if (m.type > MATERIAL_GLASS) fail(scene, label + ": unknown type " + std::to_string(m.type));
+    if (!finite(m.color) || min(m.color.x, min(m.color.y, m.color.z)) < 0.0f ||
+        max(m.color.x, max(m.color.y, m.color.z)) > 1.0f)
+      fail(scene, label + ": colour components must lie in [0, 1]");
+    if (m.type == MATERIAL_GLASS) {
+      if (!(m.ior > 0.0f) || !std::isfinite(m.ior))
+        fail(scene, label + ": ior must be > 0 (got " + std::to_string(m.ior) + ")");
+      if (!finite(m.absorption) || min(m.absorption.x, min(m.absorption.y, m.absorption.z)) < 0.0f)
+        fail(scene, label + ": absorption must be >= 0");
+    }
+  }
+}
+
+// Checks one shape and fills what is derived from it: unit plane normals (the plane's offset
+// scaled along, so that the set of points stays the same) and the metaballs' bounding box.
+void finalize_shape(Scene& scene, size_t i) {
+  Shape& s = scene.shapes[i];
+  if (s.material >= scene.materials.size())
+    fail(scene, shape_label(scene, i) + ": material index " + std::to_string(s.material) +
+                    " out of range (" + std::to_string(scene.materials.size()) + " materials)");
+  switch (s.type) {
+    case SHAPE_PLANE: {
+      float len = length(vec3(s.p0));
+      if (!(len > 1e-12f) || !std::isfinite(len) || !std::isfinite(s.p0.w))
+        fail(scene, shape_label(scene, i) + ": the normal must be a finite non-zero vector");
+      s.p0 /= len;
+      break;
+    }
+    case SHAPE_BOX:
+      if (!finite(vec3(s.p0)) || !finite(vec3(s.p1)) || !(s.p0.x < s.p1.x) || !(s.p0.y < s.p1.y) ||
+          !(s.p0.z < s.p1.z))
+        fail(scene, shape_label(scene, i) + ": max must exceed min on every axis");
+      break;
+    case SHAPE_SPHERE:
+      if (!finite(vec3(s.p0)) || !(s.p0.w > 0.0f) || !std::isfinite(s.p0.w))
+        fail(scene,
+             shape_label(scene, i) + ": radius must be > 0 (got " + std::to_string(s.p0.w) + ")");
+      break;
+    case SHAPE_METABALLS: {
+      if (s.blob_count == 0u) fail(scene, shape_label(scene, i) + ": no blobs");
+      if (s.blob_count > MAX_BLOBS_PER_SHAPE)
+        fail(scene, shape_label(scene, i) + ": " + std::to_string(s.blob_count) +
+                        " blobs, at most " + std::to_string(MAX_BLOBS_PER_SHAPE));
+      if (uint64_t(s.first_blob) + s.blob_count > scene.blobs.size())
+        fail(scene, shape_label(scene, i) + ": blobs [" + std::to_string(s.first_blob) + ", " +
+                        std::to_string(s.first_blob + s.blob_count) + ") out of range (" +
+                        std::to_string(scene.blobs.size()) + " blobs)");
+      float threshold = s.p0.w;
+      if (!(threshold > 0.0f) || !std::isfinite(threshold))
+        fail(scene, shape_label(scene, i) + ": threshold must be > 0 (got " +
+                        std::to_string(threshold) + ")");
+      vec3 lo(std::numeric_limits<float>::infinity());
+      vec3 hi(-std::numeric_limits<float>::infinity());
+      float total_weight = 0.0f;
+      for (uint b = s.first_blob; b < s.first_blob + s.blob_count; ++b) {
+        Blob& blob = scene.blobs[b];
+        std::string label = shape_label(scene, i) + ": blob " + std::to_string(b - s.first_blob);
+        if (!finite(blob.center)) fail(scene, label + ": centre is not finite");
+        if (!(blob.radius > 0.0f) || !std::isfinite(blob.radius))
+          fail(scene, label + ": radius must be > 0 (got " + std::to_string(blob.radius) + ")");
+        if (!(blob.weight > 0.0f) || !std::isfinite(blob.weight))
+          fail(scene, label + ": weight must be > 0 (got " + std::to_string(blob.weight) + ")");
+        blob.inv_radius2 = 1.0f / (blob.radius * blob.radius);
+        // The field is zero outside every blob's support sphere, so the union of the supports'
+        // boxes bounds the surface; the intersector clips rays to it before root finding.
+        lo = min(lo, blob.center - vec3(blob.radius));
+        hi = max(hi, blob.center + vec3(blob.radius));
+        total_weight += blob.weight;
+      }
+      // The field never exceeds the sum of the weights, so a threshold at or above it leaves no
+      // surface at all: almost certainly a mistake, not an intent.
+      if (threshold >= total_weight)
+        fail(scene, shape_label(scene, i) + ": threshold " + std::to_string(threshold) +
+                        " >= the blobs' total weight " + std::to_string(total_weight) +
+                        ", the surface would be empty");
+      s.p0 = vec4(lo, threshold);
+      s.p1 = vec4(hi, 0.0f);
+      break;
+    }
+    default:
+      fail(scene, "shape " + std::to_string(i) + ": unknown type " + std::to_string(s.type));
+  }
+}
+
+// The shape's box, or false for an infinite shape (a plane).
+bool shape_box(const Shape& s, vec3& lo, vec3& hi) {
+  switch (s.type) {
+    case SHAPE_BOX:
+    case SHAPE_METABALLS:
+      lo = vec3(s.p0);
+      hi = vec3(s.p1);
+      return true;
+    case SHAPE_SPHERE:
+      lo = vec3(s.p0) - vec3(s.p0.w);
+      hi = vec3(s.p0) + vec3(s.p0.w);
+      return true;
+    default:
+      return false;
+  }
+}
+
+void finalize_bounds(Scene& scene) {
+  if (scene.has_bounds) {
+    if (!finite(scene.bounds_min) || !finite(scene.bounds_max) ||
+        !(scene.bounds_min.x < scene.bounds_max.x) || !(scene.bounds_min.y < scene.bounds_max.y) ||
+        !(scene.bounds_min.z < scene.bounds_max.z))
+      fail(scene, "bounds: max must exceed min on every axis");
+    return;
+  }
+  // Recomputed on every call (has_bounds stays false), so that finalising again after editing
+  // the shapes stays right.
+  bool any = false;
+  vec3 lo(0.0f);
+  vec3 hi(0.0f);
+  for (const Shape& s : scene.shapes) {
+    vec3 a;
+    vec3 b;
+    if (!shape_box(s, a, b)) continue;
+    lo = any ? min(lo, a) : a;
+    hi = any ? max(hi, b) : b;
+    any = true;
+  }
+  if (!any)
+    fail(scene, "no bounds given and no finite shape to derive them from (planes are infinite)");
+  scene.bounds_min = lo;
+  scene.bounds_max = hi;
+}
+
+void finalize_lights(Scene& scene) {
+  if (scene.lights.empty()) fail(scene, "no lights");
+  uint64_t photons = 0;
+  for (size_t i = 0; i < scene.lights.size(); ++i) {
+    Light& l = scene.lights[i];
+    std::string label = "light " + std::to_string(i);
+    if (l.type > LIGHT_RECT) fail(scene, label + ": unknown type " + std::to_string(l.type));
+    if (l.grid_x < 1u || l.grid_y < 1u)
+      fail(scene, label + ": photon grid must be at least 1x1 (got " + std::to_string(l.grid_x) +
+                      "x" + std::to_string(l.grid_y) + ")");
+    if (!finite(l.power) || min(l.power.x, min(l.power.y, l.power.z)) < 0.0f)
+      fail(scene, label + ": power must be >= 0 in every channel");
+    if (!finite(l.position)) fail(scene, label + ": position is not finite");
+    if (l.type == LIGHT_POINT_AIMED || l.type == LIGHT_RECT) {
+      if (!finite(l.corner) || !finite(l.edge_u) || !finite(l.edge_v) ||
+          !(length(cross(l.edge_u, l.edge_v)) > 0.0f))
+        fail(scene, label + ": the rectangle's edges u and v must be non-zero and not parallel");
+    }
+    if (l.type == LIGHT_RECT && l.shadow_samples < 1u)
+      fail(scene, label + ": shadow_samples must be >= 1");
+    l.first_photon = uint(photons);
+    photons += uint64_t(l.grid_x) * l.grid_y;
+    // The photon map is indexed by (signed, in GLSL) 32-bit integers.
+    if (photons >= (uint64_t(1) << 31))
+      fail(scene, "too many photons: " + std::to_string(photons) + " after light " +
+                      std::to_string(i) + ", the photon map holds fewer than 2^31");
+  }
+}
+
+}  // namespace
+
+void finalize_scene(Scene& scene) {
+  check_materials(scene);
+  if (scene.material_names.size() != scene.materials.size())
+    fail(scene, std::to_string(scene.material_names.size()) + " material names for " +
+                    std::to_string(scene.materials.size()) + " materials");
+  if (scene.shapes.empty()) fail(scene, "no shapes");
+  for (size_t i = 0; i < scene.shapes.size(); ++i) finalize_shape(scene, i);
+  finalize_bounds(scene);
+  finalize_lights(scene);
+
+  const RenderDefaults& d = scene.defaults;
+  if (!(d.eps > 0.0f) || !std::isfinite(d.eps))
+    fail(scene, "eps must be > 0 (got " + std::to_string(d.eps) + ")");
+  if (d.max_depth < 1u || d.max_depth > MAX_TRACE_DEPTH)
+    fail(scene, "depth must be in 1.." + std::to_string(MAX_TRACE_DEPTH) + " (got " +
+                    std::to_string(d.max_depth) + ")");
+  if (d.kernel > KERNEL_SMOOTHSTEP) fail(scene, "unknown kernel " + std::to_string(d.kernel));
+  if (d.image_width < 1u || d.image_height < 1u) fail(scene, "image size must be at least 1x1");
+  if (!(d.exposure > 0.0f) || !std::isfinite(d.exposure))
+    fail(scene, "exposure must be > 0 (got " + std::to_string(d.exposure) + ")");
+  if (!finite(scene.ambient) || !finite(scene.background))
+    fail(scene, "ambient and background must be finite");
+  try {
+    make_camera(scene.camera, d.image_width, d.image_height);
+  } catch (const InputError& e) {
+    fail(scene, e.what());
+  }
+}
+
+uint emitted_photon_count(const Scene& scene) {
+  uint64_t n = 0;
+  for (const Light& l : scene.lights) n += uint64_t(l.grid_x) * l.grid_y;
+  CAUSTICS_CHECK(n < (uint64_t(1) << 32));
+  return uint(n);
+}
+
+void set_photon_grid(Scene& scene, uint grid_x, uint grid_y) {
+  if (grid_x < 1u || grid_y < 1u)
+    throw InputError("photon grid must be at least 1x1 (got " + std::to_string(grid_x) + "x" +
+                     std::to_string(grid_y) + ")");
+  for (Light& l : scene.lights) {
+    l.grid_x = grid_x;
+    l.grid_y = grid_y;
+  }
+  finalize_scene(scene);
+}
+
+Camera make_camera(const CameraDesc& desc, uint image_width, uint image_height) {
+  if (image_width < 1u || image_height < 1u)
+    throw InputError("camera: image size must be at least 1x1 (got " + std::to_string(image_width) +
+                     "x" + std::to_string(image_height) + ")");
+  if (!(desc.fov_y_degrees > 0.0f && desc.fov_y_degrees < 180.0f))
+    throw InputError("camera: fov must be in (0, 180) degrees (got " +
+                     std::to_string(desc.fov_y_degrees) + ")");
+  vec3 view = desc.target - desc.position;
+  if (!finite(view) || !(length(view) > 0.0f))
+    throw InputError("camera: target must differ from position");
+  vec3 forward = normalize(view);
+  if (!finite(desc.up) || !(length(desc.up) > 0.0f))
+    throw InputError("camera: up must be a non-zero vector");
+  vec3 side = cross(forward, normalize(desc.up));
+  // sin of the angle between up and the view direction; below ~0.06 degrees the frame would be
+  // dominated by rounding.
+  if (!(length(side) > 1e-3f)) throw InputError("camera: up is parallel to the view direction");
+
+  Camera cam{};
+  cam.position = desc.position;
+  cam.forward = forward;
+  cam.right = normalize(side);
+  cam.up = cross(cam.right, forward);
+  constexpr float kDegrees = 3.14159265358979f / 180.0f;
+  cam.tan_half_fov = std::tan(0.5f * desc.fov_y_degrees * kDegrees);
+  cam.aspect = float(image_width) / float(image_height);
+  return cam;
+}
+
+namespace {
+bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+}  // namespace
+
+Scene load_scene(const std::string& name_or_path) {
+  for (const std::string& name : builtin_scene_names())
+    if (name == name_or_path) return builtin_scene(name);
+  if (ends_with(name_or_path, ".json")) return load_scene_file(name_or_path);
+  std::string known;
+  for (const std::string& name : builtin_scene_names()) known += (known.empty() ? "" : ", ") + name;
+  throw InputError("unknown scene '" + name_or_path + "' (built-in scenes: " + known +
+                   "; or a .json file)");
+}
+
+}  // namespace caustics

@@ -1,0 +1,730 @@
+// The JSON scene format (docs/scene-format.md is its manual): parsing with line numbers, then
+// field-by-field validation into the scene model.
+//
+// nlohmann::json's DOM keeps no source positions, yet every error must name its line. So the
+// text is parsed through nlohmann's SAX interface with our own handler, which builds the DOM and
+// records, for every value, the line it starts on, keyed by its JSON pointer. The lexer reads the
+// text through a counting iterator, and each SAX callback reads the counter: it holds the line
+// of the last non-blank character consumed, which is the end of the token just reported (a
+// number is only ended by the character after it, hence "non-blank": a newline there must not
+// count). The validator then walks the DOM with (value, field path, pointer) triples, so any
+// message can say "<file>:<line>: <field path>: <what>".
+//
+// Every object is checked for unknown fields, so a typo ("raduis") is an error, never a silently
+// ignored key that leaves a default in place.
+#include <cerrno>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <initializer_list>
+#include <iterator>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <string_view>
+#include <unordered_map>
+#include <vector>
+
+#include "core/error.h"
+#include "core/scene.h"
+
+namespace caustics {
+
+namespace {
+
+// ordered_json keeps the members in file order, so materials get their indices in the order
+// they are written (and messages list fields as the user wrote them).
+using Json = nlohmann::ordered_json;
+
+// ---- Parsing with line numbers ------------------------------------------------------------------
+
+// Where the lexer is in the text: shared by the iterator copies nlohmann makes.
+struct LineCounter {
+  const std::string* text = nullptr;
+  int line = 1;        // line of the next character to be read
+  int token_line = 1;  // line of the last non-blank character read
+};
+
+// A char iterator over the text that advances the counter as the lexer consumes characters.
+class CountingIterator {
+ public:
+  using iterator_category = std::input_iterator_tag;
+  using value_type = char;
+  using difference_type = std::ptrdiff_t;
+  using pointer = const char*;
+  using reference = const char&;
+
+  CountingIterator(LineCounter* counter, size_t pos) : counter_(counter), pos_(pos) {}
+
+  reference operator*() const { return (*counter_->text)[pos_]; }
+  CountingIterator& operator++() {
+    char c = (*counter_->text)[pos_++];
+    if (c == '\n') {
+      ++counter_->line;
+    } else if (c != ' ' && c != '\t' && c != '\r') {
+      counter_->token_line = counter_->line;
+    }
+    return *this;
+  }
+  CountingIterator operator++(int) {
+    CountingIterator old = *this;
+    ++*this;
+    return old;
+  }
+  bool operator==(const CountingIterator& other) const { return pos_ == other.pos_; }
+  bool operator!=(const CountingIterator& other) const { return pos_ != other.pos_; }
+
+ private:
+  LineCounter* counter_;
+  size_t pos_;
+};
+
+using LineTable = std::unordered_map<std::string, int>;  // JSON pointer -> line
+
+// RFC 6901 escaping of one reference token.
+std::string pointer_token(std::string_view key) {
+  std::string out;
+  for (char c : key) {
+    if (c == '~') {
+      out += "~0";
+    } else if (c == '/') {
+      out += "~1";
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+// The SAX handler: builds the DOM like nlohmann's own, plus the line table. A member's line is
+// the line of its key (where a reader looks for "the field"); an array element's, the line its
+// value starts on.
+class DomBuilder {
+ public:
+  explicit DomBuilder(const LineCounter& counter) : counter_(counter) {}
+
+  Json root;
+  LineTable lines;
+  // Set when parsing stopped on an error (syntax, or a duplicate key).
+  int error_line = 0;
+  std::string error_field;
+  std::string error_message;
+
+  bool null() { return scalar(Json(nullptr)); }
+  bool boolean(bool v) { return scalar(Json(v)); }
+  bool number_integer(Json::number_integer_t v) { return scalar(Json(v)); }
+  bool number_unsigned(Json::number_unsigned_t v) { return scalar(Json(v)); }
+  bool number_float(Json::number_float_t v, const Json::string_t&) { return scalar(Json(v)); }
+  bool string(Json::string_t& v) { return scalar(Json(std::move(v))); }
+  bool binary(Json::binary_t&) { return scalar(Json()); }  // never produced by the JSON lexer
+
+  bool start_object(std::size_t) {
+    open(Json::object());
+    return true;
+  }
+  bool start_array(std::size_t) {
+    open(Json::array());
+    return true;
+  }
+  bool end_object() {
+    stack_.pop_back();
+    return true;
+  }
+  bool end_array() {
+    stack_.pop_back();
+    return true;
+  }
+
+  bool key(Json::string_t& k) {
+    Frame& f = stack_.back();
+    std::string pointer = f.pointer + "/" + pointer_token(k);
+    // A repeated key would silently replace the first value: reject it like an unknown field.
+    if (f.value->contains(k)) {
+      error_line = counter_.token_line;
+      error_field = f.path;
+      error_message = "duplicate field '" + k + "'";
+      return false;
+    }
+    lines[pointer] = counter_.token_line;
+    f.key = k;
+    return true;
+  }
+
+  bool parse_error(std::size_t, const std::string&, const Json::exception& e) {
+    error_line = counter_.token_line;
+    // nlohmann's text is "[json.exception.parse_error.101] parse error at line L, column C:
+    // syntax error while parsing ..."; we give our own line, so keep only the part after the
+    // position.
+    std::string what = e.what();
+    size_t column = what.find("column ");
+    size_t colon = column == std::string::npos ? std::string::npos : what.find(": ", column);
+    error_message = colon == std::string::npos ? what : what.substr(colon + 2);
+    return false;
+  }
+
+ private:
+  struct Frame {
+    Json* value;
+    std::string pointer;
+    std::string path;
+    std::string key;  // objects: the member being read
+  };
+
+  // Puts v where the parser is (the root, the next array element, or the member whose key was
+  // just read) and returns it with its pointer and display path.
+  Frame place(Json&& v) {
+    if (stack_.empty()) {
+      root = std::move(v);
+      lines[""] = counter_.token_line;
+      return {&root, "", "", ""};
+    }
+    Frame& parent = stack_.back();
+    if (parent.value->is_array()) {
+      size_t index = parent.value->size();
+      parent.value->push_back(std::move(v));
+      std::string pointer = parent.pointer + "/" + std::to_string(index);
+      lines[pointer] = counter_.token_line;
+      return {&parent.value->back(), pointer, parent.path + "[" + std::to_string(index) + "]", ""};
+    }
+    Json& slot = (*parent.value)[parent.key];
+    slot = std::move(v);
+    return {&slot, parent.pointer + "/" + pointer_token(parent.key),
+            parent.path.empty() ? parent.key : parent.path + "." + parent.key, ""};
+  }
+
+  bool scalar(Json&& v) {
+    place(std::move(v));
+    return true;
+  }
+  // The parent's storage does not move while a child is open (nothing else is added to the
+  // parent meanwhile), so the pointer into it stays valid until the matching end_*.
+  void open(Json&& v) { stack_.push_back(place(std::move(v))); }
+
+  const LineCounter& counter_;
+  std::vector<Frame> stack_;
+};
+
+// ---- Validation ---------------------------------------------------------------------------------
+
+// One value of the DOM with its names: `path` for messages ("shapes[2].radius"), `pointer` for
+// the line table ("/shapes/2/radius").
+struct Node {
+  const Json* value;
+  std::string path;
+  std::string pointer;
+  const Json& operator*() const { return *value; }
+  const Json* operator->() const { return value; }
+};
+
+const char* json_kind(const Json& v) {
+  switch (v.type()) {
+    case Json::value_t::null:
+      return "null";
+    case Json::value_t::boolean:
+      return "a boolean";
+    case Json::value_t::string:
+      return "a string";
+    case Json::value_t::array:
+      return "an array";
+    case Json::value_t::object:
+      return "an object";
+    case Json::value_t::number_integer:
+    case Json::value_t::number_unsigned:
+    case Json::value_t::number_float:
+      return "a number";
+    default:
+      return "an unsupported value";
+  }
+}
+
+std::string join(std::initializer_list<const char*> names) {
+  std::string s;
+  for (const char* n : names) s += (s.empty() ? "" : ", ") + std::string(n);
+  return s;
+}
+
+std::string format_vec(vec3 v) {
+  std::ostringstream s;
+  s << "[" << v.x << ", " << v.y << ", " << v.z << "]";
+  return s.str();
+}
+
+// The field-by-field reader. Every accessor either returns a value that is valid for the scene
+// model or throws SceneError naming the field and its line.
+class Reader {
+ public:
+  Reader(std::string file, const LineTable& lines) : file_(std::move(file)), lines_(lines) {}
+
+  [[noreturn]] void fail(const Node& n, const std::string& what) const {
+    throw SceneError(file_, line(n), n.path, what);
+  }
+
+  int line(const Node& n) const {
+    auto it = lines_.find(n.pointer);
+    return it == lines_.end() ? 0 : it->second;
+  }
+
+  // -- structure
+
+  // Checks that n is an object holding only the given fields.
+  void object(const Node& n, std::initializer_list<const char*> fields) const {
+    if (!n->is_object()) fail(n, std::string("expected an object, got ") + json_kind(*n));
+    for (auto it = n->begin(); it != n->end(); ++it) {
+      bool known = false;
+      for (const char* f : fields) known = known || it.key() == f;
+      if (!known) {
+        // The field's own line, the object's path: "shapes[0]: unknown field 'raduis'".
+        Node field = member(n, it.key());
+        throw SceneError(file_, line(field), n.path,
+                         "unknown field '" + it.key() + "' (known: " + join(fields) + ")");
+      }
+    }
+  }
+
+  Node member(const Node& obj, const std::string& key) const {
+    const Json* v = obj->contains(key) ? &(*obj)[key] : nullptr;
+    return {v, obj.path.empty() ? key : obj.path + "." + key,
+            obj.pointer + "/" + pointer_token(key)};
+  }
+
+  std::optional<Node> optional(const Node& obj, const std::string& key) const {
+    if (!obj->contains(key)) return std::nullopt;
+    return member(obj, key);
+  }
+
+  Node required(const Node& obj, const std::string& key) const {
+    if (!obj->contains(key)) fail(obj, "missing field '" + key + "'");
+    return member(obj, key);
+  }
+
+  Node element(const Node& arr, size_t i) const {
+    return {&(*arr)[i], arr.path + "[" + std::to_string(i) + "]",
+            arr.pointer + "/" + std::to_string(i)};
+  }
+
+  // An array of `count` elements (any count when count is 0; then at least `min_count`).
+  void array(const Node& n, size_t count, const char* what, size_t min_count = 0) const {
+    if (!n->is_array()) fail(n, std::string("expected ") + what + ", got " + json_kind(*n));
+    if (count != 0 && n->size() != count)
+      fail(n, std::string("expected ") + what + ", got an array of " + std::to_string(n->size()));
+    if (n->size() < min_count)
+      fail(n, "expected at least " + std::to_string(min_count) + " element" +
+                  (min_count == 1 ? "" : "s"));
+  }
+
+  // -- scalars
+
+  float number(const Node& n) const {
+    if (!n->is_number()) fail(n, std::string("expected a number, got ") + json_kind(*n));
+    double d = n->get<double>();
+    float f = float(d);
+    if (!std::isfinite(f)) fail(n, "number out of range (got " + n->dump() + ")");
+    return f;
+  }
+  float positive(const Node& n) const {
+    float f = number(n);
+    if (!(f > 0.0f)) fail(n, "must be > 0 (got " + n->dump() + ")");
+    return f;
+  }
+  float non_negative(const Node& n) const {
+    float f = number(n);
+    if (!(f >= 0.0f)) fail(n, "must be >= 0 (got " + n->dump() + ")");
+    return f;
+  }
+
+  uint integer(const Node& n, uint lo, uint hi) const {
+    if (!n->is_number_integer())
+      fail(n, std::string("expected an integer, got ") +
+                  (n->is_number() ? n->dump() : std::string(json_kind(*n))));
+    bool negative = n->is_number_integer() && !n->is_number_unsigned() && n->get<int64_t>() < 0;
+    if (negative || n->get<uint64_t>() < lo || n->get<uint64_t>() > hi)
+      fail(n, "must be in " + std::to_string(lo) + ".." + std::to_string(hi) + " (got " +
+                  n->dump() + ")");
+    return uint(n->get<uint64_t>());
+  }
+
+  std::string string(const Node& n) const {
+    if (!n->is_string()) fail(n, std::string("expected a string, got ") + json_kind(*n));
+    return n->get<std::string>();
+  }
+
+  // -- vectors and colours
+
+  vec3 vector(const Node& n) const {
+    array(n, 3, "[x, y, z]");
+    return {number(element(n, 0)), number(element(n, 1)), number(element(n, 2))};
+  }
+
+  vec3 direction(const Node& n) const {
+    vec3 v = vector(n);
+    if (!(length(v) > 0.0f)) fail(n, "must be a non-zero vector");
+    return v;
+  }
+
+  vec2 pair(const Node& n, const char* what) const {
+    array(n, 2, what);
+    return {number(element(n, 0)), number(element(n, 1))};
+  }
+
+  // A colour: one number for grey, or [r, g, b]. Each channel must be >= 0, and <= max_value
+  // where that is finite (reflectances).
+  vec3 colour(const Node& n, float max_value = std::numeric_limits<float>::infinity()) const {
+    if (!n->is_number() && !n->is_array())
+      fail(n, std::string("expected a number or [r, g, b], got ") + json_kind(*n));
+    vec3 c;
+    if (n->is_number()) {
+      c = vec3(number(n));
+    } else {
+      array(n, 3, "a number or [r, g, b]");
+      c = {number(element(n, 0)), number(element(n, 1)), number(element(n, 2))};
+    }
+    if (min(c.x, min(c.y, c.z)) < 0.0f)
+      fail(n, "must be >= 0 in every channel (got " + n->dump() + ")");
+    if (max(c.x, max(c.y, c.z)) > max_value)
+      fail(n, "must be in [0, " + Json(max_value).dump() + "] in every channel (got " + n->dump() +
+                  ")");
+    return c;
+  }
+
+ private:
+  std::string file_;
+  const LineTable& lines_;
+};
+
+// ---- The sections of a scene file ---------------------------------------------------------------
+
+void read_camera(const Reader& r, const Node& n, CameraDesc& cam) {
+  r.object(n, {"position", "target", "up", "fov"});
+  cam.position = r.vector(r.required(n, "position"));
+  Node target = r.required(n, "target");
+  cam.target = r.vector(target);
+  if (!(length(cam.target - cam.position) > 0.0f)) r.fail(target, "must differ from position");
+  if (auto up = r.optional(n, "up")) {
+    cam.up = r.direction(*up);
+    if (!(length(cross(normalize(cam.target - cam.position), normalize(cam.up))) > 1e-3f))
+      r.fail(*up, "is parallel to the view direction (target - position)");
+  } else if (!(length(cross(normalize(cam.target - cam.position), cam.up)) > 1e-3f)) {
+    r.fail(target, "the view direction is vertical: give an 'up' that is not");
+  }
+  if (auto fov = r.optional(n, "fov")) {
+    cam.fov_y_degrees = r.number(*fov);
+    if (!(cam.fov_y_degrees > 0.0f && cam.fov_y_degrees < 180.0f))
+      r.fail(*fov, "must be in (0, 180) degrees (got " + fov->value->dump() + ")");
+  }
+}
+
+void read_render(const Reader& r, const Node& n, RenderDefaults& d) {
+  r.object(n, {"eps", "depth", "kernel", "width", "height", "exposure"});
+  if (auto v = r.optional(n, "eps")) d.eps = r.positive(*v);
+  if (auto v = r.optional(n, "depth")) d.max_depth = r.integer(*v, 1u, MAX_TRACE_DEPTH);
+  if (auto v = r.optional(n, "kernel")) {
+    std::string k = r.string(*v);
+    if (k == "linear") {
+      d.kernel = KERNEL_LINEAR;
+    } else if (k == "smoothstep") {
+      d.kernel = KERNEL_SMOOTHSTEP;
+    } else {
+      r.fail(*v, "unknown kernel '" + k + "' (linear, smoothstep)");
+    }
+  }
+  if (auto v = r.optional(n, "width")) d.image_width = r.integer(*v, 1u, 16384u);
+  if (auto v = r.optional(n, "height")) d.image_height = r.integer(*v, 1u, 16384u);
+  if (auto v = r.optional(n, "exposure")) d.exposure = r.positive(*v);
+}
+
+void read_bounds(const Reader& r, const Node& n, Scene& scene) {
+  r.object(n, {"min", "max"});
+  scene.bounds_min = r.vector(r.required(n, "min"));
+  Node max_node = r.required(n, "max");
+  scene.bounds_max = r.vector(max_node);
+  vec3 lo = scene.bounds_min;
+  vec3 hi = scene.bounds_max;
+  if (!(lo.x < hi.x && lo.y < hi.y && lo.z < hi.z))
+    r.fail(max_node, "must exceed min on every axis (min " + format_vec(lo) + ", max " +
+                         format_vec(hi) + ")");
+  scene.has_bounds = true;
+}
+
+void read_materials(const Reader& r, const Node& n, Scene& scene) {
+  if (!n->is_object())
+    r.fail(n, std::string("expected an object (name -> material), got ") + json_kind(*n));
+  if (n->empty()) r.fail(n, "at least one material is needed");
+  for (auto it = n->begin(); it != n->end(); ++it) {
+    Node m = r.member(n, it.key());
+    if (it.key().empty()) r.fail(m, "a material name must not be empty");
+    if (!m->is_object()) r.fail(m, std::string("expected an object, got ") + json_kind(*m));
+    Node type_node = r.required(m, "type");
+    std::string type = r.string(type_node);
+    Material mat{};
+    mat.color = vec3(1.0f);
+    mat.absorption = vec3(0.0f);
+    mat.ior = 1.0f;
+    if (type == "diffuse") {
+      r.object(m, {"type", "albedo"});
+      mat.type = MATERIAL_DIFFUSE;
+      mat.color = vec3(0.8f);
+      if (auto v = r.optional(m, "albedo")) mat.color = r.colour(*v, 1.0f);
+    } else if (type == "mirror") {
+      r.object(m, {"type", "reflectance"});
+      mat.type = MATERIAL_MIRROR;
+      mat.color = vec3(0.95f);
+      if (auto v = r.optional(m, "reflectance")) mat.color = r.colour(*v, 1.0f);
+    } else if (type == "glass") {
+      r.object(m, {"type", "ior", "absorption"});
+      mat.type = MATERIAL_GLASS;
+      mat.ior = 1.5f;
+      if (auto v = r.optional(m, "ior")) mat.ior = r.positive(*v);
+      if (auto v = r.optional(m, "absorption")) mat.absorption = r.colour(*v);
+    } else {
+      r.fail(type_node, "unknown material type '" + type + "' (diffuse, mirror, glass)");
+    }
+    scene.materials.push_back(mat);
+    scene.material_names.push_back(it.key());
+  }
+}
+
+uint material_index(const Reader& r, const Node& n, const Scene& scene) {
+  std::string name = r.string(n);
+  for (size_t i = 0; i < scene.material_names.size(); ++i)
+    if (scene.material_names[i] == name) return uint(i);
+  std::string known;
+  for (const std::string& m : scene.material_names) known += (known.empty() ? "" : ", ") + m;
+  r.fail(n, "unknown material '" + name + "' (materials: " + known + ")");
+}
+
+void read_blobs(const Reader& r, const Node& n, Scene& scene, Shape& shape) {
+  r.array(n, 0, "an array of blobs", 1);
+  if (n->size() > MAX_BLOBS_PER_SHAPE)
+    r.fail(n, "at most " + std::to_string(MAX_BLOBS_PER_SHAPE) + " blobs per shape (got " +
+                  std::to_string(n->size()) + "); split them into several metaballs shapes");
+  shape.first_blob = uint(scene.blobs.size());
+  shape.blob_count = uint(n->size());
+  float total_weight = 0.0f;
+  for (size_t i = 0; i < n->size(); ++i) {
+    Node b = r.element(n, i);
+    r.object(b, {"center", "radius", "weight"});
+    Blob blob{};
+    blob.center = r.vector(r.required(b, "center"));
+    blob.radius = r.positive(r.required(b, "radius"));
+    blob.weight = 1.0f;
+    if (auto w = r.optional(b, "weight")) blob.weight = r.positive(*w);
+    total_weight += blob.weight;
+    scene.blobs.push_back(blob);
+  }
+  if (!(shape.p0.w < total_weight))
+    r.fail(n, "the threshold (" + Json(shape.p0.w).dump() +
+                  ") must be below the blobs' total weight (" + Json(total_weight).dump() +
+                  "), else the surface is empty");
+}
+
+void read_shape(const Reader& r, const Node& n, Scene& scene) {
+  if (!n->is_object()) r.fail(n, std::string("expected an object, got ") + json_kind(*n));
+  Node type_node = r.required(n, "type");
+  std::string type = r.string(type_node);
+  Shape s{};
+  if (type == "plane") {
+    r.object(n, {"type", "material", "normal", "offset", "point"});
+    s.type = SHAPE_PLANE;
+    vec3 normal = normalize(r.direction(r.required(n, "normal")));
+    auto offset = r.optional(n, "offset");
+    auto point = r.optional(n, "point");
+    if (offset && point) r.fail(*point, "give either 'offset' or 'point', not both");
+    if (!offset && !point) r.fail(n, "missing field 'offset' or 'point'");
+    float d = offset ? r.number(*offset) : dot(normal, r.vector(*point));
+    s.p0 = vec4(normal, d);
+  } else if (type == "box") {
+    r.object(n, {"type", "material", "min", "max"});
+    s.type = SHAPE_BOX;
+    vec3 lo = r.vector(r.required(n, "min"));
+    Node max_node = r.required(n, "max");
+    vec3 hi = r.vector(max_node);
+    if (!(lo.x < hi.x && lo.y < hi.y && lo.z < hi.z))
+      r.fail(max_node, "must exceed min on every axis (min " + format_vec(lo) + ", max " +
+                           format_vec(hi) + ")");
+    s.p0 = vec4(lo, 0.0f);
+    s.p1 = vec4(hi, 0.0f);
+  } else if (type == "sphere") {
+    r.object(n, {"type", "material", "center", "radius"});
+    s.type = SHAPE_SPHERE;
+    vec3 c = r.vector(r.required(n, "center"));
+    s.p0 = vec4(c, r.positive(r.required(n, "radius")));
+  } else if (type == "metaballs") {
+    r.object(n, {"type", "material", "threshold", "blobs"});
+    s.type = SHAPE_METABALLS;
+    s.p0.w = 0.25f;
+    if (auto t = r.optional(n, "threshold")) s.p0.w = r.positive(*t);
+    read_blobs(r, r.required(n, "blobs"), scene, s);
+  } else {
+    r.fail(type_node, "unknown shape type '" + type + "' (plane, box, sphere, metaballs)");
+  }
+  s.material = material_index(r, r.required(n, "material"), scene);
+  scene.shapes.push_back(s);
+}
+
+// A rectangle given either as {corner, u, v} or as {center, size: [w, h], normal}. In the
+// second form the edges are u = w * t, v = h * b with t the projection of +x onto the plane (+z
+// when the normal is within ~25 degrees of the x axis) and b = cross(normal, t), so that
+// cross(u, v) points along the normal. `default_normal` is used when the normal is optional and
+// absent (null: required).
+struct Rect {
+  vec3 corner{0.0f};
+  vec3 u{0.0f};
+  vec3 v{0.0f};
+};
+
+Rect read_rect(const Reader& r, const Node& n, const vec3* default_normal) {
+  bool corner_form = n->contains("corner") || n->contains("u") || n->contains("v");
+  bool center_form = n->contains("center") || n->contains("size") || n->contains("normal");
+  if (corner_form && center_form)
+    r.fail(n, "give the rectangle either as corner/u/v or as center/size/normal, not both");
+  Rect rect;
+  if (!center_form) {
+    rect.corner = r.vector(r.required(n, "corner"));
+    rect.u = r.direction(r.required(n, "u"));
+    Node v_node = r.required(n, "v");
+    rect.v = r.direction(v_node);
+    if (!(length(cross(normalize(rect.u), normalize(rect.v))) > 1e-4f))
+      r.fail(v_node, "must not be parallel to u");
+    return rect;
+  }
+  vec3 center = r.vector(r.required(n, "center"));
+  Node size_node = r.required(n, "size");
+  vec2 size = r.pair(size_node, "[width, height]");
+  if (!(size.x > 0.0f && size.y > 0.0f))
+    r.fail(size_node, "must be > 0 in both directions (got " + size_node->dump() + ")");
+  vec3 normal;
+  if (default_normal == nullptr) {
+    normal = normalize(r.direction(r.required(n, "normal")));
+  } else if (auto nn = r.optional(n, "normal")) {
+    normal = normalize(r.direction(*nn));
+  } else {
+    normal = *default_normal;
+  }
+  vec3 ref = std::abs(normal.x) < 0.9f ? vec3(1.0f, 0.0f, 0.0f) : vec3(0.0f, 0.0f, 1.0f);
+  vec3 t = normalize(ref - normal * dot(normal, ref));
+  vec3 b = cross(normal, t);
+  rect.u = size.x * t;
+  rect.v = size.y * b;
+  rect.corner = center - 0.5f * rect.u - 0.5f * rect.v;
+  return rect;
+}
+
+void read_light(const Reader& r, const Node& n, Scene& scene, uint64_t& photons_so_far) {
+  if (!n->is_object()) r.fail(n, std::string("expected an object, got ") + json_kind(*n));
+  Node type_node = r.required(n, "type");
+  std::string type = r.string(type_node);
+  Light l{};
+  l.shadow_samples = 1u;
+  if (type == "point") {
+    r.object(n, {"type", "position", "power", "photons", "aim"});
+    l.position = r.vector(r.required(n, "position"));
+    if (auto aim = r.optional(n, "aim")) {
+      r.object(*aim, {"corner", "u", "v", "center", "size", "normal"});
+      l.type = LIGHT_POINT_AIMED;
+      // Without a normal, the aim rectangle faces the light: what covering an object needs.
+      vec3 towards_light(0.0f, 1.0f, 0.0f);
+      if ((*aim)->contains("center")) {
+        vec3 c = r.vector(r.member(*aim, "center"));
+        if (length(l.position - c) > 0.0f) towards_light = normalize(l.position - c);
+      }
+      Rect rect = read_rect(r, *aim, &towards_light);
+      l.corner = rect.corner;
+      l.edge_u = rect.u;
+      l.edge_v = rect.v;
+    } else {
+      l.type = LIGHT_POINT;
+    }
+  } else if (type == "rect") {
+    r.object(n, {"type", "power", "photons", "shadow_samples", "corner", "u", "v", "center", "size",
+                 "normal"});
+    l.type = LIGHT_RECT;
+    Rect rect = read_rect(r, n, nullptr);
+    l.corner = rect.corner;
+    l.edge_u = rect.u;
+    l.edge_v = rect.v;
+    l.position = rect.corner + 0.5f * rect.u + 0.5f * rect.v;  // its centre, for reports
+    l.shadow_samples = 4u;
+    if (auto s = r.optional(n, "shadow_samples")) l.shadow_samples = r.integer(*s, 1u, 64u);
+  } else {
+    r.fail(type_node, "unknown light type '" + type + "' (point, rect)");
+  }
+  Node power = r.required(n, "power");
+  l.power = r.colour(power);
+  if (!(l.power.x + l.power.y + l.power.z > 0.0f)) r.fail(power, "must be > 0 in some channel");
+  l.grid_x = 256u;
+  l.grid_y = 256u;
+  auto photons = r.optional(n, "photons");
+  if (photons) {
+    r.array(*photons, 2, "[PX, PY]");
+    l.grid_x = r.integer(r.element(*photons, 0), 1u, 1u << 30);
+    l.grid_y = r.integer(r.element(*photons, 1), 1u, 1u << 30);
+  }
+  // The photon map is indexed by 32-bit signed integers in GLSL.
+  photons_so_far += uint64_t(l.grid_x) * l.grid_y;
+  if (photons_so_far >= (uint64_t(1) << 31))
+    r.fail(photons ? *photons : n, "the lights emit " + std::to_string(photons_so_far) +
+                                       " photons in all so far; the photon map holds fewer "
+                                       "than 2^31");
+  scene.lights.push_back(l);
+}
+
+}  // namespace
+
+Scene load_scene_json(const std::string& text, const std::string& file_name) {
+  LineCounter counter;
+  counter.text = &text;
+  DomBuilder dom(counter);
+  bool ok =
+      Json::sax_parse(CountingIterator(&counter, 0), CountingIterator(&counter, text.size()), &dom);
+  if (!ok) throw SceneError(file_name, dom.error_line, dom.error_field, dom.error_message);
+
+  Reader r(file_name, dom.lines);
+  Node root{&dom.root, "", ""};
+  if (!root->is_object())
+    r.fail(root, std::string("a scene file holds one object, got ") + json_kind(*root));
+  r.object(root, {"description", "camera", "render", "bounds", "ambient", "background", "materials",
+                  "shapes", "lights"});
+
+  Scene scene;
+  scene.name = file_name;
+  scene.source = file_name;
+  if (auto v = r.optional(root, "description")) r.string(*v);
+  read_camera(r, r.required(root, "camera"), scene.camera);
+  if (auto v = r.optional(root, "render")) read_render(r, *v, scene.defaults);
+  if (auto v = r.optional(root, "bounds")) read_bounds(r, *v, scene);
+  if (auto v = r.optional(root, "ambient")) scene.ambient = r.colour(*v);
+  if (auto v = r.optional(root, "background")) scene.background = r.colour(*v);
+  read_materials(r, r.required(root, "materials"), scene);
+
+  Node shapes = r.required(root, "shapes");
+  r.array(shapes, 0, "an array of shapes", 1);
+  for (size_t i = 0; i < shapes->size(); ++i) read_shape(r, r.element(shapes, i), scene);
+  bool any_finite = false;
+  for (const Shape& s : scene.shapes) any_finite = any_finite || s.type != SHAPE_PLANE;
+  if (!scene.has_bounds && !any_finite)
+    r.fail(shapes, "every shape is an infinite plane, so the voxel grid needs 'bounds' {min, max}");
+
+  Node lights = r.required(root, "lights");
+  r.array(lights, 0, "an array of lights", 1);
+  uint64_t photons = 0;
+  for (size_t i = 0; i < lights->size(); ++i) read_light(r, r.element(lights, i), scene, photons);
+
+  // Fills the derived fields. Its checks repeat the ones above for scenes built in code; a file
+  // that got this far passes them (else the error names the file as the scene, without a line).
+  finalize_scene(scene);
+  return scene;
+}
+
+Scene load_scene_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError("cannot open scene file '" + path + "': " + std::strerror(errno));
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw InputError("cannot read scene file '" + path + "': " + std::strerror(errno));
+  return load_scene_json(text.str(), path);
+}
+
+}  // namespace caustics
