@@ -136,6 +136,9 @@ int run_render(RenderOptions& o) {
   if (!o.hdr_output.empty() && !is_supported_image_path(o.hdr_output))
     throw InputError("--hdr '" + o.hdr_output + "': unsupported image type (use .pfm or .png)");
 
+  // Every size check before any message or work: a refused frame prints only its error.
+  make_frame_params(scene, s, make_voxel_grid(scene, s.eps, s.max_voxels));
+
   std::string backend = o.common.backend;
   if (backend == "auto") {
     backend = "cpu";

@@ -1,0 +1,130 @@
+// The command line as a user meets it: exit codes, one-line errors, no partial output.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Outcome {
+  int code = -1;
+  std::string out, err;
+};
+
+// Runs the caustics binary with `args` (shell words), capturing stdout and stderr.
+Outcome caustics(const std::string& args) {
+  fs::path dir = fs::temp_directory_path() / "caustics_cli_test";
+  fs::create_directories(dir);
+  std::string out = (dir / "stdout").string(), err = (dir / "stderr").string();
+  std::string cmd = std::string("'") + CAUSTICS_BINARY + "' " + args + " >" + out + " 2>" + err;
+  int status = std::system(cmd.c_str());
+  Outcome r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream o(out), e(err);
+  r.out.assign(std::istreambuf_iterator<char>(o), {});
+  r.err.assign(std::istreambuf_iterator<char>(e), {});
+  return r;
+}
+
+fs::path temp_path(const std::string& name) {
+  fs::path dir = fs::temp_directory_path() / "caustics_cli_test";
+  fs::create_directories(dir);
+  fs::path p = dir / name;
+  fs::remove(p);
+  return p;
+}
+
+int lines(const std::string& s) {
+  int n = 0;
+  for (char c : s) n += c == '\n';
+  return n;
+}
+
+// A bad invocation: exit code 2, exactly one line on stderr mentioning `needle`, no output.
+void expect_input_error(const std::string& args, const std::string& needle, const fs::path& output) {
+  Outcome r = caustics(args + " -o '" + output.string() + "'");
+  EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find(needle), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(output)) << args;
+  EXPECT_FALSE(fs::exists(output.string() + ".partial")) << args;
+}
+
+}  // namespace
+
+TEST(Cli, HelpListsTheCommands) {
+  Outcome r = caustics("--help");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("render"), std::string::npos);
+  EXPECT_NE(r.out.find("bench"), std::string::npos);
+  Outcome rh = caustics("render --help");
+  EXPECT_EQ(rh.code, 0);
+  for (const char* opt : {"--photons", "--eps", "--kernel", "--gather", "--depth", "--size",
+                          "--output", "--threads", "--seed", "--stats", "--backend"})
+    EXPECT_NE(rh.out.find(opt), std::string::npos) << opt;
+}
+
+TEST(Cli, RendersASmallPngAndPrintsStats) {
+  fs::path png = temp_path("small.png"), pfm = temp_path("small.pfm");
+  Outcome r = caustics("render metaballs --backend cpu --photons 64x64 --size 96x54 --stats -q -o '" +
+                   png.string() + "' --hdr '" + pfm.string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  ASSERT_TRUE(fs::exists(png));
+  std::ifstream f(png, std::ios::binary);
+  char sig[8];
+  f.read(sig, 8);
+  EXPECT_EQ(std::string(sig + 1, 3), "PNG");
+  std::ifstream h(pfm, std::ios::binary);
+  std::string magic;
+  unsigned w = 0, hgt = 0;
+  h >> magic >> w >> hgt;
+  EXPECT_EQ(magic, "PF");
+  EXPECT_EQ(w, 96u);
+  EXPECT_EQ(hgt, 54u);
+  EXPECT_GE(fs::file_size(pfm), 96u * 54u * 12u);  // float RGB rows after the header
+  nlohmann::json stats = nlohmann::json::parse(r.out);
+  EXPECT_EQ(stats["photons_emitted"], 4096);
+  EXPECT_GT(stats["photons_stored"].get<int>(), 0);
+  EXPECT_GT(stats["voxels_used"].get<int>(), 0);
+  for (const char* pass : {"trace", "sort", "build", "render", "total"})
+    EXPECT_TRUE(stats["times_ms"].contains(pass)) << pass;
+}
+
+TEST(Cli, BadOptionsAreOneLineErrorsWithExitCodeTwo) {
+  fs::path out = temp_path("never.png");
+  expect_input_error("render --photons 12x", "--photons", out);
+  expect_input_error("render --kernel cubic", "--kernel", out);
+  expect_input_error("render --gather kdtree", "--gather", out);
+  expect_input_error("render --depth 0", "--depth", out);
+  expect_input_error("render --no-such-option", "no-such-option", out);
+  expect_input_error("render --scene nowhere", "unknown scene 'nowhere'", out);
+  expect_input_error("render --scene /no/such/file.json", "/no/such/file.json", out);
+  fs::path bad_ext = temp_path("image.bmp");
+  Outcome r = caustics("render --size 8x8 -o '" + bad_ext.string() + "'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("unsupported image type"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(bad_ext));
+}
+
+TEST(Cli, TooFineAVoxelGridIsRefusedWithTheNumbers) {
+  fs::path out = temp_path("never.png");
+  expect_input_error("render --size 8x8 --eps 0.001", "exceeds the limit of 16777216 cells", out);
+}
+
+TEST(Cli, BadSceneFileNamesFileLineAndField) {
+  fs::path scene = temp_path("bad_scene.json");
+  std::ofstream(scene) << "{\"camera\": {\"position\": [0, 2, 5], \"target\": [0, 1, 0]},\n  \"materials\": {\"g\": {\"type\": \"glass\", \"ior\": 1.5}},\n"
+                          "  \"shapes\": [\n    {\"type\": \"sphere\", \"center\": [0, 1, 0],\n"
+                          "     \"radius\": -2, \"material\": \"g\"}\n  ],\n"
+                          "  \"lights\": [{\"type\": \"point\", \"position\": [0, 5, 0], "
+                          "\"power\": 100}]\n}\n";
+  fs::path out = temp_path("never.png");
+  expect_input_error("render --scene '" + scene.string() + "'", scene.string() + ":5:", out);
+  expect_input_error("render --scene '" + scene.string() + "'", "radius", out);
+}
