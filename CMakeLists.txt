@@ -18,6 +18,7 @@ option(CAUSTICS_WITH_GL "Build the OpenGL backend (needs EGL and glad)" ON)
 option(CAUSTICS_NATIVE "Optimise for this CPU (-march=native); off for binaries that travel" OFF)
 
 include(cmake/Warnings.cmake)
+include(cmake/EmbedFiles.cmake)
 
 find_package(glm REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)

@@ -1,6 +1,11 @@
-# Scene model and file format, built-in scenes, render settings, image output.
+# Scene model and file format, built-in scenes (the embedded files of scenes/), render settings,
+# image output.
 file(GLOB CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_library(caustics_core STATIC ${CORE_SOURCES})
+file(GLOB SCENE_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenes/*.json)
+caustics_embed_files(${CMAKE_CURRENT_BINARY_DIR}/embedded_scenes.cpp
+  ROOT ${PROJECT_SOURCE_DIR}/scenes NAMESPACE caustics::detail SYMBOL embedded_scenes
+  FILES ${SCENE_FILES})
+add_library(caustics_core STATIC ${CORE_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/embedded_scenes.cpp)
 target_include_directories(caustics_core PUBLIC ${PROJECT_SOURCE_DIR}/src PRIVATE ${STB_INCLUDE_DIR})
 target_link_libraries(caustics_core PUBLIC caustics_shared PRIVATE nlohmann_json::nlohmann_json
                       caustics_warnings caustics_options)
