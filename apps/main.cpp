@@ -183,7 +183,7 @@ int run_render(RenderOptions& o) {
 }
 
 int run(int argc, char** argv) {
-  CLI::App app{"caustics: real-time caustics by GPU photon mapping (Sorokin 2010, extended)"};
+  CLI::App app{"caustics: real-time caustics by GPU photon mapping"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "caustics 0.1.0");
 
