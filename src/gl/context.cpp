@@ -149,6 +149,8 @@ DeviceInfo query_device_info() {
   for (GLuint axis = 0; axis < 3; ++axis) {
     glGetIntegeri_v(GL_MAX_COMPUTE_WORK_GROUP_COUNT, axis, &info.max_group_count[axis]);
   }
+  glGetIntegerv(GL_MAX_SHADER_STORAGE_BUFFER_BINDINGS, &info.max_storage_bindings);
+  glGetIntegerv(GL_MAX_COMPUTE_SHADER_STORAGE_BLOCKS, &info.max_compute_storage_blocks);
   if (has_gl_extension("GL_NVX_gpu_memory_info")) {
     constexpr GLenum kDedicatedVidmemNvx = 0x9047;  // GL_GPU_MEMORY_INFO_DEDICATED_VIDMEM_NVX
     GLint kb = 0;
@@ -191,6 +193,16 @@ void throw_gl_errors(const char* where) {
     message = buf;
   }
   if (!message.empty()) throw RuntimeError(std::string(where) + ": " + message);
+}
+
+void discard_gl_errors() {
+  {
+    std::lock_guard<std::mutex> lock(g_error_mutex);
+    g_pending_error.clear();
+    g_suppressed_errors = 0;
+  }
+  while (glGetError() != GL_NO_ERROR) {
+  }
 }
 
 // ---- Headless EGL context -----------------------------------------------------------------------------

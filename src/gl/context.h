@@ -33,6 +33,8 @@ struct DeviceInfo {
   int max_shared_memory = 0;           // bytes of shared memory per work group
   int max_invocations = 0;             // invocations per work group
   int max_group_count[3] = {0, 0, 0};  // work groups per dispatch, per axis
+  int max_storage_bindings = 0;        // shader storage binding points
+  int max_compute_storage_blocks = 0;  // storage blocks one compute shader may use
   int64_t dedicated_memory_kb = 0;     // GPU memory (NVX_gpu_memory_info), 0 if unknown
 
   bool is_software() const { return software; }
@@ -55,6 +57,10 @@ void enable_debug_output(bool synchronous);
 // Throws RuntimeError("<where>: <GL message>") if the debug callback recorded an error, or
 // glGetError() reports one, since the last call.
 void throw_gl_errors(const char* where);
+
+// Forgets what the debug callback recorded: for failures already reported otherwise (a compile
+// error is thrown with its log, which the driver also sends as debug output).
+void discard_gl_errors();
 
 // A headless GL 4.5 core context through EGL, without any surface (EGL_KHR_surfaceless_context).
 // Platforms tried in turn: EGL_EXT_platform_device (NVIDIA, and Mesa's software device), preferring

@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "core/error.h"
+#include "gl/context.h"
 
 namespace caustics::gl {
 namespace detail {
@@ -187,6 +188,7 @@ ShaderObject compile_stage(GLenum stage, const std::string& path, const Defines&
   GLint ok = GL_FALSE;
   glGetShaderiv(shader.id(), GL_COMPILE_STATUS, &ok);
   if (ok != GL_TRUE) {
+    discard_gl_errors();  // the log below says it all
     throw RuntimeError("cannot compile " + path + defines_note(defines) + ":\n" +
                        rewrite_shader_log(info_log(shader.id(), false), source.files));
   }
@@ -201,6 +203,7 @@ Program link(const std::vector<const ShaderObject*>& stages, const std::string& 
   GLint ok = GL_FALSE;
   glGetProgramiv(program.id(), GL_LINK_STATUS, &ok);
   if (ok != GL_TRUE) {
+    discard_gl_errors();
     throw RuntimeError("cannot link " + what + ":\n" + info_log(program.id(), true));
   }
   return program;

@@ -272,7 +272,7 @@ INLINE bool intersect_metaballs(SCENE_IN Shape shape, Ray ray, OUT(float) t, OUT
     Poly6 field;  // in tau = t - t_cur: coefficients of tau^j
     for (int j = 0; j <= 6; ++j) field.c[j] = 0.0f;
     field.c[0] = -threshold;
-    bool active = false;
+    bool any_support = false;  // some blob contributes here ("active" is reserved in GLSL)
     for (uint i = 0u; i < shape.blob_count; ++i) {
       Blob blob = BLOB(shape.first_blob + i);
       float t0;
@@ -284,7 +284,7 @@ INLINE bool intersect_metaballs(SCENE_IN Shape shape, Ray ray, OUT(float) t, OUT
       }
       if (t1 <= t_cur) continue;
       t_next = min(t_next, t1);
-      active = true;
+      any_support = true;
       // q(tau) = 1 - |m + tau d|^2 / R^2 = q0 + q1 tau + q2 tau^2, with m the offset at t_cur.
       vec3 m = ray.origin + t_cur * ray.dir - blob.center;
       float q0 = 1.0f - dot(m, m) * blob.inv_radius2;
@@ -299,7 +299,7 @@ INLINE bool intersect_metaballs(SCENE_IN Shape shape, Ray ray, OUT(float) t, OUT
       field.c[5] += w * 3.0f * q1 * q2 * q2;
       field.c[6] += w * q2 * q2 * q2;
     }
-    if (active) {
+    if (any_support) {
       // Rescale tau = s * L to s in [0, 1], where the Bernstein bound is taken.
       float len = t_next - t_cur;
       float scale = 1.0f;

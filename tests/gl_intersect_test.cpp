@@ -1,0 +1,99 @@
+// The shared intersect_scene() compiled as GLSL gives the C++ result: the first equivalence test
+// of the two builds of src/shared (it is what shakes out GLSL incompatibilities there).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/scene.h"
+#include "core/settings.h"
+#include "cpu/pipeline.h"
+#include "gl/gpu_scene.h"
+#include "gl/shader_loader.h"
+#include "gl/testing.h"
+#include "shared/intersect.h"
+#include "shared/sampling.h"
+
+namespace caustics::gl {
+namespace {
+
+struct RayResult {  // as in gl/shaders/test_intersect.comp
+  Hit hit;
+  uint found;
+  uint pad[3];
+};
+static_assert(sizeof(RayResult) == 64);
+
+class GlIntersectTest : public testing::GlTest {};
+
+// Camera rays over the image and random rays from inside the room, against the scene.
+void check_scene(const std::string& name) {
+  Scene scene = builtin_scene(name);
+  RenderSettings settings = default_settings(scene);
+  settings.image_width = 32;
+  settings.image_height = 24;
+  VoxelGrid grid = make_voxel_grid(scene, settings.eps, settings.max_voxels);
+  FrameParams frame = make_frame_params(scene, settings, grid);
+  SceneBuffers cpu_scene = cpu::scene_buffers(scene, frame);
+
+  std::vector<Ray> rays;
+  for (uint y = 0; y < settings.image_height; ++y) {
+    for (uint x = 0; x < settings.image_width; ++x) {
+      vec3 target = frame.camera.position + frame.camera.forward +
+                    ((2.0f * (float(x) + 0.5f) / float(settings.image_width) - 1.0f) *
+                     frame.camera.tan_half_fov * frame.camera.aspect) * frame.camera.right +
+                    ((1.0f - 2.0f * (float(y) + 0.5f) / float(settings.image_height)) *
+                     frame.camera.tan_half_fov) * frame.camera.up;
+      rays.push_back(make_ray(frame.camera.position, normalize(target - frame.camera.position),
+                              0.0f, T_INFINITY));
+    }
+  }
+  vec3 centre = 0.5f * (scene.bounds_min + scene.bounds_max);
+  for (uint i = 0; i < 256; ++i) {
+    vec3 d = sphere_direction(u01(hash_u32(2 * i)), u01(hash_u32(2 * i + 1)));
+    rays.push_back(make_ray(centre, d, 0.0f, T_INFINITY));
+  }
+
+  GpuScene gpu(scene);
+  gpu.set_frame(frame);
+  gpu.bind();
+  Buffer ray_buffer = Buffer::from_vector(rays);
+  Buffer result_buffer(rays.size() * sizeof(RayResult));
+  ray_buffer.bind_storage(8);
+  result_buffer.bind_storage(9);
+  Program program = compile_compute("gl/shaders/test_intersect.comp");
+  glUseProgram(program.id());
+  glProgramUniform1ui(program.id(), glGetUniformLocation(program.id(), "ray_count"),
+                      GLuint(rays.size()));
+  glDispatchCompute(GLuint((rays.size() + 63) / 64), 1, 1);
+  glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
+  std::vector<RayResult> results = result_buffer.read<RayResult>(rays.size());
+  throw_gl_errors("test_intersect.comp");
+
+  // Floats round differently on the GPU (fused multiply-adds, its own sqrt): a grazing ray may
+  // flip. Allow one in a hundred, and require the others to agree closely.
+  size_t mismatched = 0;
+  size_t hits = 0;
+  for (size_t i = 0; i < rays.size(); ++i) {
+    Hit expected;
+    bool found = intersect_scene(cpu_scene, rays[i], expected);
+    const RayResult& r = results[i];
+    if (found != (r.found != 0) || (found && expected.shape != r.hit.shape)) {
+      ++mismatched;
+      continue;
+    }
+    if (!found) continue;
+    ++hits;
+    EXPECT_NEAR(r.hit.t, expected.t, 1e-3f * std::max(1.0f, expected.t)) << name << " ray " << i;
+    EXPECT_GT(dot(r.hit.normal, expected.normal), 0.999f) << name << " ray " << i;
+    EXPECT_EQ(r.hit.material, expected.material) << name << " ray " << i;
+  }
+  EXPECT_LE(mismatched, rays.size() / 100) << name;
+  EXPECT_GT(hits, rays.size() / 2) << name;
+}
+
+TEST_F(GlIntersectTest, MatchesCppOnEveryBuiltinScene) {
+  for (const std::string& name : builtin_scene_names()) check_scene(name);
+}
+
+}  // namespace
+}  // namespace caustics::gl
