@@ -21,10 +21,14 @@
 // The per-frame block is uniform (std140, identical to std430 for FrameParams): every
 // invocation reads the same values.
 layout(std140, binding = BINDING_FRAME) uniform FrameBlock { FrameParams frame_; };
+// Passes that never intersect the scene leave its blocks out (WITHOUT_GEOMETRY): Mesa counts
+// every declared block against its limit of 16 per shader.
+#ifndef WITHOUT_GEOMETRY
 layout(std430, binding = BINDING_SHAPES) readonly buffer ShapeBlock { Shape shapes_[]; };
 layout(std430, binding = BINDING_MATERIALS) readonly buffer MaterialBlock { Material materials_[]; };
 layout(std430, binding = BINDING_BLOBS) readonly buffer BlobBlock { Blob blobs_[]; };
 layout(std430, binding = BINDING_LIGHTS) readonly buffer LightBlock { Light lights_[]; };
+#endif
 layout(std430, binding = BINDING_PHOTONS) PHOTON_MAP_ACCESS buffer PhotonBlock { Photon photons_[]; };
 layout(std430, binding = BINDING_VOXELS) VOXEL_ARRAY_ACCESS buffer VoxelBlock { VoxelRange voxels_[]; };
 

@@ -1,0 +1,73 @@
+// The GL backend's own buffers for passes 2 and 3 (keys, sort scratch, counters), their binding
+// points and the work-group sizes, shared by the host code (C++) and the shaders (GLSL) in the
+// common subset of shared/prelude.h. The scene, photon and voxel layouts are in shared/types.h.
+#ifndef CAUSTICS_GL_BUILD_LAYOUT_H
+#define CAUSTICS_GL_BUILD_LAYOUT_H
+
+#include "shared/types.h"
+
+CAUSTICS_BEGIN
+
+// Binding points after the scene's (BINDING_FRAME .. BINDING_IMAGE).
+CONST uint BINDING_SORTED_PHOTONS = 8u;  // the photon map in gather order (pass 3 writes it)
+CONST uint BINDING_SORTED_KEYS = 9u;     // voxel key of each sorted photon; the next frame
+                                         // resets exactly these voxels
+CONST uint BINDING_PAIRS = 10u;          // (key, photon index) being sorted
+CONST uint BINDING_PAIRS_OUT = 11u;      // radix sort: the other buffer of the ping-pong
+CONST uint BINDING_RANKS = 12u;          // counting sort: photon's place within its voxel
+CONST uint BINDING_CELL_COUNTS = 13u;    // counting sort: photons per voxel (all zero between
+                                         // frames: the pass that reads them clears them)
+CONST uint BINDING_BUCKET_MARKS = 14u;   // counting sort: 1 where a bucket is on the touched list
+CONST uint BINDING_BUCKET_SUMS = 15u;    // counting sort: photons per bucket, then (scanned)
+                                         // the index of the bucket's first photon
+CONST uint BINDING_TOUCHED = 16u;        // counting sort: the buckets holding photons
+CONST uint BINDING_COUNTERS = 17u;       // BuildCounters
+CONST uint BINDING_SCAN_DATA = 18u;      // the array an exclusive scan works on, in place
+CONST uint BINDING_SCAN_BLOCKS = 19u;    // its per-block sums
+
+// Work-group sizes. All fit llvmpipe's limits (1024 invocations, 32 KiB of shared memory).
+CONST uint PHOTON_GROUP_SIZE = 256u;  // one invocation per photon (or per voxel)
+CONST uint SCAN_GROUP_SIZE = 256u;    // exclusive scan: SCAN_ITEMS consecutive items each
+CONST uint SCAN_ITEMS = 4u;
+CONST uint SCAN_BLOCK = SCAN_GROUP_SIZE * SCAN_ITEMS;  // elements one group scans
+
+// Counting sort: the voxels are grouped in buckets of BUCKET_CELLS consecutive keys. Only the
+// buckets that photons fall in are scanned, so that the cost follows the photons, not the grid.
+CONST uint BUCKET_CELLS = 1024u;  // = SCAN_BLOCK: one work group scans one bucket
+
+// LSD radix sort: RADIX_BITS per pass; a work group ranks a tile of RADIX_TILE pairs.
+CONST uint RADIX_BITS = 4u;
+CONST uint RADIX_DIGITS = 16u;  // 1 << RADIX_BITS
+CONST uint RADIX_GROUP_SIZE = 256u;
+CONST uint RADIX_ITEMS = 4u;
+CONST uint RADIX_TILE = RADIX_GROUP_SIZE * RADIX_ITEMS;
+
+// Bitonic sort: a work group sorts (or finishes merging) a tile of BITONIC_TILE pairs in shared
+// memory; longer compare distances are one dispatch each.
+CONST uint BITONIC_GROUP_SIZE = 512u;
+CONST uint BITONIC_TILE = 2u * BITONIC_GROUP_SIZE;
+
+// Counters written on the GPU during the build. The first three words are the indirect dispatch
+// arguments of the per-bucket passes (one work group per touched bucket).
+struct BuildCounters {
+  uint touched_buckets;  // groups x of the indirect dispatch
+  uint groups_y;         // 1
+  uint groups_z;         // 1
+  uint valid_photons;    // photons with a voxel key: FrameParams.photon_count of the gather
+  uint invalid_cursor;   // counting sort: next slot after the valid photons
+  uint keyed_photons;    // valid entries of the sorted keys: what the next voxel build resets
+                         // (kept across frames; the other counters restart every frame)
+  uint pad1;
+  uint pad2;
+};
+
+CAUSTICS_END
+
+#ifndef GLSL
+namespace caustics {
+static_assert(sizeof(BuildCounters) == 32);
+static_assert(BUCKET_CELLS == SCAN_BLOCK && RADIX_DIGITS == (1u << RADIX_BITS));
+}  // namespace caustics
+#endif
+
+#endif  // CAUSTICS_GL_BUILD_LAYOUT_H

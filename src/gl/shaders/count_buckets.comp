@@ -1,0 +1,46 @@
+// Counting sort over the touched buckets only (one work group per bucket on the touched list,
+// an indirect dispatch sized on the GPU; a bucket is BUCKET_CELLS consecutive voxels):
+//   BUCKET_STAGE 0: bucket_sums[b] = photons in bucket b;
+//   (scan.comp then turns bucket_sums into each bucket's first photon index)
+//   BUCKET_STAGE 1: each voxel's range [begin, end) from the scan of the bucket's cell counts
+//                   plus the bucket's offset, written where the voxel holds photons (the others
+//                   stay {0, 0}, empty); the counts are cleared for the next frame as they are
+//                   read.
+#define WITHOUT_GEOMETRY
+#define USE_TOUCHED
+#define USE_CELL_COUNTS
+#define USE_BUCKET_SUMS
+#define VOXEL_ARRAY_ACCESS writeonly
+#include "bindings.glsl"
+#include "build.glsl"
+#define GROUP_SCAN_SIZE SCAN_GROUP_SIZE
+#include "group_scan.glsl"
+
+layout(local_size_x = SCAN_GROUP_SIZE) in;
+
+uniform uint cell_count;  // voxels in the grid (the last bucket may be partial)
+
+void main() {
+  uint bucket = touched[gl_WorkGroupID.x];
+  uint first_cell = bucket * BUCKET_CELLS + gl_LocalInvocationID.x * SCAN_ITEMS;
+  uint counts[SCAN_ITEMS];
+  uint sum = 0u;
+  for (uint k = 0u; k < SCAN_ITEMS; ++k) {
+    counts[k] = first_cell + k < cell_count ? cell_counts[first_cell + k] : 0u;
+    sum += counts[k];
+  }
+  uint total;
+  uint before = group_exclusive_scan(sum, total);
+#if BUCKET_STAGE == 0
+  if (gl_LocalInvocationID.x == 0u) bucket_sums[bucket] = total;
+#else
+  uint next = bucket_sums[bucket] + before;
+  for (uint k = 0u; k < SCAN_ITEMS; ++k) {
+    if (counts[k] == 0u) continue;
+    VoxelRange range = {next, next + counts[k]};
+    VOXEL(first_cell + k) = range;
+    cell_counts[first_cell + k] = 0u;
+    next += counts[k];
+  }
+#endif
+}
