@@ -50,6 +50,7 @@ struct GpuMap {
   std::vector<uint> keys;
   std::vector<VoxelRange> voxels;
   uint valid = 0;
+  uint voxels_used = 0;
 };
 
 class GlMapBuilderTest : public testing::GlTest {
@@ -75,7 +76,9 @@ class GlMapBuilderTest : public testing::GlTest {
     out.photons = builder.sorted_photons().read<Photon>(photons.size());
     out.keys = builder.sorted_keys().read<uint>(photons.size());
     out.voxels = builder.voxels().read<VoxelRange>(builder.cell_count());
-    out.valid = builder.read_valid_count();
+    BuildCounters counters = builder.read_counters();
+    out.valid = counters.valid_photons;
+    out.voxels_used = counters.voxels_used;
     EXPECT_EQ(frame_block.read<FrameParams>(1)[0].photon_count, out.valid);
     throw_gl_errors(sort_method_name(sort));
     return out;
@@ -95,6 +98,9 @@ class GlMapBuilderTest : public testing::GlTest {
                           gpu.voxels[c].end != cpu_voxels[c].end;
     }
     EXPECT_EQ(voxel_mismatches, 0u) << name;
+    uint used = 0;
+    for (const VoxelRange& r : cpu_voxels) used += r.begin != r.end;
+    EXPECT_EQ(gpu.voxels_used, used) << name;
     if (sort == SortMethod::counting) {
       // Not stable: the same photons in each voxel's run, in some order.
       auto runs_equal = [&](size_t first, size_t end) {

@@ -5,7 +5,7 @@
 #include <cstddef>
 
 #include "core/error.h"
-#include "gl/shaders/build_layout.h"
+#include "gl/shaders/layout.h"
 
 namespace caustics::gl {
 namespace {
@@ -162,10 +162,10 @@ void MapBuilder::begin(MapOrder order, SortMethod sort, uint32_t photons) {
     kernel("gl/shaders/voxel_reset.comp", {}).dispatch(group_count(capacity_, PHOTON_GROUP_SIZE));
     shader_write_barrier();
   }
-  // Restart the per-frame counters (touched_buckets; valid_photons, invalid_cursor), not the
+  // Restart the per-frame counters (touched_buckets; valid_photons .. voxels_used), not the
   // indirect dispatch's constant y and z, nor keyed_photons.
   counters_.fill_u32(0u, offsetof(BuildCounters, touched_buckets), kCounterWord);
-  counters_.fill_u32(0u, offsetof(BuildCounters, valid_photons), 2 * kCounterWord);
+  counters_.fill_u32(0u, offsetof(BuildCounters, valid_photons), 3 * kCounterWord);
   if (sort == SortMethod::counting) {
     bucket_marks_.fill_u32(0u);
     bucket_sums_.fill_u32(0u);
@@ -285,9 +285,7 @@ void MapBuilder::bind_for_gather() const {
   voxels_.bind_storage(BINDING_VOXELS);
 }
 
-uint32_t MapBuilder::read_valid_count() const {
-  return counters_.read<BuildCounters>(1)[0].valid_photons;
-}
+BuildCounters MapBuilder::read_counters() const { return counters_.read<BuildCounters>(1)[0]; }
 
 // ---- Exclusive scan ---------------------------------------------------------------------------------
 

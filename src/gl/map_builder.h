@@ -22,7 +22,7 @@
 #include "gl/context.h"
 #include "gl/kernel.h"
 #include "gl/objects.h"
-#include "shared/types.h"
+#include "gl/shaders/layout.h"
 
 namespace caustics::gl {
 
@@ -65,7 +65,7 @@ class MapBuilder {
   const Buffer& sorted_photons() const { return sorted_photons_; }
   const Buffer& sorted_keys() const { return sorted_keys_; }
   const Buffer& voxels() const { return voxels_; }
-  uint32_t read_valid_count() const;  // synchronising
+  BuildCounters read_counters() const;  // synchronising: valid photons, voxels used
   uint64_t cell_count() const { return cell_count_; }
   uint32_t photon_capacity() const { return capacity_; }
 

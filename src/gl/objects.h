@@ -69,6 +69,7 @@ struct FramebufferTraits {
 
 using ShaderObject = Object<detail::ShaderTraits>;
 using Program = Object<detail::ProgramTraits>;
+using Query = Object<detail::QueryTraits>;
 using Texture = Object<detail::TextureTraits>;
 using VertexArray = Object<detail::VertexArrayTraits>;
 using Framebuffer = Object<detail::FramebufferTraits>;

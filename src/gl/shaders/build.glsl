@@ -1,9 +1,9 @@
-// The storage blocks of the voxel build (layouts and bindings: build_layout.h), and the pieces
+// The storage blocks of the voxel build (layouts and bindings: layout.h), and the pieces
 // of it that more than one pass runs. Include after bindings.glsl.
 #ifndef CAUSTICS_GL_BUILD_GLSL
 #define CAUSTICS_GL_BUILD_GLSL
 
-#include "build_layout.h"
+#include "layout.h"
 #include "shared/voxel.h"
 
 // Each pass declares only the blocks it uses (USE_<block> before including this file): Mesa
@@ -47,6 +47,9 @@ layout(std430, binding = BINDING_TOUCHED) buffer TouchedBlock { uint touched[]; 
 #endif
 #ifdef USE_COUNTERS
 layout(std430, binding = BINDING_COUNTERS) buffer CounterBlock { BuildCounters counters; };
+#endif
+#ifdef USE_STATS
+layout(std430, binding = BINDING_STATS) buffer StatsBlock { FrameStats stats; };
 #endif
 #ifdef USE_SCAN
 layout(std430, binding = BINDING_SCAN_DATA) buffer ScanDataBlock { uint scan_data[]; };

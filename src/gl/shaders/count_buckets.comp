@@ -10,6 +10,7 @@
 #define USE_TOUCHED
 #define USE_CELL_COUNTS
 #define USE_BUCKET_SUMS
+#define USE_COUNTERS
 #define VOXEL_ARRAY_ACCESS writeonly
 #include "bindings.glsl"
 #include "build.glsl"
@@ -19,6 +20,8 @@
 layout(local_size_x = SCAN_GROUP_SIZE) in;
 
 uniform uint cell_count;  // voxels in the grid (the last bucket may be partial)
+
+shared uint group_voxels_used;
 
 void main() {
   uint bucket = touched[gl_WorkGroupID.x];
@@ -34,13 +37,20 @@ void main() {
 #if BUCKET_STAGE == 0
   if (gl_LocalInvocationID.x == 0u) bucket_sums[bucket] = total;
 #else
+  if (gl_LocalInvocationID.x == 0u) group_voxels_used = 0u;
+  group_sync();
   uint next = bucket_sums[bucket] + before;
+  uint used = 0u;
   for (uint k = 0u; k < SCAN_ITEMS; ++k) {
     if (counts[k] == 0u) continue;
     VoxelRange range = {next, next + counts[k]};
     VOXEL(first_cell + k) = range;
     cell_counts[first_cell + k] = 0u;
     next += counts[k];
+    used++;
   }
+  if (used > 0u) atomicAdd(group_voxels_used, used);
+  group_sync();
+  if (gl_LocalInvocationID.x == 0u) atomicAdd(counters.voxels_used, group_voxels_used);
 #endif
 }

@@ -1,8 +1,8 @@
-// The GL backend's own buffers for passes 2 and 3 (keys, sort scratch, counters), their binding
-// points and the work-group sizes, shared by the host code (C++) and the shaders (GLSL) in the
+// The GL backend's own buffers (sort keys and scratch, counters), their binding points and the
+// work-group sizes of its passes, shared by the host code (C++) and the shaders (GLSL) in the
 // common subset of shared/prelude.h. The scene, photon and voxel layouts are in shared/types.h.
-#ifndef CAUSTICS_GL_BUILD_LAYOUT_H
-#define CAUSTICS_GL_BUILD_LAYOUT_H
+#ifndef CAUSTICS_GL_LAYOUT_H
+#define CAUSTICS_GL_LAYOUT_H
 
 #include "shared/types.h"
 
@@ -24,9 +24,12 @@ CONST uint BINDING_TOUCHED = 16u;        // counting sort: the buckets holding p
 CONST uint BINDING_COUNTERS = 17u;       // BuildCounters
 CONST uint BINDING_SCAN_DATA = 18u;      // the array an exclusive scan works on, in place
 CONST uint BINDING_SCAN_BLOCKS = 19u;    // its per-block sums
+CONST uint BINDING_STATS = 20u;          // FrameStats
 
 // Work-group sizes. All fit llvmpipe's limits (1024 invocations, 32 KiB of shared memory).
-CONST uint PHOTON_GROUP_SIZE = 256u;  // one invocation per photon (or per voxel)
+CONST uint PHOTON_GROUP_SIZE = 256u;  // one invocation per photon: pass 1 and the build
+CONST uint RENDER_TILE = 8u;          // pass 4: 8 x 8 pixels per group (neighbouring rays
+                                      // take similar paths)
 CONST uint SCAN_GROUP_SIZE = 256u;    // exclusive scan: SCAN_ITEMS consecutive items each
 CONST uint SCAN_ITEMS = 4u;
 CONST uint SCAN_BLOCK = SCAN_GROUP_SIZE * SCAN_ITEMS;  // elements one group scans
@@ -55,8 +58,16 @@ struct BuildCounters {
   uint groups_z;         // 1
   uint valid_photons;    // photons with a voxel key: FrameParams.photon_count of the gather
   uint invalid_cursor;   // counting sort: next slot after the valid photons
+  uint voxels_used;      // voxels holding photons
   uint keyed_photons;    // valid entries of the sorted keys: what the next voxel build resets
                          // (kept across frames; the other counters restart every frame)
+  uint pad0;
+};
+
+// What pass 1 counts as it traces (for the frame's report; the passes do not need it).
+struct FrameStats {
+  uint stored_photons;  // photons stored on a diffuse surface (PHOTON_VALID)
+  uint pad0;
   uint pad1;
   uint pad2;
 };
@@ -65,9 +76,9 @@ CAUSTICS_END
 
 #ifndef GLSL
 namespace caustics {
-static_assert(sizeof(BuildCounters) == 32);
+static_assert(sizeof(BuildCounters) == 32 && sizeof(FrameStats) == 16);
 static_assert(BUCKET_CELLS == SCAN_BLOCK && RADIX_DIGITS == (1u << RADIX_BITS));
 }  // namespace caustics
 #endif
 
-#endif  // CAUSTICS_GL_BUILD_LAYOUT_H
+#endif  // CAUSTICS_GL_LAYOUT_H

@@ -1,0 +1,222 @@
+#include "gl/backend.h"
+
+#include <algorithm>
+
+#include "core/error.h"
+#include "gl/gpu_scene.h"
+#include "gl/kernel.h"
+#include "gl/shaders/layout.h"
+
+namespace caustics::gl {
+namespace {
+
+std::string mib(uint64_t bytes) { return std::to_string((bytes + (1u << 20) - 1) >> 20) + " MiB"; }
+
+// The pass boundaries a frame stamps (GL_TIMESTAMP): begin, prepared, traced, sorted, built,
+// rendered.
+constexpr int kStamps = 6;
+
+}  // namespace
+
+Availability probe() {
+  Availability a;
+  std::string reason;
+  std::unique_ptr<HeadlessContext> context = HeadlessContext::try_create({}, &reason);
+  if (!context) {
+    a.reason = reason;
+    return a;
+  }
+  a.available = true;
+  a.software = context->is_software();
+  a.device = context->info().summary();
+  return a;
+}
+
+SortMethod default_sort(uint32_t gather) {
+  return gather == GATHER_LEXICOGRAPHIC ? SortMethod::radix : SortMethod::counting;
+}
+
+// ---- Limits ------------------------------------------------------------------------------------
+
+uint64_t Renderer::memory_bytes(uint32_t photons, uint64_t cells, uint32_t width,
+                                uint32_t height) {
+  return uint64_t(photons) * sizeof(Photon) + uint64_t(width) * height * 16 +
+         MapBuilder::memory_bytes(photons, cells);
+}
+
+void Renderer::check_limits(const DeviceInfo& device, uint32_t photons, uint64_t cells,
+                            uint32_t width, uint32_t height, uint32_t gather) {
+  const uint64_t map_bytes = uint64_t(photons) * sizeof(Photon);
+  if (map_bytes > uint64_t(device.max_storage_block_size)) {
+    throw InputError("the photon map of " + std::to_string(photons) + " photons needs " +
+                     mib(map_bytes) + " in one storage buffer, more than " +
+                     "GL_MAX_SHADER_STORAGE_BLOCK_SIZE (" + mib(device.max_storage_block_size) +
+                     ") of " + device.renderer);
+  }
+  if (group_count(photons, PHOTON_GROUP_SIZE) > uint64_t(device.max_group_count[0])) {
+    throw InputError(std::to_string(photons) + " photons need " +
+                     std::to_string(group_count(photons, PHOTON_GROUP_SIZE)) +
+                     " work groups, more than GL_MAX_COMPUTE_WORK_GROUP_COUNT (" +
+                     std::to_string(device.max_group_count[0]) + ") of " + device.renderer);
+  }
+  if (width > device.max_texture_size || height > device.max_texture_size) {
+    throw InputError("an image of " + std::to_string(width) + " x " + std::to_string(height) +
+                     " exceeds GL_MAX_TEXTURE_SIZE (" + std::to_string(device.max_texture_size) +
+                     ") of " + device.renderer);
+  }
+  const bool builds = gather == GATHER_VOXEL || gather == GATHER_LEXICOGRAPHIC;
+  if (builds) MapBuilder::check_limits(device, photons, cells);
+  const uint64_t bytes = memory_bytes(photons, builds ? cells : 0, width, height);
+  if (device.dedicated_memory_kb > 0 && bytes > uint64_t(device.dedicated_memory_kb) * 1024) {
+    throw InputError("the frame needs " + mib(bytes) + " of GPU memory, more than the " +
+                     mib(uint64_t(device.dedicated_memory_kb) * 1024) + " of " + device.renderer);
+  }
+}
+
+// ---- The renderer ----------------------------------------------------------------------------------
+
+struct Renderer::Gpu {
+  GpuScene scene;
+  Buffer photons;  // pass 1's map, in emission order
+  Buffer stats;    // FrameStats
+  Texture image;   // rgba32f, W x H
+  std::unique_ptr<MapBuilder> builder;  // voxel and lexicographic gathers
+  ComputeKernel trace;
+  ComputeKernel trace_counting;  // with the histogram fused (compiled on first use)
+  ComputeKernel render;
+  Query stamps[kStamps];
+
+  explicit Gpu(const Scene& s) : scene(s) {}
+};
+
+Renderer::Renderer(const Scene& scene, const RenderSettings& settings)
+    : device_(query_device_info()) {
+  const VoxelGrid grid = make_voxel_grid(scene, settings.eps, settings.max_voxels);
+  frame_ = make_frame_params(scene, settings, grid);
+  const uint32_t photons = frame_.emitted_photons;
+  const bool voxel = settings.gather == GATHER_VOXEL;
+  const bool builds = voxel || settings.gather == GATHER_LEXICOGRAPHIC;
+  // Only the voxel map needs the grid's arrays.
+  const uint64_t cells = voxel ? grid.cell_count() : 1;
+  check_limits(device_, photons, cells, settings.image_width, settings.image_height,
+               settings.gather);
+  frame_.photon_count = photons;  // brute force gathers the whole map; the builds overwrite it
+
+  gpu_ = std::make_unique<Gpu>(scene);
+  gpu_->photons = Buffer(size_t(photons) * sizeof(Photon));
+  gpu_->stats = Buffer(sizeof(FrameStats));
+  if (builds) gpu_->builder = std::make_unique<MapBuilder>(photons, cells);
+  GLuint id = 0;
+  glCreateTextures(GL_TEXTURE_2D, 1, &id);
+  gpu_->image = Texture(id);
+  glTextureStorage2D(id, 1, GL_RGBA32F, GLsizei(settings.image_width),
+                     GLsizei(settings.image_height));
+  for (Query& q : gpu_->stamps) {
+    glCreateQueries(GL_TIMESTAMP, 1, &id);
+    q = Query(id);
+  }
+  gpu_->trace = ComputeKernel("gl/shaders/trace.comp");
+  gpu_->render = ComputeKernel("gl/shaders/render.comp");
+  throw_gl_errors("creating the GL renderer");
+}
+
+Renderer::~Renderer() = default;
+
+FrameResult Renderer::render_frame(const FrameOptions& options) {
+  Gpu& gpu = *gpu_;
+  const uint32_t photons = frame_.emitted_photons;
+  const bool voxel = frame_.gather == GATHER_VOXEL;
+  const bool builds = gpu.builder != nullptr;
+  const bool fused = voxel && options.sort == SortMethod::counting && options.fuse_histogram;
+  auto stamp = [&](int i) { glQueryCounter(gpu.stamps[i].id(), GL_TIMESTAMP); };
+
+  gpu.scene.set_frame(frame_);
+  gpu.scene.bind();
+  gpu.photons.bind_storage(BINDING_PHOTONS);
+  gpu.stats.bind_storage(BINDING_STATS);
+  gpu.stats.fill_u32(0u);
+
+  stamp(0);
+  if (builds) {
+    gpu.builder->begin(voxel ? MapOrder::voxel : MapOrder::lexicographic, options.sort, photons);
+  }
+  stamp(1);
+  if (fused && !gpu.trace_counting) {
+    gpu.trace_counting = ComputeKernel("gl/shaders/trace.comp", {{"COUNT_PHOTONS"}});
+  }
+  (fused ? gpu.trace_counting : gpu.trace).dispatch(group_count(photons, PHOTON_GROUP_SIZE));
+  shader_write_barrier();
+  stamp(2);
+  if (builds) {
+    if (!fused) gpu.builder->compute_keys();
+    gpu.builder->sort();
+  }
+  stamp(3);
+  if (builds) {
+    gpu.builder->fill();
+    gpu.builder->publish_photon_count(gpu.scene.frame_buffer());
+    gpu.builder->bind_for_gather();
+  }
+  stamp(4);
+  glBindImageTexture(BINDING_IMAGE, gpu.image.id(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA32F);
+  gpu.render.dispatch(group_count(frame_.image_size.x, RENDER_TILE),
+                      group_count(frame_.image_size.y, RENDER_TILE));
+  shader_write_barrier();
+  stamp(5);
+
+  // Waiting for the last stamp waits for the frame.
+  uint64_t t[kStamps];
+  for (int i = 0; i < kStamps; ++i) {
+    GLuint64 v = 0;
+    glGetQueryObjectui64v(gpu.stamps[i].id(), GL_QUERY_RESULT, &v);
+    t[i] = v;
+  }
+  auto ms = [&](int a, int b) { return double(t[b] - t[a]) * 1e-6; };
+  FrameResult r;
+  r.emitted = photons;
+  r.trace_ms = ms(1, 2);
+  r.sort_ms = ms(0, 1) + ms(2, 3);  // the reset of the last frame's voxels belongs to the build
+  r.build_ms = ms(3, 4);
+  r.render_ms = ms(4, 5);
+  r.total_ms = ms(0, 5);
+  r.stored = gpu.stats.read<FrameStats>(1)[0].stored_photons;
+  if (builds) {
+    const BuildCounters counters = gpu.builder->read_counters();
+    r.gathered = counters.valid_photons;
+    r.voxels_used = counters.voxels_used;
+  } else {
+    r.gathered = photons;
+  }
+  if (options.read_image) r.image = read_image();
+  throw_gl_errors("rendering a frame");
+  return r;
+}
+
+// ---- Readback ---------------------------------------------------------------------------------------
+
+std::vector<Photon> Renderer::read_traced_photons() const {
+  return gpu_->photons.read<Photon>(frame_.emitted_photons);
+}
+
+std::vector<Photon> Renderer::read_gather_map() const {
+  const Buffer& map = gpu_->builder ? gpu_->builder->sorted_photons() : gpu_->photons;
+  return map.read<Photon>(frame_.emitted_photons);
+}
+
+std::vector<VoxelRange> Renderer::read_voxels() const {
+  if (!gpu_->builder || frame_.gather != GATHER_VOXEL) return {};
+  return gpu_->builder->voxels().read<VoxelRange>(gpu_->builder->cell_count());
+}
+
+Image Renderer::read_image() const {
+  const uint32_t w = frame_.image_size.x;
+  const uint32_t h = frame_.image_size.y;
+  std::vector<vec4> texels(size_t(w) * h);
+  glGetTextureImage(gpu_->image.id(), 0, GL_RGBA, GL_FLOAT, GLsizei(texels.size() * sizeof(vec4)),
+                    texels.data());
+  Image image(w, h);
+  for (size_t i = 0; i < texels.size(); ++i) image.pixels[i] = vec3(texels[i]);
+  return image;
+}
+
+}  // namespace caustics::gl

@@ -1,0 +1,198 @@
+// The whole GL frame against the CPU reference, on the default scene at small sizes: the photon
+// map of pass 1, the voxel array of passes 2-3, the image of pass 4; and the gathers and sorts
+// against each other.
+//
+// Tolerances: the GPU rounds differently (fused multiply-adds, its own sqrt and exp), so a
+// photon that grazes a blob may go another way. Photons: at least 99% agree on being stored,
+// and those stored by both lie within 1e-3 scene units of each other with the same power to
+// 1e-3 (Fresnel factors near grazing incidence amplify rounding). Images: mean absolute
+// difference under 0.2% of the mean, and 99% of the pixel channels within 1% (+0.001
+// absolute); llvmpipe measures 2e-6 of the mean and all channels within. Gathers and sorts on
+// one photon map: 1e-4 relative, the float rounding of summing in another order.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "core/error.h"
+#include "core/scene.h"
+#include "core/settings.h"
+#include "cpu/pipeline.h"
+#include "gl/backend.h"
+#include "gl/testing.h"
+
+namespace caustics::gl {
+namespace {
+
+Scene small_scene(uint grid = 64) {
+  Scene scene = load_scene("metaballs");
+  set_photon_grid(scene, grid, grid);
+  return scene;
+}
+
+RenderSettings small_settings(const Scene& scene, uint gather, uint w = 48, uint h = 27) {
+  RenderSettings s = default_settings(scene);
+  s.image_width = w;
+  s.image_height = h;
+  s.gather = gather;
+  return s;
+}
+
+struct ImageDiff {
+  double mean_abs = 0;
+  double mean = 0;
+  double outside_fraction = 0;  // channels beyond rel * value + abs
+  double max_abs = 0;
+};
+
+ImageDiff compare(const Image& a, const Image& b, double rel, double abs) {
+  ImageDiff d;
+  size_t outside = 0;
+  size_t n = 0;
+  for (size_t i = 0; i < a.pixels.size(); ++i) {
+    for (int c = 0; c < 3; ++c, ++n) {
+      double x = a.pixels[i][c];
+      double y = b.pixels[i][c];
+      double e = std::abs(x - y);
+      d.mean_abs += e;
+      d.mean += std::abs(y);
+      d.max_abs = std::max(d.max_abs, e);
+      outside += e > rel * std::abs(y) + abs;
+    }
+  }
+  d.mean_abs /= double(n);
+  d.mean /= double(n);
+  d.outside_fraction = double(outside) / double(n);
+  return d;
+}
+
+class GlPipelineTest : public testing::GlTest {};
+
+TEST_F(GlPipelineTest, ProbeFindsTheContext) {
+  Availability a = probe();
+  EXPECT_TRUE(a.available) << a.reason;
+  EXPECT_EQ(a.software, device().is_software());
+  EXPECT_FALSE(a.device.empty());
+}
+
+TEST_F(GlPipelineTest, PhotonMapMatchesTheCpu) {
+  Scene scene = small_scene();
+  RenderSettings settings = small_settings(scene, GATHER_VOXEL, 8, 8);
+  Renderer renderer(scene, settings);
+  FrameResult r = renderer.render_frame({SortMethod::counting, true, false});
+  std::vector<Photon> gpu = renderer.read_traced_photons();
+  std::vector<Photon> cpu = cpu::trace_photons(cpu::scene_buffers(scene, renderer.frame_params()), 2);
+  ASSERT_EQ(gpu.size(), cpu.size());
+  size_t disagree = 0;
+  size_t both = 0;
+  uint gpu_stored = 0;
+  for (size_t i = 0; i < gpu.size(); ++i) {
+    bool gv = gpu[i].flags & PHOTON_VALID;
+    bool cv = cpu[i].flags & PHOTON_VALID;
+    gpu_stored += gv;
+    if (gv != cv) {
+      ++disagree;
+      continue;
+    }
+    if (!gv) continue;
+    ++both;
+    EXPECT_LT(length(gpu[i].position - cpu[i].position), 1e-3f) << "photon " << i;
+    EXPECT_LT(length(gpu[i].power - cpu[i].power), 1e-3f * length(cpu[i].power)) << i;
+    EXPECT_EQ(gpu[i].flags, cpu[i].flags) << "photon " << i;
+  }
+  EXPECT_GT(both, gpu.size() / 10) << "a caustic to compare";
+  EXPECT_LE(disagree, gpu.size() / 100);
+  EXPECT_EQ(r.emitted, gpu.size());
+  EXPECT_EQ(r.stored, gpu_stored);
+  EXPECT_LE(r.gathered, r.stored);
+  EXPECT_GT(r.voxels_used, 0u);
+}
+
+TEST_F(GlPipelineTest, VoxelArrayMatchesTheCpuOnTheSamePhotons) {
+  Scene scene = small_scene();
+  RenderSettings settings = small_settings(scene, GATHER_VOXEL, 8, 8);
+  settings.eps = 0.08f;  // 2M voxels: the reads of the arrays stay quick
+  VoxelGrid grid = make_voxel_grid(scene, settings.eps, settings.max_voxels);
+  Renderer renderer(scene, settings);
+  for (SortMethod sort : {SortMethod::counting, SortMethod::radix, SortMethod::bitonic}) {
+    SCOPED_TRACE(sort_method_name(sort));
+    FrameResult r = renderer.render_frame({sort, true, false});
+    cpu::SortedMap sorted = cpu::sort_by_voxel(renderer.read_traced_photons(), grid, 2);
+    cpu::VoxelArray voxels = cpu::build_voxel_array(sorted.keys, grid.cell_count(), 2);
+    std::vector<VoxelRange> gpu = renderer.read_voxels();
+    ASSERT_EQ(gpu.size(), voxels.size());
+    EXPECT_EQ(std::memcmp(gpu.data(), voxels.data(), gpu.size() * sizeof(VoxelRange)), 0);
+    EXPECT_EQ(r.gathered, sorted.valid_count);
+    uint64_t used = 0;
+    for (const VoxelRange& v : voxels) used += v.begin != v.end;
+    EXPECT_EQ(r.voxels_used, used);
+  }
+}
+
+TEST_F(GlPipelineTest, ImageMatchesTheCpu) {
+  Scene scene = small_scene();
+  RenderSettings settings = small_settings(scene, GATHER_VOXEL);
+  Renderer renderer(scene, settings);
+  FrameResult gpu = renderer.render_frame();
+  cpu::FrameResult cpu = cpu::render_frame(scene, settings, 2);
+  ImageDiff d = compare(gpu.image, cpu.image, 0.01, 0.001);
+  EXPECT_LT(d.mean_abs, 0.002 * d.mean) << "max " << d.max_abs;
+  EXPECT_LT(d.outside_fraction, 0.01);
+  EXPECT_GT(d.mean, 0.0);
+  EXPECT_GT(gpu.total_ms, 0.0);
+  EXPECT_GE(gpu.total_ms, gpu.render_ms);
+}
+
+TEST_F(GlPipelineTest, GathersAndSortsAgree) {
+  Scene scene = small_scene();
+  struct Variant {
+    uint gather;
+    SortMethod sort;
+    bool fuse;
+  };
+  const Variant variants[] = {
+      {GATHER_BRUTE, SortMethod::counting, true},
+      {GATHER_LEXICOGRAPHIC, SortMethod::radix, true},
+      {GATHER_LEXICOGRAPHIC, SortMethod::bitonic, true},
+      {GATHER_VOXEL, SortMethod::counting, true},
+      {GATHER_VOXEL, SortMethod::counting, false},
+      {GATHER_VOXEL, SortMethod::radix, true},
+      {GATHER_VOXEL, SortMethod::bitonic, true},
+  };
+  Image reference;
+  Image direct = Renderer(scene, small_settings(scene, GATHER_NONE)).render_frame().image;
+  for (const Variant& v : variants) {
+    SCOPED_TRACE(std::string(gather_name(v.gather)) + " / " + sort_method_name(v.sort) +
+                 (v.fuse ? "" : " unfused"));
+    Renderer renderer(scene, small_settings(scene, v.gather));
+    Image image = renderer.render_frame({v.sort, v.fuse, true}).image;
+    if (reference.pixels.empty()) {
+      reference = image;
+      ImageDiff caustic = compare(reference, direct, 0.0, 0.0);
+      EXPECT_GT(caustic.mean_abs, 1e-3) << "a caustic term to agree on";
+      continue;
+    }
+    ImageDiff d = compare(image, reference, 1e-4, 1e-6);
+    EXPECT_EQ(d.outside_fraction, 0.0) << "max " << d.max_abs;
+  }
+}
+
+TEST_F(GlPipelineTest, RefusesAPhotonMapBeyondTheLimitsBeforeAllocating) {
+  Scene scene = small_scene(8192);  // 64M photons: 2 GiB of map
+  RenderSettings settings = small_settings(scene, GATHER_VOXEL);
+  try {
+    Renderer renderer(scene, settings);
+    if (device().max_storage_block_size >= (int64_t(1) << 31)) GTEST_SKIP() << "a large GPU";
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("67108864 photons"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("GL_MAX_"), std::string::npos) << e.what();
+  }
+  Scene ok = small_scene();
+  RenderSettings huge_image = small_settings(ok, GATHER_VOXEL, 100000, 10);
+  EXPECT_THROW(Renderer(ok, huge_image), InputError);
+}
+
+}  // namespace
+}  // namespace caustics::gl
