@@ -1,13 +1,152 @@
-// `caustics bench --backend gl` (being built).
+// `caustics bench --backend gl`: the paper's Tables 1 and 2 and beyond, on the GL compute
+// pipeline. Per photon grid and method, the median over the timed frames of each pass's GPU time
+// (timer queries) and of the whole frame; the photon map is rebuilt every frame, as in the paper.
 #include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
 
-#include "commands.h"
+#include "apps/bench_report.h"
+#include "apps/commands.h"
+#include "core/error.h"
+#include "gl/backend.h"
 
 namespace caustics::app {
+namespace {
 
-int bench_gl(const BenchOptions& /*options*/) {
-  std::fprintf(stderr, "bench --backend gl: not implemented yet\n");
-  return 1;
+// A bench method: a gather and the sort that builds its map. The names are what --methods takes.
+struct GlMethod {
+  const char* name;
+  uint gather;
+  gl::SortMethod sort;
+};
+const GlMethod kMethods[] = {
+    {"brute", GATHER_BRUTE, gl::SortMethod::counting},
+    {"lexicographic", GATHER_LEXICOGRAPHIC, gl::SortMethod::radix},
+    {"lexicographic/bitonic", GATHER_LEXICOGRAPHIC, gl::SortMethod::bitonic},
+    {"voxel", GATHER_VOXEL, gl::SortMethod::counting},
+    {"voxel/radix", GATHER_VOXEL, gl::SortMethod::radix},
+    {"voxel/bitonic", GATHER_VOXEL, gl::SortMethod::bitonic},
+};
+
+std::vector<GlMethod> selected_methods(const std::vector<std::string>& names) {
+  if (names.empty()) return std::vector<GlMethod>(std::begin(kMethods), std::end(kMethods));
+  std::vector<GlMethod> out;
+  for (const std::string& name : names) {
+    bool found = false;
+    for (const GlMethod& m : kMethods) {
+      if (name == m.name) {
+        out.push_back(m);
+        found = true;
+      }
+    }
+    if (!found) {
+      std::string known;
+      for (const GlMethod& m : kMethods) known += std::string(known.empty() ? "" : ", ") + m.name;
+      throw InputError("--methods: unknown GL method '" + name + "' (" + known + ")");
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+int bench_gl(const BenchOptions& o) {
+  Scene scene = load_scene(o.common.scene);
+  std::vector<unsigned> grids(o.photon_grids.begin(), o.photon_grids.end());
+  if (grids.empty()) grids = {128, 256, 512, 1024, 2048, 4096};
+  const std::vector<GlMethod> methods = selected_methods(o.methods);
+  const unsigned warmup = o.warmup ? o.warmup : 5;
+  const unsigned frames = o.frames ? o.frames : 50;
+
+  std::unique_ptr<gl::HeadlessContext> context = gl::HeadlessContext::create({});
+  const gl::DeviceInfo& device = context->info();
+  if (device.is_software()) {
+    std::fprintf(stderr, "warning: %s is a software rasteriser; its timings say little\n",
+                 device.renderer.c_str());
+  }
+  BenchHeader header{"gl (" + device.summary() + ")",
+                     scene.name,
+                     o.settings.image_width,
+                     o.settings.image_height,
+                     o.settings.eps,
+                     o.settings.max_depth,
+                     warmup,
+                     frames};
+
+  std::vector<BenchRow> rows;
+  double brute_ms_per_photon = 0.0;  // last measured brute-force render time per photon
+  for (unsigned grid : grids) {
+    set_photon_grid(scene, grid, grid);
+    // One renderer per grid serves every method (the gather is chosen per frame), so that the
+    // shaders compile once per grid. A grid the GPU cannot hold is a row saying why.
+    std::unique_ptr<gl::Renderer> renderer_ptr;
+    try {
+      renderer_ptr = std::make_unique<gl::Renderer>(scene, o.settings);
+    } catch (const InputError& e) {
+      BenchRow row;
+      row.grid = grid;
+      row.photons = grid * grid;
+      row.method = "all";
+      row.skipped = true;
+      row.note = std::string("refused: ") + e.what();
+      rows.push_back(row);
+      std::fprintf(stderr, "  %u photons: %s\n", row.photons, row.note.c_str());
+      continue;
+    }
+    gl::Renderer& renderer = *renderer_ptr;
+    for (const GlMethod& method : methods) {
+      BenchRow row;
+      row.grid = grid;
+      row.photons = grid * grid;
+      row.method = method.name;
+      if (method.gather == GATHER_BRUTE) {
+        // Every pixel visits every photon: the time grows with the photon count. Extrapolate
+        // from the last grid measured; the first one is probed with a single frame.
+        double estimate_ms = brute_ms_per_photon * row.photons;
+        if (brute_ms_per_photon == 0.0) {
+          gl::FrameResult probe = renderer.render_frame({method.sort, method.gather, true, false});
+          estimate_ms = probe.total_ms;
+        }
+        if (estimate_ms * 1e-3 * (warmup + frames) > o.brute_budget_s) {
+          row.skipped = true;
+          char note[160];
+          std::snprintf(note, sizeof note,
+                        "skipped: estimated %.0f ms a frame (over --brute-budget %.0f s for %u "
+                        "frames)",
+                        estimate_ms, o.brute_budget_s, warmup + frames);
+          row.note = note;
+          rows.push_back(row);
+          continue;
+        }
+      }
+      std::vector<double> trace, sort, build, render, frame;
+      for (unsigned f = 0; f < warmup + frames; ++f) {
+        gl::FrameResult r = renderer.render_frame({method.sort, method.gather, true, false});
+        if (f < warmup) continue;
+        trace.push_back(r.trace_ms);
+        sort.push_back(r.sort_ms);
+        build.push_back(r.build_ms);
+        render.push_back(r.render_ms);
+        frame.push_back(r.total_ms);
+        row.stored = r.stored;
+      }
+      row.trace_ms = median(trace);
+      row.sort_ms = median(sort);
+      row.build_ms = median(build);
+      row.render_ms = median(render);
+      row.frame_ms = median(frame);
+      row.fps = 1000.0 / row.frame_ms;
+      if (method.gather == GATHER_BRUTE) brute_ms_per_photon = row.frame_ms / row.photons;
+      rows.push_back(row);
+      std::fprintf(stderr, "  %u photons, %s: %.3f ms\n", row.photons, method.name,
+                   row.frame_ms);
+    }
+  }
+  print_bench_table(header, rows);
+  if (!o.json_path.empty()) write_bench_json(o.json_path, header, rows);
+  if (!o.chart_path.empty()) write_bench_chart(o.chart_path, header, rows);
+  return 0;
 }
 
 }  // namespace caustics::app

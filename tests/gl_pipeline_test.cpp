@@ -80,7 +80,7 @@ TEST_F(GlPipelineTest, PhotonMapMatchesTheCpu) {
   Scene scene = small_scene();
   RenderSettings settings = small_settings(scene, GATHER_VOXEL, 8, 8);
   Renderer renderer(scene, settings);
-  FrameResult r = renderer.render_frame({SortMethod::counting, true, false});
+  FrameResult r = renderer.render_frame({SortMethod::counting, {}, true, false});
   std::vector<Photon> gpu = renderer.read_traced_photons();
   std::vector<Photon> cpu = cpu::trace_photons(cpu::scene_buffers(scene, renderer.frame_params()), 2);
   ASSERT_EQ(gpu.size(), cpu.size());
@@ -117,7 +117,7 @@ TEST_F(GlPipelineTest, VoxelArrayMatchesTheCpuOnTheSamePhotons) {
   Renderer renderer(scene, settings);
   for (SortMethod sort : {SortMethod::counting, SortMethod::radix, SortMethod::bitonic}) {
     SCOPED_TRACE(sort_method_name(sort));
-    FrameResult r = renderer.render_frame({sort, true, false});
+    FrameResult r = renderer.render_frame({sort, {}, true, false});
     cpu::SortedMap sorted = cpu::sort_by_voxel(renderer.read_traced_photons(), grid, 2);
     cpu::VoxelArray voxels = cpu::build_voxel_array(sorted.keys, grid.cell_count(), 2);
     std::vector<VoxelRange> gpu = renderer.read_voxels();
@@ -151,22 +151,24 @@ TEST_F(GlPipelineTest, GathersAndSortsAgree) {
     SortMethod sort;
     bool fuse;
   };
+  // One renderer switching between them: a voxel frame after a lexicographic one must still
+  // empty the voxels of the voxel frame before.
   const Variant variants[] = {
+      {GATHER_VOXEL, SortMethod::counting, true},
       {GATHER_BRUTE, SortMethod::counting, true},
       {GATHER_LEXICOGRAPHIC, SortMethod::radix, true},
-      {GATHER_LEXICOGRAPHIC, SortMethod::bitonic, true},
-      {GATHER_VOXEL, SortMethod::counting, true},
       {GATHER_VOXEL, SortMethod::counting, false},
+      {GATHER_LEXICOGRAPHIC, SortMethod::bitonic, true},
       {GATHER_VOXEL, SortMethod::radix, true},
       {GATHER_VOXEL, SortMethod::bitonic, true},
   };
+  Renderer renderer(scene, small_settings(scene, GATHER_NONE));
+  Image direct = renderer.render_frame().image;
   Image reference;
-  Image direct = Renderer(scene, small_settings(scene, GATHER_NONE)).render_frame().image;
   for (const Variant& v : variants) {
     SCOPED_TRACE(std::string(gather_name(v.gather)) + " / " + sort_method_name(v.sort) +
                  (v.fuse ? "" : " unfused"));
-    Renderer renderer(scene, small_settings(scene, v.gather));
-    Image image = renderer.render_frame({v.sort, v.fuse, true}).image;
+    Image image = renderer.render_frame({v.sort, v.gather, v.fuse, true}).image;
     if (reference.pixels.empty()) {
       reference = image;
       ImageDiff caustic = compare(reference, direct, 0.0, 0.0);

@@ -93,19 +93,16 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings)
     : device_(query_device_info()) {
   const VoxelGrid grid = make_voxel_grid(scene, settings.eps, settings.max_voxels);
   frame_ = make_frame_params(scene, settings, grid);
+  cells_ = grid.cell_count();
   const uint32_t photons = frame_.emitted_photons;
-  const bool voxel = settings.gather == GATHER_VOXEL;
-  const bool builds = voxel || settings.gather == GATHER_LEXICOGRAPHIC;
-  // Only the voxel map needs the grid's arrays.
-  const uint64_t cells = voxel ? grid.cell_count() : 1;
-  check_limits(device_, photons, cells, settings.image_width, settings.image_height,
-               settings.gather);
+  check_limits(device_, photons, settings.gather == GATHER_VOXEL ? cells_ : 1,
+               settings.image_width, settings.image_height, settings.gather);
   frame_.photon_count = photons;  // brute force gathers the whole map; the builds overwrite it
 
   gpu_ = std::make_unique<Gpu>(scene);
   gpu_->photons = Buffer(size_t(photons) * sizeof(Photon));
   gpu_->stats = Buffer(sizeof(FrameStats));
-  if (builds) gpu_->builder = std::make_unique<MapBuilder>(photons, cells);
+  prepare_builder(settings.gather);
   GLuint id = 0;
   glCreateTextures(GL_TEXTURE_2D, 1, &id);
   gpu_->image = Texture(id);
@@ -120,17 +117,34 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings)
   throw_gl_errors("creating the GL renderer");
 }
 
+// The builder a gather needs: the lexicographic map needs no voxel arrays (a one-voxel grid),
+// the voxel map the scene's.
+void Renderer::prepare_builder(uint32_t gather) {
+  const bool voxel = gather == GATHER_VOXEL;
+  if (!voxel && gather != GATHER_LEXICOGRAPHIC) return;
+  const uint64_t cells = voxel ? cells_ : 1;
+  if (gpu_->builder && gpu_->builder->cell_count() >= cells) return;
+  const uint32_t photons = frame_.emitted_photons;
+  check_limits(device_, photons, cells, frame_.image_size.x, frame_.image_size.y, gather);
+  gpu_->builder.reset();
+  gpu_->builder = std::make_unique<MapBuilder>(photons, cells);
+}
+
 Renderer::~Renderer() = default;
 
 FrameResult Renderer::render_frame(const FrameOptions& options) {
   Gpu& gpu = *gpu_;
-  const uint32_t photons = frame_.emitted_photons;
-  const bool voxel = frame_.gather == GATHER_VOXEL;
-  const bool builds = gpu.builder != nullptr;
+  FrameParams frame = frame_;
+  if (options.gather) frame.gather = *options.gather;
+  prepare_builder(frame.gather);
+  last_gather_ = frame.gather;
+  const uint32_t photons = frame.emitted_photons;
+  const bool voxel = frame.gather == GATHER_VOXEL;
+  const bool builds = voxel || frame.gather == GATHER_LEXICOGRAPHIC;
   const bool fused = voxel && options.sort == SortMethod::counting && options.fuse_histogram;
   auto stamp = [&](int i) { glQueryCounter(gpu.stamps[i].id(), GL_TIMESTAMP); };
 
-  gpu.scene.set_frame(frame_);
+  gpu.scene.set_frame(frame);
   gpu.scene.bind();
   gpu.photons.bind_storage(BINDING_PHOTONS);
   gpu.stats.bind_storage(BINDING_STATS);
@@ -159,8 +173,8 @@ FrameResult Renderer::render_frame(const FrameOptions& options) {
   }
   stamp(4);
   glBindImageTexture(BINDING_IMAGE, gpu.image.id(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA32F);
-  gpu.render.dispatch(group_count(frame_.image_size.x, RENDER_TILE),
-                      group_count(frame_.image_size.y, RENDER_TILE));
+  gpu.render.dispatch(group_count(frame.image_size.x, RENDER_TILE),
+                      group_count(frame.image_size.y, RENDER_TILE));
   shader_write_barrier();
   stamp(5);
 
@@ -199,12 +213,13 @@ std::vector<Photon> Renderer::read_traced_photons() const {
 }
 
 std::vector<Photon> Renderer::read_gather_map() const {
-  const Buffer& map = gpu_->builder ? gpu_->builder->sorted_photons() : gpu_->photons;
+  const bool built = last_gather_ == GATHER_VOXEL || last_gather_ == GATHER_LEXICOGRAPHIC;
+  const Buffer& map = built ? gpu_->builder->sorted_photons() : gpu_->photons;
   return map.read<Photon>(frame_.emitted_photons);
 }
 
 std::vector<VoxelRange> Renderer::read_voxels() const {
-  if (!gpu_->builder || frame_.gather != GATHER_VOXEL) return {};
+  if (last_gather_ != GATHER_VOXEL) return {};
   return gpu_->builder->voxels().read<VoxelRange>(gpu_->builder->cell_count());
 }
 

@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,7 @@ SortMethod default_sort(uint32_t gather);
 
 struct FrameOptions {
   SortMethod sort = SortMethod::counting;  // voxel gather: any; lexicographic: radix or bitonic
+  std::optional<uint32_t> gather;  // GATHER_*, instead of the settings' (same scene and sizes)
   bool fuse_histogram = true;  // counting sort: pass 1 builds the histogram as it traces
   bool read_image = true;      // copy the image back into FrameResult::image
 };
@@ -57,7 +59,8 @@ class Renderer {
  public:
   // For the current context. Throws InputError, before allocating anything, where the photon
   // map, the voxel grid or the image exceeds the GPU's limits (naming the limit and the
-  // numbers); RuntimeError where a shader fails to compile.
+  // numbers); RuntimeError where a shader fails to compile. A frame with another gather than
+  // the settings' allocates what that gather needs on first use, after the same checks.
   Renderer(const Scene& scene, const RenderSettings& settings);
   ~Renderer();
   Renderer(const Renderer&) = delete;
@@ -69,7 +72,7 @@ class Renderer {
   // Readback of the last frame's buffers (synchronising; for tests).
   std::vector<Photon> read_traced_photons() const;  // pass 1's map, in emission order
   std::vector<Photon> read_gather_map() const;      // the map pass 4 read, in its order
-  std::vector<VoxelRange> read_voxels() const;      // the voxel array (voxel gather)
+  std::vector<VoxelRange> read_voxels() const;      // the voxel array (after a voxel frame)
   Image read_image() const;
 
   const DeviceInfo& device() const { return device_; }
@@ -83,7 +86,10 @@ class Renderer {
 
  private:
   struct Gpu;
+  void prepare_builder(uint32_t gather);
   DeviceInfo device_;
+  uint64_t cells_ = 0;  // voxels of the grid
+  uint32_t last_gather_ = GATHER_NONE;
   FrameParams frame_{};
   std::unique_ptr<Gpu> gpu_;
 };
