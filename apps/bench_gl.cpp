@@ -19,6 +19,7 @@ struct GlMethod {
   const char* name;
   uint gather;
   gl::SortMethod sort;
+  bool raster = false;
 };
 const GlMethod kMethods[] = {
     {"brute", GATHER_BRUTE, gl::SortMethod::counting},
@@ -27,6 +28,8 @@ const GlMethod kMethods[] = {
     {"voxel", GATHER_VOXEL, gl::SortMethod::counting},
     {"voxel/radix", GATHER_VOXEL, gl::SortMethod::radix},
     {"voxel/bitonic", GATHER_VOXEL, gl::SortMethod::bitonic},
+    // The paper's structure: passes 1 and 4 as fragment shaders, its bitonic sort.
+    {"raster", GATHER_VOXEL, gl::SortMethod::bitonic, true},
 };
 
 std::vector<GlMethod> selected_methods(const std::vector<std::string>& names) {
@@ -105,7 +108,8 @@ int bench_gl(const BenchOptions& o) {
         // from the last grid measured; the first one is probed with a single frame.
         double estimate_ms = brute_ms_per_photon * row.photons;
         if (brute_ms_per_photon == 0.0) {
-          gl::FrameResult probe = renderer.render_frame({method.sort, method.gather, true, false});
+          gl::FrameResult probe =
+              renderer.render_frame({method.sort, method.gather, true, false, method.raster});
           estimate_ms = probe.total_ms;
         }
         if (estimate_ms * 1e-3 * (warmup + frames) > o.brute_budget_s) {
@@ -122,7 +126,8 @@ int bench_gl(const BenchOptions& o) {
       }
       std::vector<double> trace, sort, build, render, frame;
       for (unsigned f = 0; f < warmup + frames; ++f) {
-        gl::FrameResult r = renderer.render_frame({method.sort, method.gather, true, false});
+        gl::FrameResult r =
+            renderer.render_frame({method.sort, method.gather, true, false, method.raster});
         if (f < warmup) continue;
         trace.push_back(r.trace_ms);
         sort.push_back(r.sort_ms);

@@ -180,6 +180,27 @@ TEST_F(GlPipelineTest, GathersAndSortsAgree) {
   }
 }
 
+TEST_F(GlPipelineTest, RasterisedModeGivesTheComputeResult) {
+  Scene scene = small_scene();
+  Renderer renderer(scene, small_settings(scene, GATHER_VOXEL));
+  FrameResult compute = renderer.render_frame({SortMethod::bitonic, {}, true, true, false});
+  std::vector<Photon> compute_map = renderer.read_traced_photons();
+  FrameResult raster = renderer.render_frame({SortMethod::bitonic, {}, true, true, true});
+  std::vector<Photon> raster_map = renderer.read_traced_photons();
+  // The same functions in another stage: the same photons and (summed in the same order, as
+  // bitonic sort is deterministic) nearly the same image.
+  ASSERT_EQ(raster_map.size(), compute_map.size());
+  size_t differ = 0;
+  for (size_t i = 0; i < raster_map.size(); ++i) {
+    differ += raster_map[i].flags != compute_map[i].flags ||
+              length(raster_map[i].position - compute_map[i].position) > 1e-5f;
+  }
+  EXPECT_EQ(differ, 0u);
+  EXPECT_EQ(raster.stored, compute.stored);
+  ImageDiff d = compare(raster.image, compute.image, 1e-5, 1e-6);
+  EXPECT_EQ(d.outside_fraction, 0.0) << "max " << d.max_abs;
+}
+
 TEST_F(GlPipelineTest, RefusesAPhotonMapBeyondTheLimitsBeforeAllocating) {
   Scene scene = small_scene(8192);  // 64M photons: 2 GiB of map
   RenderSettings settings = small_settings(scene, GATHER_VOXEL);

@@ -85,6 +85,12 @@ struct Renderer::Gpu {
   ComputeKernel trace_counting;  // with the histogram fused (compiled on first use)
   ComputeKernel render;
   Query stamps[kStamps];
+  // The rasterised mode (made on first use).
+  Program raster_trace;
+  Program raster_render;
+  VertexArray vertex_array;    // empty: the triangle's corners come from gl_VertexID
+  Framebuffer photon_target;   // no attachments, PX x PY: the fragments write the map
+  Framebuffer image_target;    // the image texture
 
   explicit Gpu(const Scene& s) : scene(s) {}
 };
@@ -98,6 +104,11 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings)
   check_limits(device_, photons, settings.gather == GATHER_VOXEL ? cells_ : 1,
                settings.image_width, settings.image_height, settings.gather);
   frame_.photon_count = photons;  // brute force gathers the whole map; the builds overwrite it
+
+  // The paper's photon rectangle: the light's grid; several lights' photons in rows of 4096.
+  const uint32_t width = scene.lights.size() == 1 ? scene.lights[0].grid_x : 4096u;
+  raster_width_ = std::max(1u, std::min(photons, width));
+  raster_height_ = std::max(1u, (photons + raster_width_ - 1) / raster_width_);
 
   gpu_ = std::make_unique<Gpu>(scene);
   gpu_->photons = Buffer(size_t(photons) * sizeof(Photon));
@@ -130,6 +141,35 @@ void Renderer::prepare_builder(uint32_t gather) {
   gpu_->builder = std::make_unique<MapBuilder>(photons, cells);
 }
 
+void Renderer::prepare_raster() {
+  Gpu& gpu = *gpu_;
+  if (gpu.raster_trace) return;
+  const uint32_t side = std::max({raster_width_, raster_height_, frame_.image_size.x,
+                                  frame_.image_size.y});
+  if (side > uint32_t(device_.max_framebuffer_size)) {
+    throw InputError("--raster: a rectangle of " + std::to_string(side) +
+                     " pixels a side exceeds GL_MAX_FRAMEBUFFER_WIDTH/HEIGHT or "
+                     "GL_MAX_VIEWPORT_DIMS (" + std::to_string(device_.max_framebuffer_size) +
+                     ") of " + device_.renderer);
+  }
+  gpu.raster_trace = compile_graphics("gl/shaders/fullscreen.vert", "gl/shaders/trace.frag");
+  gpu.raster_render = compile_graphics("gl/shaders/fullscreen.vert", "gl/shaders/render.frag");
+  GLuint id = 0;
+  glCreateVertexArrays(1, &id);
+  gpu.vertex_array = VertexArray(id);
+  glCreateFramebuffers(1, &id);
+  gpu.photon_target = Framebuffer(id);
+  glNamedFramebufferParameteri(id, GL_FRAMEBUFFER_DEFAULT_WIDTH, GLint(raster_width_));
+  glNamedFramebufferParameteri(id, GL_FRAMEBUFFER_DEFAULT_HEIGHT, GLint(raster_height_));
+  glCreateFramebuffers(1, &id);
+  gpu.image_target = Framebuffer(id);
+  glNamedFramebufferTexture(id, GL_COLOR_ATTACHMENT0, gpu.image.id(), 0);
+  if (glCheckNamedFramebufferStatus(id, GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+    throw RuntimeError("the rgba32f image cannot be a render target here");
+  }
+  throw_gl_errors("preparing the rasterised mode");
+}
+
 Renderer::~Renderer() = default;
 
 FrameResult Renderer::render_frame(const FrameOptions& options) {
@@ -141,7 +181,9 @@ FrameResult Renderer::render_frame(const FrameOptions& options) {
   const uint32_t photons = frame.emitted_photons;
   const bool voxel = frame.gather == GATHER_VOXEL;
   const bool builds = voxel || frame.gather == GATHER_LEXICOGRAPHIC;
-  const bool fused = voxel && options.sort == SortMethod::counting && options.fuse_histogram;
+  const bool fused = voxel && options.sort == SortMethod::counting && options.fuse_histogram &&
+                     !options.raster;
+  if (options.raster) prepare_raster();
   auto stamp = [&](int i) { glQueryCounter(gpu.stamps[i].id(), GL_TIMESTAMP); };
 
   gpu.scene.set_frame(frame);
@@ -158,7 +200,18 @@ FrameResult Renderer::render_frame(const FrameOptions& options) {
   if (fused && !gpu.trace_counting) {
     gpu.trace_counting = ComputeKernel("gl/shaders/trace.comp", {{"COUNT_PHOTONS"}});
   }
-  (fused ? gpu.trace_counting : gpu.trace).dispatch(group_count(photons, PHOTON_GROUP_SIZE));
+  if (options.raster) {
+    glBindVertexArray(gpu.vertex_array.id());
+    glBindFramebuffer(GL_FRAMEBUFFER, gpu.photon_target.id());
+    glViewport(0, 0, GLsizei(raster_width_), GLsizei(raster_height_));
+    glProgramUniform1ui(gpu.raster_trace.id(),
+                        glGetUniformLocation(gpu.raster_trace.id(), "raster_width"),
+                        raster_width_);
+    glUseProgram(gpu.raster_trace.id());
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+  } else {
+    (fused ? gpu.trace_counting : gpu.trace).dispatch(group_count(photons, PHOTON_GROUP_SIZE));
+  }
   shader_write_barrier();
   stamp(2);
   if (builds) {
@@ -172,9 +225,18 @@ FrameResult Renderer::render_frame(const FrameOptions& options) {
     gpu.builder->bind_for_gather();
   }
   stamp(4);
-  glBindImageTexture(BINDING_IMAGE, gpu.image.id(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA32F);
-  gpu.render.dispatch(group_count(frame.image_size.x, RENDER_TILE),
-                      group_count(frame.image_size.y, RENDER_TILE));
+  if (options.raster) {
+    glBindFramebuffer(GL_FRAMEBUFFER, gpu.image_target.id());
+    glViewport(0, 0, GLsizei(frame.image_size.x), GLsizei(frame.image_size.y));
+    glUseProgram(gpu.raster_render.id());
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    glBindVertexArray(0);
+  } else {
+    glBindImageTexture(BINDING_IMAGE, gpu.image.id(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA32F);
+    gpu.render.dispatch(group_count(frame.image_size.x, RENDER_TILE),
+                        group_count(frame.image_size.y, RENDER_TILE));
+  }
   shader_write_barrier();
   stamp(5);
 

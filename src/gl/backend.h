@@ -39,6 +39,9 @@ struct FrameOptions {
   std::optional<uint32_t> gather;  // GATHER_*, instead of the settings' (same scene and sizes)
   bool fuse_histogram = true;  // counting sort: pass 1 builds the histogram as it traces
   bool read_image = true;      // copy the image back into FrameResult::image
+  bool raster = false;  // passes 1 and 4 as fragment shaders over PX x PY and W x H rectangles,
+                        // the paper's structure (the same shader functions; slower on GPUs
+                        // with few graphics units)
 };
 
 // One frame, as cpu::FrameResult reports it. Times are GPU times from timer queries, ms.
@@ -87,8 +90,11 @@ class Renderer {
  private:
   struct Gpu;
   void prepare_builder(uint32_t gather);
+  void prepare_raster();
   DeviceInfo device_;
   uint64_t cells_ = 0;  // voxels of the grid
+  uint32_t raster_width_ = 0;   // rasterised pass 1: the photon rectangle's width (PX) ...
+  uint32_t raster_height_ = 0;  // ... and height (PY)
   uint32_t last_gather_ = GATHER_NONE;
   FrameParams frame_{};
   std::unique_ptr<Gpu> gpu_;

@@ -151,6 +151,12 @@ DeviceInfo query_device_info() {
   }
   glGetIntegerv(GL_MAX_SHADER_STORAGE_BUFFER_BINDINGS, &info.max_storage_bindings);
   glGetIntegerv(GL_MAX_COMPUTE_SHADER_STORAGE_BLOCKS, &info.max_compute_storage_blocks);
+  GLint fb[2] = {0, 0};
+  GLint viewport[2] = {0, 0};
+  glGetIntegerv(GL_MAX_FRAMEBUFFER_WIDTH, &fb[0]);
+  glGetIntegerv(GL_MAX_FRAMEBUFFER_HEIGHT, &fb[1]);
+  glGetIntegerv(GL_MAX_VIEWPORT_DIMS, viewport);
+  info.max_framebuffer_size = std::min({fb[0], fb[1], viewport[0], viewport[1]});
   if (has_gl_extension("GL_NVX_gpu_memory_info")) {
     constexpr GLenum kDedicatedVidmemNvx = 0x9047;  // GL_GPU_MEMORY_INFO_DEDICATED_VIDMEM_NVX
     GLint kb = 0;

@@ -35,6 +35,7 @@ struct DeviceInfo {
   int max_group_count[3] = {0, 0, 0};  // work groups per dispatch, per axis
   int max_storage_bindings = 0;        // shader storage binding points
   int max_compute_storage_blocks = 0;  // storage blocks one compute shader may use
+  int max_framebuffer_size = 0;        // of a framebuffer (and viewport), per side
   int64_t dedicated_memory_kb = 0;     // GPU memory (NVX_gpu_memory_info), 0 if unknown
 
   bool is_software() const { return software; }
