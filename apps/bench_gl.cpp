@@ -144,8 +144,7 @@ int bench_gl(const BenchOptions& o) {
       row.fps = 1000.0 / row.frame_ms;
       if (method.gather == GATHER_BRUTE) brute_ms_per_photon = row.frame_ms / row.photons;
       rows.push_back(row);
-      std::fprintf(stderr, "  %u photons, %s: %.3f ms\n", row.photons, method.name,
-                   row.frame_ms);
+      std::fprintf(stderr, "  %u photons, %s: %.3f ms\n", row.photons, method.name, row.frame_ms);
     }
   }
   print_bench_table(header, rows);

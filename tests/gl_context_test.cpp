@@ -22,11 +22,12 @@ TEST_F(GlContextTest, IsCoreFourFiveWithComputeLimits) {
   glGetIntegerv(GL_MAJOR_VERSION, &major);
   glGetIntegerv(GL_MINOR_VERSION, &minor);
   glGetIntegerv(GL_CONTEXT_PROFILE_MASK, &profile);
-  std::printf("limits: storage block %lld B, shared %d B, invocations %d, groups %d x %d x %d, "
-              "storage bindings %d, compute storage blocks %d\n",
-              static_cast<long long>(info.max_storage_block_size), info.max_shared_memory,
-              info.max_invocations, info.max_group_count[0], info.max_group_count[1],
-              info.max_group_count[2], info.max_storage_bindings, info.max_compute_storage_blocks);
+  std::printf(
+      "limits: storage block %lld B, shared %d B, invocations %d, groups %d x %d x %d, "
+      "storage bindings %d, compute storage blocks %d\n",
+      static_cast<long long>(info.max_storage_block_size), info.max_shared_memory,
+      info.max_invocations, info.max_group_count[0], info.max_group_count[1],
+      info.max_group_count[2], info.max_storage_bindings, info.max_compute_storage_blocks);
   EXPECT_GE(major * 10 + minor, 45);
   EXPECT_TRUE(profile & GL_CONTEXT_CORE_PROFILE_BIT);
   EXPECT_FALSE(info.vendor.empty());

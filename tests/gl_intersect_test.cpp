@@ -40,9 +40,11 @@ void check_scene(const std::string& name) {
     for (uint x = 0; x < settings.image_width; ++x) {
       vec3 target = frame.camera.position + frame.camera.forward +
                     ((2.0f * (float(x) + 0.5f) / float(settings.image_width) - 1.0f) *
-                     frame.camera.tan_half_fov * frame.camera.aspect) * frame.camera.right +
+                     frame.camera.tan_half_fov * frame.camera.aspect) *
+                        frame.camera.right +
                     ((1.0f - 2.0f * (float(y) + 0.5f) / float(settings.image_height)) *
-                     frame.camera.tan_half_fov) * frame.camera.up;
+                     frame.camera.tan_half_fov) *
+                        frame.camera.up;
       rays.push_back(make_ray(frame.camera.position, normalize(target - frame.camera.position),
                               0.0f, T_INFINITY));
     }

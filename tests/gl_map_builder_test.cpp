@@ -94,8 +94,8 @@ class GlMapBuilderTest : public testing::GlTest {
     ASSERT_EQ(gpu.voxels.size(), cpu_voxels.size());
     size_t voxel_mismatches = 0;
     for (size_t c = 0; c < cpu_voxels.size(); ++c) {
-      voxel_mismatches += gpu.voxels[c].begin != cpu_voxels[c].begin ||
-                          gpu.voxels[c].end != cpu_voxels[c].end;
+      voxel_mismatches +=
+          gpu.voxels[c].begin != cpu_voxels[c].begin || gpu.voxels[c].end != cpu_voxels[c].end;
     }
     EXPECT_EQ(voxel_mismatches, 0u) << name;
     uint used = 0;
@@ -119,8 +119,8 @@ class GlMapBuilderTest : public testing::GlTest {
       EXPECT_EQ(bad_runs, 0u) << name;
       EXPECT_TRUE(runs_equal(cpu_map.valid_count, photons.size())) << name << ": invalid tail";
     } else {
-      EXPECT_TRUE(std::equal(gpu.photons.begin(), gpu.photons.end(), cpu_map.photons.begin(),
-                             photon_equal))
+      EXPECT_TRUE(
+          std::equal(gpu.photons.begin(), gpu.photons.end(), cpu_map.photons.begin(), photon_equal))
           << name << ": a stable sort gives the CPU's order exactly";
     }
   }
@@ -134,8 +134,8 @@ struct Case {
 TEST_F(GlMapBuilderTest, EverySortGivesTheCpuVoxelMap) {
   // 13-bit keys (4 radix passes) and 9-bit keys (3: the result in the other buffer); photon
   // counts that are not multiples of any tile; more voxels than photons and fewer.
-  for (Case c : {Case{5000, uvec3(20, 15, 25)}, Case{3001, uvec3(8, 7, 9)},
-                 Case{700, uvec3(40, 30, 50)}}) {
+  for (Case c :
+       {Case{5000, uvec3(20, 15, 25)}, Case{3001, uvec3(8, 7, 9)}, Case{700, uvec3(40, 30, 50)}}) {
     VoxelGrid grid;
     grid.origin = vec3(-1.0f, 0.5f, -2.0f);
     grid.eps = 0.1f;

@@ -82,7 +82,8 @@ TEST_F(GlPipelineTest, PhotonMapMatchesTheCpu) {
   Renderer renderer(scene, settings);
   FrameResult r = renderer.render_frame({SortMethod::counting, {}, true, false});
   std::vector<Photon> gpu = renderer.read_traced_photons();
-  std::vector<Photon> cpu = cpu::trace_photons(cpu::scene_buffers(scene, renderer.frame_params()), 2);
+  std::vector<Photon> cpu =
+      cpu::trace_photons(cpu::scene_buffers(scene, renderer.frame_params()), 2);
   ASSERT_EQ(gpu.size(), cpu.size());
   size_t disagree = 0;
   size_t both = 0;

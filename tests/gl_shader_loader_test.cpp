@@ -17,8 +17,8 @@ namespace {
 class ScratchShaderDir {
  public:
   ScratchShaderDir() {
-    root_ = std::filesystem::temp_directory_path() /
-            ("caustics_shaders_" + std::to_string(::getpid()));
+    root_ =
+        std::filesystem::temp_directory_path() / ("caustics_shaders_" + std::to_string(::getpid()));
     std::filesystem::create_directories(root_ / "gl" / "shaders");
     setenv("CAUSTICS_SHADER_DIR", root_.c_str(), 1);
   }
@@ -59,14 +59,14 @@ TEST(ShaderLoader, ResolvesIncludesOnceWithLineDirectives) {
             "#version 450 core\n#define GLSL 1\n#define N 4\n"
             "#line 1 0\n"
             "#line 1 1\n"
-            "\n"            // <cstdio>: C++ only
+            "\n"  // <cstdio>: C++ only
             "#line 1 2\n"
-            "\n"            // common.glsl again: already included
+            "\n"  // common.glsl again: already included
             "int x;\n"
             "#line 3 1\n"
             "int c;\n"
             "#line 2 0\n"
-            "\n"            // the second include of common.glsl
+            "\n"  // the second include of common.glsl
             "void main() {}\n");
 }
 
@@ -88,9 +88,9 @@ TEST(ShaderLoader, RewritesMesaAndNvidiaLogs) {
   const std::vector<std::string> files = {"gl/shaders/a.comp", "shared/b.h"};
   EXPECT_EQ(rewrite_shader_log("1:12(5): error: `x' undeclared", files),
             "shared/b.h:12:5: error: `x' undeclared");
-  EXPECT_EQ(rewrite_shader_log("0(7) : error C1008: undefined variable \"y\"\nsome other line",
-                               files),
-            "gl/shaders/a.comp:7: error C1008: undefined variable \"y\"\nsome other line");
+  EXPECT_EQ(
+      rewrite_shader_log("0(7) : error C1008: undefined variable \"y\"\nsome other line", files),
+      "gl/shaders/a.comp:7: error C1008: undefined variable \"y\"\nsome other line");
 }
 
 class GlShaderLoaderTest : public testing::GlTest {};

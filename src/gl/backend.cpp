@@ -10,7 +10,9 @@
 namespace caustics::gl {
 namespace {
 
-std::string mib(uint64_t bytes) { return std::to_string((bytes + (1u << 20) - 1) >> 20) + " MiB"; }
+std::string mib(uint64_t bytes) {
+  return std::to_string((bytes + (1u << 20) - 1) >> 20) + " MiB";
+}
 
 // The pass boundaries a frame stamps (GL_TIMESTAMP): begin, prepared, traced, sorted, built,
 // rendered.
@@ -38,8 +40,7 @@ SortMethod default_sort(uint32_t gather) {
 
 // ---- Limits ------------------------------------------------------------------------------------
 
-uint64_t Renderer::memory_bytes(uint32_t photons, uint64_t cells, uint32_t width,
-                                uint32_t height) {
+uint64_t Renderer::memory_bytes(uint32_t photons, uint64_t cells, uint32_t width, uint32_t height) {
   return uint64_t(photons) * sizeof(Photon) + uint64_t(width) * height * 16 +
          MapBuilder::memory_bytes(photons, cells);
 }
@@ -73,13 +74,14 @@ void Renderer::check_limits(const DeviceInfo& device, uint32_t photons, uint64_t
   }
 }
 
-// ---- The renderer ----------------------------------------------------------------------------------
+// ---- The renderer
+// ----------------------------------------------------------------------------------
 
 struct Renderer::Gpu {
   GpuScene scene;
-  Buffer photons;  // pass 1's map, in emission order
-  Buffer stats;    // FrameStats
-  Texture image;   // rgba32f, W x H
+  Buffer photons;                       // pass 1's map, in emission order
+  Buffer stats;                         // FrameStats
+  Texture image;                        // rgba32f, W x H
   std::unique_ptr<MapBuilder> builder;  // voxel and lexicographic gathers
   ComputeKernel trace;
   ComputeKernel trace_counting;  // with the histogram fused (compiled on first use)
@@ -88,9 +90,9 @@ struct Renderer::Gpu {
   // The rasterised mode (made on first use).
   Program raster_trace;
   Program raster_render;
-  VertexArray vertex_array;    // empty: the triangle's corners come from gl_VertexID
-  Framebuffer photon_target;   // no attachments, PX x PY: the fragments write the map
-  Framebuffer image_target;    // the image texture
+  VertexArray vertex_array;   // empty: the triangle's corners come from gl_VertexID
+  Framebuffer photon_target;  // no attachments, PX x PY: the fragments write the map
+  Framebuffer image_target;   // the image texture
 
   explicit Gpu(const Scene& s) : scene(s) {}
 };
@@ -101,8 +103,8 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings)
   frame_ = make_frame_params(scene, settings, grid);
   cells_ = grid.cell_count();
   const uint32_t photons = frame_.emitted_photons;
-  check_limits(device_, photons, settings.gather == GATHER_VOXEL ? cells_ : 1,
-               settings.image_width, settings.image_height, settings.gather);
+  check_limits(device_, photons, settings.gather == GATHER_VOXEL ? cells_ : 1, settings.image_width,
+               settings.image_height, settings.gather);
   frame_.photon_count = photons;  // brute force gathers the whole map; the builds overwrite it
 
   // The paper's photon rectangle: the light's grid; several lights' photons in rows of 4096.
@@ -144,13 +146,13 @@ void Renderer::prepare_builder(uint32_t gather) {
 void Renderer::prepare_raster() {
   Gpu& gpu = *gpu_;
   if (gpu.raster_trace) return;
-  const uint32_t side = std::max({raster_width_, raster_height_, frame_.image_size.x,
-                                  frame_.image_size.y});
+  const uint32_t side =
+      std::max({raster_width_, raster_height_, frame_.image_size.x, frame_.image_size.y});
   if (side > uint32_t(device_.max_framebuffer_size)) {
     throw InputError("--raster: a rectangle of " + std::to_string(side) +
                      " pixels a side exceeds GL_MAX_FRAMEBUFFER_WIDTH/HEIGHT or "
-                     "GL_MAX_VIEWPORT_DIMS (" + std::to_string(device_.max_framebuffer_size) +
-                     ") of " + device_.renderer);
+                     "GL_MAX_VIEWPORT_DIMS (" +
+                     std::to_string(device_.max_framebuffer_size) + ") of " + device_.renderer);
   }
   gpu.raster_trace = compile_graphics("gl/shaders/fullscreen.vert", "gl/shaders/trace.frag");
   gpu.raster_render = compile_graphics("gl/shaders/fullscreen.vert", "gl/shaders/render.frag");
@@ -181,8 +183,8 @@ FrameResult Renderer::render_frame(const FrameOptions& options) {
   const uint32_t photons = frame.emitted_photons;
   const bool voxel = frame.gather == GATHER_VOXEL;
   const bool builds = voxel || frame.gather == GATHER_LEXICOGRAPHIC;
-  const bool fused = voxel && options.sort == SortMethod::counting && options.fuse_histogram &&
-                     !options.raster;
+  const bool fused =
+      voxel && options.sort == SortMethod::counting && options.fuse_histogram && !options.raster;
   if (options.raster) prepare_raster();
   auto stamp = [&](int i) { glQueryCounter(gpu.stamps[i].id(), GL_TIMESTAMP); };
 
@@ -205,8 +207,7 @@ FrameResult Renderer::render_frame(const FrameOptions& options) {
     glBindFramebuffer(GL_FRAMEBUFFER, gpu.photon_target.id());
     glViewport(0, 0, GLsizei(raster_width_), GLsizei(raster_height_));
     glProgramUniform1ui(gpu.raster_trace.id(),
-                        glGetUniformLocation(gpu.raster_trace.id(), "raster_width"),
-                        raster_width_);
+                        glGetUniformLocation(gpu.raster_trace.id(), "raster_width"), raster_width_);
     glUseProgram(gpu.raster_trace.id());
     glDrawArrays(GL_TRIANGLES, 0, 3);
   } else {
@@ -268,7 +269,8 @@ FrameResult Renderer::render_frame(const FrameOptions& options) {
   return r;
 }
 
-// ---- Readback ---------------------------------------------------------------------------------------
+// ---- Readback
+// ---------------------------------------------------------------------------------------
 
 std::vector<Photon> Renderer::read_traced_photons() const {
   return gpu_->photons.read<Photon>(frame_.emitted_photons);

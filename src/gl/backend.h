@@ -37,8 +37,8 @@ SortMethod default_sort(uint32_t gather);
 struct FrameOptions {
   SortMethod sort = SortMethod::counting;  // voxel gather: any; lexicographic: radix or bitonic
   std::optional<uint32_t> gather;  // GATHER_*, instead of the settings' (same scene and sizes)
-  bool fuse_histogram = true;  // counting sort: pass 1 builds the histogram as it traces
-  bool read_image = true;      // copy the image back into FrameResult::image
+  bool fuse_histogram = true;      // counting sort: pass 1 builds the histogram as it traces
+  bool read_image = true;          // copy the image back into FrameResult::image
   bool raster = false;  // passes 1 and 4 as fragment shaders over PX x PY and W x H rectangles,
                         // the paper's structure (the same shader functions; slower on GPUs
                         // with few graphics units)
@@ -46,16 +46,16 @@ struct FrameOptions {
 
 // One frame, as cpu::FrameResult reports it. Times are GPU times from timer queries, ms.
 struct FrameResult {
-  Image image;             // empty unless FrameOptions::read_image
-  uint32_t emitted = 0;    // photons traced
-  uint32_t stored = 0;     // of those, stored on a diffuse surface
-  uint32_t gathered = 0;   // in the gather's map (FrameParams.photon_count)
+  Image image;            // empty unless FrameOptions::read_image
+  uint32_t emitted = 0;   // photons traced
+  uint32_t stored = 0;    // of those, stored on a diffuse surface
+  uint32_t gathered = 0;  // in the gather's map (FrameParams.photon_count)
   uint64_t voxels_used = 0;
-  double trace_ms = 0;     // pass 1 (with the fused histogram)
-  double sort_ms = 0;      // pass 2: keys, sort (counting: bucket sums, scan, ranges)
-  double build_ms = 0;     // pass 3: voxel fill (counting: the scatter)
-  double render_ms = 0;    // pass 4
-  double total_ms = 0;     // first pass start to last pass end
+  double trace_ms = 0;   // pass 1 (with the fused histogram)
+  double sort_ms = 0;    // pass 2: keys, sort (counting: bucket sums, scan, ranges)
+  double build_ms = 0;   // pass 3: voxel fill (counting: the scatter)
+  double render_ms = 0;  // pass 4
+  double total_ms = 0;   // first pass start to last pass end
 };
 
 class Renderer {
@@ -92,7 +92,7 @@ class Renderer {
   void prepare_builder(uint32_t gather);
   void prepare_raster();
   DeviceInfo device_;
-  uint64_t cells_ = 0;  // voxels of the grid
+  uint64_t cells_ = 0;          // voxels of the grid
   uint32_t raster_width_ = 0;   // rasterised pass 1: the photon rectangle's width (PX) ...
   uint32_t raster_height_ = 0;  // ... and height (PY)
   uint32_t last_gather_ = GATHER_NONE;

@@ -40,16 +40,26 @@ bool has_gl_extension(const char* name) {
 std::string egl_error_string() {
   const EGLint e = eglGetError();
   switch (e) {
-    case EGL_SUCCESS: return "EGL_SUCCESS";
-    case EGL_NOT_INITIALIZED: return "EGL_NOT_INITIALIZED";
-    case EGL_BAD_ACCESS: return "EGL_BAD_ACCESS";
-    case EGL_BAD_ALLOC: return "EGL_BAD_ALLOC";
-    case EGL_BAD_ATTRIBUTE: return "EGL_BAD_ATTRIBUTE";
-    case EGL_BAD_CONFIG: return "EGL_BAD_CONFIG";
-    case EGL_BAD_CONTEXT: return "EGL_BAD_CONTEXT";
-    case EGL_BAD_DISPLAY: return "EGL_BAD_DISPLAY";
-    case EGL_BAD_MATCH: return "EGL_BAD_MATCH";
-    case EGL_BAD_PARAMETER: return "EGL_BAD_PARAMETER";
+    case EGL_SUCCESS:
+      return "EGL_SUCCESS";
+    case EGL_NOT_INITIALIZED:
+      return "EGL_NOT_INITIALIZED";
+    case EGL_BAD_ACCESS:
+      return "EGL_BAD_ACCESS";
+    case EGL_BAD_ALLOC:
+      return "EGL_BAD_ALLOC";
+    case EGL_BAD_ATTRIBUTE:
+      return "EGL_BAD_ATTRIBUTE";
+    case EGL_BAD_CONFIG:
+      return "EGL_BAD_CONFIG";
+    case EGL_BAD_CONTEXT:
+      return "EGL_BAD_CONTEXT";
+    case EGL_BAD_DISPLAY:
+      return "EGL_BAD_DISPLAY";
+    case EGL_BAD_MATCH:
+      return "EGL_BAD_MATCH";
+    case EGL_BAD_PARAMETER:
+      return "EGL_BAD_PARAMETER";
     default: {
       char buf[32];
       std::snprintf(buf, sizeof buf, "EGL error 0x%04x", unsigned(e));
@@ -76,15 +86,15 @@ void release_display(EGLDisplay d) {
   }
 }
 
-// ---- Debug output ---------------------------------------------------------------------------------
+// ---- Debug output
+// ---------------------------------------------------------------------------------
 
 std::mutex g_error_mutex;
 std::string g_pending_error;  // first error since the last throw_gl_errors()
 int g_suppressed_errors = 0;
 
 void GLAPIENTRY on_debug_message(GLenum /*source*/, GLenum type, GLuint /*id*/, GLenum severity,
-                                 GLsizei /*length*/, const GLchar* message,
-                                 const void* /*user*/) {
+                                 GLsizei /*length*/, const GLchar* message, const void* /*user*/) {
   if (type == GL_DEBUG_TYPE_ERROR) {
     std::lock_guard<std::mutex> lock(g_error_mutex);
     if (g_pending_error.empty()) {
@@ -103,7 +113,8 @@ void GLAPIENTRY on_debug_message(GLenum /*source*/, GLenum type, GLuint /*id*/, 
 
 }  // namespace
 
-// ---- Loader and device info -------------------------------------------------------------------------
+// ---- Loader and device info
+// -------------------------------------------------------------------------
 
 void load_gl(GLADloadfunc get_proc) {
   const int version = gladLoadGL(get_proc);
@@ -167,7 +178,8 @@ DeviceInfo query_device_info() {
   return info;
 }
 
-// ---- Debug output -------------------------------------------------------------------------------------
+// ---- Debug output
+// -------------------------------------------------------------------------------------
 
 void enable_debug_output(bool synchronous) {
   glEnable(GL_DEBUG_OUTPUT);
@@ -211,7 +223,8 @@ void discard_gl_errors() {
   }
 }
 
-// ---- Headless EGL context -----------------------------------------------------------------------------
+// ---- Headless EGL context
+// -----------------------------------------------------------------------------
 
 struct HeadlessContext::Egl {
   EGLDisplay display = EGL_NO_DISPLAY;
@@ -275,7 +288,8 @@ std::unique_ptr<HeadlessContext> HeadlessContext::try_create(const Options& opti
     fail("device", "no EGL_EXT_platform_device");
   }
   if (has_token(client_ext, "EGL_MESA_platform_surfaceless") && get_platform_display != nullptr) {
-    EGLDisplay dpy = get_platform_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
+    EGLDisplay dpy =
+        get_platform_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
     if (dpy != EGL_NO_DISPLAY) candidates.push_back({"surfaceless", dpy});
   }
   if (EGLDisplay dpy = eglGetDisplay(EGL_DEFAULT_DISPLAY); dpy != EGL_NO_DISPLAY) {
@@ -325,7 +339,7 @@ void HeadlessContext::make_current() {
 }
 
 std::unique_ptr<HeadlessContext::Egl> HeadlessContext::make_context(void* display_handle,
-                                                                   bool debug, std::string* why) {
+                                                                    bool debug, std::string* why) {
   auto display = static_cast<EGLDisplay>(display_handle);
   EGLint major = 0;
   EGLint minor = 0;

@@ -9,7 +9,9 @@ GpuScene::GpuScene(const Scene& scene)
       blobs_(Buffer::from_vector(scene.blobs)),
       lights_(Buffer::from_vector(scene.lights)) {}
 
-void GpuScene::set_frame(const FrameParams& frame) { frame_.upload(&frame, sizeof frame); }
+void GpuScene::set_frame(const FrameParams& frame) {
+  frame_.upload(&frame, sizeof frame);
+}
 
 void GpuScene::bind() const {
   frame_.bind_uniform(BINDING_FRAME);

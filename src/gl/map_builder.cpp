@@ -16,7 +16,9 @@ uint32_t bitonic_size(uint32_t photons) {
   return std::max<uint32_t>(std::bit_ceil(std::max<uint32_t>(photons, 1u)), BITONIC_TILE);
 }
 
-uint32_t scan_block_count(uint64_t count) { return group_count(count, SCAN_BLOCK); }
+uint32_t scan_block_count(uint64_t count) {
+  return group_count(count, SCAN_BLOCK);
+}
 
 std::string mib(uint64_t bytes) {
   return std::to_string((bytes + (1u << 20) - 1) >> 20) + " MiB";
@@ -26,9 +28,12 @@ std::string mib(uint64_t bytes) {
 
 const char* sort_method_name(SortMethod method) {
   switch (method) {
-    case SortMethod::counting: return "counting";
-    case SortMethod::radix: return "radix";
-    case SortMethod::bitonic: return "bitonic";
+    case SortMethod::counting:
+      return "counting";
+    case SortMethod::radix:
+      return "radix";
+    case SortMethod::bitonic:
+      return "bitonic";
   }
   return "?";
 }
@@ -46,12 +51,12 @@ uint64_t MapBuilder::memory_bytes(uint32_t photons, uint64_t cells) {
   const uint64_t n = photons;
   const uint64_t buckets = (cells + BUCKET_CELLS - 1) / BUCKET_CELLS;
   const uint64_t tiles = group_count(n, RADIX_TILE);
-  return n * sizeof(Photon)                                  // sorted photons
-         + n * 4 * 2                                         // sorted keys, ranks
-         + uint64_t(bitonic_size(photons)) * 8 + n * 8       // pairs, pairs_out
-         + cells * (sizeof(VoxelRange) + 4)                  // voxels, cell counts
-         + buckets * 4 * 3                                   // marks, sums, touched list
-         + tiles * RADIX_DIGITS * 4                          // radix table
+  return n * sizeof(Photon)                             // sorted photons
+         + n * 4 * 2                                    // sorted keys, ranks
+         + uint64_t(bitonic_size(photons)) * 8 + n * 8  // pairs, pairs_out
+         + cells * (sizeof(VoxelRange) + 4)             // voxels, cell counts
+         + buckets * 4 * 3                              // marks, sums, touched list
+         + tiles * RADIX_DIGITS * 4                     // radix table
          + (scan_block_count(std::max(tiles * RADIX_DIGITS, buckets)) + 1) * 4;
 }
 
@@ -85,7 +90,8 @@ void MapBuilder::check_limits(const DeviceInfo& device, uint32_t photons, uint64
   check_groups("the counting sort's buckets", (cells + BUCKET_CELLS - 1) / BUCKET_CELLS);
 }
 
-// ---- Construction --------------------------------------------------------------------------------
+// ---- Construction
+// --------------------------------------------------------------------------------
 
 MapBuilder::MapBuilder(uint32_t photon_capacity, uint64_t cell_count)
     : capacity_(photon_capacity),
@@ -105,9 +111,10 @@ MapBuilder::MapBuilder(uint32_t photon_capacity, uint64_t cell_count)
       bucket_sums_(size_t(buckets_) * 4),
       touched_(size_t(buckets_) * 4),
       scan_table_(size_t(radix_tiles_) * RADIX_DIGITS * 4),
-      scan_blocks_(
-          (size_t(scan_block_count(std::max<uint64_t>(uint64_t(radix_tiles_) * RADIX_DIGITS,
-                                                      buckets_))) + 1) * 4) {
+      scan_blocks_((size_t(scan_block_count(
+                        std::max<uint64_t>(uint64_t(radix_tiles_) * RADIX_DIGITS, buckets_))) +
+                    1) *
+                   4) {
   // The states the frames keep: every voxel empty, every count zero, no keys to reset.
   voxels_.fill_u32(0u);  // begin == end: empty
   cell_counts_.fill_u32(0u);
@@ -142,7 +149,8 @@ void MapBuilder::bind_histogram() const {
   counters_.bind_storage(BINDING_COUNTERS);
 }
 
-// ---- The frame -------------------------------------------------------------------------------------
+// ---- The frame
+// -------------------------------------------------------------------------------------
 
 void MapBuilder::begin(MapOrder order, SortMethod sort, uint32_t photons) {
   if (photons > capacity_) {
@@ -150,8 +158,9 @@ void MapBuilder::begin(MapOrder order, SortMethod sort, uint32_t photons) {
                      std::to_string(capacity_));
   }
   if (order == MapOrder::lexicographic && sort == SortMethod::counting) {
-    throw InputError("the counting sort builds the voxel map only; the lexicographic map needs "
-                     "--sort radix or bitonic");
+    throw InputError(
+        "the counting sort builds the voxel map only; the lexicographic map needs "
+        "--sort radix or bitonic");
   }
   order_ = order;
   sort_ = sort;
@@ -285,9 +294,12 @@ void MapBuilder::bind_for_gather() const {
   voxels_.bind_storage(BINDING_VOXELS);
 }
 
-BuildCounters MapBuilder::read_counters() const { return counters_.read<BuildCounters>(1)[0]; }
+BuildCounters MapBuilder::read_counters() const {
+  return counters_.read<BuildCounters>(1)[0];
+}
 
-// ---- Exclusive scan ---------------------------------------------------------------------------------
+// ---- Exclusive scan
+// ---------------------------------------------------------------------------------
 
 void MapBuilder::exclusive_scan(const Buffer& data, uint32_t count) {
   const uint32_t blocks = scan_block_count(count);
