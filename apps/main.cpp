@@ -14,6 +14,9 @@
 #include "core/error.h"
 #include "cpu/parallel.h"
 #include "cpu/pipeline.h"
+#ifdef CAUSTICS_HAVE_GL
+#include "gl/backend.h"
+#endif
 
 namespace caustics::app {
 namespace {
@@ -116,9 +119,49 @@ class ProgressBar {
   bool enabled_;
 };
 
+// The backend a run uses: "auto" picks the GL backend on a hardware GPU, the CPU reference on a
+// software rasteriser or where no context can be made, and says which and why on stderr.
+struct BackendChoice {
+  std::string name;  // "cpu" or "gl"
+#ifdef CAUSTICS_HAVE_GL
+  std::unique_ptr<gl::HeadlessContext> context;  // current, for "gl"
+#endif
+};
+
+BackendChoice choose_backend(const std::string& requested, bool quiet) {
+  BackendChoice c;
+  c.name = "cpu";
+  if (requested == "cpu") return c;
+#ifdef CAUSTICS_HAVE_GL
+  std::string reason;
+  c.context = gl::HeadlessContext::try_create({}, &reason);
+  if (requested == "gl") {
+    if (!c.context) throw RuntimeError("--backend gl: no OpenGL 4.5 context: " + reason);
+    c.name = "gl";
+    return c;
+  }
+  if (c.context && !c.context->is_software()) {
+    c.name = "gl";
+    if (!quiet) std::fprintf(stderr, "backend: gl (%s)\n", c.context->info().summary().c_str());
+    return c;
+  }
+  if (!quiet)
+    std::fprintf(stderr, "backend: cpu (%s)\n",
+                 c.context ? (c.context->info().renderer + " is a software rasteriser").c_str()
+                           : reason.c_str());
+  c.context.reset();
+#else
+  if (requested == "gl") throw InputError("--backend gl: this build has no GL backend");
+  if (!quiet) std::fprintf(stderr, "backend: cpu (this build has no GL backend)\n");
+#endif
+  return c;
+}
+
 struct RenderOptions {
   CommonOptions common;
   RawOptions raw;
+  std::string sort;  // GL: counting | radix | bitonic ("" = the gather's default)
+  bool raster = false;
   std::string output = "caustics.png";
   std::string hdr_output;
   bool stats = false;
@@ -139,17 +182,42 @@ int run_render(RenderOptions& o) {
   // Every size check before any message or work: a refused frame prints only its error.
   make_frame_params(scene, s, make_voxel_grid(scene, s.eps, s.max_voxels));
 
-  std::string backend = o.common.backend;
-  if (backend == "auto") {
-    backend = "cpu";
-    if (!o.quiet) std::fprintf(stderr, "backend: cpu (no GL backend in this build)\n");
-  }
-  if (backend == "gl") throw InputError("--backend gl: the GL backend is not built in");
+  if ((!o.sort.empty() || o.raster) && o.common.backend == "cpu")
+    throw InputError(std::string(o.raster ? "--raster" : "--sort") + " needs the GL backend");
+  BackendChoice choice = choose_backend(o.common.backend, o.quiet);
+  const std::string& backend = choice.name;
+  if (backend != "gl" && (!o.sort.empty() || o.raster))
+    throw InputError(std::string(o.raster ? "--raster" : "--sort") + " needs the GL backend");
 
   unsigned threads = cpu::resolve_threads(o.common.threads);
-  bool show_progress = !o.quiet && (o.progress || isatty(STDERR_FILENO));
-  ProgressBar bar(show_progress);
-  cpu::FrameResult r = cpu::render_frame(scene, s, threads, [&](double f) { bar(f); });
+  cpu::FrameResult r;
+  std::string sort_used = s.gather == GATHER_VOXEL           ? "radix"
+                          : s.gather == GATHER_LEXICOGRAPHIC ? "comparison"
+                                                             : "none";
+  if (backend == "cpu") {
+    bool show_progress = !o.quiet && (o.progress || isatty(STDERR_FILENO));
+    ProgressBar bar(show_progress);
+    r = cpu::render_frame(scene, s, threads, [&](double f) { bar(f); });
+  } else {
+#ifdef CAUSTICS_HAVE_GL
+    gl::Renderer renderer(scene, s);
+    gl::FrameOptions fo;
+    fo.sort = o.sort.empty() ? gl::default_sort(s.gather) : gl::parse_sort_method(o.sort);
+    fo.raster = o.raster;
+    if (s.gather == GATHER_VOXEL || s.gather == GATHER_LEXICOGRAPHIC)
+      sort_used = gl::sort_method_name(fo.sort);
+    gl::FrameResult g = renderer.render_frame(fo);
+    r.image = std::move(g.image);
+    r.emitted = g.emitted;
+    r.stored = g.stored;
+    r.voxels_used = g.voxels_used;
+    r.trace_ms = g.trace_ms;
+    r.sort_ms = g.sort_ms;
+    r.build_ms = g.build_ms;
+    r.render_ms = g.render_ms;
+    r.total_ms = g.total_ms;
+#endif
+  }
   write_image(r.image, o.output, s.exposure);
   if (!o.hdr_output.empty()) write_image(r.image, o.hdr_output, s.exposure);
 
@@ -158,6 +226,8 @@ int run_render(RenderOptions& o) {
         {"scene", scene.name},
         {"backend", backend},
         {"threads", threads},
+        {"sort", sort_used},
+        {"raster", o.raster},
         {"image", {s.image_width, s.image_height}},
         {"eps", s.eps},
         {"depth", s.max_depth},
@@ -202,6 +272,10 @@ int run(int argc, char** argv) {
   render->add_option("--hdr", ro.hdr_output, "also write the linear image here (.pfm)");
   render->add_option("--exposure", ro.raw.exposure, "linear scale before tone mapping")
       ->check(CLI::PositiveNumber);
+  render->add_option("--sort", ro.sort, "GL sort: counting (voxel default), radix, bitonic")
+      ->check(CLI::IsMember({"counting", "radix", "bitonic"}));
+  render->add_flag("--raster", ro.raster,
+                   "GL: passes 1 and 4 as fragment shaders over rectangles, as in the paper");
   render->add_flag("--stats", ro.stats, "print a JSON line: photons, voxels, each pass's time");
   render->add_flag("--quiet,-q", ro.quiet, "no progress bar or summary");
   render->add_flag("--progress", ro.progress, "progress bar even when stderr is not a terminal");
@@ -243,14 +317,13 @@ int run(int argc, char** argv) {
     Scene scene;
     braw.size = bench_size;
     resolve(bo.common, braw, scene, bo.settings);
-    std::string backend = bo.common.backend == "auto" ? "cpu" : bo.common.backend;
-    if (backend == "gl") {
+    BackendChoice choice = choose_backend(bo.common.backend, false);
 #ifdef CAUSTICS_HAVE_GL
+    if (choice.name == "gl") {
+      choice.context.reset();  // the bench makes its own
       return bench_gl(bo);
-#else
-      throw InputError("--backend gl: the GL backend is not built in");
-#endif
     }
+#endif
     return bench_cpu(bo);
   } catch (const InputError& e) {
     std::fprintf(stderr, "caustics: error: %s\n", e.what());
