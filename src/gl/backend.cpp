@@ -185,7 +185,14 @@ FrameResult Renderer::render_frame(const FrameOptions& options) {
   const bool builds = voxel || frame.gather == GATHER_LEXICOGRAPHIC;
   const bool fused =
       voxel && options.sort == SortMethod::counting && options.fuse_histogram && !options.raster;
+  // Everything this frame runs is compiled before its first time stamp.
   if (options.raster) prepare_raster();
+  if (fused && !gpu.trace_counting) {
+    gpu.trace_counting = ComputeKernel("gl/shaders/trace.comp", {{"COUNT_PHOTONS"}});
+  }
+  if (builds) {
+    gpu.builder->compile(voxel ? MapOrder::voxel : MapOrder::lexicographic, options.sort);
+  }
   auto stamp = [&](int i) { glQueryCounter(gpu.stamps[i].id(), GL_TIMESTAMP); };
 
   gpu.scene.set_frame(frame);
@@ -199,9 +206,6 @@ FrameResult Renderer::render_frame(const FrameOptions& options) {
     gpu.builder->begin(voxel ? MapOrder::voxel : MapOrder::lexicographic, options.sort, photons);
   }
   stamp(1);
-  if (fused && !gpu.trace_counting) {
-    gpu.trace_counting = ComputeKernel("gl/shaders/trace.comp", {{"COUNT_PHOTONS"}});
-  }
   if (options.raster) {
     glBindVertexArray(gpu.vertex_array.id());
     glBindFramebuffer(GL_FRAMEBUFFER, gpu.photon_target.id());

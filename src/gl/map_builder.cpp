@@ -181,6 +181,33 @@ void MapBuilder::begin(MapOrder order, SortMethod sort, uint32_t photons) {
   }
 }
 
+void MapBuilder::compile(MapOrder order, SortMethod sort) {
+  if (order == MapOrder::lexicographic && sort == SortMethod::counting) return;  // begin() refuses
+  const Defines lexicographic =
+      order == MapOrder::lexicographic ? Defines{{"LEXICOGRAPHIC"}} : Defines{};
+  if (order == MapOrder::voxel) kernel("gl/shaders/voxel_reset.comp", {});
+  for (const char* stage : {"0", "1", "2"}) kernel("gl/shaders/scan.comp", {{"SCAN_STAGE", stage}});
+  switch (sort) {
+    case SortMethod::counting:
+      kernel("gl/shaders/photon_keys.comp", {{"COUNTING_SORT"}});
+      kernel("gl/shaders/count_buckets.comp", {{"BUCKET_STAGE", "0"}});
+      kernel("gl/shaders/count_buckets.comp", {{"BUCKET_STAGE", "1"}});
+      kernel("gl/shaders/count_scatter.comp", {});
+      return;
+    case SortMethod::radix:
+      kernel("gl/shaders/radix_sort.comp", {{"RADIX_STAGE", "0"}});
+      kernel("gl/shaders/radix_sort.comp", {{"RADIX_STAGE", "1"}});
+      break;
+    case SortMethod::bitonic:
+      for (const char* stage : {"0", "1", "2"}) {
+        kernel("gl/shaders/bitonic_sort.comp", {{"BITONIC_STAGE", stage}});
+      }
+      break;
+  }
+  kernel("gl/shaders/photon_keys.comp", lexicographic);
+  kernel("gl/shaders/voxel_fill.comp", lexicographic);
+}
+
 void MapBuilder::compute_keys() {
   Defines defines;
   if (sort_ == SortMethod::counting) defines.push_back({"COUNTING_SORT"});

@@ -50,6 +50,8 @@ class MapBuilder {
   //   begin();  [pass 1 with COUNT_PHOTONS, binding its buffers: fused with the histogram]
   //   compute_keys() unless pass 1 counted;  sort();  fill();  publish_photon_count().
   void begin(MapOrder order, SortMethod sort, uint32_t photons);
+  // Compiles the programs of this order and sort now, so that a timed frame does not.
+  void compile(MapOrder order, SortMethod sort);
   // Binds what count_photon() (build.glsl) writes, for a pass 1 that counts as it traces.
   void bind_histogram() const;
   void compute_keys();
