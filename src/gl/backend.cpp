@@ -291,6 +291,8 @@ std::vector<VoxelRange> Renderer::read_voxels() const {
   return gpu_->builder->voxels().read<VoxelRange>(gpu_->builder->cell_count());
 }
 
+GLuint Renderer::image_texture() const { return gpu_->image.id(); }
+
 Image Renderer::read_image() const {
   const uint32_t w = frame_.image_size.x;
   const uint32_t h = frame_.image_size.y;

@@ -78,6 +78,10 @@ class Renderer {
   std::vector<VoxelRange> read_voxels() const;      // the voxel array (after a voxel frame)
   Image read_image() const;
 
+  // The rgba32f image pass 4 writes (row 0 = the top row), for a viewer to draw without a
+  // readback.
+  GLuint image_texture() const;
+
   const DeviceInfo& device() const { return device_; }
   const FrameParams& frame_params() const { return frame_; }
 
