@@ -1,6 +1,7 @@
 // Test support for the GL tests (tests/gl_*_test.cpp): one headless context per test process,
 // with synchronous debug output. Where none can be made the tests skip, saying why, unless
-// CAUSTICS_REQUIRE_GL is set (CI, which must run them), where they fail instead.
+// CAUSTICS_REQUIRE_GL or CI is set (CI runs them on Mesa's llvmpipe, so there a missing context
+// is a failure, not a skip).
 #pragma once
 
 #include <gtest/gtest.h>
@@ -35,7 +36,8 @@ class GlTest : public ::testing::Test {
   void SetUp() override {
     SharedContext& shared = shared_context();
     if (!shared.context) {
-      if (std::getenv("CAUSTICS_REQUIRE_GL") != nullptr) FAIL() << shared.reason;
+      if (std::getenv("CAUSTICS_REQUIRE_GL") != nullptr || std::getenv("CI") != nullptr)
+        FAIL() << shared.reason;
       GTEST_SKIP() << shared.reason;
     }
     shared.context->make_current();
