@@ -15,6 +15,7 @@ endif()
 
 option(CAUSTICS_BUILD_TESTS "Build the test suite" ON)
 option(CAUSTICS_WITH_GL "Build the OpenGL backend (needs EGL and glad)" ON)
+option(CAUSTICS_WITH_OPENCL "Build the OpenCL sort engine (needs the OpenCL loader and C++ bindings)" ON)
 option(CAUSTICS_NATIVE "Optimise for this CPU (-march=native); off for binaries that travel" OFF)
 
 include(cmake/Warnings.cmake)
@@ -31,6 +32,9 @@ add_subdirectory(src/core)
 add_subdirectory(src/cpu)
 if(CAUSTICS_WITH_GL)
   add_subdirectory(src/gl)
+endif()
+if(CAUSTICS_WITH_OPENCL)
+  add_subdirectory(src/cl)
 endif()
 add_subdirectory(apps)
 
