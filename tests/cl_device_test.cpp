@@ -5,6 +5,7 @@
 #include "cl/device.h"
 #include "cl/engine.h"
 #include "cl/program.h"
+#include "cl/testing.h"
 #include "core/error.h"
 
 using namespace caustics;
@@ -75,7 +76,7 @@ TEST(ClDevice, NoPlatformIsARuntimeError) {
 }
 
 TEST(ClDevice, EngineWithAnUnknownDeviceIsAnInputError) {
-  if (cl::list_devices().empty()) GTEST_SKIP() << "no OpenCL platform installed";
+  CAUSTICS_CL_SKIP_WITHOUT_PLATFORM();
   cl::EngineOptions options;
   options.device.device = "no such device anywhere";
   EXPECT_THROW(cl::Engine{options}, InputError);

@@ -2,7 +2,7 @@
 // (keys, photon order, photon bytes) and cpu::build_voxel_array's voxel array, on hand-made maps
 // and random ones. Runs on the device the engine picks (PoCL's CPU device in CI; set
 // CAUSTICS_CL_PLATFORM / CAUSTICS_CL_DEVICE to choose), and skips, saying why, where no OpenCL
-// platform is installed.
+// platform is installed, but fails there when CI is set (cl/testing.h).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -12,6 +12,7 @@
 
 #include "cl/engine.h"
 #include "cl/program.h"
+#include "cl/testing.h"
 #include "core/error.h"
 #include "core/scene.h"
 #include "cpu/pipeline.h"
@@ -20,27 +21,6 @@
 using namespace caustics;
 
 namespace {
-
-// One engine for every test: building the program is what takes time (LLVM, on PoCL).
-cl::Engine* shared_engine(std::string* skip_reason) {
-  static std::unique_ptr<cl::Engine> engine;
-  static std::string reason;
-  static bool tried = false;
-  if (!tried) {
-    tried = true;
-    if (cl::list_devices().empty()) {
-      reason = "no OpenCL platform installed (the ICD loader lists no driver)";
-    } else {
-      cl::EngineOptions options;
-      if (const char* p = std::getenv("CAUSTICS_CL_PLATFORM")) options.device.platform = p;
-      if (const char* d = std::getenv("CAUSTICS_CL_DEVICE")) options.device.device = d;
-      engine = std::make_unique<cl::Engine>(options);  // a failure here is a test failure
-      std::printf("OpenCL engine on %s\n", engine->device().summary().c_str());
-    }
-  }
-  *skip_reason = reason;
-  return engine.get();
-}
 
 Photon photon_at(vec3 p, bool valid, uint tag) {
   // The power tags each photon, so that the order of equal keys is checked, not only the keys.
@@ -66,9 +46,8 @@ long first_difference(const T* a, const T* b, size_t count) {
 class ClSort : public ::testing::TestWithParam<cl::SortKind> {
  protected:
   void SetUp() override {
-    std::string reason;
-    engine_ = shared_engine(&reason);
-    if (engine_ == nullptr) GTEST_SKIP() << "OpenCL tests skipped: " << reason;
+    CAUSTICS_CL_SKIP_WITHOUT_PLATFORM();
+    engine_ = cl::testing::shared_engine();
   }
 
   // The engine's result for `map`, checked against the CPU reference's.

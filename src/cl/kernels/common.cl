@@ -42,6 +42,13 @@ typedef struct {
   float4 power_wavelength;
 } PhotonData;
 
+// shared/types.h's VoxelRange: the run [begin, end) of a voxel's photons in the sorted map. The
+// fields are written one at a time, by different work items (fill_voxels).
+typedef struct {
+  uint begin;
+  uint end;
+} VoxelRangeData;
+
 // The sort key of a photon: its voxel's index, or `cell_count` (one past every voxel) for an
 // invalid photon, so that a radix sort needs only the bits of cell_count, as the CPU's does.
 uint photon_sort_key(PhotonData p, float4 grid_origin, float eps, uint4 grid_dims,

@@ -25,12 +25,12 @@ GROUP_KERNEL void count_cells(global const uint* keys, uint count, uint cell_cou
 // The voxel array from the scanned counts: cell c holds [starts[c], starts[c + 1]), or zero
 // (empty, as a zeroed array is) when no photon fell in it.
 GROUP_KERNEL void write_ranges(global const uint* cell_starts, uint cell_count,
-                               global uint* voxels /* VoxelRange: begin, end */) {
+                               global VoxelRangeData* voxels) {
   uint c = get_global_id(0);
   if (c >= cell_count) return;
   uint begin = cell_starts[c], end = cell_starts[c + 1u];
-  voxels[2u * c] = begin < end ? begin : 0u;
-  voxels[2u * c + 1u] = begin < end ? end : 0u;
+  VoxelRangeData range = {begin < end ? begin : 0u, begin < end ? end : 0u};
+  voxels[c] = range;
 }
 
 // Every photon to its run: valid ones in arrival order (arrival_order, fixed by order_runs),

@@ -1,15 +1,15 @@
 // Pass 3 as the paper does it, for the maps sorted by a comparison or radix sort: each element
 // compares its key with its neighbours' (shared/voxel.h) and writes the begin or the end of its
-// voxel's run. Every voxel has one of each, so the writes never collide; the array must be zero
-// before (zero is an empty range), as the paper's pair of first/last passes also assumes.
+// voxel's run. Every voxel has one of each, so the writes never collide. The array must be zero
+// before: a zero range is an empty one.
 #include "common.cl"
 
 GROUP_KERNEL void fill_voxels(global const uint* sorted_keys, uint count,
-                              global uint* voxels /* VoxelRange: begin, end */) {
+                              global VoxelRangeData* voxels) {
   uint i = get_global_id(0);
   if (i >= count) return;
   uint key = sorted_keys[i];
-  if (voxel_run_first(i, key, i > 0u ? sorted_keys[i - 1u] : key)) voxels[2u * key] = i;
+  if (voxel_run_first(i, key, i > 0u ? sorted_keys[i - 1u] : key)) voxels[key].begin = i;
   if (voxel_run_last(i, count, key, i + 1u < count ? sorted_keys[i + 1u] : key))
-    voxels[2u * key + 1u] = i + 1u;
+    voxels[key].end = i + 1u;
 }
