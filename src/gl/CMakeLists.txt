@@ -33,13 +33,8 @@ file(GLOB SHADER_FILES CONFIGURE_DEPENDS
   ${PROJECT_SOURCE_DIR}/src/shared/*.h
   ${PROJECT_SOURCE_DIR}/src/gl/shaders/*)
 set(EMBEDDED_CPP ${CMAKE_CURRENT_BINARY_DIR}/embedded_shaders.cpp)
-add_custom_command(
-  OUTPUT ${EMBEDDED_CPP}
-  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}/src -DOUTPUT=${EMBEDDED_CPP}
-          "-DFILES=${SHADER_FILES}" -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_shaders.cmake
-  DEPENDS ${SHADER_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_shaders.cmake
-  COMMENT "Embedding shader sources"
-  VERBATIM)
+caustics_embed_files(${EMBEDDED_CPP} ROOT ${PROJECT_SOURCE_DIR}/src
+  NAMESPACE caustics::gl::detail SYMBOL embedded_sources FILES ${SHADER_FILES})
 
 # ---- The backend ---------------------------------------------------------------------------------
 file(GLOB GL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)

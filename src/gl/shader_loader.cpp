@@ -15,8 +15,8 @@
 namespace caustics::gl {
 namespace detail {
 // The generated table (build/.../embedded_shaders.cpp): path under src/ -> text.
-extern const std::pair<std::string_view, std::string_view> kEmbeddedSources[];
-extern const unsigned kEmbeddedSourceCount;
+extern const std::pair<std::string_view, std::string_view> embedded_sources[];
+extern const unsigned embedded_sources_count;
 }  // namespace detail
 
 namespace {
@@ -27,8 +27,8 @@ const char* shader_dir() {
 }
 
 const std::string_view* find_embedded(const std::string& path) {
-  for (unsigned i = 0; i < detail::kEmbeddedSourceCount; ++i) {
-    if (detail::kEmbeddedSources[i].first == path) return &detail::kEmbeddedSources[i].second;
+  for (unsigned i = 0; i < detail::embedded_sources_count; ++i) {
+    if (detail::embedded_sources[i].first == path) return &detail::embedded_sources[i].second;
   }
   return nullptr;
 }
