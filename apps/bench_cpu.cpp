@@ -57,23 +57,14 @@ int bench_cpu(const BenchOptions& o) {
           continue;
         }
       }
-      std::vector<double> trace, sort, build, render, frame;
+      FrameSamples samples;
       for (unsigned f = 0; f < warmup + frames; ++f) {
         cpu::FrameResult r = cpu::render_frame(scene, s, threads);
         if (f < warmup) continue;
-        trace.push_back(r.trace_ms);
-        sort.push_back(r.sort_ms);
-        build.push_back(r.build_ms);
-        render.push_back(r.render_ms);
-        frame.push_back(r.total_ms);
+        samples.add(r);
         row.stored = r.stored;
       }
-      row.trace_ms = median(trace);
-      row.sort_ms = median(sort);
-      row.build_ms = median(build);
-      row.render_ms = median(render);
-      row.frame_ms = median(frame);
-      row.fps = 1000.0 / row.frame_ms;
+      samples.fill(row);
       rows.push_back(row);
       std::fprintf(stderr, "  %u photons, %s: %.1f ms\n", row.photons, method.c_str(),
                    row.frame_ms);

@@ -124,24 +124,15 @@ int bench_gl(const BenchOptions& o) {
           continue;
         }
       }
-      std::vector<double> trace, sort, build, render, frame;
+      FrameSamples samples;
       for (unsigned f = 0; f < warmup + frames; ++f) {
         gl::FrameResult r =
             renderer.render_frame({method.sort, method.gather, true, false, method.raster});
         if (f < warmup) continue;
-        trace.push_back(r.trace_ms);
-        sort.push_back(r.sort_ms);
-        build.push_back(r.build_ms);
-        render.push_back(r.render_ms);
-        frame.push_back(r.total_ms);
+        samples.add(r);
         row.stored = r.stored;
       }
-      row.trace_ms = median(trace);
-      row.sort_ms = median(sort);
-      row.build_ms = median(build);
-      row.render_ms = median(render);
-      row.frame_ms = median(frame);
-      row.fps = 1000.0 / row.frame_ms;
+      samples.fill(row);
       if (method.gather == GATHER_BRUTE) brute_ms_per_photon = row.frame_ms / row.photons;
       rows.push_back(row);
       std::fprintf(stderr, "  %u photons, %s: %.3f ms\n", row.photons, method.name, row.frame_ms);

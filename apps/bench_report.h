@@ -37,4 +37,26 @@ void write_bench_chart(const std::string& path, const BenchHeader& header,
 // Median of the samples (the mean of the two middle ones for an even count).
 double median(std::vector<double> samples);
 
+// The per-pass times of a row's timed frames; fill() writes their medians (and the fps of the
+// median frame) into the row. Takes any backend's frame result (same field names).
+struct FrameSamples {
+  std::vector<double> trace, sort, build, render, frame;
+  template <class Result>
+  void add(const Result& r) {
+    trace.push_back(r.trace_ms);
+    sort.push_back(r.sort_ms);
+    build.push_back(r.build_ms);
+    render.push_back(r.render_ms);
+    frame.push_back(r.total_ms);
+  }
+  void fill(BenchRow& row) const {
+    row.trace_ms = median(trace);
+    row.sort_ms = median(sort);
+    row.build_ms = median(build);
+    row.render_ms = median(render);
+    row.frame_ms = median(frame);
+    row.fps = row.frame_ms > 0 ? 1000.0 / row.frame_ms : 0.0;
+  }
+};
+
 }  // namespace caustics::app
