@@ -185,44 +185,48 @@ INLINE float poly6_polish_root(Poly6 power, float lo, float hi) {
   return 0.5f * (lo + hi);
 }
 
-CONST int BERNSTEIN_STACK = 24;
-CONST float BERNSTEIN_MIN_WIDTH = 1e-6f;  // relative to the segment: a touching (double) root
+CONST uint BERNSTEIN_MAX_LEVEL = 20u;  // halvings of a segment: 2^-20 ~ 1e-6 of its length
 
 // First root in [0, 1] of the polynomial with power coefficients `power`, or -1.
+// Depth-first over the dyadic intervals [i, i + 1] / 2^level, left half first, with no stack:
+// the next interval after one without a root is found by climbing while it is a right half,
+// then stepping to the right sibling. (An explicit stack would live in a GPU thread's local
+// memory; two integers live in registers.)
 INLINE float poly6_first_root(Poly6 power) {
   Poly6 bern = poly6_to_bernstein(power);
-  float stack_lo[BERNSTEIN_STACK];
-  float stack_hi[BERNSTEIN_STACK];
-  int top = 0;
-  stack_lo[0] = 0.0f;
-  stack_hi[0] = 1.0f;
-  top = 1;
-  while (top > 0) {
-    --top;
-    float lo = stack_lo[top];
-    float hi = stack_hi[top];
-    Poly6 b = bernstein_restrict(bern, lo, hi);
+  uint level = 0u;
+  uint index = 0u;
+  for (uint step = 0u; step < 4096u; ++step) {
+    float width = 1.0f / float(1u << level);
+    float lo = float(index) * width;
+    float hi = lo + width;
+    Poly6 b = level == 0u ? bern : bernstein_restrict(bern, lo, hi);
     float bmin = b.c[0];
     float bmax = b.c[0];
     for (int k = 1; k <= 6; ++k) {
       bmin = min(bmin, b.c[k]);
       bmax = max(bmax, b.c[k]);
     }
-    if (bmin > 0.0f || bmax < 0.0f) continue;  // no root in [lo, hi]
+    if (bmin > 0.0f || bmax < 0.0f) {
+      // No root here: on to the next interval in depth-first order.
+      while ((index & 1u) == 1u) {
+        index >>= 1u;
+        level -= 1u;
+      }
+      if (level == 0u) return -1.0f;
+      index += 1u;
+      continue;
+    }
     if (b.c[0] == 0.0f) return lo;
     bool ends_differ = (b.c[0] > 0.0f) != (b.c[6] > 0.0f) && b.c[6] != 0.0f;
     if (ends_differ && bernstein_sign_changes(b) == 1) return poly6_polish_root(power, lo, hi);
-    if (hi - lo < BERNSTEIN_MIN_WIDTH || top + 2 > BERNSTEIN_STACK) {
+    if (level == BERNSTEIN_MAX_LEVEL) {
       if (ends_differ) return poly6_polish_root(power, lo, hi);
       if (b.c[6] == 0.0f) return hi;
       return 0.5f * (lo + hi);  // tangent contact: the interval has shrunk to the touching point
     }
-    float mid = 0.5f * (lo + hi);
-    stack_lo[top] = mid;  // right half waits below the left half
-    stack_hi[top] = hi;
-    stack_lo[top + 1] = lo;
-    stack_hi[top + 1] = mid;
-    top += 2;
+    level += 1u;  // the left half first
+    index *= 2u;
   }
   return -1.0f;
 }
