@@ -111,6 +111,9 @@ int bench_gl(const BenchOptions& o) {
           gl::FrameResult probe =
               renderer.render_frame({method.sort, method.gather, true, false, method.raster});
           estimate_ms = probe.total_ms;
+          // Later grids extrapolate from this probe even when this row is skipped: a probe of
+          // a larger map could run for many seconds in one dispatch.
+          brute_ms_per_photon = estimate_ms / row.photons;
         }
         if (estimate_ms * 1e-3 * (warmup + frames) > o.brute_budget_s) {
           row.skipped = true;
