@@ -7,14 +7,12 @@
 #define RADIX_DIGITS (1u << RADIX_BITS)
 #define RADIX_TILE (GROUP_SIZE * RADIX_ITEMS)  // keys one work group ranks
 
-// Ranks the work group's tile of keys by digit. Each item takes RADIX_ITEMS consecutive keys and
-// counts their digits into its column of `table` (table[digit * GROUP_SIZE + item]); an
-// exclusive scan of the table in digit-major order then leaves, at that entry, the number of the
-// tile's keys with a smaller digit, or with the same digit in an earlier item. Items hold the
-// keys in order, so ranks taken from it are stable. `digits` gets this item's digits
-// (RADIX_DIGITS past the end of the keys); the return value is the tile's key count.
-uint rank_tile_digits(global const uint* keys, uint count, uint shift, local uint* table,
-                      local uint* scratch, uint* digits) {
+// Counts the digits of this item's RADIX_ITEMS consecutive keys into its column of `table`
+// (table[digit * GROUP_SIZE + item]) and returns them in `digits` (RADIX_DIGITS past the end of
+// the keys). Items hold consecutive keys, so the table read in digit-major order lists the
+// tile's keys by digit and, within a digit, in their order: what makes the sort stable.
+void count_tile_digits(global const uint* keys, uint count, uint shift, local uint* table,
+                       uint* digits) {
   uint item = get_local_id(0);
   for (uint d = 0u; d < RADIX_DIGITS; ++d) table[d * GROUP_SIZE + item] = 0u;
   uint first = get_group_id(0) * RADIX_TILE + item * RADIX_ITEMS;
@@ -26,7 +24,35 @@ uint rank_tile_digits(global const uint* keys, uint count, uint shift, local uin
     }
   }
   barrier(CLK_LOCAL_MEM_FENCE);
-  // The scan: each item sums RADIX_DIGITS consecutive entries, one group scan of those sums.
+}
+
+// tile_counts[digit * tiles + tile]: keys of each digit in each tile. Scanned in this order, the
+// entry becomes the place of the tile's first key of that digit in the pass's output.
+GROUP_KERNEL void radix_count(global const uint* keys, uint count, uint shift,
+                              global uint* tile_counts) {
+  local uint table[RADIX_DIGITS * GROUP_SIZE];
+  uint digits[RADIX_ITEMS];
+  count_tile_digits(keys, count, shift, table, digits);
+  uint d = get_local_id(0);
+  if (d < RADIX_DIGITS) {  // a digit's row: faster here than the scatter's whole-table scan
+    uint sum = 0u;
+    for (uint item = 0u; item < GROUP_SIZE; ++item) sum += table[d * GROUP_SIZE + item];
+    tile_counts[d * get_num_groups(0) + get_group_id(0)] = sum;
+  }
+}
+
+GROUP_KERNEL void radix_scatter(global const uint* keys, global const uint* values, uint count,
+                                uint shift, global const uint* tile_offsets,
+                                global uint* keys_out, global uint* values_out) {
+  local uint table[RADIX_DIGITS * GROUP_SIZE];
+  local uint scratch[GROUP_SIZE];
+  uint digits[RADIX_ITEMS];
+  count_tile_digits(keys, count, shift, table, digits);
+
+  // Exclusive scan of the table in digit-major order (each item sums RADIX_DIGITS consecutive
+  // entries, then one group scan): table[d * GROUP_SIZE + item] becomes the number of the tile's
+  // keys with a smaller digit, or with digit d in an earlier item.
+  uint item = get_local_id(0);
   local uint* mine = table + item * RADIX_DIGITS;
   uint sum = 0u;
   for (uint e = 0u; e < RADIX_DIGITS; ++e) sum += mine[e];
@@ -38,32 +64,7 @@ uint rank_tile_digits(global const uint* keys, uint count, uint shift, local uin
     running += c;
   }
   barrier(CLK_LOCAL_MEM_FENCE);
-  return total;
-}
 
-// tile_counts[digit * tiles + tile]: keys of each digit in each tile. Scanned in this order, the
-// entry becomes the place of the tile's first key of that digit in the pass's output.
-GROUP_KERNEL void radix_count(global const uint* keys, uint count, uint shift,
-                              global uint* tile_counts) {
-  local uint table[RADIX_DIGITS * GROUP_SIZE];
-  local uint scratch[GROUP_SIZE];
-  uint digits[RADIX_ITEMS];
-  uint total = rank_tile_digits(keys, count, shift, table, scratch, digits);
-  uint d = get_local_id(0);
-  if (d < RADIX_DIGITS) {
-    uint next = d + 1u < RADIX_DIGITS ? table[(d + 1u) * GROUP_SIZE] : total;
-    tile_counts[d * get_num_groups(0) + get_group_id(0)] = next - table[d * GROUP_SIZE];
-  }
-}
-
-GROUP_KERNEL void radix_scatter(global const uint* keys, global const uint* values, uint count,
-                                uint shift, global const uint* tile_offsets,
-                                global uint* keys_out, global uint* values_out) {
-  local uint table[RADIX_DIGITS * GROUP_SIZE];
-  local uint scratch[GROUP_SIZE];
-  uint digits[RADIX_ITEMS];
-  rank_tile_digits(keys, count, shift, table, scratch, digits);
-  uint item = get_local_id(0);
   uint first = get_group_id(0) * RADIX_TILE + item * RADIX_ITEMS;
   for (uint k = 0u; k < RADIX_ITEMS; ++k) {
     uint d = digits[k];
