@@ -86,7 +86,9 @@ struct Renderer::Gpu {
   ComputeKernel trace;
   ComputeKernel trace_counting;  // with the histogram fused (compiled on first use)
   ComputeKernel render;
-  Query stamps[kStamps];
+  // Pass-boundary stamps of the last kTimedFrames frames, a ring indexed by frame number, so
+  // that a frame's times can be read once the GPU is done with it, without waiting.
+  Query stamps[Renderer::kTimedFrames][kStamps];
   // The rasterised mode (made on first use).
   Program raster_trace;
   Program raster_render;
@@ -97,37 +99,90 @@ struct Renderer::Gpu {
   explicit Gpu(const Scene& s) : scene(s) {}
 };
 
+Renderer::Sizes Renderer::sizes_of(const Scene& scene, const VoxelGrid& grid) {
+  Sizes s;
+  s.photons = emitted_photon_count(scene);
+  // The paper's photon rectangle: the light's grid; several lights' photons in rows of 4096.
+  const uint32_t width = scene.lights.size() == 1 ? scene.lights[0].grid_x : 4096u;
+  s.raster_width = std::max(1u, std::min(s.photons, width));
+  s.shapes = scene.shapes.size();
+  s.materials = scene.materials.size();
+  s.blobs = scene.blobs.size();
+  s.lights = scene.lights.size();
+  s.grid_origin = grid.origin;
+  s.eps = grid.eps;
+  s.grid_dims = grid.dims;
+  return s;
+}
+
 Renderer::Renderer(const Scene& scene, const RenderSettings& settings)
     : device_(query_device_info()) {
-  const VoxelGrid grid = make_voxel_grid(scene, settings.eps, settings.max_voxels);
-  frame_ = make_frame_params(scene, settings, grid);
-  cells_ = grid.cell_count();
+  grid_ = make_voxel_grid(scene, settings.eps, settings.max_voxels);
+  frame_ = make_frame_params(scene, settings, grid_);
+  sizes_ = sizes_of(scene, grid_);
+  cells_ = grid_.cell_count();
   const uint32_t photons = frame_.emitted_photons;
   check_limits(device_, photons, settings.gather == GATHER_VOXEL ? cells_ : 1, settings.image_width,
                settings.image_height, settings.gather);
   frame_.photon_count = photons;  // brute force gathers the whole map; the builds overwrite it
-
-  // The paper's photon rectangle: the light's grid; several lights' photons in rows of 4096.
-  const uint32_t width = scene.lights.size() == 1 ? scene.lights[0].grid_x : 4096u;
-  raster_width_ = std::max(1u, std::min(photons, width));
+  raster_width_ = sizes_.raster_width;
   raster_height_ = std::max(1u, (photons + raster_width_ - 1) / raster_width_);
 
   gpu_ = std::make_unique<Gpu>(scene);
   gpu_->photons = Buffer(size_t(photons) * sizeof(Photon));
   gpu_->stats = Buffer(sizeof(FrameStats));
   prepare_builder(settings.gather);
+  allocate_image(settings.image_width, settings.image_height);
   GLuint id = 0;
-  glCreateTextures(GL_TEXTURE_2D, 1, &id);
-  gpu_->image = Texture(id);
-  glTextureStorage2D(id, 1, GL_RGBA32F, GLsizei(settings.image_width),
-                     GLsizei(settings.image_height));
-  for (Query& q : gpu_->stamps) {
-    glCreateQueries(GL_TIMESTAMP, 1, &id);
-    q = Query(id);
+  for (auto& frame_stamps : gpu_->stamps) {
+    for (Query& q : frame_stamps) {
+      glCreateQueries(GL_TIMESTAMP, 1, &id);
+      q = Query(id);
+    }
   }
   gpu_->trace = ComputeKernel("gl/shaders/trace.comp");
   gpu_->render = ComputeKernel("gl/shaders/render.comp");
   throw_gl_errors("creating the GL renderer");
+}
+
+void Renderer::allocate_image(uint32_t width, uint32_t height) {
+  GLuint id = 0;
+  glCreateTextures(GL_TEXTURE_2D, 1, &id);
+  gpu_->image = Texture(id);
+  glTextureStorage2D(id, 1, GL_RGBA32F, GLsizei(width), GLsizei(height));
+  // The rasterised pass 4 draws into the image: point its framebuffer at the new one.
+  if (gpu_->image_target)
+    glNamedFramebufferTexture(gpu_->image_target.id(), GL_COLOR_ATTACHMENT0, id, 0);
+}
+
+bool Renderer::accepts(const Scene& scene, const RenderSettings& settings) const {
+  try {
+    return sizes_of(scene, make_voxel_grid(scene, settings.eps, settings.max_voxels)) == sizes_;
+  } catch (const InputError&) {
+    return false;  // a grid over the limit: the constructor says why
+  }
+}
+
+void Renderer::update(const Scene& scene, const RenderSettings& settings) {
+  if (!accepts(scene, settings)) {
+    throw InputError("the photon grid, voxel grid or scene arrays changed: make a new renderer");
+  }
+  FrameParams frame = make_frame_params(scene, settings, grid_);  // checks depth and size
+  frame.photon_count = frame.emitted_photons;
+  if (frame.image_size != frame_.image_size) {
+    const uint32_t w = frame.image_size.x;
+    const uint32_t h = frame.image_size.y;
+    check_limits(device_, frame.emitted_photons, 1, w, h, GATHER_NONE);
+    if (gpu_->image_target && std::max(w, h) > uint32_t(device_.max_framebuffer_size)) {
+      throw InputError("--raster: an image of " + std::to_string(w) + " x " + std::to_string(h) +
+                       " exceeds GL_MAX_FRAMEBUFFER_WIDTH/HEIGHT (" +
+                       std::to_string(device_.max_framebuffer_size) + ") of " + device_.renderer);
+    }
+    allocate_image(w, h);
+  }
+  gpu_->scene.update(scene);
+  frame_ = frame;
+  throw_gl_errors("updating the GL renderer");
 }
 
 // The builder a gather needs: the lexicographic map needs no voxel arrays (a one-voxel grid),
@@ -175,6 +230,61 @@ void Renderer::prepare_raster() {
 Renderer::~Renderer() = default;
 
 FrameResult Renderer::render_frame(const FrameOptions& options) {
+  submit_frame(options);
+  const int slot = int((submitted_ - 1) % kTimedFrames);
+  unpolled_ = submitted_;  // these times are returned here, not by poll_times()
+  FrameResult r;
+  static_cast<PassTimes&>(r) =
+      read_times(slot, true);  // waiting for the last stamp waits for the frame
+  const bool builds = last_gather_ == GATHER_VOXEL || last_gather_ == GATHER_LEXICOGRAPHIC;
+  r.emitted = frame_.emitted_photons;
+  r.stored = gpu_->stats.read<FrameStats>(1)[0].stored_photons;
+  if (builds) {
+    const BuildCounters counters = gpu_->builder->read_counters();
+    r.gathered = counters.valid_photons;
+    r.voxels_used = counters.voxels_used;
+  } else {
+    r.gathered = r.emitted;
+  }
+  if (options.read_image) r.image = read_image();
+  throw_gl_errors("rendering a frame");
+  return r;
+}
+
+PassTimes Renderer::read_times(int slot, bool wait) const {
+  uint64_t t[kStamps];
+  for (int i = 0; i < kStamps; ++i) {
+    GLuint64 v = 0;
+    glGetQueryObjectui64v(gpu_->stamps[slot][i].id(),
+                          wait ? GL_QUERY_RESULT : GL_QUERY_RESULT_NO_WAIT, &v);
+    t[i] = v;
+  }
+  auto ms = [&](int a, int b) { return double(t[b] - t[a]) * 1e-6; };
+  PassTimes r;
+  r.trace_ms = ms(1, 2);
+  r.sort_ms = ms(0, 1) + ms(2, 3);  // the reset of the last frame's voxels belongs to the build
+  r.build_ms = ms(3, 4);
+  r.render_ms = ms(4, 5);
+  r.total_ms = ms(0, 5);
+  return r;
+}
+
+std::optional<PassTimes> Renderer::poll_times() {
+  std::optional<PassTimes> latest;
+  // Frames complete in order: stop at the first whose last stamp is not there yet.
+  unpolled_ = std::max(unpolled_, submitted_ > kTimedFrames ? submitted_ - kTimedFrames : 0);
+  for (; unpolled_ < submitted_; ++unpolled_) {
+    const int slot = int(unpolled_ % kTimedFrames);
+    GLuint available = GL_FALSE;
+    glGetQueryObjectuiv(gpu_->stamps[slot][kStamps - 1].id(), GL_QUERY_RESULT_AVAILABLE,
+                        &available);
+    if (!available) break;
+    latest = read_times(slot, false);
+  }
+  return latest;
+}
+
+void Renderer::submit_frame(const FrameOptions& options) {
   Gpu& gpu = *gpu_;
   FrameParams frame = frame_;
   if (options.gather) frame.gather = *options.gather;
@@ -193,7 +303,8 @@ FrameResult Renderer::render_frame(const FrameOptions& options) {
   if (builds) {
     gpu.builder->compile(voxel ? MapOrder::voxel : MapOrder::lexicographic, options.sort);
   }
-  auto stamp = [&](int i) { glQueryCounter(gpu.stamps[i].id(), GL_TIMESTAMP); };
+  const int slot = int(submitted_ % kTimedFrames);
+  auto stamp = [&](int i) { glQueryCounter(gpu.stamps[slot][i].id(), GL_TIMESTAMP); };
 
   gpu.scene.set_frame(frame);
   gpu.scene.bind();
@@ -244,33 +355,7 @@ FrameResult Renderer::render_frame(const FrameOptions& options) {
   }
   shader_write_barrier();
   stamp(5);
-
-  // Waiting for the last stamp waits for the frame.
-  uint64_t t[kStamps];
-  for (int i = 0; i < kStamps; ++i) {
-    GLuint64 v = 0;
-    glGetQueryObjectui64v(gpu.stamps[i].id(), GL_QUERY_RESULT, &v);
-    t[i] = v;
-  }
-  auto ms = [&](int a, int b) { return double(t[b] - t[a]) * 1e-6; };
-  FrameResult r;
-  r.emitted = photons;
-  r.trace_ms = ms(1, 2);
-  r.sort_ms = ms(0, 1) + ms(2, 3);  // the reset of the last frame's voxels belongs to the build
-  r.build_ms = ms(3, 4);
-  r.render_ms = ms(4, 5);
-  r.total_ms = ms(0, 5);
-  r.stored = gpu.stats.read<FrameStats>(1)[0].stored_photons;
-  if (builds) {
-    const BuildCounters counters = gpu.builder->read_counters();
-    r.gathered = counters.valid_photons;
-    r.voxels_used = counters.voxels_used;
-  } else {
-    r.gathered = photons;
-  }
-  if (options.read_image) r.image = read_image();
-  throw_gl_errors("rendering a frame");
-  return r;
+  ++submitted_;
 }
 
 // ---- Readback
@@ -291,7 +376,9 @@ std::vector<VoxelRange> Renderer::read_voxels() const {
   return gpu_->builder->voxels().read<VoxelRange>(gpu_->builder->cell_count());
 }
 
-GLuint Renderer::image_texture() const { return gpu_->image.id(); }
+GLuint Renderer::image_texture() const {
+  return gpu_->image.id();
+}
 
 Image Renderer::read_image() const {
   const uint32_t w = frame_.image_size.x;

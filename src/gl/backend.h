@@ -5,6 +5,9 @@
 //   gl::HeadlessContext::create({})   (or a window's context, current)
 //   gl::Renderer renderer(scene, settings);       // checks the GPU's limits, then allocates
 //   gl::FrameResult r = renderer.render_frame({.sort = gl::SortMethod::counting});
+//
+// A viewer instead calls update() with the moved scene, then submit_frame(), which waits for
+// nothing; the pass times of earlier frames come from poll_times() as their queries complete.
 #pragma once
 
 #include <cstdint>
@@ -44,18 +47,22 @@ struct FrameOptions {
                         // with few graphics units)
 };
 
-// One frame, as cpu::FrameResult reports it. Times are GPU times from timer queries, ms.
-struct FrameResult {
-  Image image;            // empty unless FrameOptions::read_image
-  uint32_t emitted = 0;   // photons traced
-  uint32_t stored = 0;    // of those, stored on a diffuse surface
-  uint32_t gathered = 0;  // in the gather's map (FrameParams.photon_count)
-  uint64_t voxels_used = 0;
+// A frame's GPU times from timer queries, ms.
+struct PassTimes {
   double trace_ms = 0;   // pass 1 (with the fused histogram)
   double sort_ms = 0;    // pass 2: keys, sort (counting: bucket sums, scan, ranges)
   double build_ms = 0;   // pass 3: voxel fill (counting: the scatter)
   double render_ms = 0;  // pass 4
   double total_ms = 0;   // first pass start to last pass end
+};
+
+// One frame, as cpu::FrameResult reports it.
+struct FrameResult : PassTimes {
+  Image image;            // empty unless FrameOptions::read_image
+  uint32_t emitted = 0;   // photons traced
+  uint32_t stored = 0;    // of those, stored on a diffuse surface
+  uint32_t gathered = 0;  // in the gather's map (FrameParams.photon_count)
+  uint64_t voxels_used = 0;
 };
 
 class Renderer {
@@ -71,6 +78,24 @@ class Renderer {
 
   // Runs the four passes, waits for them, and reports their times.
   FrameResult render_frame(const FrameOptions& options = {});
+
+  // Issues the four passes and returns without waiting or reading anything back (a viewer's
+  // frame, overlapping the GPU's work on earlier ones). FrameOptions::read_image is ignored.
+  void submit_frame(const FrameOptions& options = {});
+  // The times of the latest submitted frame whose timer queries have completed, if one has
+  // since the last call; never waits. Times of frames more than kTimedFrames behind are lost.
+  std::optional<PassTimes> poll_times();
+  static constexpr int kTimedFrames = 4;
+
+  // Whether update() can take this scene and these settings: the allocations are sized by the
+  // photon grids, the voxel grid (bounds, eps, --max-voxels) and the scene's array lengths, so
+  // a change of any of these needs a new Renderer.
+  bool accepts(const Scene& scene, const RenderSettings& settings) const;
+  // Takes the scene's values (moved blobs and lights, the camera, materials) and the settings'
+  // kernel, depth, gather, flags, seed and image size for the next frames, without re-creating
+  // anything but the image where its size changed. InputError where !accepts() or a new image
+  // size exceeds the limits.
+  void update(const Scene& scene, const RenderSettings& settings);
 
   // Readback of the last frame's buffers (synchronising; for tests).
   std::vector<Photon> read_traced_photons() const;  // pass 1's map, in emission order
@@ -93,12 +118,29 @@ class Renderer {
 
  private:
   struct Gpu;
+  // What the allocations are sized by (see accepts()).
+  struct Sizes {
+    uint32_t photons = 0;
+    uint32_t raster_width = 0;  // rasterised pass 1: the photon rectangle's width (PX)
+    size_t shapes = 0, materials = 0, blobs = 0, lights = 0;
+    vec3 grid_origin{0.0f};
+    float eps = 0.0f;
+    uvec3 grid_dims{0u};
+    bool operator==(const Sizes&) const = default;
+  };
+  static Sizes sizes_of(const Scene& scene, const VoxelGrid& grid);
   void prepare_builder(uint32_t gather);
   void prepare_raster();
+  void allocate_image(uint32_t width, uint32_t height);
+  PassTimes read_times(int slot, bool wait) const;  // of timed frame `slot`
   DeviceInfo device_;
+  Sizes sizes_;
+  VoxelGrid grid_;
   uint64_t cells_ = 0;          // voxels of the grid
   uint32_t raster_width_ = 0;   // rasterised pass 1: the photon rectangle's width (PX) ...
   uint32_t raster_height_ = 0;  // ... and height (PY)
+  uint64_t submitted_ = 0;      // frames submitted so far
+  uint64_t unpolled_ = 0;       // the first frame whose times poll_times() has not returned
   uint32_t last_gather_ = GATHER_NONE;
   FrameParams frame_{};
   std::unique_ptr<Gpu> gpu_;

@@ -6,13 +6,15 @@
 
 namespace caustics::gl {
 
-// The scene's shapes, materials, blobs and lights, uploaded once and unchanged (each array as is:
-// the layouts are shared), and the per-frame uniform block.
+// The scene's shapes, materials, blobs and lights (each array as is: the layouts are shared), and
+// the per-frame uniform block.
 class GpuScene {
  public:
   explicit GpuScene(const Scene& scene);
 
   void set_frame(const FrameParams& frame);  // glNamedBufferSubData: no synchronisation
+  // Re-uploads the four arrays of a scene with the same array lengths (moved blobs and lights).
+  void update(const Scene& scene);
   // Binds the frame block and the four scene arrays (not the photon map or voxel array).
   void bind() const;
   const Buffer& frame_buffer() const { return frame_; }

@@ -12,6 +12,11 @@ ComputeKernel& ComputeKernel::set(const char* name, uint32_t value) {
   return *this;
 }
 
+ComputeKernel& ComputeKernel::set(const char* name, float value) {
+  glProgramUniform1f(program_.id(), glGetUniformLocation(program_.id(), name), value);
+  return *this;
+}
+
 void ComputeKernel::dispatch(uint32_t groups_x, uint32_t groups_y) {
   if (groups_x == 0 || groups_y == 0) return;
   glUseProgram(program_.id());
