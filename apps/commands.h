@@ -5,18 +5,10 @@
 #include <string>
 #include <vector>
 
+#include "apps/options.h"
 #include "core/settings.h"
 
 namespace caustics::app {
-
-// Options common to render and bench.
-struct CommonOptions {
-  std::string scene = "metaballs";  // built-in name or .json path
-  std::string backend = "auto";     // cpu | gl | auto
-  unsigned threads = 0;             // CPU threads, 0 = all cores
-  bool photons_given = false;
-  uint photons_x = 256, photons_y = 256;
-};
 
 struct BenchOptions {
   CommonOptions common;
@@ -32,6 +24,9 @@ struct BenchOptions {
 };
 
 int bench_cpu(const BenchOptions& options);
+// Runs caustics-view from this binary's folder with `args` (apps/view.cpp); returns only if it
+// cannot (RuntimeError naming the missing file).
+int run_view(const std::vector<std::string>& args);
 #ifdef CAUSTICS_HAVE_GL
 int bench_gl(const BenchOptions& options);  // apps/bench_gl.cpp
 #endif

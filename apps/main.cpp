@@ -1,6 +1,7 @@
 // caustics: real-time caustics by GPU photon mapping (the CLI).
 //   caustics render [SCENE] [options]   render one frame to PNG / PFM
 //   caustics bench  [options]           time every pass per photon count and gather method
+//   caustics view   [SCENE] [options]   the interactive viewer (runs caustics-view, beside this)
 // Exit codes: 0 ok, 1 runtime failure, 2 bad input (options, scene file, sizes).
 #include <unistd.h>
 
@@ -8,7 +9,6 @@
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "apps/commands.h"
 #include "core/error.h"
@@ -20,87 +20,6 @@
 
 namespace caustics::app {
 namespace {
-
-// "256x256" or "256" (square) into a grid; "1920x1080" into an image size.
-bool parse_pair(const std::string& text, uint& a, uint& b) {
-  unsigned long x = 0, y = 0;
-  char sep = 0, extra = 0;
-  std::istringstream in(text);
-  if (!(in >> x)) return false;
-  if (in >> sep) {
-    if ((sep != 'x' && sep != 'X') || !(in >> y) || (in >> extra)) return false;
-  } else {
-    y = x;
-  }
-  if (x == 0 || y == 0 || x > 65536 || y > 65536) return false;
-  a = uint(x);
-  b = uint(y);
-  return true;
-}
-
-CLI::Validator pair_validator(const std::string& what) {
-  return CLI::Validator(
-      [what](std::string& s) -> std::string {
-        uint a, b;
-        return parse_pair(s, a, b) ? "" : what + " must look like 256x256 or 256 (got '" + s + "')";
-      },
-      "WxH", what);
-}
-
-// What `render` and `bench` both take; values the user did not give keep the scene's defaults.
-struct RawOptions {
-  std::string photons, size, kernel, gather, depth_text;
-  float eps = 0.0f, exposure = 0.0f;
-  unsigned depth = 0;
-  uint seed = 0;
-  bool store_direct = false, roulette = false, jitter = false;
-  uint64_t max_voxels = 0;
-};
-
-void add_common_options(CLI::App& cmd, CommonOptions& common, RawOptions& raw) {
-  cmd.add_option("--scene,-s", common.scene, "built-in scene name or scene .json file")
-      ->capture_default_str();
-  cmd.add_option("--backend,-b", common.backend, "cpu, gl, or auto (gl on a hardware GPU)")
-      ->check(CLI::IsMember({"cpu", "gl", "auto"}))
-      ->capture_default_str();
-  cmd.add_option("--threads,-j", common.threads, "CPU threads (0 = all cores)");
-  cmd.add_option("--eps,-e", raw.eps, "gather radius = voxel side, scene units (scene default)")
-      ->check(CLI::PositiveNumber);
-  cmd.add_option("--kernel,-k", raw.kernel, "gather kernel: linear (formula 1) or smoothstep (2)")
-      ->check(CLI::IsMember({"linear", "smoothstep"}));
-  cmd.add_option("--depth,-d", raw.depth, "trace depth: ray segments per path (scene default, 5)")
-      ->check(CLI::Range(1u, MAX_TRACE_DEPTH));
-  cmd.add_option("--seed", raw.seed, "seed for --roulette and --jitter");
-  cmd.add_flag("--store-direct", raw.store_direct,
-               "store photons at direct diffuse hits too (the paper's literal text)");
-  cmd.add_flag("--roulette", raw.roulette,
-               "at glass, pick reflection or refraction at random by Fresnel (default: refract, "
-               "carrying the transmitted fraction)");
-  cmd.add_flag("--jitter", raw.jitter, "jitter photons inside their grid cells");
-  cmd.add_option("--max-voxels", raw.max_voxels, "largest voxel grid accepted (default 256^3)");
-}
-
-// Scene + settings from the raw options; throws InputError.
-void resolve(CommonOptions& common, const RawOptions& raw, Scene& scene, RenderSettings& s) {
-  scene = load_scene(common.scene);
-  if (!raw.photons.empty()) {
-    parse_pair(raw.photons, common.photons_x, common.photons_y);
-    common.photons_given = true;
-    set_photon_grid(scene, common.photons_x, common.photons_y);
-  }
-  s = default_settings(scene);
-  if (!raw.size.empty()) parse_pair(raw.size, s.image_width, s.image_height);
-  if (raw.eps > 0.0f) s.eps = raw.eps;
-  if (raw.exposure > 0.0f) s.exposure = raw.exposure;
-  if (!raw.kernel.empty()) s.kernel = parse_kernel(raw.kernel);
-  if (!raw.gather.empty()) s.gather = parse_gather(raw.gather);
-  if (raw.depth > 0) s.max_depth = raw.depth;
-  s.seed = raw.seed;
-  if (raw.store_direct) s.flags |= FRAME_STORE_DIRECT;
-  if (raw.roulette) s.flags |= FRAME_PHOTON_ROULETTE;
-  if (raw.jitter) s.flags |= FRAME_JITTER;
-  if (raw.max_voxels > 0) s.max_voxels = raw.max_voxels;
-}
 
 class ProgressBar {
  public:
@@ -159,9 +78,7 @@ BackendChoice choose_backend(const std::string& requested, bool quiet) {
 
 struct RenderOptions {
   CommonOptions common;
-  RawOptions raw;
-  std::string sort;  // GL: counting | radix | bitonic ("" = the gather's default)
-  bool raster = false;
+  RawOptions raw;  // with the GL pass choices, raw.sort and raw.raster
   std::string output = "caustics.png";
   std::string hdr_output;
   bool stats = false;
@@ -182,12 +99,12 @@ int run_render(RenderOptions& o) {
   // Every size check before any message or work: a refused frame prints only its error.
   make_frame_params(scene, s, make_voxel_grid(scene, s.eps, s.max_voxels));
 
-  if ((!o.sort.empty() || o.raster) && o.common.backend == "cpu")
-    throw InputError(std::string(o.raster ? "--raster" : "--sort") + " needs the GL backend");
+  if ((!o.raw.sort.empty() || o.raw.raster) && o.common.backend == "cpu")
+    throw InputError(std::string(o.raw.raster ? "--raster" : "--sort") + " needs the GL backend");
   BackendChoice choice = choose_backend(o.common.backend, o.quiet);
   const std::string& backend = choice.name;
-  if (backend != "gl" && (!o.sort.empty() || o.raster))
-    throw InputError(std::string(o.raster ? "--raster" : "--sort") + " needs the GL backend");
+  if (backend != "gl" && (!o.raw.sort.empty() || o.raw.raster))
+    throw InputError(std::string(o.raw.raster ? "--raster" : "--sort") + " needs the GL backend");
 
   unsigned threads = cpu::resolve_threads(o.common.threads);
   cpu::FrameResult r;
@@ -202,8 +119,8 @@ int run_render(RenderOptions& o) {
 #ifdef CAUSTICS_HAVE_GL
     gl::Renderer renderer(scene, s);
     gl::FrameOptions fo;
-    fo.sort = o.sort.empty() ? gl::default_sort(s.gather) : gl::parse_sort_method(o.sort);
-    fo.raster = o.raster;
+    fo.sort = o.raw.sort.empty() ? gl::default_sort(s.gather) : gl::parse_sort_method(o.raw.sort);
+    fo.raster = o.raw.raster;
     if (s.gather == GATHER_VOXEL || s.gather == GATHER_LEXICOGRAPHIC)
       sort_used = gl::sort_method_name(fo.sort);
     gl::FrameResult g = renderer.render_frame(fo);
@@ -227,7 +144,7 @@ int run_render(RenderOptions& o) {
         {"backend", backend},
         {"threads", threads},
         {"sort", sort_used},
-        {"raster", o.raster},
+        {"raster", o.raw.raster},
         {"image", {s.image_width, s.image_height}},
         {"eps", s.eps},
         {"depth", s.max_depth},
@@ -260,22 +177,11 @@ int run(int argc, char** argv) {
   RenderOptions ro;
   CLI::App* render = app.add_subcommand("render", "render one frame to an image");
   add_common_options(*render, ro.common, ro.raw);
-  render->add_option("scene", ro.common.scene, "built-in scene name or scene .json file");
-  render->add_option("--photons,-p", ro.raw.photons, "photon grid per light, PXxPY (or N for NxN)")
-      ->check(pair_validator("--photons"));
-  render->add_option("--size", ro.raw.size, "image size WxH (scene default 1920x1080)")
-      ->check(pair_validator("--size"));
-  render->add_option("--gather,-g", ro.raw.gather, "brute, lexicographic, voxel (default) or none")
-      ->check(CLI::IsMember({"brute", "lexicographic", "voxel", "none"}));
+  add_frame_options(*render, ro.common, ro.raw);
   render->add_option("--output,-o", ro.output, "output image (.png tone mapped, .pfm linear HDR)")
       ->capture_default_str();
   render->add_option("--hdr", ro.hdr_output, "also write the linear image here (.pfm)");
-  render->add_option("--exposure", ro.raw.exposure, "linear scale before tone mapping")
-      ->check(CLI::PositiveNumber);
-  render->add_option("--sort", ro.sort, "GL sort: counting (voxel default), radix, bitonic")
-      ->check(CLI::IsMember({"counting", "radix", "bitonic"}));
-  render->add_flag("--raster", ro.raster,
-                   "GL: passes 1 and 4 as fragment shaders over rectangles, as in the paper");
+  add_pass_options(*render, ro.raw);
   render->add_flag("--stats", ro.stats, "print a JSON line: photons, voxels, each pass's time");
   render->add_flag("--quiet,-q", ro.quiet, "no progress bar or summary");
   render->add_flag("--progress", ro.progress, "progress bar even when stderr is not a terminal");
@@ -298,6 +204,12 @@ int run(int argc, char** argv) {
                     "skip brute force where its estimated frame time exceeds this (s)")
       ->capture_default_str();
 
+  // The viewer is its own binary (it links GLFW and X11, which this one must not need): `view`
+  // hands every word after it, --help included, to caustics-view, which parses the same options.
+  CLI::App* view = app.add_subcommand("view", "interactive viewer in a window (caustics-view)");
+  view->prefix_command();
+  view->set_help_flag();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -314,6 +226,7 @@ int run(int argc, char** argv) {
 
   try {
     if (*render) return run_render(ro);
+    if (*view) return run_view(view->remaining());
     Scene scene;
     braw.size = bench_size;
     resolve(bo.common, braw, scene, bo.settings);

@@ -1,0 +1,53 @@
+// The options that choose a scene and its render settings, as `caustics render`, `caustics
+// bench` and the viewer (caustics-view) take them: one definition, so that every command reads
+// the same words the same way.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <string>
+
+#include "core/settings.h"
+
+namespace caustics::app {
+
+// Options common to render and bench.
+struct CommonOptions {
+  std::string scene = "metaballs";  // built-in name or .json path
+  std::string backend = "auto";     // cpu | gl | auto
+  unsigned threads = 0;             // CPU threads, 0 = all cores
+  bool photons_given = false;
+  uint photons_x = 256, photons_y = 256;
+};
+
+// The settings as given; values the user did not give keep the scene's defaults.
+struct RawOptions {
+  std::string photons, size, kernel, gather, depth_text;
+  float eps = 0.0f, exposure = 0.0f;
+  unsigned depth = 0;
+  uint seed = 0;
+  bool store_direct = false, roulette = false, jitter = false;
+  uint64_t max_voxels = 0;
+  std::string sort;     // GL: counting | radix | bitonic ("" = the gather's default)
+  bool raster = false;  // GL: passes 1 and 4 as fragment shaders
+};
+
+// "256x256" or "256" (square) into a grid; "1920x1080" into an image size.
+bool parse_pair(const std::string& text, uint& a, uint& b);
+// Checks an option's value with parse_pair; `what` names the option in the message.
+CLI::Validator pair_validator(const std::string& what);
+
+// --scene, --backend, --threads, then add_settings_options (render and bench).
+void add_common_options(CLI::App& cmd, CommonOptions& common, RawOptions& raw);
+// --scene alone.
+void add_scene_option(CLI::App& cmd, CommonOptions& common);
+// --eps, --kernel, --depth, --seed, --store-direct, --roulette, --jitter, --max-voxels.
+void add_settings_options(CLI::App& cmd, RawOptions& raw);
+// The positional SCENE, --photons, --size, --gather, --exposure (render and view).
+void add_frame_options(CLI::App& cmd, CommonOptions& common, RawOptions& raw);
+// --sort and --raster, the GL pipeline's choices (render and view).
+void add_pass_options(CLI::App& cmd, RawOptions& raw);
+
+// Scene + settings from the raw options; throws InputError.
+void resolve(CommonOptions& common, const RawOptions& raw, Scene& scene, RenderSettings& s);
+
+}  // namespace caustics::app
