@@ -107,6 +107,19 @@ int bench_gl(const BenchOptions& o) {
         // Every pixel visits every photon: the time grows with the photon count. Extrapolate
         // from the last grid measured; the first one is probed with a single frame.
         double estimate_ms = brute_ms_per_photon * row.photons;
+        // A probe is one dispatch in which every pixel visits every photon: beyond about
+        // 4e10 photon visits (16K photons at 1920x1080) it runs for seconds, and on the H100 a
+        // probe of 1M photons lost the context. Such maps are skipped unprobed.
+        const double visits = double(row.photons) * o.settings.image_width * o.settings.image_height;
+        if (brute_ms_per_photon == 0.0 && visits > 4e10) {
+          row.skipped = true;
+          char note[160];
+          std::snprintf(note, sizeof note,
+                        "skipped: not probed (%.1e photon visits in one dispatch)", visits);
+          row.note = note;
+          rows.push_back(row);
+          continue;
+        }
         if (brute_ms_per_photon == 0.0) {
           gl::FrameResult probe =
               renderer.render_frame({method.sort, method.gather, true, false, method.raster});
