@@ -87,6 +87,43 @@ void write_bench_json(const std::string& path, const BenchHeader& h,
   write_file(path, j.dump(2) + "\n");
 }
 
+void read_bench_json(const std::string& path, BenchHeader& h, std::vector<BenchRow>& rows) {
+  std::ifstream in(path);
+  if (!in) throw InputError("cannot open bench results '" + path + "'");
+  try {
+    nlohmann::json j = nlohmann::json::parse(in);
+    h.backend = j.at("backend").get<std::string>();
+    h.scene = j.at("scene").get<std::string>();
+    h.width = j.at("image").at(0).get<unsigned>();
+    h.height = j.at("image").at(1).get<unsigned>();
+    h.eps = j.at("eps").get<float>();
+    h.depth = j.at("depth").get<unsigned>();
+    h.warmup = j.at("warmup").get<unsigned>();
+    h.frames = j.at("frames").get<unsigned>();
+    for (const nlohmann::json& r : j.at("rows")) {
+      BenchRow row;
+      row.grid = r.at("grid").get<unsigned>();
+      row.photons = r.at("photons").get<unsigned>();
+      row.stored = r.at("stored").get<unsigned>();
+      row.method = r.at("method").get<std::string>();
+      row.skipped = r.at("skipped").get<bool>();
+      row.note = r.value("note", "");
+      if (!row.skipped) {
+        const nlohmann::json& ms = r.at("ms");
+        row.trace_ms = ms.at("trace").get<double>();
+        row.sort_ms = ms.at("sort").get<double>();
+        row.build_ms = ms.at("build").get<double>();
+        row.render_ms = ms.at("render").get<double>();
+        row.frame_ms = ms.at("frame").get<double>();
+        row.fps = r.at("fps").get<double>();
+      }
+      rows.push_back(row);
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError("bench results '" + path + "': " + e.what());
+  }
+}
+
 void write_bench_chart(const std::string& path, const BenchHeader& h,
                        const std::vector<BenchRow>& rows) {
   // Series: method -> (photons, fps), ours then the paper's.
@@ -105,7 +142,7 @@ void write_bench_chart(const std::string& path, const BenchHeader& h,
       }
   ymin = std::pow(10.0, std::floor(std::log10(ymin)));
   ymax = std::pow(10.0, std::ceil(std::log10(ymax)));
-  const double W = 900, H = 560, L = 70, R = 260, T = 40, B = 60;
+  const double W = 900, H = 560, L = 70, R = 260, T = 50, B = 60;
   auto px = [&](double x) { return L + (std::log10(x) - std::log10(xmin)) /
                                            (std::log10(xmax) - std::log10(xmin)) * (W - L - R); };
   auto py = [&](double y) { return H - B - (std::log10(y) - std::log10(ymin)) /
@@ -117,9 +154,11 @@ void write_bench_chart(const std::string& path, const BenchHeader& h,
   std::snprintf(buf, sizeof buf,
                 "<svg xmlns='http://www.w3.org/2000/svg' width='%g' height='%g' "
                 "font-family='sans-serif' font-size='12'>\n<rect width='100%%' height='100%%' "
-                "fill='white'/>\n<text x='%g' y='24' font-size='15'>caustics bench (%s, %s, "
-                "%ux%u): frames per second against photons</text>\n",
-                W, H, L, h.backend.c_str(), h.scene.c_str(), h.width, h.height);
+                "fill='white'/>\n<text x='%g' y='22' font-size='15'>caustics bench: frames per "
+                "second against photons (%s, %ux%u, eps %g, depth %u)</text>\n<text x='%g' "
+                "y='36' font-size='10' fill='#555'>%s</text>\n",
+                W, H, L, h.scene.c_str(), h.width, h.height, double(h.eps), h.depth, L,
+                h.backend.c_str());
   svg += buf;
   for (double y = ymin; y <= ymax * 1.0001; y *= 10) {
     std::snprintf(buf, sizeof buf,

@@ -34,6 +34,10 @@ void write_bench_json(const std::string& path, const BenchHeader& header,
 void write_bench_chart(const std::string& path, const BenchHeader& header,
                        const std::vector<BenchRow>& rows);
 
+// Reads what write_bench_json wrote (rows of several files may be charted together). Throws
+// InputError naming the file where it is not such a file.
+void read_bench_json(const std::string& path, BenchHeader& header, std::vector<BenchRow>& rows);
+
 // Median of the samples (the mean of the two middle ones for an even count).
 double median(std::vector<double> samples);
 

@@ -10,6 +10,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "apps/bench_report.h"
 #include "apps/commands.h"
 #include "core/error.h"
 #include "cpu/parallel.h"
@@ -204,6 +205,14 @@ int run(int argc, char** argv) {
                     "skip brute force where its estimated frame time exceeds this (s)")
       ->capture_default_str();
 
+  std::vector<std::string> chart_inputs;
+  std::string chart_output = "bench.svg";
+  CLI::App* chart = app.add_subcommand("chart", "chart bench --json results beside the paper's");
+  chart->add_option("results", chart_inputs, "JSON files written by bench --json")
+      ->required()
+      ->check(CLI::ExistingFile);
+  chart->add_option("--output,-o", chart_output, "SVG to write")->capture_default_str();
+
   // The viewer is its own binary (it links GLFW and X11, which this one must not need): `view`
   // hands every word after it, --help included, to caustics-view, which parses the same options.
   CLI::App* view = app.add_subcommand("view", "interactive viewer in a window (caustics-view)");
@@ -227,6 +236,13 @@ int run(int argc, char** argv) {
   try {
     if (*render) return run_render(ro);
     if (*view) return run_view(view->remaining());
+    if (*chart) {
+      BenchHeader header;
+      std::vector<BenchRow> rows;
+      for (const std::string& path : chart_inputs) read_bench_json(path, header, rows);
+      write_bench_chart(chart_output, header, rows);
+      return 0;
+    }
     Scene scene;
     braw.size = bench_size;
     resolve(bo.common, braw, scene, bo.settings);
