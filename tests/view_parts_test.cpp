@@ -258,6 +258,21 @@ TEST_F(ViewGlTest, AFailedChangeLeavesTheViewerAsItWas) {
   EXPECT_EQ(viewer.photons_emitted(), 40u * 24u);
   const OffscreenTarget target(uvec2(32u, 20u));
   viewer.frame(0.1f, uvec2(32u, 20u), target.framebuffer.id());
+
+  // Another scene: its own photon grid, camera and light.
+  viewer.camera().orbit(1.0f, 0.0f);
+  viewer.light_offset = vec3(1.0f);
+  ViewSettings other = viewer.settings();
+  other.scene = "ball-lens";
+  other.photons = uvec2(0u);
+  viewer.apply(other);
+  const Scene ball_lens = load_scene("ball-lens");
+  EXPECT_EQ(viewer.photons_emitted(), emitted_photon_count(ball_lens));
+  EXPECT_EQ(viewer.settings().photons,
+            uvec2(ball_lens.lights[0].grid_x, ball_lens.lights[0].grid_y));
+  expect_near(viewer.camera().desc().position, ball_lens.camera.position, 1e-4f);
+  expect_near(viewer.light_position(), ball_lens.lights[0].position, 0.0f);
+  viewer.frame(0.1f, uvec2(32u, 20u), target.framebuffer.id());
   EXPECT_NO_THROW(gl::throw_gl_errors("a viewer frame"));
 }
 

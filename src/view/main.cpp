@@ -37,6 +37,7 @@ struct Options {
   unsigned bench_frames = 0;
   unsigned warmup = 10;
   bool paused = false;
+  bool no_panel = false;
   float speed = 1.0f;
   bool headless = false;
   bool vsync = false;
@@ -141,6 +142,7 @@ int run(Options& o) {
   {
     Viewer viewer(settings, size);
     Ui ui(window ? window->handle() : nullptr);
+    ui.panel_visible = !o.no_panel;
     std::unique_ptr<Controls> controls;
     if (window) controls = std::make_unique<Controls>(*window, viewer, ui);
     FramePacer pacer(2);
@@ -207,6 +209,8 @@ int main(int argc, char** argv) {
   app.add_option("--warmup", o.warmup, "frames before --bench-frames starts timing")
       ->capture_default_str();
   app.add_flag("--paused", o.paused, "start with the blobs' animation paused");
+  app.add_flag("--no-panel", o.no_panel,
+               "start with the panel hidden (H shows it), the overlay only");
   app.add_option("--speed", o.speed, "animation speed (animation seconds per second)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
