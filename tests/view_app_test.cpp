@@ -162,11 +162,14 @@ TEST(ViewApp, RunsInAWindowAndItsScreenshotShowsTheCaustic) {
 
 TEST(ViewApp, HeadlessPausedFramesAreWhatRenderMakes) {
   const fs::path shot = temp_dir() / "headless.png", rendered = temp_dir() / "render.png";
-  const Outcome v = shell(caustics("view --headless --paused --frames 3 --gl-debug " + kSmall +
-                                   " --kernel smoothstep --screenshot '" + shot.string() + "'"));
+  // The radix sort is stable, so the gather sums each voxel's photons in one order: the same
+  // bytes every run (the counting sort's atomics may order them otherwise from run to run).
+  const std::string options = kSmall + " --kernel smoothstep --sort radix";
+  const Outcome v = shell(caustics("view --headless --paused --frames 3 --gl-debug " + options +
+                                   " --screenshot '" + shot.string() + "'"));
   ASSERT_EQ(v.code, 0) << v.err;
-  const Outcome r = shell(caustics("render --backend gl -q --kernel smoothstep " + kSmall +
-                                   " -o '" + rendered.string() + "'"));
+  const Outcome r =
+      shell(caustics("render --backend gl -q " + options + " -o '" + rendered.string() + "'"));
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(read_file(shot), read_file(rendered))
       << "the paused viewer's frame differs from render's";

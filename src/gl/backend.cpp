@@ -182,7 +182,8 @@ void Renderer::update(const Scene& scene, const RenderSettings& settings) {
   }
   gpu_->scene.update(scene);
   frame_ = frame;
-  throw_gl_errors("updating the GL renderer");
+  // No throw_gl_errors() here: glGetError can make a driver wait, and this runs every frame of
+  // the viewer, which checks once at its end. The next render_frame() checks too.
 }
 
 // The builder a gather needs: the lexicographic map needs no voxel arrays (a one-voxel grid),

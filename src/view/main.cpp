@@ -119,8 +119,9 @@ int run(Options& o) {
     throw InputError("--screenshot '" + o.screenshot +
                      "': unsupported image type (use .png or .pfm)");
 
+  const unsigned warmup = std::max(o.warmup, 1u);  // frame 0's time includes the start-up
   const unsigned stop_after = o.bench_frames > 0
-                                  ? o.warmup + o.bench_frames
+                                  ? warmup + o.bench_frames
                                   : (o.frames > 0 ? o.frames : (o.screenshot.empty() ? 0 : 1));
   if (o.headless && stop_after == 0)
     throw InputError(
@@ -172,7 +173,7 @@ int run(Options& o) {
       stats.frame_ms = frame == 0              ? 0.0
                        : stats.frame_ms == 0.0 ? ms
                                                : 0.9 * stats.frame_ms + 0.1 * ms;
-      const bool timing = o.bench_frames > 0 && frame >= o.warmup;
+      const bool timing = o.bench_frames > 0 && frame >= warmup;
       if (timing) bench.frame_ms.push_back(ms);
       if (viewer.timed_frames() != timed_frames) {
         timed_frames = viewer.timed_frames();
