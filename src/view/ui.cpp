@@ -26,11 +26,6 @@ std::string next_screenshot_path() {
   }
 }
 
-// A combo over `names`, setting *index; true when the choice changed.
-bool choice(const char* label, int* index, const char* const* names, int count) {
-  return ImGui::Combo(label, index, names, count);
-}
-
 }  // namespace
 
 Ui::Ui(GLFWwindow* window) : has_window_(window != nullptr) {
@@ -159,13 +154,13 @@ void Ui::panel(Viewer& viewer) {
 
     static const char* const kKernels[] = {"linear", "smoothstep"};
     int kernel = int(e.render.kernel);
-    if (choice("kernel", &kernel, kKernels, 2)) {
+    if (ImGui::Combo("kernel", &kernel, kKernels, 2)) {
       e.render.kernel = uint(kernel);
       apply_now = true;
     }
     static const char* const kGathers[] = {"brute", "lexicographic", "voxel", "none"};
     int gather = int(e.render.gather);
-    if (choice("gather", &gather, kGathers, 4)) {
+    if (ImGui::Combo("gather", &gather, kGathers, 4)) {
       e.render.gather = uint(gather);
       if (e.render.gather == GATHER_LEXICOGRAPHIC && e.sort == gl::SortMethod::counting)
         e.sort.reset();
@@ -173,7 +168,7 @@ void Ui::panel(Viewer& viewer) {
     }
     static const char* const kSorts[] = {"default", "counting", "radix", "bitonic"};
     int sort = e.sort ? int(*e.sort) + 1 : 0;
-    if (choice("sort", &sort, kSorts, 4)) {
+    if (ImGui::Combo("sort", &sort, kSorts, 4)) {
       if (sort == 0) {
         e.sort.reset();
       } else {
