@@ -17,10 +17,17 @@ struct Outcome {
   std::string out, err;
 };
 
+// A folder of this test's own, so that tests run in parallel (ctest -j) never share files.
+fs::path test_dir() {
+  const ::testing::TestInfo* t = ::testing::UnitTest::GetInstance()->current_test_info();
+  fs::path dir = fs::temp_directory_path() / "caustics_cli_test" / t->name();
+  fs::create_directories(dir);
+  return dir;
+}
+
 // Runs the caustics binary with `args` (shell words), capturing stdout and stderr.
 Outcome caustics(const std::string& args) {
-  fs::path dir = fs::temp_directory_path() / "caustics_cli_test";
-  fs::create_directories(dir);
+  fs::path dir = test_dir();
   std::string out = (dir / "stdout").string(), err = (dir / "stderr").string();
   std::string cmd = std::string("'") + CAUSTICS_BINARY + "' " + args + " >" + out + " 2>" + err;
   int status = std::system(cmd.c_str());
@@ -33,9 +40,7 @@ Outcome caustics(const std::string& args) {
 }
 
 fs::path temp_path(const std::string& name) {
-  fs::path dir = fs::temp_directory_path() / "caustics_cli_test";
-  fs::create_directories(dir);
-  fs::path p = dir / name;
+  fs::path p = test_dir() / name;
   fs::remove(p);
   return p;
 }
