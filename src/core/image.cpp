@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "shared/color.h"
 
 // stb is a third-party header: compile its implementation without our warnings.
 #pragma GCC diagnostic push
@@ -55,11 +56,7 @@ void write_pfm(const Image& image, const std::string& path) {
 }  // namespace
 
 unsigned char tonemap_srgb8(float linear, float exposure) {
-  float v = linear * exposure;
-  if (!(v > 0.0f)) return 0;  // also NaN
-  if (v >= 1.0f) return 255;
-  float s = v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1.0f / 2.4f) - 0.055f;
-  return static_cast<unsigned char>(std::lround(s * 255.0f));
+  return static_cast<unsigned char>(std::lround(srgb_encode(linear, exposure) * 255.0f));
 }
 
 bool is_supported_image_path(const std::string& path) {
