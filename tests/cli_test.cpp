@@ -1,6 +1,5 @@
 // The command line as a user meets it: exit codes, one-line errors, no partial output.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -8,35 +7,19 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "process.h"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Outcome {
-  int code = -1;
-  std::string out, err;
-};
+using caustics::testing::Outcome;
 
-// A folder of this test's own, so that tests run in parallel (ctest -j) never share files.
-fs::path test_dir() {
-  const ::testing::TestInfo* t = ::testing::UnitTest::GetInstance()->current_test_info();
-  fs::path dir = fs::temp_directory_path() / "caustics_cli_test" / t->name();
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path test_dir() { return caustics::testing::test_dir("caustics_cli_test"); }
 
 // Runs the caustics binary with `args` (shell words), capturing stdout and stderr.
-Outcome caustics(const std::string& args) {
-  fs::path dir = test_dir();
-  std::string out = (dir / "stdout").string(), err = (dir / "stderr").string();
-  std::string cmd = std::string("'") + CAUSTICS_BINARY + "' " + args + " >" + out + " 2>" + err;
-  int status = std::system(cmd.c_str());
-  Outcome r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream o(out), e(err);
-  r.out.assign(std::istreambuf_iterator<char>(o), {});
-  r.err.assign(std::istreambuf_iterator<char>(e), {});
-  return r;
+Outcome run_cli(const std::string& args) {
+  return caustics::testing::run_shell(std::string("'") + CAUSTICS_BINARY + "' " + args, test_dir());
 }
 
 fs::path temp_path(const std::string& name) {
@@ -53,7 +36,7 @@ int lines(const std::string& s) {
 
 // A bad invocation: exit code 2, exactly one line on stderr mentioning `needle`, no output.
 void expect_input_error(const std::string& args, const std::string& needle, const fs::path& output) {
-  Outcome r = caustics(args + " -o '" + output.string() + "'");
+  Outcome r = run_cli(args + " -o '" + output.string() + "'");
   EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
   EXPECT_EQ(lines(r.err), 1) << r.err;
   EXPECT_NE(r.err.find(needle), std::string::npos) << r.err;
@@ -64,11 +47,11 @@ void expect_input_error(const std::string& args, const std::string& needle, cons
 }  // namespace
 
 TEST(Cli, HelpListsTheCommands) {
-  Outcome r = caustics("--help");
+  Outcome r = run_cli("--help");
   EXPECT_EQ(r.code, 0);
   EXPECT_NE(r.out.find("render"), std::string::npos);
   EXPECT_NE(r.out.find("bench"), std::string::npos);
-  Outcome rh = caustics("render --help");
+  Outcome rh = run_cli("render --help");
   EXPECT_EQ(rh.code, 0);
   for (const char* opt : {"--photons", "--eps", "--kernel", "--gather", "--depth", "--size",
                           "--output", "--threads", "--seed", "--stats", "--backend"})
@@ -77,7 +60,7 @@ TEST(Cli, HelpListsTheCommands) {
 
 TEST(Cli, RendersASmallPngAndPrintsStats) {
   fs::path png = temp_path("small.png"), pfm = temp_path("small.pfm");
-  Outcome r = caustics("render metaballs --backend cpu --photons 64x64 --size 96x54 --stats -q -o '" +
+  Outcome r = run_cli("render metaballs --backend cpu --photons 64x64 --size 96x54 --stats -q -o '" +
                    png.string() + "' --hdr '" + pfm.string() + "'");
   ASSERT_EQ(r.code, 0) << r.err;
   ASSERT_TRUE(fs::exists(png));
@@ -111,7 +94,7 @@ TEST(Cli, BadOptionsAreOneLineErrorsWithExitCodeTwo) {
   expect_input_error("render --scene nowhere", "unknown scene 'nowhere'", out);
   expect_input_error("render --scene /no/such/file.json", "/no/such/file.json", out);
   fs::path bad_ext = temp_path("image.bmp");
-  Outcome r = caustics("render --size 8x8 -o '" + bad_ext.string() + "'");
+  Outcome r = run_cli("render --size 8x8 -o '" + bad_ext.string() + "'");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("unsupported image type"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(bad_ext));

@@ -8,7 +8,6 @@
 // installed the window tests skip, unless CI is set: CI must run them (tools/deps.txt lists
 // xvfb and xauth).
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <algorithm>
 #include <cstdlib>
@@ -18,6 +17,8 @@
 #include <string>
 #include <vector>
 
+#include "process.h"
+
 #define STB_IMAGE_IMPLEMENTATION
 #include <stb_image.h>
 
@@ -25,30 +26,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Outcome {
-  int code = -1;
-  std::string out, err;
-};
+using caustics::testing::Outcome;
 
-// One folder per test: ctest runs the tests of this file in parallel processes.
-fs::path temp_dir() {
-  fs::path dir = fs::temp_directory_path() / "caustics_view_test" /
-                 ::testing::UnitTest::GetInstance()->current_test_info()->name();
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path temp_dir() { return caustics::testing::test_dir("caustics_view_test"); }
 
-// Runs a shell command line, capturing stdout and stderr.
-Outcome shell(const std::string& command) {
-  const std::string out = (temp_dir() / "stdout").string(), err = (temp_dir() / "stderr").string();
-  const int status = std::system(("{ " + command + "; } >" + out + " 2>" + err).c_str());
-  Outcome r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream o(out), e(err);
-  r.out.assign(std::istreambuf_iterator<char>(o), {});
-  r.err.assign(std::istreambuf_iterator<char>(e), {});
-  return r;
-}
+Outcome shell(const std::string& command) { return caustics::testing::run_shell(command, temp_dir()); }
 
 std::string caustics(const std::string& args) {
   return std::string("'") + CAUSTICS_BINARY + "' " + args;
