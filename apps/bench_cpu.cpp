@@ -43,16 +43,9 @@ int bench_cpu(const BenchOptions& o) {
         small.image_width = std::max(1u, s.image_width / 8);
         small.image_height = std::max(1u, s.image_height / 8);
         cpu::FrameResult probe = cpu::render_frame(scene, small, threads);
-        double estimate_s = probe.render_ms * (double(s.image_width) * s.image_height) /
-                            (double(small.image_width) * small.image_height) / 1000.0;
-        if (estimate_s * (warmup + frames) > o.brute_budget_s) {
-          row.skipped = true;
-          char note[160];
-          std::snprintf(note, sizeof note,
-                        "skipped: estimated %.0f s a frame (over --brute-budget %.0f s for %u "
-                        "frames)",
-                        estimate_s, o.brute_budget_s, warmup + frames);
-          row.note = note;
+        double estimate_ms = probe.render_ms * (double(s.image_width) * s.image_height) /
+                             (double(small.image_width) * small.image_height);
+        if (skip_over_budget(row, estimate_ms, o.brute_budget_s, warmup + frames)) {
           rows.push_back(row);
           continue;
         }

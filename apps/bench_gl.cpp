@@ -128,14 +128,7 @@ int bench_gl(const BenchOptions& o) {
           // a larger map could run for many seconds in one dispatch.
           brute_ms_per_photon = estimate_ms / row.photons;
         }
-        if (estimate_ms * 1e-3 * (warmup + frames) > o.brute_budget_s) {
-          row.skipped = true;
-          char note[160];
-          std::snprintf(note, sizeof note,
-                        "skipped: estimated %.0f ms a frame (over --brute-budget %.0f s for %u "
-                        "frames)",
-                        estimate_ms, o.brute_budget_s, warmup + frames);
-          row.note = note;
+        if (skip_over_budget(row, estimate_ms, o.brute_budget_s, warmup + frames)) {
           rows.push_back(row);
           continue;
         }

@@ -87,6 +87,17 @@ void write_bench_json(const std::string& path, const BenchHeader& h,
   write_file(path, j.dump(2) + "\n");
 }
 
+bool skip_over_budget(BenchRow& row, double estimate_ms, double budget_s, unsigned frames) {
+  if (estimate_ms * 1e-3 * frames <= budget_s) return false;
+  char note[160];
+  std::snprintf(note, sizeof note,
+                "skipped: estimated %.0f ms a frame (over --brute-budget %.0f s for %u frames)",
+                estimate_ms, budget_s, frames);
+  row.skipped = true;
+  row.note = note;
+  return true;
+}
+
 void read_bench_json(const std::string& path, BenchHeader& h, std::vector<BenchRow>& rows) {
   std::ifstream in(path);
   if (!in) throw InputError("cannot open bench results '" + path + "'");

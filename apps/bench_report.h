@@ -34,6 +34,10 @@ void write_bench_json(const std::string& path, const BenchHeader& header,
 void write_bench_chart(const std::string& path, const BenchHeader& header,
                        const std::vector<BenchRow>& rows);
 
+// Brute force only where it finishes: marks `row` skipped, with a note saying why, when `frames`
+// frames of `estimate_ms` would exceed `budget_s` seconds. Returns whether it did.
+bool skip_over_budget(BenchRow& row, double estimate_ms, double budget_s, unsigned frames);
+
 // Reads what write_bench_json wrote (rows of several files may be charted together). Throws
 // InputError naming the file where it is not such a file.
 void read_bench_json(const std::string& path, BenchHeader& header, std::vector<BenchRow>& rows);
