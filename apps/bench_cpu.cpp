@@ -14,7 +14,7 @@ int bench_cpu(const BenchOptions& o) {
   Scene scene = load_scene(o.common.scene);
   unsigned threads = cpu::resolve_threads(o.common.threads);
   std::vector<unsigned> grids(o.photon_grids.begin(), o.photon_grids.end());
-  if (grids.empty()) grids = {128, 256, 512, 1024};
+  if (grids.empty()) grids = std::vector<unsigned>{128, 256, 512, 1024};
   std::vector<std::string> methods = o.methods;
   if (methods.empty()) methods = {"brute", "lexicographic", "voxel"};
   unsigned warmup = o.warmup ? o.warmup : 1, frames = o.frames ? o.frames : 3;

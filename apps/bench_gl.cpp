@@ -57,7 +57,7 @@ std::vector<GlMethod> selected_methods(const std::vector<std::string>& names) {
 int bench_gl(const BenchOptions& o) {
   Scene scene = load_scene(o.common.scene);
   std::vector<unsigned> grids(o.photon_grids.begin(), o.photon_grids.end());
-  if (grids.empty()) grids = {128, 256, 512, 1024, 2048, 4096};
+  if (grids.empty()) grids = std::vector<unsigned>{128, 256, 512, 1024, 2048, 4096};
   const std::vector<GlMethod> methods = selected_methods(o.methods);
   const unsigned warmup = o.warmup ? o.warmup : 5;
   const unsigned frames = o.frames ? o.frames : 50;
