@@ -18,6 +18,9 @@
 #ifdef CAUSTICS_HAVE_GL
 #include "gl/backend.h"
 #endif
+#ifdef CAUSTICS_HAVE_OPENCL
+#include "cl/engine.h"
+#endif
 
 namespace caustics::app {
 namespace {
@@ -85,7 +88,41 @@ struct RenderOptions {
   bool stats = false;
   bool quiet = false;
   bool progress = false;
+  // Passes 2-3 by the OpenCL engine (src/cl) on the CPU reference's photon map. With the GL
+  // backend this needs the GL-OpenCL handover, which is not built yet.
+  std::string sort_engine = "native";  // native | opencl
+  std::string cl_platform, cl_device;  // index or part of the name ("" = first GPU, else first)
 };
+
+// The --sort-engine opencl builder of cpu::render_frame, or none.
+cpu::VoxelBuilder make_voxel_builder(const RenderOptions& o, const RenderSettings& s,
+                                     std::string& sort_used) {
+  if (o.sort_engine != "opencl") return {};
+  if (s.gather != GATHER_VOXEL)
+    throw InputError("--sort-engine opencl builds the voxel map: use --gather voxel");
+#ifdef CAUSTICS_HAVE_OPENCL
+  cl::EngineOptions options;
+  options.device.platform = o.cl_platform;
+  options.device.device = o.cl_device;
+  auto engine = std::make_shared<cl::Engine>(options);
+  cl::SortKind kind = o.raw.sort.empty() ? cl::SortKind::counting : cl::parse_sort_kind(o.raw.sort);
+  sort_used = std::string("opencl ") + cl::sort_kind_name(kind) + " on " + engine->device().summary();
+  return [engine, kind](const std::vector<Photon>& map, const VoxelGrid& grid) {
+    cl::SortResult r = engine->sort_and_build(map, grid, kind);
+    cpu::VoxelBuild b;
+    b.photons = std::move(r.photons);
+    b.keys = std::move(r.keys);
+    b.voxels = std::move(r.voxels);
+    b.valid_count = r.valid_count;
+    b.sort_ms = r.times.upload_ms + r.times.keys_ms + r.times.sort_ms + r.times.gather_ms;
+    b.build_ms = r.times.voxels_ms + r.times.download_ms;
+    return b;
+  };
+#else
+  (void)sort_used;
+  throw InputError("--sort-engine opencl: this build has no OpenCL engine");
+#endif
+}
 
 int run_render(RenderOptions& o) {
   Scene scene;
@@ -100,11 +137,16 @@ int run_render(RenderOptions& o) {
   // Every size check before any message or work: a refused frame prints only its error.
   make_frame_params(scene, s, make_voxel_grid(scene, s.eps, s.max_voxels));
 
-  if ((!o.raw.sort.empty() || o.raw.raster) && o.common.backend == "cpu")
+  const bool opencl = o.sort_engine == "opencl";
+  if (opencl && o.common.backend == "gl")
+    throw InputError("--sort-engine opencl runs with --backend cpu for now (the GL-OpenCL "
+                     "handover is not built yet)");
+  if (opencl && o.raw.raster) throw InputError("--raster needs the GL backend");
+  if (!opencl && (!o.raw.sort.empty() || o.raw.raster) && o.common.backend == "cpu")
     throw InputError(std::string(o.raw.raster ? "--raster" : "--sort") + " needs the GL backend");
-  BackendChoice choice = choose_backend(o.common.backend, o.quiet);
+  BackendChoice choice = choose_backend(opencl ? "cpu" : o.common.backend, o.quiet);
   const std::string& backend = choice.name;
-  if (backend != "gl" && (!o.raw.sort.empty() || o.raw.raster))
+  if (!opencl && backend != "gl" && (!o.raw.sort.empty() || o.raw.raster))
     throw InputError(std::string(o.raw.raster ? "--raster" : "--sort") + " needs the GL backend");
 
   unsigned threads = cpu::resolve_threads(o.common.threads);
@@ -115,7 +157,8 @@ int run_render(RenderOptions& o) {
   if (backend == "cpu") {
     bool show_progress = !o.quiet && (o.progress || isatty(STDERR_FILENO));
     ProgressBar bar(show_progress);
-    r = cpu::render_frame(scene, s, threads, [&](double f) { bar(f); });
+    cpu::VoxelBuilder builder = make_voxel_builder(o, s, sort_used);
+    r = cpu::render_frame(scene, s, threads, [&](double f) { bar(f); }, builder);
   } else {
 #ifdef CAUSTICS_HAVE_GL
     gl::Renderer renderer(scene, s);
@@ -183,6 +226,13 @@ int run(int argc, char** argv) {
       ->capture_default_str();
   render->add_option("--hdr", ro.hdr_output, "also write the linear image here (.pfm)");
   add_pass_options(*render, ro.raw);
+  render->add_option("--sort-engine", ro.sort_engine,
+                     "passes 2-3 by: native (the backend's own) or opencl (with --backend cpu; "
+                     "--sort picks its sort: counting, radix, bitonic)")
+      ->check(CLI::IsMember({"native", "opencl"}))
+      ->capture_default_str();
+  render->add_option("--cl-platform", ro.cl_platform, "OpenCL platform: index or part of the name");
+  render->add_option("--cl-device", ro.cl_device, "OpenCL device: index or part of the name");
   render->add_flag("--stats", ro.stats, "print a JSON line: photons, voxels, each pass's time");
   render->add_flag("--quiet,-q", ro.quiet, "no progress bar or summary");
   render->add_flag("--progress", ro.progress, "progress bar even when stderr is not a terminal");

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -115,4 +116,24 @@ TEST(Cli, BadSceneFileNamesFileLineAndField) {
   fs::path out = temp_path("never.png");
   expect_input_error("render --scene '" + scene.string() + "'", scene.string() + ":5:", out);
   expect_input_error("render --scene '" + scene.string() + "'", "radius", out);
+}
+
+// Passes 2-3 by the OpenCL engine (PoCL in CI) give the very image the CPU reference gives: the
+// engine's map and voxel array equal the CPU's byte for byte.
+TEST(Cli, OpenClSortEngineRendersTheSameImage) {
+  fs::path cpu = temp_path("cpu.png"), cl = temp_path("cl.png");
+  const std::string common = "render --backend cpu --photons 64 --size 96x54 -q -o ";
+  ASSERT_EQ(run_cli(common + "'" + cpu.string() + "'").code, 0);
+  Outcome r = run_cli(common + "'" + cl.string() + "' --sort-engine opencl --sort radix");
+  if (r.code != 0 && std::getenv("CI") == nullptr &&
+      (r.err.find("no OpenCL") != std::string::npos || r.err.find("has no OpenCL") != std::string::npos))
+    GTEST_SKIP() << r.err;
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream a(cpu, std::ios::binary), b(cl, std::ios::binary);
+  std::string bytes_a((std::istreambuf_iterator<char>(a)), {}), bytes_b((std::istreambuf_iterator<char>(b)), {});
+  EXPECT_EQ(bytes_a, bytes_b);
+  fs::path out = temp_path("never.png");
+  expect_input_error("render --backend gl --sort-engine opencl", "--backend cpu", out);
+  expect_input_error("render --backend cpu --sort-engine opencl --gather lexicographic",
+                     "--gather voxel", out);
 }

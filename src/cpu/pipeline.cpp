@@ -167,7 +167,7 @@ Image render(const SceneBuffers& scene, unsigned threads,
 }
 
 FrameResult render_frame(const Scene& scene, const RenderSettings& settings, unsigned threads,
-                         const std::function<void(double)>& progress) {
+                         const std::function<void(double)>& progress, const VoxelBuilder& builder) {
   FrameResult r;
   auto t_frame = Clock::now();
   VoxelGrid grid = make_voxel_grid(scene, settings.eps, settings.max_voxels);
@@ -182,7 +182,17 @@ FrameResult render_frame(const Scene& scene, const RenderSettings& settings, uns
   SortedMap sorted;
   VoxelArray voxels(0);
   t0 = Clock::now();
-  if (settings.gather == GATHER_VOXEL) {
+  VoxelBuild external;
+  if (settings.gather == GATHER_VOXEL && builder) {
+    external = builder(map, grid);
+    r.sort_ms = external.sort_ms;
+    r.build_ms = external.build_ms;
+    for (uint i = 0; i < external.valid_count; ++i)
+      r.voxels_used += voxel_run_first(i, external.keys[i], i > 0 ? external.keys[i - 1] : 0u);
+    buffers.photons = external.photons.data();
+    buffers.voxels = external.voxels.data();
+    buffers.frame.photon_count = external.valid_count;
+  } else if (settings.gather == GATHER_VOXEL) {
     sorted = sort_by_voxel(map, grid, threads);
     r.sort_ms = ms_since(t0);
     t0 = Clock::now();

@@ -71,6 +71,18 @@ VoxelArray build_voxel_array(const std::vector<uint>& sorted_keys, uint64_t cell
 Image render(const SceneBuffers& scene, unsigned threads,
              const std::function<void(double)>& progress = {});
 
+// Passes 2 and 3 done by another engine (the OpenCL one: `--sort-engine opencl`): the traced
+// map and the grid in; the map in voxel order, its keys and its voxel array out, in the CPU
+// reference's layout, with the engine's own times (ms).
+struct VoxelBuild {
+  std::vector<Photon> photons;
+  std::vector<uint> keys;
+  std::vector<VoxelRange> voxels;
+  uint valid_count = 0;
+  double sort_ms = 0, build_ms = 0;
+};
+using VoxelBuilder = std::function<VoxelBuild(const std::vector<Photon>& map, const VoxelGrid& grid)>;
+
 // The whole frame with timings (milliseconds) of each pass.
 struct FrameResult {
   Image image;
@@ -79,7 +91,9 @@ struct FrameResult {
   uint64_t voxels_used = 0;
   double trace_ms = 0, sort_ms = 0, build_ms = 0, render_ms = 0, total_ms = 0;
 };
+// `builder`, where given, does passes 2 and 3 of a voxel-gather frame instead of the CPU.
 FrameResult render_frame(const Scene& scene, const RenderSettings& settings, unsigned threads,
-                         const std::function<void(double)>& progress = {});
+                         const std::function<void(double)>& progress = {},
+                         const VoxelBuilder& builder = {});
 
 }  // namespace caustics::cpu
