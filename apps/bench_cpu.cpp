@@ -19,14 +19,9 @@ int bench_cpu(const BenchOptions& o) {
   if (methods.empty()) methods = {"brute", "lexicographic", "voxel"};
   unsigned warmup = o.warmup ? o.warmup : 1, frames = o.frames ? o.frames : 3;
 
-  BenchHeader header{"cpu (" + std::to_string(threads) + " threads)",
-                     scene.name,
-                     o.settings.image_width,
-                     o.settings.image_height,
-                     o.settings.eps,
-                     o.settings.max_depth,
-                     warmup,
-                     frames};
+  BenchHeader header =
+      make_bench_header("cpu (" + std::to_string(threads) + " threads)", scene.name, o.settings,
+                        warmup, frames);
   std::vector<BenchRow> rows;
   for (unsigned grid : grids) {
     set_photon_grid(scene, grid, grid);
@@ -63,9 +58,7 @@ int bench_cpu(const BenchOptions& o) {
                    row.frame_ms);
     }
   }
-  print_bench_table(header, rows);
-  if (!o.json_path.empty()) write_bench_json(o.json_path, header, rows);
-  if (!o.chart_path.empty()) write_bench_chart(o.chart_path, header, rows);
+  report_bench(header, rows, o.json_path, o.chart_path);
   return 0;
 }
 

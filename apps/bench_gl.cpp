@@ -68,14 +68,9 @@ int bench_gl(const BenchOptions& o) {
     std::fprintf(stderr, "warning: %s is a software rasteriser; its timings say little\n",
                  device.renderer.c_str());
   }
-  BenchHeader header{"gl (" + device.summary() + ")",
-                     scene.name,
-                     o.settings.image_width,
-                     o.settings.image_height,
-                     o.settings.eps,
-                     o.settings.max_depth,
-                     warmup,
-                     frames};
+  BenchHeader header =
+      make_bench_header("gl (" + device.summary() + ")", scene.name, o.settings,
+                        warmup, frames);
 
   std::vector<BenchRow> rows;
   double brute_ms_per_photon = 0.0;  // last measured brute-force render time per photon
@@ -147,9 +142,7 @@ int bench_gl(const BenchOptions& o) {
       std::fprintf(stderr, "  %u photons, %s: %.3f ms\n", row.photons, method.name, row.frame_ms);
     }
   }
-  print_bench_table(header, rows);
-  if (!o.json_path.empty()) write_bench_json(o.json_path, header, rows);
-  if (!o.chart_path.empty()) write_bench_chart(o.chart_path, header, rows);
+  report_bench(header, rows, o.json_path, o.chart_path);
   return 0;
 }
 

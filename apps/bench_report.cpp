@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <utility>
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
@@ -44,6 +45,21 @@ double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   size_t n = v.size();
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+BenchHeader make_bench_header(std::string backend, const std::string& scene,
+                              const RenderSettings& settings, unsigned warmup, unsigned frames) {
+  return BenchHeader{std::move(backend),     scene,
+                     settings.image_width,   settings.image_height,
+                     settings.eps,           settings.max_depth,
+                     warmup,                 frames};
+}
+
+void report_bench(const BenchHeader& header, const std::vector<BenchRow>& rows,
+                  const std::string& json_path, const std::string& chart_path) {
+  print_bench_table(header, rows);
+  if (!json_path.empty()) write_bench_json(json_path, header, rows);
+  if (!chart_path.empty()) write_bench_chart(chart_path, header, rows);
 }
 
 void print_bench_table(const BenchHeader& h, const std::vector<BenchRow>& rows) {

@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "core/settings.h"
+
 namespace caustics::app {
 
 struct BenchRow {
@@ -25,6 +27,15 @@ struct BenchHeader {
   unsigned depth = 0;
   unsigned warmup = 0, frames = 0;
 };
+
+// The header of a bench run: the backend's description and the settings every row shares.
+BenchHeader make_bench_header(std::string backend, const std::string& scene,
+                              const RenderSettings& settings, unsigned warmup, unsigned frames);
+
+// The end of every bench run: the table on stdout, and the JSON and the chart where asked for
+// ("" = not).
+void report_bench(const BenchHeader& header, const std::vector<BenchRow>& rows,
+                  const std::string& json_path, const std::string& chart_path);
 
 void print_bench_table(const BenchHeader& header, const std::vector<BenchRow>& rows);
 void write_bench_json(const std::string& path, const BenchHeader& header,
