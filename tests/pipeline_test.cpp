@@ -223,15 +223,13 @@ TEST(Gather, ThreeMethodsAgreeOnTheDefaultScene) {
   }
   ASSERT_GT(stored, 1000u);
   Image direct = cpu::render_frame(scene, small_settings(GATHER_NONE, 96, 54), 2).image;
-  double caustic = 0, diff_lex = 0, diff_vox = 0;
+  double caustic = 0;
   for (size_t i = 0; i < images[0].pixels.size(); ++i) {
     for (int c = 0; c < 3; ++c) {
       caustic += std::max(0.0f, images[0].pixels[i][c] - direct.pixels[i][c]);
       double scale = 1e-4 * std::max(1.0f, images[0].pixels[i][c]);
       EXPECT_NEAR(images[1].pixels[i][c], images[0].pixels[i][c], scale) << i;
       EXPECT_NEAR(images[2].pixels[i][c], images[0].pixels[i][c], scale) << i;
-      diff_lex = std::max<double>(diff_lex, std::abs(images[1].pixels[i][c] - images[0].pixels[i][c]));
-      diff_vox = std::max<double>(diff_vox, std::abs(images[2].pixels[i][c] - images[0].pixels[i][c]));
     }
   }
   EXPECT_GT(caustic, 1.0);  // the caustic term is there to agree on
