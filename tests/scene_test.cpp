@@ -1,5 +1,6 @@
 // Tests of the scene model (src/core/scene.cpp), the JSON format (scene_file.cpp) and the
-// built-in scenes (builtin_scenes.cpp): every shipped file loads, built-ins equal their files,
+// built-in scenes (builtin_scenes.cpp): every shipped file loads, each built-in name has its
+// file and the embedded copy loads to the same arrays (the build's embedding is current),
 // derived fields are filled, and a bad file names the right line and field in one line.
 #include "core/scene.h"
 
