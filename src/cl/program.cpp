@@ -1,11 +1,11 @@
 #include "cl/program.h"
 
-#include <set>
 #include <sstream>
 #include <string_view>
 #include <utility>
 
 #include "core/error.h"
+#include "core/include_splicer.h"
 #include "shared/types.h"
 
 namespace caustics::cl {
@@ -25,84 +25,30 @@ const std::string_view* find_file(const std::string& path) {
   return nullptr;
 }
 
-// "shared/../cl/x.cl" -> "cl/x.cl".
-std::string normalize(const std::string& path) {
-  std::vector<std::string> parts;
-  std::istringstream in(path);
-  for (std::string part; std::getline(in, part, '/');) {
-    if (part == ".." && !parts.empty()) {
-      parts.pop_back();
-    } else if (!part.empty() && part != ".") {
-      parts.push_back(part);
-    }
-  }
-  std::string out;
-  for (const std::string& p : parts) out += (out.empty() ? "" : "/") + p;
-  return out;
+bool kernel_file_exists(const std::string& path) { return find_file(path) != nullptr; }
+
+std::string read_kernel_file(const std::string& path) {
+  const std::string_view* text = find_file(path);
+  if (text == nullptr) throw RuntimeError("cannot find kernel source \"" + path + "\"");
+  return std::string(*text);
 }
 
-class Splicer {
- public:
-  void splice(const std::string& path, const std::string& included_from) {
-    if (!included_.insert(path).second) return;
-    const std::string_view* text = find_file(path);
-    if (text == nullptr)
-      throw RuntimeError(included_from + "cannot find kernel source \"" + path + "\"");
-    out_ << "#line 1 \"" << path << "\"\n";
-    std::istringstream in{std::string(*text)};
-    int number = 0;
-    for (std::string line; std::getline(in, line);) {
-      ++number;
-      std::string target;
-      switch (include_of(line, &target)) {
-        case Include::none:
-          out_ << line << '\n';
-          break;
-        case Include::system:
-          out_ << '\n';
-          break;
-        case Include::quoted: {
-          std::string where = path + ":" + std::to_string(number) + ": ";
-          std::string relative = normalize(path.substr(0, path.rfind('/') + 1) + target);
-          splice(find_file(relative) != nullptr ? relative : normalize(target), where);
-          out_ << "#line " << number + 1 << " \"" << path << "\"\n";
-          break;
-        }
-      }
-    }
-  }
-  std::string text() const { return out_.str(); }
-
- private:
-  enum class Include { none, system, quoted };
-  static Include include_of(const std::string& line, std::string* target) {
-    size_t i = line.find_first_not_of(" \t");
-    if (i == std::string::npos || line[i] != '#') return Include::none;
-    i = line.find_first_not_of(" \t", i + 1);
-    if (i == std::string::npos || line.compare(i, 7, "include") != 0) return Include::none;
-    size_t open = line.find_first_of("\"<", i + 7);
-    if (open == std::string::npos) return Include::none;
-    if (line[open] == '<') return Include::system;
-    size_t close = line.find('"', open + 1);
-    *target = line.substr(open + 1, close - open - 1);
-    return Include::quoted;
-  }
-
-  std::ostringstream out_;
-  std::set<std::string> included_;
-};
+IncludeSplicer kernel_splicer() {
+  return IncludeSplicer({kernel_file_exists, read_kernel_file},
+                        IncludeSplicer::LineNames::quoted_path);
+}
 
 }  // namespace
 
 std::string program_source(const std::string& path) {
-  Splicer splicer;
+  IncludeSplicer splicer = kernel_splicer();
   if (!path.empty()) {
-    splicer.splice(path, "");
+    splicer.splice(path);
     return splicer.text();
   }
   for (unsigned i = 0; i < detail::embedded_kernels_count; ++i) {
     std::string file(detail::embedded_kernels[i].first);
-    if (file.compare(0, kKernelDir.size(), kKernelDir) == 0) splicer.splice(file, "");
+    if (file.compare(0, kKernelDir.size(), kKernelDir) == 0) splicer.splice(file);
   }
   return splicer.text();
 }

@@ -4,12 +4,12 @@
 #include <cstdlib>
 #include <fstream>
 #include <regex>
-#include <set>
 #include <sstream>
 #include <string_view>
 #include <utility>
 
 #include "core/error.h"
+#include "core/include_splicer.h"
 #include "gl/context.h"
 
 namespace caustics::gl {
@@ -41,117 +41,6 @@ bool read_disk_file(const std::string& path, std::string* text) {
   *text = s.str();
   return true;
 }
-
-// "a/b/../c.h" -> "a/c.h"; leading "../" that cannot be collapsed are kept.
-std::string normalize_path(const std::string& path) {
-  std::vector<std::string> parts;
-  std::stringstream in(path);
-  std::string part;
-  while (std::getline(in, part, '/')) {
-    if (part.empty() || part == ".") continue;
-    if (part == ".." && !parts.empty() && parts.back() != "..") {
-      parts.pop_back();
-    } else {
-      parts.push_back(part);
-    }
-  }
-  std::string out;
-  for (const std::string& p : parts) out += (out.empty() ? "" : "/") + p;
-  return out;
-}
-
-std::string directory_of(const std::string& path) {
-  const size_t slash = path.rfind('/');
-  return slash == std::string::npos ? std::string() : path.substr(0, slash + 1);
-}
-
-// A preprocessor directive's name and the rest of its line, if `line` is one.
-bool parse_directive(const std::string& line, std::string* name, std::string* rest) {
-  size_t i = line.find_first_not_of(" \t");
-  if (i == std::string::npos || line[i] != '#') return false;
-  i = line.find_first_not_of(" \t", i + 1);
-  if (i == std::string::npos) return false;
-  size_t end = i;
-  while (end < line.size() && std::isalpha(static_cast<unsigned char>(line[end]))) ++end;
-  *name = line.substr(i, end - i);
-  *rest = line.substr(end);
-  return true;
-}
-
-class Preprocessor {
- public:
-  ShaderSource run(const std::string& path, const Defines& defines) {
-    out_ << "#version 450 core\n#define GLSL 1\n";
-    for (const Define& d : defines) out_ << "#define " << d.name << ' ' << d.value << '\n';
-    splice(normalize_path(path), "", 0);
-    return {out_.str(), files_};
-  }
-
- private:
-  void splice(const std::string& path, const std::string& included_from, int depth) {
-    if (depth > 32) throw RuntimeError(included_from + ": includes nested too deeply");
-    const int id = int(files_.size());
-    files_.push_back(path);
-    included_.insert(path);
-    std::string text;
-    try {
-      text = read_shader_file(path);
-    } catch (const RuntimeError& e) {
-      throw RuntimeError((included_from.empty() ? "" : included_from + ": ") + e.what());
-    }
-    out_ << "#line 1 " << id << '\n';
-    std::istringstream in(text);
-    std::string line;
-    int number = 0;
-    while (std::getline(in, line)) {
-      ++number;
-      std::string name;
-      std::string rest;
-      if (!parse_directive(line, &name, &rest)) {
-        out_ << line << '\n';
-        continue;
-      }
-      if (name == "version") {
-        out_ << '\n';  // the loader writes the one #version line
-        continue;
-      }
-      if (name != "include") {
-        out_ << line << '\n';
-        continue;
-      }
-      const std::string where = path + ":" + std::to_string(number);
-      const size_t open = rest.find_first_of("\"<");
-      const char close = open != std::string::npos && rest[open] == '<' ? '>' : '"';
-      const size_t end = open == std::string::npos ? open : rest.find(close, open + 1);
-      if (end == std::string::npos) throw RuntimeError(where + ": malformed #include");
-      if (close == '>') {
-        out_ << '\n';  // a C++ system header, in a branch GLSL does not compile
-        continue;
-      }
-      const std::string target = resolve(path, rest.substr(open + 1, end - open - 1), where);
-      if (included_.count(target) == 0) {
-        splice(target, where, depth + 1);
-        out_ << "#line " << number + 1 << ' ' << id << '\n';
-      } else {
-        out_ << '\n';
-      }
-    }
-  }
-
-  static std::string resolve(const std::string& from, const std::string& name,
-                             const std::string& where) {
-    const std::string relative = normalize_path(directory_of(from) + name);
-    if (shader_file_exists(relative)) return relative;
-    const std::string rooted = normalize_path(name);
-    if (shader_file_exists(rooted)) return rooted;
-    throw RuntimeError(where + ": cannot find included file \"" + name + "\" (looked for " +
-                       relative + " and " + rooted + ")");
-  }
-
-  std::ostringstream out_;
-  std::vector<std::string> files_;
-  std::set<std::string> included_;
-};
 
 std::string defines_note(const Defines& defines) {
   if (defines.empty()) return "";
@@ -233,7 +122,14 @@ std::string read_shader_file(const std::string& path) {
 }
 
 ShaderSource preprocess_shader(const std::string& path, const Defines& defines) {
-  return Preprocessor().run(path, defines);
+  std::ostringstream head;
+  head << "#version 450 core\n#define GLSL 1\n";
+  for (const Define& d : defines) head << "#define " << d.name << ' ' << d.value << '\n';
+  // GLSL's #line takes a number, not a name: the log is mapped back through files().
+  IncludeSplicer splicer({shader_file_exists, read_shader_file}, IncludeSplicer::LineNames::index,
+                         {"version"});  // the one #version line is written above
+  splicer.splice(path);
+  return {head.str() + splicer.text(), splicer.files()};
 }
 
 std::string rewrite_shader_log(const std::string& log, const std::vector<std::string>& files) {
