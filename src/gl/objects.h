@@ -91,11 +91,27 @@ class Buffer {
   static Buffer from_vector(const std::vector<T>& v) {
     return Buffer(v.size() * sizeof(T), v.empty() ? nullptr : v.data());
   }
+  // A buffer whose storage is `bytes` of an imported memory object from `offset` on
+  // (glNamedBufferStorageMemEXT, GL_EXT_memory_object; see gl/external_memory.h). Such storage
+  // has no GL_DYNAMIC_STORAGE_BIT, so upload() is not for it: fill it with fill_u32(), a copy or
+  // a shader. The buffer does not own the memory object: keep that alive as long as the buffer.
+  // Unchecked, as the rest of Buffer: gl::buffer_over() is the checked form, and says what
+  // drivers make of it (Mesa's llvmpipe ignores `offset`).
+  static Buffer over_memory(GLuint memory_object, size_t bytes, uint64_t offset = 0) {
+    GLuint id = 0;
+    glCreateBuffers(1, &id);
+    Buffer buffer;
+    buffer.object_ = Object<detail::BufferTraits>(id);
+    buffer.size_ = bytes;
+    glNamedBufferStorageMemEXT(id, GLsizeiptr(bytes), memory_object, GLuint64(offset));
+    return buffer;
+  }
 
   GLuint id() const { return object_.id(); }
   size_t size() const { return size_; }
   explicit operator bool() const { return bool(object_); }
 
+  // Needs dynamic storage: not for a buffer over_memory().
   void upload(const void* data, size_t bytes, size_t offset = 0) {
     glNamedBufferSubData(id(), GLintptr(offset), GLsizeiptr(bytes), data);
   }
