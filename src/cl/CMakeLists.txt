@@ -17,6 +17,9 @@ caustics_embed_files(${CMAKE_CURRENT_BINARY_DIR}/embedded_kernels.cpp
 file(GLOB CL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(caustics_cl STATIC ${CL_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/embedded_kernels.cpp)
 target_include_directories(caustics_cl PUBLIC ${PROJECT_SOURCE_DIR}/src)
+# The C headers at 3.0, for the entry points the GL handover imports memory with
+# (clCreateBufferWithProperties); the engine itself calls only 1.2 (cl/clhpp.h).
+target_compile_definitions(caustics_cl PUBLIC CL_TARGET_OPENCL_VERSION=300)
 target_include_directories(caustics_cl SYSTEM PRIVATE ${OPENCL_CLHPP_INCLUDE_DIR})
 target_link_libraries(caustics_cl PUBLIC caustics_core PRIVATE OpenCL::OpenCL caustics_warnings
                       caustics_options)

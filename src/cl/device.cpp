@@ -65,6 +65,11 @@ DeviceInfo describe(const ocl::Platform& platform, unsigned platform_index,
       (device.getInfo<CL_DEVICE_SINGLE_FP_CONFIG>() & CL_FP_CORRECTLY_ROUNDED_DIVIDE_SQRT) != 0;
   std::istringstream extensions(device.getInfo<CL_DEVICE_EXTENSIONS>());
   for (std::string e; extensions >> e;) info.extensions.push_back(e);
+  if (info.has_extension("cl_khr_device_uuid")) {
+    cl_uchar uuid[CL_UUID_SIZE_KHR] = {};
+    if (clGetDeviceInfo(device(), CL_DEVICE_UUID_KHR, sizeof uuid, uuid, nullptr) == CL_SUCCESS)
+      info.uuid.assign(uuid, uuid + CL_UUID_SIZE_KHR);
+  }
   return info;
 }
 

@@ -25,6 +25,7 @@ struct DeviceInfo {
   uint64_t max_work_group_size = 0;
   bool correctly_rounded_divide = false;  // -cl-fp32-correctly-rounded-divide-sqrt is offered
   std::vector<std::string> extensions;
+  std::vector<uint8_t> uuid;  // CL_DEVICE_UUID_KHR, 16 bytes, where cl_khr_device_uuid is offered
 
   bool is_gpu() const { return type == "GPU"; }
   bool has_extension(std::string_view name) const;

@@ -162,6 +162,7 @@ SortKind parse_sort_kind(const std::string& name) {
 
 struct Engine::Impl {
   DeviceInfo info;
+  ocl::Platform platform;
   ocl::Device device;
   ocl::Context context;
   ocl::CommandQueue queue;
@@ -183,7 +184,12 @@ struct Engine::Impl {
       std::vector<ocl::Device> devices;
       platforms.at(info.platform_index).getDevices(CL_DEVICE_TYPE_ALL, &devices);
       device = devices.at(info.device_index);
-      context = ocl::Context(device);
+      std::vector<cl_context_properties> properties = options.context_properties;
+      properties.push_back(CL_CONTEXT_PLATFORM);
+      properties.push_back(cl_context_properties(platforms.at(info.platform_index)()));
+      properties.push_back(0);
+      context = ocl::Context(device, properties.data());
+      platform = platforms.at(info.platform_index);
       queue = ocl::CommandQueue(context, device, CL_QUEUE_PROFILING_ENABLE);
     } catch (const ocl::Error& e) {
       throw_runtime_error(e, "setting up " + info.summary());
@@ -249,17 +255,20 @@ struct Engine::Impl {
     const char* what;
     uint64_t bytes;
   };
-  std::vector<Need> needs(const Sizes& s) {
+  // `external`: the map, the sorted map, the voxel array and the count are the caller's.
+  std::vector<Need> needs(const Sizes& s, bool external) {
     uint64_t n = s.n, pairs = s.padded, cells = s.cells;
     std::vector<Need> list = {
-        {&photons, "the photon map", n * sizeof(Photon)},
-        {&sorted_photons, "the sorted photon map", n * sizeof(Photon)},
         {&keys, "the sort keys", pairs * 4},
         {&order, "the sort indices", pairs * 4},
         {&out_keys, "the sorted keys", n * 4},
-        {&voxels, "the voxel array", cells * sizeof(VoxelRange)},
-        {&valid_count, "the valid count", 4},
     };
+    if (!external) {
+      list.push_back({&photons, "the photon map", n * sizeof(Photon)});
+      list.push_back({&sorted_photons, "the sorted photon map", n * sizeof(Photon)});
+      list.push_back({&voxels, "the voxel array", cells * sizeof(VoxelRange)});
+      list.push_back({&valid_count, "the valid count", 4});
+    }
     if (s.kind != SortKind::bitonic) {  // the radix sort's other half, the counting sort's output
       list.push_back({&keys_alt, "the second key buffer", pairs * 4});
       list.push_back({&order_alt, "the second index buffer", pairs * 4});
@@ -323,14 +332,14 @@ struct Engine::Impl {
     return from;
   }
 
-  Pairs sort_counting(const Sizes& s) {
+  Pairs sort_counting(const Sizes& s, const ocl::Buffer& voxels_out) {
     const ocl::Buffer& counts = cell_counts.get();  // then, scanned, each voxel's start
     fill_zero(Stage::sort, counts, (uint64_t(s.cells) + 1) * 4);
     launch_items(Stage::sort, "count_cells", s.n, keys.get(), s.n, s.cells, counts, ranks.get(),
                  invalid_before.get());
     scan(Stage::sort, counts, s.cells + 1);
     scan(Stage::sort, invalid_before.get(), s.n);
-    launch_items(Stage::voxels, "write_ranges", s.cells, counts, s.cells, voxels.get());
+    launch_items(Stage::voxels, "write_ranges", s.cells, counts, s.cells, voxels_out);
     // keys_alt: sorted keys; order_alt: arrival order in each voxel; order: the final order.
     launch_items(Stage::sort, "scatter_cells", s.n, keys.get(), s.n, s.cells, counts, ranks.get(),
                  invalid_before.get(), keys_alt.get(), order_alt.get(), order.get());
@@ -339,50 +348,68 @@ struct Engine::Impl {
     return {&keys_alt.get(), &order.get()};
   }
 
-  SortResult run(const std::vector<Photon>& map, const VoxelGrid& grid, SortKind kind,
-                 Readback readback) {
+  // The sizes of a build of `n` photons over `grid`, checked against the 32-bit keys and
+  // indices and, before anything is allocated, against the device; then the buffers allocated.
+  Sizes plan(size_t n, const VoxelGrid& grid, SortKind kind, bool external,
+             bool allocate = true) {
     // Keys are uints with one value past the voxels for the invalid photons; indices are uints,
     // and the bitonic sort's power of two must be one too.
     if (grid.cell_count() >= VOXEL_KEY_INVALID)
       throw InputError("OpenCL: a grid of " + std::to_string(grid.cell_count()) +
                        " voxels has more than 32-bit keys can index");
-    if (map.size() > (size_t(1) << 31))
-      throw InputError("OpenCL: " + std::to_string(map.size()) +
+    if (n > (size_t(1) << 31))
+      throw InputError("OpenCL: " + std::to_string(n) +
                        " photons are more than the 2^31 the sorts index");
     Sizes s;
     s.kind = kind;
-    s.n = uint(map.size());
+    s.n = uint(n);
     s.cells = uint(grid.cell_count());
     s.padded = kind == SortKind::bitonic ? std::max(std::bit_ceil(s.n), kBitonicTile) : s.n;
     s.radix_tiles = uint(groups_for(s.n, kRadixTile));
-    std::vector<Need> buffers = needs(s);
+    std::vector<Need> buffers = needs(s, external);
     check_limits(s, buffers);
+    if (allocate && s.n > 0)
+      for (const Need& need : buffers) need.buffer->at_least(context, need.bytes);
+    return s;
+  }
 
+  // Passes 2 and 3: `in` (s.n photons) to `sorted`, `voxels_out` and `count`, all on the device.
+  void enqueue(const Sizes& s, const VoxelGrid& grid, const ocl::Buffer& in,
+               const ocl::Buffer& sorted, const ocl::Buffer& voxels_out,
+               const ocl::Buffer& count) {
+    if (s.n == 0) {  // nothing to sort: every voxel empty, no photon valid
+      fill_zero(Stage::voxels, voxels_out, uint64_t(s.cells) * sizeof(VoxelRange));
+      fill_zero(Stage::gather, count, 4);
+      return;
+    }
+    cl_float4 origin = {{grid.origin.x, grid.origin.y, grid.origin.z, 0.0f}};
+    cl_uint4 dims = {{grid.dims.x, grid.dims.y, grid.dims.z, 0u}};
+    launch_items(Stage::keys, "photon_keys", s.padded, in, s.n, s.padded, origin,
+                 cl_float(grid.eps), dims, s.cells, keys.get(), order.get());
+
+    Pairs pairs = s.kind == SortKind::bitonic ? sort_bitonic(s)
+                  : s.kind == SortKind::radix ? sort_radix(s)
+                                              : sort_counting(s, voxels_out);
+    launch_items(Stage::gather, "gather_sorted", s.n, in, *pairs.keys, *pairs.order, s.n, s.cells,
+                 sorted, out_keys.get(), count);
+    if (s.kind != SortKind::counting) {  // the paper's pass 3 over the sorted keys
+      fill_zero(Stage::voxels, voxels_out, uint64_t(s.cells) * sizeof(VoxelRange));
+      launch_items(Stage::voxels, "fill_voxels", s.n, out_keys.get(), s.n, voxels_out);
+    }
+  }
+
+  SortResult run(const std::vector<Photon>& map, const VoxelGrid& grid, SortKind kind,
+                 Readback readback) {
+    const Sizes s = plan(map.size(), grid, kind, false);
     SortResult result;
     if (readback.voxels) result.voxels.assign(s.cells, VoxelRange{0u, 0u});
+    timeline = Timeline();
     if (s.n == 0) return result;  // nothing to sort, and every voxel empty
 
-    timeline = Timeline();
-    for (const Need& need : buffers) need.buffer->at_least(context, need.bytes);
     // Transfers block: the host's vectors are never left in use when an error unwinds this call.
     queue.enqueueWriteBuffer(photons.get(), CL_TRUE, 0, map.size() * sizeof(Photon), map.data(),
                              nullptr, timeline.add(Stage::upload, "write"));
-
-    cl_float4 origin = {{grid.origin.x, grid.origin.y, grid.origin.z, 0.0f}};
-    cl_uint4 dims = {{grid.dims.x, grid.dims.y, grid.dims.z, 0u}};
-    launch_items(Stage::keys, "photon_keys", s.padded, photons.get(), s.n, s.padded, origin,
-                 cl_float(grid.eps), dims, s.cells, keys.get(), order.get());
-
-    Pairs sorted = kind == SortKind::bitonic ? sort_bitonic(s)
-                   : kind == SortKind::radix ? sort_radix(s)
-                                             : sort_counting(s);
-    launch_items(Stage::gather, "gather_sorted", s.n, photons.get(), *sorted.keys, *sorted.order,
-                 s.n, s.cells, sorted_photons.get(), out_keys.get(), valid_count.get());
-    if (kind != SortKind::counting) {  // the paper's pass 3 over the sorted keys
-      fill_zero(Stage::voxels, voxels.get(), uint64_t(s.cells) * sizeof(VoxelRange));
-      launch_items(Stage::voxels, "fill_voxels", s.n, out_keys.get(), s.n, voxels.get());
-    }
-
+    enqueue(s, grid, photons.get(), sorted_photons.get(), voxels.get(), valid_count.get());
     queue.enqueueReadBuffer(valid_count.get(), CL_TRUE, 0, 4, &result.valid_count, nullptr,
                             timeline.add(Stage::download, "read"));
     if (readback.map) {
@@ -401,6 +428,14 @@ struct Engine::Impl {
     result.times = timeline.times();
     return result;
   }
+
+  void run_external(const DeviceMap& map, uint32_t n, const VoxelGrid& grid, SortKind kind) {
+    const Sizes s = plan(n, grid, kind, true);
+    timeline = Timeline();
+    // Wrappers that retain the caller's buffers for the call, and release them after.
+    enqueue(s, grid, ocl::Buffer(map.photons, true), ocl::Buffer(map.sorted_photons, true),
+            ocl::Buffer(map.voxels, true), ocl::Buffer(map.valid_count, true));
+  }
 };
 
 Engine::Engine(const EngineOptions& options) : impl_(std::make_unique<Impl>(options)) {}
@@ -410,6 +445,33 @@ Engine& Engine::operator=(Engine&&) noexcept = default;
 
 const DeviceInfo& Engine::device() const {
   return impl_->info;
+}
+
+NativeHandles Engine::native() const {
+  return {impl_->platform(), impl_->device(), impl_->context(), impl_->queue()};
+}
+
+void Engine::enqueue_build(const DeviceMap& map, uint32_t photons, const VoxelGrid& grid,
+                           SortKind kind) {
+  try {
+    impl_->run_external(map, photons, grid, kind);
+  } catch (const ocl::Error& e) {
+    throw_runtime_error(e, std::string(sort_kind_name(kind)) + " sort of " +
+                               std::to_string(photons) + " shared photons");
+  }
+}
+
+void Engine::check_sizes(uint32_t photons, const VoxelGrid& grid, SortKind kind) const {
+  impl_->plan(photons, grid, kind, false, false);
+}
+
+StageTimes Engine::last_times() {
+  try {
+    impl_->queue.finish();
+    return impl_->timeline.times();
+  } catch (const ocl::Error& e) {
+    throw_runtime_error(e, "finishing the build");
+  }
 }
 
 SortResult Engine::sort_and_build(const std::vector<Photon>& photons, const VoxelGrid& grid,

@@ -12,6 +12,8 @@
 // docs/opencl.md describes the kernels, the choice of device and the handover from GL.
 #pragma once
 
+#include <CL/cl.h>
+
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -29,6 +31,27 @@ const std::vector<SortKind>& all_sort_kinds();
 
 struct EngineOptions {
   DeviceSelector device;  // empty: the first GPU, else the first device
+  // Extra context properties (pairs, without CL_CONTEXT_PLATFORM or the closing 0): a context
+  // shared with GL (cl_khr_gl_sharing: CL_GL_CONTEXT_KHR, CL_EGL_DISPLAY_KHR), src/interop.
+  std::vector<cl_context_properties> context_properties;
+};
+
+// Buffers on the engine's device that another API shares (src/interop): what enqueue_build reads
+// and writes instead of the engine's own. The caller acquires and releases them around the build
+// as their kind of sharing requires, on native().queue.
+struct DeviceMap {
+  cl_mem photons = nullptr;         // read: the traced map, `photons` Photon records
+  cl_mem sorted_photons = nullptr;  // written: the map in gather order, as SortResult::photons
+  cl_mem voxels = nullptr;          // written: grid.cell_count() VoxelRange runs into it
+  cl_mem valid_count = nullptr;     // written: one uint, the gather's photon_count
+};
+
+// The engine's OpenCL objects, for code that shares buffers or events with it.
+struct NativeHandles {
+  cl_platform_id platform = nullptr;
+  cl_device_id device = nullptr;
+  cl_context context = nullptr;
+  cl_command_queue queue = nullptr;  // in order, with profiling
 };
 
 // Device time of each stage in milliseconds, from OpenCL profiling events (command start to end).
@@ -84,6 +107,20 @@ class Engine {
   // hold; RuntimeError when OpenCL fails.
   SortResult sort_and_build(const std::vector<Photon>& photons, const VoxelGrid& grid,
                             SortKind kind, Readback readback = {});
+
+  // The same passes on buffers that are on the device already (see DeviceMap), enqueued on
+  // native().queue without waiting and with nothing copied to or from the host. The engine's
+  // own buffers serve only as scratch. Limits and errors as sort_and_build's.
+  void enqueue_build(const DeviceMap& map, uint32_t photons, const VoxelGrid& grid,
+                     SortKind kind);
+  // The checks enqueue_build and sort_and_build make on these sizes, without allocating:
+  // InputError naming the limit and the numbers.
+  void check_sizes(uint32_t photons, const VoxelGrid& grid, SortKind kind) const;
+
+  // The device times of the last enqueue_build or sort_and_build; waits for the queue.
+  StageTimes last_times();
+
+  NativeHandles native() const;
 
  private:
   struct Impl;
