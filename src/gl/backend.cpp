@@ -1,6 +1,7 @@
 #include "gl/backend.h"
 
 #include <algorithm>
+#include <cstddef>
 
 #include "core/error.h"
 #include "gl/gpu_scene.h"
@@ -240,7 +241,9 @@ FrameResult Renderer::render_frame(const FrameOptions& options) {
   const bool builds = last_gather_ == GATHER_VOXEL || last_gather_ == GATHER_LEXICOGRAPHIC;
   r.emitted = frame_.emitted_photons;
   r.stored = gpu_->stats.read<FrameStats>(1)[0].stored_photons;
-  if (builds) {
+  if (last_external_) {
+    r.gathered = last_external_->valid_count().read<uint32_t>(1)[0];
+  } else if (builds) {
     const BuildCounters counters = gpu_->builder->read_counters();
     r.gathered = counters.valid_photons;
     r.voxels_used = counters.voxels_used;
@@ -289,11 +292,19 @@ void Renderer::submit_frame(const FrameOptions& options) {
   Gpu& gpu = *gpu_;
   FrameParams frame = frame_;
   if (options.gather) frame.gather = *options.gather;
-  prepare_builder(frame.gather);
+  ExternalBuilder* external = options.external;
+  if (external && frame.gather != GATHER_VOXEL)
+    throw InputError(std::string("an external build (--sort-engine opencl) makes the voxel map; "
+                                 "the gather is ") +
+                     gather_name(frame.gather));
+  if (external && options.raster)
+    throw InputError("--raster runs the paper's GLSL passes; it takes no external build");
+  if (!external) prepare_builder(frame.gather);
   last_gather_ = frame.gather;
+  last_external_ = external;
   const uint32_t photons = frame.emitted_photons;
   const bool voxel = frame.gather == GATHER_VOXEL;
-  const bool builds = voxel || frame.gather == GATHER_LEXICOGRAPHIC;
+  const bool builds = !external && (voxel || frame.gather == GATHER_LEXICOGRAPHIC);
   const bool fused =
       voxel && options.sort == SortMethod::counting && options.fuse_histogram && !options.raster;
   // Everything this frame runs is compiled before its first time stamp.
@@ -309,7 +320,7 @@ void Renderer::submit_frame(const FrameOptions& options) {
 
   gpu.scene.set_frame(frame);
   gpu.scene.bind();
-  gpu.photons.bind_storage(BINDING_PHOTONS);
+  (external ? external->traced_photons() : gpu.photons).bind_storage(BINDING_PHOTONS);
   gpu.stats.bind_storage(BINDING_STATS);
   gpu.stats.fill_u32(0u);
 
@@ -331,12 +342,21 @@ void Renderer::submit_frame(const FrameOptions& options) {
   }
   shader_write_barrier();
   stamp(2);
-  if (builds) {
+  if (external) {
+    glMemoryBarrier(GL_ALL_BARRIER_BITS);  // the other API reads what pass 1 wrote
+    external->build(photons);              // hands over and back: in the sort time
+  } else if (builds) {
     if (!fused) gpu.builder->compute_keys();
     gpu.builder->sort();
   }
   stamp(3);
-  if (builds) {
+  if (external) {
+    copy_buffer(external->valid_count(), 0, gpu.scene.frame_buffer(),
+                offsetof(FrameParams, photon_count), sizeof(uint32_t));
+    external->sorted_photons().bind_storage(BINDING_PHOTONS);
+    external->voxels().bind_storage(BINDING_VOXELS);
+    glMemoryBarrier(GL_ALL_BARRIER_BITS);
+  } else if (builds) {
     gpu.builder->fill();
     gpu.builder->publish_photon_count(gpu.scene.frame_buffer());
     gpu.builder->bind_for_gather();
@@ -363,10 +383,12 @@ void Renderer::submit_frame(const FrameOptions& options) {
 // ---------------------------------------------------------------------------------------
 
 std::vector<Photon> Renderer::read_traced_photons() const {
-  return gpu_->photons.read<Photon>(frame_.emitted_photons);
+  const Buffer& map = last_external_ ? last_external_->traced_photons() : gpu_->photons;
+  return map.read<Photon>(frame_.emitted_photons);
 }
 
 std::vector<Photon> Renderer::read_gather_map() const {
+  if (last_external_) return last_external_->sorted_photons().read<Photon>(frame_.emitted_photons);
   const bool built = last_gather_ == GATHER_VOXEL || last_gather_ == GATHER_LEXICOGRAPHIC;
   const Buffer& map = built ? gpu_->builder->sorted_photons() : gpu_->photons;
   return map.read<Photon>(frame_.emitted_photons);
@@ -374,6 +396,7 @@ std::vector<Photon> Renderer::read_gather_map() const {
 
 std::vector<VoxelRange> Renderer::read_voxels() const {
   if (last_gather_ != GATHER_VOXEL) return {};
+  if (last_external_) return last_external_->voxels().read<VoxelRange>(cells_);
   return gpu_->builder->voxels().read<VoxelRange>(gpu_->builder->cell_count());
 }
 

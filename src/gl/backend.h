@@ -20,6 +20,7 @@
 #include "core/scene.h"
 #include "core/settings.h"
 #include "gl/context.h"
+#include "gl/external_builder.h"
 #include "gl/map_builder.h"
 
 namespace caustics::gl {
@@ -45,6 +46,10 @@ struct FrameOptions {
   bool raster = false;  // passes 1 and 4 as fragment shaders over PX x PY and W x H rectangles,
                         // the paper's structure (the same shader functions; slower on GPUs
                         // with few graphics units)
+  // Passes 2 and 3 by this builder instead of the GL ones (`sort` and `fuse_histogram` are then
+  // unused): the OpenCL engine, through src/interop. Voxel gather only; sized for this
+  // renderer's photons and grid(). Not owned.
+  ExternalBuilder* external = nullptr;
 };
 
 // A frame's GPU times from timer queries, ms.
@@ -62,7 +67,7 @@ struct FrameResult : PassTimes {
   uint32_t emitted = 0;   // photons traced
   uint32_t stored = 0;    // of those, stored on a diffuse surface
   uint32_t gathered = 0;  // in the gather's map (FrameParams.photon_count)
-  uint64_t voxels_used = 0;
+  uint64_t voxels_used = 0;  // voxels holding photons (0 with an external builder: not counted)
 };
 
 class Renderer {
@@ -109,6 +114,8 @@ class Renderer {
 
   const DeviceInfo& device() const { return device_; }
   const FrameParams& frame_params() const { return frame_; }
+  const VoxelGrid& grid() const { return grid_; }
+  uint32_t photon_capacity() const { return frame_.emitted_photons; }
 
   // Bytes of GPU memory a renderer of these sizes allocates.
   static uint64_t memory_bytes(uint32_t photons, uint64_t cells, uint32_t width, uint32_t height);
@@ -142,6 +149,7 @@ class Renderer {
   uint64_t submitted_ = 0;      // frames submitted so far
   uint64_t unpolled_ = 0;       // the first frame whose times poll_times() has not returned
   uint32_t last_gather_ = GATHER_NONE;
+  ExternalBuilder* last_external_ = nullptr;  // the last frame's, for read_gather_map/voxels
   FrameParams frame_{};
   std::unique_ptr<Gpu> gpu_;
 };
