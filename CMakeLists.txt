@@ -2,8 +2,8 @@ cmake_minimum_required(VERSION 3.25)
 project(caustics VERSION 0.1.0 LANGUAGES C CXX)
 
 # Real-time caustics by GPU photon mapping: shared C++/GLSL optics (src/shared), the scene model
-# (src/core), the CPU reference pipeline (src/cpu), the OpenGL compute pipeline (src/gl), the CLI
-# (apps) and the tests.
+# (src/core), the CPU reference pipeline (src/cpu), the OpenGL compute pipeline (src/gl), the
+# OpenCL sort engine (src/cl) and its handover from GL (src/interop), the CLI (apps) and the tests.
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -36,6 +36,10 @@ if(CAUSTICS_WITH_GL)
 endif()
 if(CAUSTICS_WITH_OPENCL)
   add_subdirectory(src/cl)
+endif()
+# The GL-OpenCL handover (--sort-engine opencl with the GL backend): where both exist.
+if(TARGET caustics_gl AND TARGET caustics_cl)
+  add_subdirectory(src/interop)
 endif()
 add_subdirectory(apps)
 # The viewer (src/view): only where its libraries are; `caustics view` says when it is missing.

@@ -1,0 +1,84 @@
+#include "interop/handover.h"
+
+#include "core/error.h"
+#include "interop/builders.h"
+
+namespace caustics::interop {
+
+const char* path_name(Path path) {
+  switch (path) {
+    case Path::automatic:
+      return "auto";
+    case Path::gl_sharing:
+      return "gl_sharing";
+    case Path::external_memory:
+      return "external_memory";
+    case Path::staged:
+      return "staged";
+  }
+  return "?";
+}
+
+const std::vector<Path>& concrete_paths() {
+  static const std::vector<Path> paths = {Path::gl_sharing, Path::external_memory, Path::staged};
+  return paths;
+}
+
+Path parse_path(const std::string& name) {
+  if (name == "auto") return Path::automatic;
+  for (Path p : concrete_paths())
+    if (name == path_name(p)) return p;
+  throw InputError("unknown handover \"" + name +
+                   "\" (choose auto, gl_sharing, external_memory or staged)");
+}
+
+const char* sync_name(Sync sync) {
+  switch (sync) {
+    case Sync::automatic:
+      return "auto";
+    case Sync::semaphores:
+      return "semaphores";
+    case Sync::finish:
+      return "finish";
+  }
+  return "?";
+}
+
+Sync parse_sync(const std::string& name) {
+  for (Sync s : {Sync::automatic, Sync::semaphores, Sync::finish})
+    if (name == sync_name(s)) return s;
+  throw InputError("unknown handover sync \"" + name + "\" (choose auto, semaphores or finish)");
+}
+
+std::vector<PathSupport> probe_paths(const cl::DeviceInfo& device) {
+  PathSupport staged;
+  staged.path = Path::staged;
+  staged.available = true;
+  staged.reason = "through the host: the map read back, the results uploaded";
+  return {detail::probe_gl_sharing(device), detail::probe_external_memory(device), staged};
+}
+
+std::unique_ptr<OpenClBuilder> make_opencl_builder(const gl::Renderer& renderer,
+                                                   const BuilderOptions& options) {
+  Path path = options.path;
+  if (path == Path::automatic) {
+    // The device is chosen once here, as the builder will choose it, to see what it offers.
+    const cl::DeviceInfo device = cl::select_device(cl::list_devices(), options.device);
+    for (const PathSupport& support : probe_paths(device)) {
+      if (support.available) {
+        path = support.path;
+        break;
+      }
+    }
+  }
+  switch (path) {
+    case Path::gl_sharing:
+      return detail::make_gl_sharing(renderer, options);
+    case Path::external_memory:
+      return detail::make_external_memory(renderer, options);
+    default:
+      return detail::make_staged(renderer, options);
+  }
+}
+
+}  // namespace caustics::interop

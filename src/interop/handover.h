@@ -1,0 +1,80 @@
+// --sort-engine opencl with the GL backend: the paper's division of the frame. GL traces the
+// photons (pass 1) and renders (pass 4); the OpenCL engine (src/cl) sorts the map by voxel
+// (pass 2) and fills the voxel array (pass 3) in between. This module hands the map from GL to
+// OpenCL and the results back, by the best path the two drivers allow:
+//
+//   gl_sharing       cl_khr_gl_sharing: OpenCL wraps the GL buffers themselves
+//                    (clCreateFromGLBuffer), acquired and released around the build.
+//   external_memory  the buffers live in memory that Vulkan allocates and exports as opaque fds,
+//                    imported by GL (GL_EXT_memory_object_fd) and OpenCL
+//                    (cl_khr_external_memory_opaque_fd): NVIDIA's headless driver, which has no
+//                    cl_khr_gl_sharing. Synchronised by exported semaphores where GL and OpenCL
+//                    both import them, else by glFinish / clFinish.
+//   staged           the map read back to the host, sorted by OpenCL from there, and the results
+//                    uploaded to GL: works on every pair of drivers (PoCL with Mesa in CI).
+//
+//   gl::Renderer renderer(scene, settings);                 // a current GL context
+//   auto builder = interop::make_opencl_builder(renderer, {.sort = cl::SortKind::counting});
+//   renderer.render_frame({.external = builder.get()});     // passes 2-3 by OpenCL
+//   builder->describe();  // "opencl counting on [1.0] NVIDIA H100 ..., external_memory (semaphores)"
+//
+// docs/opencl.md describes the paths and what each costs.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cl/engine.h"
+#include "gl/backend.h"
+
+namespace caustics::interop {
+
+enum class Path { automatic, gl_sharing, external_memory, staged };
+const char* path_name(Path path);          // "auto" | "gl_sharing" | "external_memory" | "staged"
+Path parse_path(const std::string& name);  // else InputError naming the choices
+const std::vector<Path>& concrete_paths();  // gl_sharing, external_memory, staged: auto's order
+
+// How the external_memory path waits: for semaphores (GPU-side, no CPU wait) or, without them,
+// for glFinish and clFinish.
+enum class Sync { automatic, semaphores, finish };
+const char* sync_name(Sync sync);          // "auto" | "semaphores" | "finish"
+Sync parse_sync(const std::string& name);  // else InputError naming the choices
+
+struct BuilderOptions {
+  cl::DeviceSelector device;  // the OpenCL device (empty: the first GPU, else the first device)
+  cl::SortKind sort = cl::SortKind::counting;
+  Path path = Path::automatic;  // automatic: the first of concrete_paths() that can run here
+  Sync sync = Sync::automatic;  // external_memory only
+};
+
+// Whether a path can run between the current GL context and an OpenCL device, and why not.
+struct PathSupport {
+  Path path = Path::staged;
+  bool available = false;
+  std::string reason;  // why not, where not; what it would use, where it can
+};
+
+// The OpenCL half of the frame, as gl::Renderer's external build.
+class OpenClBuilder : public gl::ExternalBuilder {
+ public:
+  virtual Path path() const = 0;
+  virtual Sync sync() const = 0;  // Sync::finish for the paths that have no choice
+  virtual const cl::DeviceInfo& device() const = 0;
+  virtual cl::SortKind sort() const = 0;
+  // The OpenCL device times of the last build (waits for the OpenCL queue). For the staged path
+  // they include the upload and the readback; the GL side's copies are in the frame's GL times.
+  virtual cl::StageTimes last_times() = 0;
+};
+
+// Each concrete path's support for `device` and the current GL context, in auto's order.
+std::vector<PathSupport> probe_paths(const cl::DeviceInfo& device);
+
+// The builder for `renderer`'s photon capacity and voxel grid, with the current GL context (the
+// renderer's). InputError where a path that was asked for cannot run here (saying why), where no
+// OpenCL device matches, or where the sizes exceed a limit; RuntimeError where OpenCL, GL or
+// Vulkan fails.
+std::unique_ptr<OpenClBuilder> make_opencl_builder(const gl::Renderer& renderer,
+                                                   const BuilderOptions& options);
+
+}  // namespace caustics::interop

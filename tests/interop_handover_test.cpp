@@ -1,0 +1,201 @@
+// The GL-OpenCL handover (src/interop): passes 1 and 4 in GL, passes 2 and 3 by the OpenCL
+// engine, on every path this machine offers (the staged copy everywhere; external memory where
+// GL, OpenCL and Vulkan share a device, as on the NVIDIA machine; cl_khr_gl_sharing where
+// offered). Each path must give exactly what the GL engine gives: the OpenCL map and voxel array
+// are the CPU reference's, byte for byte, and so is the GL counting sort's up to the order of
+// photons inside a voxel, which a sum in another order could change in the last bit; the images
+// are compared against the GL engine's radix sort, which is stable, so they must be equal.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <cstring>
+
+#include "cl/testing.h"
+#include "core/error.h"
+#include "core/scene.h"
+#include "cpu/pipeline.h"
+#include "gl/backend.h"
+#include "gl/testing.h"
+#include "interop/handover.h"
+
+namespace caustics::interop {
+namespace {
+
+cl::DeviceSelector test_device() {
+  cl::DeviceSelector d;
+  if (const char* p = std::getenv("CAUSTICS_CL_PLATFORM")) d.platform = p;
+  if (const char* v = std::getenv("CAUSTICS_CL_DEVICE")) d.device = v;
+  return d;
+}
+
+class InteropTest : public gl::testing::GlTest {
+ protected:
+  void SetUp() override {
+    GlTest::SetUp();
+    if (HasFatalFailure() || IsSkipped()) return;
+    CAUSTICS_CL_SKIP_WITHOUT_PLATFORM();
+  }
+
+  static Scene scene(uint grid = 64) {
+    Scene s = load_scene("metaballs");
+    set_photon_grid(s, grid, grid);
+    return s;
+  }
+  static RenderSettings settings(const Scene& scene) {
+    RenderSettings s = default_settings(scene);
+    s.image_width = 64;
+    s.image_height = 36;
+    s.gather = GATHER_VOXEL;
+    return s;
+  }
+  // The paths (and syncs) this machine can run, each as builder options.
+  static std::vector<BuilderOptions> runnable() {
+    std::vector<BuilderOptions> out;
+    const cl::DeviceInfo device = cl::select_device(cl::list_devices(), test_device());
+    for (const PathSupport& p : probe_paths(device)) {
+      if (!p.available) {
+        std::printf("handover %s: not here (%s)\n", path_name(p.path), p.reason.c_str());
+        continue;
+      }
+      std::printf("handover %s: %s\n", path_name(p.path), p.reason.c_str());
+      BuilderOptions o;
+      o.device = test_device();
+      o.path = p.path;
+      if (p.path == Path::external_memory) {
+        o.sync = Sync::finish;
+        out.push_back(o);
+        if (p.reason.find("semaphores shared") == std::string::npos) continue;
+        o.sync = Sync::semaphores;
+      }
+      out.push_back(o);
+    }
+    return out;
+  }
+};
+
+TEST_F(InteropTest, StagedIsAlwaysAvailableAndTheOthersSayWhyNot) {
+  const cl::DeviceInfo device = cl::select_device(cl::list_devices(), test_device());
+  std::vector<PathSupport> paths = probe_paths(device);
+  ASSERT_EQ(paths.size(), 3u);
+  EXPECT_EQ(paths[0].path, Path::gl_sharing);
+  EXPECT_EQ(paths[1].path, Path::external_memory);
+  EXPECT_EQ(paths[2].path, Path::staged);
+  EXPECT_TRUE(paths[2].available);
+  for (const PathSupport& p : paths) EXPECT_FALSE(p.reason.empty()) << path_name(p.path);
+  if (!device.has_extension("cl_khr_gl_sharing")) {
+    EXPECT_FALSE(paths[0].available);
+    EXPECT_NE(paths[0].reason.find("cl_khr_gl_sharing"), std::string::npos) << paths[0].reason;
+  }
+  if (!device.has_extension("cl_khr_external_memory_opaque_fd")) {
+    EXPECT_FALSE(paths[1].available);
+    EXPECT_NE(paths[1].reason.find("cl_khr_external_memory_opaque_fd"), std::string::npos);
+  }
+}
+
+TEST_F(InteropTest, EveryPathAndSortGivesTheGlEnginesFrame) {
+  Scene s = scene();
+  RenderSettings rs = settings(s);
+  gl::Renderer renderer(s, rs);
+  // The reference: the GL engine's stable radix sort, and the CPU reference's map and voxels.
+  gl::FrameResult want = renderer.render_frame({.sort = gl::SortMethod::radix});
+  const std::vector<Photon> traced = renderer.read_traced_photons();
+  const cpu::SortedMap cpu_map = cpu::sort_by_voxel(traced, renderer.grid(), 2);
+  const cpu::VoxelArray cpu_voxels =
+      cpu::build_voxel_array(cpu_map.keys, renderer.grid().cell_count(), 2);
+  ASSERT_GT(want.gathered, 100u);
+
+  for (const BuilderOptions& base : runnable()) {
+    for (cl::SortKind kind : cl::all_sort_kinds()) {
+      BuilderOptions o = base;
+      o.sort = kind;
+      std::unique_ptr<OpenClBuilder> builder = make_opencl_builder(renderer, o);
+      const std::string what = builder->describe();
+      EXPECT_EQ(builder->path(), o.path) << what;
+      EXPECT_EQ(builder->sort(), kind) << what;
+      // Two frames: the second reuses the shared buffers and the OpenCL scratch.
+      for (int frame = 0; frame < 2; ++frame) {
+        gl::FrameResult got = renderer.render_frame({.external = builder.get()});
+        EXPECT_EQ(got.emitted, want.emitted) << what;
+        EXPECT_EQ(got.stored, want.stored) << what;
+        EXPECT_EQ(got.gathered, want.gathered) << what;
+        EXPECT_GT(got.sort_ms, 0.0) << what;
+        ASSERT_EQ(got.image.pixels.size(), want.image.pixels.size());
+        EXPECT_EQ(0, std::memcmp(got.image.pixels.data(), want.image.pixels.data(),
+                                 want.image.pixels.size() * sizeof(vec3)))
+            << what << ", frame " << frame;
+      }
+      const std::vector<Photon> map = renderer.read_gather_map();
+      ASSERT_EQ(map.size(), cpu_map.photons.size());
+      EXPECT_EQ(0, std::memcmp(map.data(), cpu_map.photons.data(), map.size() * sizeof(Photon)))
+          << what;
+      const std::vector<VoxelRange> voxels = renderer.read_voxels();
+      ASSERT_EQ(voxels.size(), renderer.grid().cell_count());
+      EXPECT_EQ(0, std::memcmp(voxels.data(), cpu_voxels.data(),
+                               voxels.size() * sizeof(VoxelRange)))
+          << what;
+      const cl::StageTimes t = builder->last_times();
+      EXPECT_GT(t.build_ms(), 0.0) << what;
+    }
+  }
+}
+
+TEST_F(InteropTest, AutoTakesTheFirstPathThatRuns) {
+  Scene s = scene(16);
+  gl::Renderer renderer(s, settings(s));
+  BuilderOptions o;
+  o.device = test_device();
+  std::unique_ptr<OpenClBuilder> builder = make_opencl_builder(renderer, o);
+  const cl::DeviceInfo device = cl::select_device(cl::list_devices(), o.device);
+  for (const PathSupport& p : probe_paths(device)) {
+    if (!p.available) continue;
+    EXPECT_EQ(builder->path(), p.path) << p.reason;
+    break;
+  }
+  EXPECT_NE(builder->describe().find(path_name(builder->path())), std::string::npos);
+}
+
+TEST_F(InteropTest, APathThatCannotRunIsAnInputErrorSayingWhy) {
+  Scene s = scene(16);
+  gl::Renderer renderer(s, settings(s));
+  const cl::DeviceInfo device = cl::select_device(cl::list_devices(), test_device());
+  for (const PathSupport& p : probe_paths(device)) {
+    if (p.available) continue;
+    BuilderOptions o;
+    o.device = test_device();
+    o.path = p.path;
+    try {
+      make_opencl_builder(renderer, o);
+      ADD_FAILURE() << path_name(p.path) << " was made though " << p.reason;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(p.reason), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(path_name(p.path)), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST_F(InteropTest, TheExternalBuildMakesOnlyTheVoxelMap) {
+  Scene s = scene(16);
+  gl::Renderer renderer(s, settings(s));
+  BuilderOptions o;
+  o.device = test_device();
+  o.path = Path::staged;
+  std::unique_ptr<OpenClBuilder> builder = make_opencl_builder(renderer, o);
+  EXPECT_THROW(renderer.render_frame({.gather = GATHER_BRUTE, .external = builder.get()}),
+               InputError);
+  EXPECT_THROW(renderer.render_frame({.raster = true, .external = builder.get()}), InputError);
+  // The renderer is still usable after the refusals.
+  EXPECT_GT(renderer.render_frame({.external = builder.get()}).gathered, 0u);
+}
+
+TEST(InteropNames, ParseAndPrint) {
+  for (Path p : concrete_paths()) EXPECT_EQ(parse_path(path_name(p)), p);
+  EXPECT_EQ(parse_path("auto"), Path::automatic);
+  EXPECT_THROW(parse_path("pcie"), InputError);
+  for (Sync s : {Sync::automatic, Sync::semaphores, Sync::finish})
+    EXPECT_EQ(parse_sync(sync_name(s)), s);
+  EXPECT_THROW(parse_sync("spin"), InputError);
+}
+
+}  // namespace
+}  // namespace caustics::interop
