@@ -1,6 +1,11 @@
 // `caustics bench --backend gl`: the paper's Tables 1 and 2 and beyond, on the GL compute
 // pipeline. Per photon grid and method, the median over the timed frames of each pass's GPU time
 // (timer queries) and of the whole frame; the photon map is rebuilt every frame, as in the paper.
+//
+// The opencl methods run passes 2-3 in the OpenCL engine between the GL passes (src/interop),
+// one row per handover path that runs here (and, for external memory, per way of waiting). Their
+// sort time is GL's time from the end of pass 1 to the start of pass 4: the handover included.
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -10,6 +15,9 @@
 #include "apps/commands.h"
 #include "core/error.h"
 #include "gl/backend.h"
+#ifdef CAUSTICS_HAVE_INTEROP
+#include "interop/handover.h"
+#endif
 
 namespace caustics::app {
 namespace {
@@ -20,6 +28,8 @@ struct GlMethod {
   uint gather;
   gl::SortMethod sort;
   bool raster = false;
+  bool fused = true;  // counting sort: the histogram built in pass 1
+  int opencl = -1;    // a cl::SortKind: passes 2-3 by the OpenCL engine
 };
 const GlMethod kMethods[] = {
     {"brute", GATHER_BRUTE, gl::SortMethod::counting},
@@ -28,8 +38,14 @@ const GlMethod kMethods[] = {
     {"voxel", GATHER_VOXEL, gl::SortMethod::counting},
     {"voxel/radix", GATHER_VOXEL, gl::SortMethod::radix},
     {"voxel/bitonic", GATHER_VOXEL, gl::SortMethod::bitonic},
+    // The counting sort with pass 1 left alone: passes 2-3 as the OpenCL rows divide the frame.
+    {"voxel/unfused", GATHER_VOXEL, gl::SortMethod::counting, false, false},
     // The paper's structure: passes 1 and 4 as fragment shaders, its bitonic sort.
     {"raster", GATHER_VOXEL, gl::SortMethod::bitonic, true},
+    // The paper's division: passes 2-3 in OpenCL (counting = 2, radix = 1, bitonic = 0).
+    {"opencl", GATHER_VOXEL, gl::SortMethod::counting, false, true, 2},
+    {"opencl/radix", GATHER_VOXEL, gl::SortMethod::counting, false, true, 1},
+    {"opencl/bitonic", GATHER_VOXEL, gl::SortMethod::counting, false, true, 0},
 };
 
 std::vector<GlMethod> selected_methods(const std::vector<std::string>& names) {
@@ -52,6 +68,139 @@ std::vector<GlMethod> selected_methods(const std::vector<std::string>& names) {
   return out;
 }
 
+// One way an opencl method runs: a handover path and, for external memory, its sync.
+struct ClVariant {
+  std::string label;  // "staged", "external/semaphores", "external/finish", "gl_sharing"
+#ifdef CAUSTICS_HAVE_INTEROP
+  interop::Path path = interop::Path::staged;
+  interop::Sync sync = interop::Sync::finish;
+#endif
+};
+
+// The variants the opencl rows take here, or why there are none (`why`). Needs the GL context.
+std::vector<ClVariant> cl_variants(const BenchOptions& o, std::string& why) {
+  std::vector<ClVariant> out;
+#ifdef CAUSTICS_HAVE_INTEROP
+  if (cl::list_devices().empty()) {
+    why = "no OpenCL platform installed";
+    return out;
+  }
+  const cl::DeviceInfo device =
+      cl::select_device(cl::list_devices(), {o.engine.cl_platform, o.engine.cl_device});
+  const interop::Path wanted = interop::parse_path(o.engine.handover);
+  for (const interop::PathSupport& p : interop::probe_paths(device)) {
+    if (wanted != interop::Path::automatic && wanted != p.path) continue;
+    std::fprintf(stderr, "  handover %s: %s%s\n", interop::path_name(p.path),
+                 p.available ? "" : "not here: ", p.reason.c_str());
+    if (!p.available) {
+      if (wanted == p.path)
+        throw InputError(std::string("--handover ") + interop::path_name(p.path) +
+                         " cannot run here: " + p.reason);
+      continue;
+    }
+    ClVariant v;
+    v.path = p.path;
+    v.label = interop::path_name(p.path);
+    if (p.path == interop::Path::external_memory) {
+      v.label = "external/finish";
+      v.sync = interop::Sync::finish;
+      out.push_back(v);
+      if (p.reason.find("semaphores shared") == std::string::npos) continue;
+      v.label = "external/semaphores";
+      v.sync = interop::Sync::semaphores;
+    }
+    out.push_back(v);
+  }
+#else
+  (void)o;
+  why = "this build has no GL-OpenCL handover";
+#endif
+  return out;
+}
+
+// The opencl rows of one grid, compared with the GL engine's passes 2-3 in the same run: the
+// unfused counting sort's (the same pass 1), else the fused one's.
+void compare_with_gl(std::vector<BenchRow>& rows, size_t first_of_grid) {
+  const BenchRow* gl_row = nullptr;
+  for (const char* name : {"voxel/unfused", "voxel"}) {
+    for (size_t i = first_of_grid; i < rows.size() && !gl_row; ++i)
+      if (rows[i].method == name && !rows[i].skipped) gl_row = &rows[i];
+    if (gl_row) break;
+  }
+  if (!gl_row) return;
+  const double gl_ms = gl_row->sort_ms + gl_row->build_ms;
+  for (size_t i = first_of_grid; i < rows.size(); ++i) {
+    BenchRow& r = rows[i];
+    if (r.skipped || r.method.rfind("opencl", 0) != 0 || gl_ms <= 0) continue;
+    char text[160];
+    std::snprintf(text, sizeof text, "; passes 2-3 %.3f ms = %.2fx %s's %.3f ms",
+                  r.sort_ms + r.build_ms, (r.sort_ms + r.build_ms) / gl_ms,
+                  gl_row->method.c_str(), gl_ms);
+    r.note += text;
+  }
+}
+
+// The rows of an opencl method on one grid: one per variant, or one saying why there are none.
+void bench_opencl(gl::Renderer& renderer, const GlMethod& method, const SortEngineOptions& engine,
+                  const std::vector<ClVariant>& variants, const std::string& no_cl_why,
+                  unsigned grid, unsigned warmup, unsigned frames, std::vector<BenchRow>& rows) {
+  if (variants.empty()) {
+    BenchRow row;
+    row.grid = grid;
+    row.photons = grid * grid;
+    row.method = method.name;
+    row.skipped = true;
+    row.note = "skipped: " + no_cl_why;
+    rows.push_back(row);
+    return;
+  }
+#ifdef CAUSTICS_HAVE_INTEROP
+  const cl::SortKind kind = cl::SortKind(method.opencl);
+  for (const ClVariant& v : variants) {
+    BenchRow row;
+    row.grid = grid;
+    row.photons = grid * grid;
+    row.method = std::string("opencl/") + cl::sort_kind_name(kind) + "@" + v.label;
+    interop::BuilderOptions bo;
+    bo.device = {engine.cl_platform, engine.cl_device};
+    bo.sort = kind;
+    bo.path = v.path;
+    bo.sync = v.sync;
+    std::unique_ptr<interop::OpenClBuilder> builder;
+    try {
+      builder = interop::make_opencl_builder(renderer, bo);
+    } catch (const InputError& e) {
+      row.skipped = true;
+      row.note = std::string("refused: ") + e.what();
+      rows.push_back(row);
+      continue;
+    }
+    FrameSamples samples;
+    std::vector<double> device_ms;
+    for (unsigned f = 0; f < warmup + frames; ++f) {
+      gl::FrameResult r = renderer.render_frame({.read_image = false, .external = builder.get()});
+      if (f < warmup) continue;
+      samples.add(r);
+      device_ms.push_back(builder->last_times().build_ms());
+      row.stored = r.stored;
+    }
+    samples.fill(row);
+    char text[96];
+    std::snprintf(text, sizeof text, "; OpenCL device %.3f ms", median(device_ms));
+    row.note = builder->describe() + text;
+    rows.push_back(row);
+    std::fprintf(stderr, "  %u photons, %s: %.3f ms\n", row.photons, row.method.c_str(),
+                 row.frame_ms);
+  }
+#else
+  (void)renderer;
+  (void)method;
+  (void)engine;
+  (void)warmup;
+  (void)frames;
+#endif
+}
+
 }  // namespace
 
 int bench_gl(const BenchOptions& o) {
@@ -72,9 +221,16 @@ int bench_gl(const BenchOptions& o) {
       make_bench_header("gl (" + device.summary() + ")", scene.name, o.settings,
                         warmup, frames);
 
+  std::string no_cl_why;
+  const bool any_opencl = std::any_of(methods.begin(), methods.end(),
+                                      [](const GlMethod& m) { return m.opencl >= 0; });
+  const std::vector<ClVariant> variants =
+      any_opencl ? cl_variants(o, no_cl_why) : std::vector<ClVariant>{};
+
   std::vector<BenchRow> rows;
   double brute_ms_per_photon = 0.0;  // last measured brute-force render time per photon
   for (unsigned grid : grids) {
+    const size_t first_of_grid = rows.size();
     set_photon_grid(scene, grid, grid);
     // One renderer per grid serves every method (the gather is chosen per frame), so that the
     // shaders compile once per grid. A grid the GPU cannot hold is a row saying why.
@@ -94,6 +250,10 @@ int bench_gl(const BenchOptions& o) {
     }
     gl::Renderer& renderer = *renderer_ptr;
     for (const GlMethod& method : methods) {
+      if (method.opencl >= 0) {
+        bench_opencl(renderer, method, o.engine, variants, no_cl_why, grid, warmup, frames, rows);
+        continue;
+      }
       BenchRow row;
       row.grid = grid;
       row.photons = grid * grid;
@@ -116,8 +276,8 @@ int bench_gl(const BenchOptions& o) {
           continue;
         }
         if (brute_ms_per_photon == 0.0) {
-          gl::FrameResult probe =
-              renderer.render_frame({method.sort, method.gather, true, false, method.raster});
+          gl::FrameResult probe = renderer.render_frame(
+              {method.sort, method.gather, method.fused, false, method.raster});
           estimate_ms = probe.total_ms;
           // Later grids extrapolate from this probe even when this row is skipped: a probe of
           // a larger map could run for many seconds in one dispatch.
@@ -130,8 +290,8 @@ int bench_gl(const BenchOptions& o) {
       }
       FrameSamples samples;
       for (unsigned f = 0; f < warmup + frames; ++f) {
-        gl::FrameResult r =
-            renderer.render_frame({method.sort, method.gather, true, false, method.raster});
+        gl::FrameResult r = renderer.render_frame(
+            {method.sort, method.gather, method.fused, false, method.raster});
         if (f < warmup) continue;
         samples.add(r);
         row.stored = r.stored;
@@ -141,6 +301,7 @@ int bench_gl(const BenchOptions& o) {
       rows.push_back(row);
       std::fprintf(stderr, "  %u photons, %s: %.3f ms\n", row.photons, method.name, row.frame_ms);
     }
+    compare_with_gl(rows, first_of_grid);
   }
   report_bench(header, rows, o.json_path, o.chart_path);
   return 0;

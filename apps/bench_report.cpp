@@ -67,14 +67,14 @@ void print_bench_table(const BenchHeader& h, const std::vector<BenchRow>& rows) 
               "after %u warm-up\n",
               h.backend.c_str(), h.scene.c_str(), h.width, h.height, double(h.eps), h.depth,
               h.frames, h.warmup);
-  std::printf("%-9s %-9s %-22s %10s %10s %10s %10s %10s %9s\n", "photons", "stored", "method",
+  std::printf("%-9s %-9s %-30s %10s %10s %10s %10s %10s %9s\n", "photons", "stored", "method",
               "trace ms", "sort ms", "build ms", "render ms", "frame ms", "fps");
   for (const BenchRow& r : rows) {
     if (r.skipped) {
-      std::printf("%-9u %-9s %-22s %s\n", r.photons, "-", r.method.c_str(), r.note.c_str());
+      std::printf("%-9u %-9s %-30s %s\n", r.photons, "-", r.method.c_str(), r.note.c_str());
       continue;
     }
-    std::printf("%-9u %-9u %-22s %10.3f %10.3f %10.3f %10.3f %10.3f %9.2f%s%s\n", r.photons,
+    std::printf("%-9u %-9u %-30s %10.3f %10.3f %10.3f %10.3f %10.3f %9.2f%s%s\n", r.photons,
                 r.stored, r.method.c_str(), r.trace_ms, r.sort_ms, r.build_ms, r.render_ms,
                 r.frame_ms, r.fps, r.note.empty() ? "" : "  ", r.note.c_str());
   }

@@ -21,6 +21,8 @@ struct BenchOptions {
   std::string json_path;              // write results as JSON ("" = no)
   std::string chart_path;             // write an SVG chart ("" = no)
   double brute_budget_s = 60.0;       // skip brute force where its estimate exceeds this
+  // GL: the OpenCL rows' device and handover paths (--handover auto: every path that runs).
+  SortEngineOptions engine;
 };
 
 int bench_cpu(const BenchOptions& options);

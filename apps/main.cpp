@@ -21,6 +21,9 @@
 #ifdef CAUSTICS_HAVE_OPENCL
 #include "cl/engine.h"
 #endif
+#ifdef CAUSTICS_HAVE_INTEROP
+#include "interop/handover.h"
+#endif
 
 namespace caustics::app {
 namespace {
@@ -88,22 +91,21 @@ struct RenderOptions {
   bool stats = false;
   bool quiet = false;
   bool progress = false;
-  // Passes 2-3 by the OpenCL engine (src/cl) on the CPU reference's photon map. With the GL
-  // backend this needs the GL-OpenCL handover, which is not built yet.
-  std::string sort_engine = "native";  // native | opencl
-  std::string cl_platform, cl_device;  // index or part of the name ("" = first GPU, else first)
+  // Passes 2-3 by the OpenCL engine (src/cl): on the CPU reference's photon map, or between the
+  // GL passes through a handover (src/interop).
+  SortEngineOptions engine;
 };
 
 // The --sort-engine opencl builder of cpu::render_frame, or none.
 cpu::VoxelBuilder make_voxel_builder(const RenderOptions& o, const RenderSettings& s,
                                      std::string& sort_used) {
-  if (o.sort_engine != "opencl") return {};
+  if (!o.engine.opencl()) return {};
   if (s.gather != GATHER_VOXEL)
     throw InputError("--sort-engine opencl builds the voxel map: use --gather voxel");
 #ifdef CAUSTICS_HAVE_OPENCL
   cl::EngineOptions options;
-  options.device.platform = o.cl_platform;
-  options.device.device = o.cl_device;
+  options.device.platform = o.engine.cl_platform;
+  options.device.device = o.engine.cl_device;
   auto engine = std::make_shared<cl::Engine>(options);
   cl::SortKind kind = o.raw.sort.empty() ? cl::SortKind::counting : cl::parse_sort_kind(o.raw.sort);
   sort_used = std::string("opencl ") + cl::sort_kind_name(kind) + " on " + engine->device().summary();
@@ -137,20 +139,26 @@ int run_render(RenderOptions& o) {
   // Every size check before any message or work: a refused frame prints only its error.
   make_frame_params(scene, s, make_voxel_grid(scene, s.eps, s.max_voxels));
 
-  const bool opencl = o.sort_engine == "opencl";
-  if (opencl && o.common.backend == "gl")
-    throw InputError("--sort-engine opencl runs with --backend cpu for now (the GL-OpenCL "
-                     "handover is not built yet)");
-  if (opencl && o.raw.raster) throw InputError("--raster needs the GL backend");
+  const bool opencl = o.engine.opencl();
+  if (opencl && o.raw.raster)
+    throw InputError("--raster runs the paper's GLSL passes; it takes no --sort-engine opencl");
+  if (opencl && s.gather != GATHER_VOXEL)
+    throw InputError("--sort-engine opencl builds the voxel map: use --gather voxel");
+  if (!opencl && (o.engine.handover != "auto" || o.engine.handover_sync != "auto"))
+    throw InputError("--handover and --handover-sync need --sort-engine opencl");
   if (!opencl && (!o.raw.sort.empty() || o.raw.raster) && o.common.backend == "cpu")
     throw InputError(std::string(o.raw.raster ? "--raster" : "--sort") + " needs the GL backend");
-  BackendChoice choice = choose_backend(opencl ? "cpu" : o.common.backend, o.quiet);
+  BackendChoice choice = choose_backend(o.common.backend, o.quiet);
   const std::string& backend = choice.name;
   if (!opencl && backend != "gl" && (!o.raw.sort.empty() || o.raw.raster))
     throw InputError(std::string(o.raw.raster ? "--raster" : "--sort") + " needs the GL backend");
+  if (opencl && backend == "cpu" && (o.engine.handover != "auto" || o.engine.handover_sync != "auto"))
+    throw InputError("--handover and --handover-sync choose how GL hands the map to OpenCL: "
+                     "use --backend gl");
 
   unsigned threads = cpu::resolve_threads(o.common.threads);
   cpu::FrameResult r;
+  nlohmann::json engine_stats = {{"engine", o.engine.engine}};
   std::string sort_used = s.gather == GATHER_VOXEL           ? "radix"
                           : s.gather == GATHER_LEXICOGRAPHIC ? "comparison"
                                                              : "none";
@@ -163,15 +171,46 @@ int run_render(RenderOptions& o) {
 #ifdef CAUSTICS_HAVE_GL
     gl::Renderer renderer(scene, s);
     gl::FrameOptions fo;
-    fo.sort = o.raw.sort.empty() ? gl::default_sort(s.gather) : gl::parse_sort_method(o.raw.sort);
     fo.raster = o.raw.raster;
-    if (s.gather == GATHER_VOXEL || s.gather == GATHER_LEXICOGRAPHIC)
-      sort_used = gl::sort_method_name(fo.sort);
+#ifdef CAUSTICS_HAVE_INTEROP
+    std::unique_ptr<interop::OpenClBuilder> cl_builder;
+    if (opencl) {
+      interop::BuilderOptions bo;
+      bo.device = {o.engine.cl_platform, o.engine.cl_device};
+      bo.sort = o.raw.sort.empty() ? cl::SortKind::counting : cl::parse_sort_kind(o.raw.sort);
+      bo.path = interop::parse_path(o.engine.handover);
+      bo.sync = interop::parse_sync(o.engine.handover_sync);
+      cl_builder = interop::make_opencl_builder(renderer, bo);
+      fo.external = cl_builder.get();
+      sort_used = cl_builder->describe();
+    }
+#else
+    if (opencl) throw InputError("--sort-engine opencl: this build has no GL-OpenCL handover");
+#endif
+    if (!opencl) {
+      fo.sort =
+          o.raw.sort.empty() ? gl::default_sort(s.gather) : gl::parse_sort_method(o.raw.sort);
+      if (s.gather == GATHER_VOXEL || s.gather == GATHER_LEXICOGRAPHIC)
+        sort_used = gl::sort_method_name(fo.sort);
+    }
     gl::FrameResult g = renderer.render_frame(fo);
     r.image = std::move(g.image);
     r.emitted = g.emitted;
     r.stored = g.stored;
     r.voxels_used = g.voxels_used;
+#ifdef CAUSTICS_HAVE_INTEROP
+    if (cl_builder && o.stats) {  // the external build counts no voxels: count them here
+      r.voxels_used = 0;
+      for (const VoxelRange& v : renderer.read_voxels()) r.voxels_used += v.end > v.begin;
+      const cl::StageTimes t = cl_builder->last_times();
+      engine_stats["device"] = cl_builder->device().summary();
+      engine_stats["handover"] = interop::path_name(cl_builder->path());
+      engine_stats["handover_sync"] = interop::sync_name(cl_builder->sync());
+      engine_stats["opencl_ms"] = {{"upload", t.upload_ms}, {"keys", t.keys_ms},
+                                   {"sort", t.sort_ms},     {"gather", t.gather_ms},
+                                   {"voxels", t.voxels_ms}, {"download", t.download_ms}};
+    }
+#endif
     r.trace_ms = g.trace_ms;
     r.sort_ms = g.sort_ms;
     r.build_ms = g.build_ms;
@@ -188,6 +227,7 @@ int run_render(RenderOptions& o) {
         {"backend", backend},
         {"threads", threads},
         {"sort", sort_used},
+        {"sort_engine", engine_stats},
         {"raster", o.raw.raster},
         {"image", {s.image_width, s.image_height}},
         {"eps", s.eps},
@@ -226,13 +266,7 @@ int run(int argc, char** argv) {
       ->capture_default_str();
   render->add_option("--hdr", ro.hdr_output, "also write the linear image here (.pfm)");
   add_pass_options(*render, ro.raw);
-  render->add_option("--sort-engine", ro.sort_engine,
-                     "passes 2-3 by: native (the backend's own) or opencl (with --backend cpu; "
-                     "--sort picks its sort: counting, radix, bitonic)")
-      ->check(CLI::IsMember({"native", "opencl"}))
-      ->capture_default_str();
-  render->add_option("--cl-platform", ro.cl_platform, "OpenCL platform: index or part of the name");
-  render->add_option("--cl-device", ro.cl_device, "OpenCL device: index or part of the name");
+  add_sort_engine_options(*render, ro.engine);
   render->add_flag("--stats", ro.stats, "print a JSON line: photons, voxels, each pass's time");
   render->add_flag("--quiet,-q", ro.quiet, "no progress bar or summary");
   render->add_flag("--progress", ro.progress, "progress bar even when stderr is not a terminal");
@@ -251,6 +285,15 @@ int run(int argc, char** argv) {
   bench->add_option("--frames", bo.frames, "timed frames per row, median reported (CPU 3, GL 50)");
   bench->add_option("--json", bo.json_path, "write the results as JSON");
   bench->add_option("--chart", bo.chart_path, "write an SVG chart of fps against photons");
+  bench->add_option("--cl-platform", bo.engine.cl_platform,
+                    "GL: the OpenCL rows' platform (index or part of the name)");
+  bench->add_option("--cl-device", bo.engine.cl_device,
+                    "GL: the OpenCL rows' device (index or part of the name)");
+  bench->add_option("--handover", bo.engine.handover,
+                    "GL: the OpenCL rows' handover: auto (every path that runs here), "
+                    "gl_sharing, external_memory, staged")
+      ->check(CLI::IsMember({"auto", "gl_sharing", "external_memory", "staged"}))
+      ->capture_default_str();
   bench->add_option("--brute-budget", bo.brute_budget_s,
                     "skip brute force where its estimated frame time exceeds this (s)")
       ->capture_default_str();

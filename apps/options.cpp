@@ -79,6 +79,26 @@ void add_pass_options(CLI::App& cmd, RawOptions& raw) {
                "GL: passes 1 and 4 as fragment shaders over rectangles, as in the paper");
 }
 
+void add_sort_engine_options(CLI::App& cmd, SortEngineOptions& engine) {
+  cmd.add_option("--sort-engine", engine.engine,
+                 "passes 2-3 by: native (the backend's own) or opencl (the OpenCL engine; --sort "
+                 "picks its sort: counting, radix, bitonic)")
+      ->check(CLI::IsMember({"native", "opencl"}))
+      ->capture_default_str();
+  cmd.add_option("--cl-platform", engine.cl_platform, "OpenCL platform: index or part of the name");
+  cmd.add_option("--cl-device", engine.cl_device, "OpenCL device: index or part of the name");
+  cmd.add_option("--handover", engine.handover,
+                 "GL backend with --sort-engine opencl: how the map passes between GL and OpenCL: "
+                 "auto, gl_sharing, external_memory, staged")
+      ->check(CLI::IsMember({"auto", "gl_sharing", "external_memory", "staged"}))
+      ->capture_default_str();
+  cmd.add_option("--handover-sync", engine.handover_sync,
+                 "external_memory: wait by semaphores or by glFinish/clFinish: auto, semaphores, "
+                 "finish")
+      ->check(CLI::IsMember({"auto", "semaphores", "finish"}))
+      ->capture_default_str();
+}
+
 void resolve(CommonOptions& common, const RawOptions& raw, Scene& scene, RenderSettings& s) {
   scene = load_scene(common.scene);
   if (!raw.photons.empty()) {

@@ -47,6 +47,18 @@ void add_frame_options(CLI::App& cmd, CommonOptions& common, RawOptions& raw);
 // --sort and --raster, the GL pipeline's choices (render and view).
 void add_pass_options(CLI::App& cmd, RawOptions& raw);
 
+// Who runs passes 2 and 3: the backend itself, or the OpenCL engine (src/cl), which with the GL
+// backend takes the map through a handover (src/interop).
+struct SortEngineOptions {
+  std::string engine = "native";       // native | opencl
+  std::string cl_platform, cl_device;  // index or part of the name ("" = first GPU, else first)
+  std::string handover = "auto";       // auto | gl_sharing | external_memory | staged
+  std::string handover_sync = "auto";  // auto | semaphores | finish (external_memory)
+  bool opencl() const { return engine == "opencl"; }
+};
+// --sort-engine, --cl-platform, --cl-device, --handover, --handover-sync (render and bench).
+void add_sort_engine_options(CLI::App& cmd, SortEngineOptions& engine);
+
 // Scene + settings from the raw options; throws InputError.
 void resolve(CommonOptions& common, const RawOptions& raw, Scene& scene, RenderSettings& s);
 

@@ -133,7 +133,39 @@ TEST(Cli, OpenClSortEngineRendersTheSameImage) {
   std::string bytes_a((std::istreambuf_iterator<char>(a)), {}), bytes_b((std::istreambuf_iterator<char>(b)), {});
   EXPECT_EQ(bytes_a, bytes_b);
   fs::path out = temp_path("never.png");
-  expect_input_error("render --backend gl --sort-engine opencl", "--backend cpu", out);
   expect_input_error("render --backend cpu --sort-engine opencl --gather lexicographic",
                      "--gather voxel", out);
+  expect_input_error("render --backend cpu --sort-engine opencl --handover staged",
+                     "--backend gl", out);
+  expect_input_error("render --handover staged", "--sort-engine opencl", out);
+  expect_input_error("render --sort-engine opencl --handover shm", "--handover", out);
+}
+
+// With the GL backend, passes 2-3 by OpenCL between the GL passes (the staged handover on PoCL
+// and Mesa in CI) give the GL engine's image: its stable radix sort's, byte for byte. A path
+// that cannot run here is refused before anything is rendered.
+TEST(Cli, OpenClBetweenTheGlPassesRendersTheGlImage) {
+  fs::path gl = temp_path("gl.png"), cl = temp_path("gl_cl.png");
+  const std::string common = "render --backend gl --photons 64 --size 96x54 -q -o ";
+  Outcome g = run_cli(common + "'" + gl.string() + "' --sort radix");
+  if (g.code != 0 && std::getenv("CI") == nullptr) GTEST_SKIP() << g.err;
+  ASSERT_EQ(g.code, 0) << g.err;
+  Outcome r = run_cli(common + "'" + cl.string() + "' --sort-engine opencl --handover staged --stats");
+  if (r.code != 0 && std::getenv("CI") == nullptr && r.err.find("no OpenCL") != std::string::npos)
+    GTEST_SKIP() << r.err;
+  ASSERT_EQ(r.code, 0) << r.err;
+  nlohmann::json stats = nlohmann::json::parse(r.out);
+  EXPECT_EQ(stats["backend"], "gl");
+  EXPECT_EQ(stats["sort_engine"]["engine"], "opencl");
+  EXPECT_EQ(stats["sort_engine"]["handover"], "staged");
+  EXPECT_GT(stats["voxels_used"].get<int>(), 0);
+  std::ifstream a(gl, std::ios::binary), b(cl, std::ios::binary);
+  std::string bytes_a((std::istreambuf_iterator<char>(a)), {}), bytes_b((std::istreambuf_iterator<char>(b)), {});
+  EXPECT_EQ(bytes_a, bytes_b);
+  // PoCL (the CPU) never shares GL's memory.
+  fs::path out = temp_path("never.png");
+  expect_input_error("render --backend gl --sort-engine opencl --cl-platform portable "
+                     "--handover gl_sharing", "cannot run here", out);
+  expect_input_error("render --backend gl --sort-engine opencl --gather brute", "--gather voxel",
+                     out);
 }
