@@ -73,8 +73,7 @@ std::string uuid_hex(const Uuid& uuid) {
 // ---- The device and its entry points ------------------------------------------------------------
 
 struct VulkanExporter::Device {
-  void* library = nullptr;  // libvulkan.so.1
-  VkInstance instance = VK_NULL_HANDLE;
+  VkInstance instance = VK_NULL_HANDLE;  // the process's (see shared_instance), not owned
   VkPhysicalDevice physical = VK_NULL_HANDLE;
   VkDevice device = VK_NULL_HANDLE;
   std::string name;
@@ -86,7 +85,6 @@ struct VulkanExporter::Device {
 
   // Instance level.
   PFN_vkGetInstanceProcAddr vkGetInstanceProcAddr = nullptr;
-  PFN_vkDestroyInstance vkDestroyInstance = nullptr;
   // Device level.
   PFN_vkDestroyDevice vkDestroyDevice = nullptr;
   PFN_vkCreateBuffer vkCreateBuffer = nullptr;
@@ -105,9 +103,6 @@ struct VulkanExporter::Device {
   Device& operator=(const Device&) = delete;
   ~Device() {
     if (device != VK_NULL_HANDLE && vkDestroyDevice != nullptr) vkDestroyDevice(device, nullptr);
-    if (instance != VK_NULL_HANDLE && vkDestroyInstance != nullptr)
-      vkDestroyInstance(instance, nullptr);
-    if (library != nullptr) dlclose(library);
   }
 
   template <class Pfn>
@@ -141,33 +136,49 @@ constexpr VkExternalMemoryHandleTypeFlagBits kMemoryHandle =
 constexpr VkExternalSemaphoreHandleTypeFlagBits kSemaphoreHandle =
     VK_EXTERNAL_SEMAPHORE_HANDLE_TYPE_OPAQUE_FD_BIT;
 
-// The exporter's device, or null with the reason in *why. Partial state is released by
-// ~Device as the shared_ptr goes.
-std::shared_ptr<Device> open_device(const Uuid& uuid, std::string* why) {
-  auto d = std::make_shared<Device>();
-  d->library = dlopen("libvulkan.so.1", RTLD_NOW | RTLD_LOCAL);
-  if (d->library == nullptr) {
-    const char* error = dlerror();
-    *why = std::string("no Vulkan loader: ") + (error != nullptr ? error : "libvulkan.so.1");
-    return nullptr;
-  }
-  d->vkGetInstanceProcAddr =
-      reinterpret_cast<PFN_vkGetInstanceProcAddr>(dlsym(d->library, "vkGetInstanceProcAddr"));
-  if (d->vkGetInstanceProcAddr == nullptr) {
-    *why = "libvulkan.so.1 has no vkGetInstanceProcAddr";
-    return nullptr;
-  }
+// The loader and one Vulkan instance for the whole process, made on first use and never
+// destroyed. Destroying the last instance makes the loader unload the driver, and NVIDIA's
+// Vulkan driver shares its libraries with its EGL driver: unloading it terminated the EGL display
+// the process renders with (every later eglMakeCurrent failed with EGL_NOT_INITIALIZED, seen on
+// an H200). Null, with the reason, where there is no loader or no 1.1 instance.
+struct SharedInstance {
+  PFN_vkGetInstanceProcAddr get_proc = nullptr;
+  VkInstance instance = VK_NULL_HANDLE;
+  std::string why;  // where instance is null
+};
 
-  // The instance: Vulkan 1.1, where external memory and the *2 queries are core.
-  auto enumerate_version =
-      d->instance_proc<PFN_vkEnumerateInstanceVersion>("vkEnumerateInstanceVersion");
+SharedInstance open_instance();
+
+const SharedInstance& shared_instance() {
+  static const SharedInstance* shared = new SharedInstance(open_instance());  // never freed
+  return *shared;
+}
+
+SharedInstance open_instance() {
+  SharedInstance out;
+  void* library = dlopen("libvulkan.so.1", RTLD_NOW | RTLD_LOCAL);  // never closed, as above
+  if (library == nullptr) {
+    const char* error = dlerror();
+    out.why = std::string("no Vulkan loader: ") + (error != nullptr ? error : "libvulkan.so.1");
+    return out;
+  }
+  out.get_proc =
+      reinterpret_cast<PFN_vkGetInstanceProcAddr>(dlsym(library, "vkGetInstanceProcAddr"));
+  if (out.get_proc == nullptr) {
+    out.why = "libvulkan.so.1 has no vkGetInstanceProcAddr";
+    return out;
+  }
+  // Vulkan 1.1, where external memory and the *2 queries are core.
+  auto enumerate_version = reinterpret_cast<PFN_vkEnumerateInstanceVersion>(
+      out.get_proc(VK_NULL_HANDLE, "vkEnumerateInstanceVersion"));
   uint32_t loader_version = VK_API_VERSION_1_0;
   if (enumerate_version != nullptr) enumerate_version(&loader_version);
   if (loader_version < VK_API_VERSION_1_1) {
-    *why = "the Vulkan loader is version " + version_string(loader_version) + "; 1.1 is needed";
-    return nullptr;
+    out.why = "the Vulkan loader is version " + version_string(loader_version) + "; 1.1 is needed";
+    return out;
   }
-  auto create_instance = d->instance_proc<PFN_vkCreateInstance>("vkCreateInstance");
+  auto create_instance =
+      reinterpret_cast<PFN_vkCreateInstance>(out.get_proc(VK_NULL_HANDLE, "vkCreateInstance"));
   VkApplicationInfo app{};
   app.sType = VK_STRUCTURE_TYPE_APPLICATION_INFO;
   app.pApplicationName = "caustics";
@@ -176,14 +187,28 @@ std::shared_ptr<Device> open_device(const Uuid& uuid, std::string* why) {
   VkInstanceCreateInfo instance_info{};
   instance_info.sType = VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO;
   instance_info.pApplicationInfo = &app;
-  VkResult result = create_instance(&instance_info, nullptr, &d->instance);
+  VkResult result = create_instance(&instance_info, nullptr, &out.instance);
   if (result != VK_SUCCESS) {
-    d->instance = VK_NULL_HANDLE;
-    *why = "vkCreateInstance failed: " + describe(result) +
-           (result == VK_ERROR_INCOMPATIBLE_DRIVER ? ", no Vulkan 1.1 driver installed" : "");
+    out.instance = VK_NULL_HANDLE;
+    out.why = "vkCreateInstance failed: " + describe(result) +
+              (result == VK_ERROR_INCOMPATIBLE_DRIVER ? ", no Vulkan 1.1 driver installed" : "");
+  }
+  return out;
+}
+
+// The exporter's device, or null with the reason in *why. Partial state is released by
+// ~Device as the shared_ptr goes.
+std::shared_ptr<Device> open_device(const Uuid& uuid, std::string* why) {
+  const SharedInstance& shared = shared_instance();
+  if (shared.instance == VK_NULL_HANDLE) {
+    *why = shared.why;
     return nullptr;
   }
-  d->vkDestroyInstance = d->instance_proc<PFN_vkDestroyInstance>("vkDestroyInstance");
+  auto d = std::make_shared<Device>();
+  d->vkGetInstanceProcAddr = shared.get_proc;
+  d->instance = shared.instance;
+  VkResult result = VK_SUCCESS;
+
   auto enumerate_devices =
       d->instance_proc<PFN_vkEnumeratePhysicalDevices>("vkEnumeratePhysicalDevices");
   auto get_properties =
