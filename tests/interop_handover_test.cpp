@@ -131,8 +131,8 @@ TEST_F(InteropTest, EveryPathAndSortGivesTheGlEnginesFrame) {
           << what;
       const std::vector<VoxelRange> voxels = renderer.read_voxels();
       ASSERT_EQ(voxels.size(), renderer.grid().cell_count());
-      EXPECT_EQ(0, std::memcmp(voxels.data(), cpu_voxels.data(),
-                               voxels.size() * sizeof(VoxelRange)))
+      EXPECT_EQ(0,
+                std::memcmp(voxels.data(), cpu_voxels.data(), voxels.size() * sizeof(VoxelRange)))
           << what;
       const cl::StageTimes t = builder->last_times();
       EXPECT_GT(t.build_ms(), 0.0) << what;

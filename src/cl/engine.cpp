@@ -89,14 +89,20 @@ class Scratch {
       buffer_ = ocl::Buffer();  // free the old one first: both may not fit
       buffer_ = ocl::Buffer(context, CL_MEM_READ_WRITE, size_t(bytes));
       bytes_ = bytes;
+      generation_ = ++allocations_;
     }
     return buffer_;
   }
   const ocl::Buffer& get() const { return buffer_; }
+  // Which allocation the buffer is, unique in the process (0: none yet): a new buffer may get
+  // the handle of a freed one, so handles do not tell.
+  uint64_t generation() const { return generation_; }
 
  private:
   ocl::Buffer buffer_;
   uint64_t bytes_ = 0;
+  uint64_t generation_ = 0;
+  static inline uint64_t allocations_ = 0;
 };
 
 // The sizes of one call.
@@ -105,6 +111,7 @@ struct Sizes {
   uint padded = 0;  // pairs sorted: n, or the bitonic sort's power of two
   uint cells = 0;   // voxels; also the invalid photons' key
   uint radix_tiles = 0;
+  uint buckets = 0;  // counting sort: cells in buckets of kScanBlock (counting.cl's BUCKET_CELLS)
   SortKind kind = SortKind::radix;
 };
 
@@ -171,6 +178,18 @@ struct Engine::Impl {
 
   Scratch photons, sorted_photons, keys, order, keys_alt, order_alt, out_keys, voxels;
   Scratch radix_counts, cell_counts, ranks, invalid_before, valid_count;
+  Scratch bucket_marks, touched, touched_count, bucket_sums;  // the counting sort's buckets
+
+  // What lets a build skip the work the grid's size would cost: the counting sort's cell counts
+  // are zero after each build (write_ranges clears what it reads), and the voxel array holds
+  // exactly the previous build's runs, which reset_voxels empties by its keys (out_keys).
+  uint64_t zero_counts = 0;  // cell_counts' generation while it is all zero
+  struct LastBuild {
+    uint64_t voxels = 0;  // the voxel array it wrote: its generation, or kExternal
+    uint64_t keys = 0;    // out_keys' generation, its sorted keys
+    uint cells = 0, photons = 0;
+  } last;
+  static constexpr uint64_t kExternal = ~uint64_t(0);  // the caller's (DeviceMap::voxels_kept)
   std::deque<Scratch> scan_sums;  // one per level of the recursive scan (a deque: growing it
                                   // keeps the outer levels' references valid)
 
@@ -277,9 +296,13 @@ struct Engine::Impl {
       list.push_back(
           {&radix_counts, "the radix digit counts", uint64_t(s.radix_tiles) * kRadixDigits * 4});
     if (s.kind == SortKind::counting) {
-      list.push_back({&cell_counts, "the voxel counts", (cells + 1) * 4});
+      list.push_back({&cell_counts, "the voxel counts", cells * 4});
       list.push_back({&ranks, "the ranks in voxels", n * 4});
       list.push_back({&invalid_before, "the invalid photons' places", n * 4});
+      list.push_back({&bucket_marks, "the bucket marks", uint64_t(s.buckets) * 4});
+      list.push_back({&touched, "the touched buckets", uint64_t(s.buckets) * 4});
+      list.push_back({&touched_count, "the touched count", 4});
+      list.push_back({&bucket_sums, "the bucket sums", (uint64_t(s.buckets) + 1) * 4});
     }
     return list;
   }
@@ -332,26 +355,48 @@ struct Engine::Impl {
     return from;
   }
 
+  // Pass 3 and the counting sort's voxel ranges write into `voxels_out`: it must hold the runs
+  // of the last build (in `last`), or be cleared whole.
+  void prepare_voxels(const Sizes& s, const ocl::Buffer& voxels_out, uint64_t voxels_id) {
+    if (voxels_id != 0 && last.voxels == voxels_id && last.cells == s.cells &&
+        last.keys == out_keys.generation())
+      launch_items(Stage::voxels, "reset_voxels", last.photons, out_keys.get(), last.photons,
+                   voxels_out);
+    else
+      fill_zero(Stage::voxels, voxels_out, uint64_t(s.cells) * sizeof(VoxelRange));
+  }
+
   Pairs sort_counting(const Sizes& s, const ocl::Buffer& voxels_out) {
-    const ocl::Buffer& counts = cell_counts.get();  // then, scanned, each voxel's start
-    fill_zero(Stage::sort, counts, (uint64_t(s.cells) + 1) * 4);
+    const ocl::Buffer& counts = cell_counts.get();
+    if (zero_counts != cell_counts.generation())
+      fill_zero(Stage::sort, counts, uint64_t(s.cells) * 4);
+    zero_counts = 0;  // until write_ranges has cleared them again
+    fill_zero(Stage::sort, bucket_marks.get(), uint64_t(s.buckets) * 4);
+    fill_zero(Stage::sort, touched_count.get(), 4);
+    fill_zero(Stage::sort, bucket_sums.get(), (uint64_t(s.buckets) + 1) * 4);
     launch_items(Stage::sort, "count_cells", s.n, keys.get(), s.n, s.cells, counts, ranks.get(),
-                 invalid_before.get());
-    scan(Stage::sort, counts, s.cells + 1);
+                 invalid_before.get(), bucket_marks.get(), touched.get(), touched_count.get());
+    // The touched buckets, at most one per valid photon: the groups stride over the list.
+    const uint64_t groups = std::min<uint64_t>({s.buckets, groups_for(s.n, kGroupSize), 4096});
+    launch(Stage::sort, "sum_buckets", groups, counts, s.cells, touched.get(), touched_count.get(),
+           bucket_sums.get());
+    scan(Stage::sort, bucket_sums.get(), s.buckets + 1);  // starts; [buckets]: the valid total
     scan(Stage::sort, invalid_before.get(), s.n);
-    launch_items(Stage::voxels, "write_ranges", s.cells, counts, s.cells, voxels_out);
+    launch(Stage::voxels, "write_ranges", groups, counts, s.cells, touched.get(),
+           touched_count.get(), bucket_sums.get(), voxels_out);
+    zero_counts = cell_counts.generation();
     // keys_alt: sorted keys; order_alt: arrival order in each voxel; order: the final order.
-    launch_items(Stage::sort, "scatter_cells", s.n, keys.get(), s.n, s.cells, counts, ranks.get(),
-                 invalid_before.get(), keys_alt.get(), order_alt.get(), order.get());
+    launch_items(Stage::sort, "scatter_cells", s.n, keys.get(), s.n, s.cells, voxels_out,
+                 bucket_sums.get(), s.buckets, ranks.get(), invalid_before.get(), keys_alt.get(),
+                 order_alt.get(), order.get());
     launch_items(Stage::sort, "order_runs", s.n, keys_alt.get(), order_alt.get(), s.n, s.cells,
-                 counts, order.get());
+                 voxels_out, order.get());
     return {&keys_alt.get(), &order.get()};
   }
 
   // The sizes of a build of `n` photons over `grid`, checked against the 32-bit keys and
   // indices and, before anything is allocated, against the device; then the buffers allocated.
-  Sizes plan(size_t n, const VoxelGrid& grid, SortKind kind, bool external,
-             bool allocate = true) {
+  Sizes plan(size_t n, const VoxelGrid& grid, SortKind kind, bool external, bool allocate = true) {
     // Keys are uints with one value past the voxels for the invalid photons; indices are uints,
     // and the bitonic sort's power of two must be one too.
     if (grid.cell_count() >= VOXEL_KEY_INVALID)
@@ -366,6 +411,7 @@ struct Engine::Impl {
     s.cells = uint(grid.cell_count());
     s.padded = kind == SortKind::bitonic ? std::max(std::bit_ceil(s.n), kBitonicTile) : s.n;
     s.radix_tiles = uint(groups_for(s.n, kRadixTile));
+    s.buckets = uint(groups_for(s.cells, kScanBlock));
     std::vector<Need> buffers = needs(s, external);
     check_limits(s, buffers);
     if (allocate && s.n > 0)
@@ -374,14 +420,18 @@ struct Engine::Impl {
   }
 
   // Passes 2 and 3: `in` (s.n photons) to `sorted`, `voxels_out` and `count`, all on the device.
+  // `voxels_id` names the voxel array for the next build (0: unknown, cleared whole).
   void enqueue(const Sizes& s, const VoxelGrid& grid, const ocl::Buffer& in,
-               const ocl::Buffer& sorted, const ocl::Buffer& voxels_out,
-               const ocl::Buffer& count) {
+               const ocl::Buffer& sorted, const ocl::Buffer& voxels_out, const ocl::Buffer& count,
+               uint64_t voxels_id) {
     if (s.n == 0) {  // nothing to sort: every voxel empty, no photon valid
       fill_zero(Stage::voxels, voxels_out, uint64_t(s.cells) * sizeof(VoxelRange));
       fill_zero(Stage::gather, count, 4);
+      last = {voxels_id, out_keys.generation(), s.cells, 0u};
       return;
     }
+    prepare_voxels(s, voxels_out, voxels_id);  // before the keys of the last build are overwritten
+    last = {};                                 // until this build's keys and runs are all enqueued
     cl_float4 origin = {{grid.origin.x, grid.origin.y, grid.origin.z, 0.0f}};
     cl_uint4 dims = {{grid.dims.x, grid.dims.y, grid.dims.z, 0u}};
     launch_items(Stage::keys, "photon_keys", s.padded, in, s.n, s.padded, origin,
@@ -392,10 +442,9 @@ struct Engine::Impl {
                                               : sort_counting(s, voxels_out);
     launch_items(Stage::gather, "gather_sorted", s.n, in, *pairs.keys, *pairs.order, s.n, s.cells,
                  sorted, out_keys.get(), count);
-    if (s.kind != SortKind::counting) {  // the paper's pass 3 over the sorted keys
-      fill_zero(Stage::voxels, voxels_out, uint64_t(s.cells) * sizeof(VoxelRange));
+    if (s.kind != SortKind::counting)  // the paper's pass 3 over the sorted keys
       launch_items(Stage::voxels, "fill_voxels", s.n, out_keys.get(), s.n, voxels_out);
-    }
+    last = {voxels_id, out_keys.generation(), s.cells, s.n};
   }
 
   SortResult run(const std::vector<Photon>& map, const VoxelGrid& grid, SortKind kind,
@@ -409,7 +458,8 @@ struct Engine::Impl {
     // Transfers block: the host's vectors are never left in use when an error unwinds this call.
     queue.enqueueWriteBuffer(photons.get(), CL_TRUE, 0, map.size() * sizeof(Photon), map.data(),
                              nullptr, timeline.add(Stage::upload, "write"));
-    enqueue(s, grid, photons.get(), sorted_photons.get(), voxels.get(), valid_count.get());
+    enqueue(s, grid, photons.get(), sorted_photons.get(), voxels.get(), valid_count.get(),
+            voxels.generation());
     queue.enqueueReadBuffer(valid_count.get(), CL_TRUE, 0, 4, &result.valid_count, nullptr,
                             timeline.add(Stage::download, "read"));
     if (readback.map) {
@@ -434,7 +484,8 @@ struct Engine::Impl {
     timeline = Timeline();
     // Wrappers that retain the caller's buffers for the call, and release them after.
     enqueue(s, grid, ocl::Buffer(map.photons, true), ocl::Buffer(map.sorted_photons, true),
-            ocl::Buffer(map.voxels, true), ocl::Buffer(map.valid_count, true));
+            ocl::Buffer(map.voxels, true), ocl::Buffer(map.valid_count, true),
+            map.voxels_kept ? kExternal : 0);
   }
 };
 

@@ -44,6 +44,10 @@ struct DeviceMap {
   cl_mem sorted_photons = nullptr;  // written: the map in gather order, as SortResult::photons
   cl_mem voxels = nullptr;          // written: grid.cell_count() VoxelRange runs into it
   cl_mem valid_count = nullptr;     // written: one uint, the gather's photon_count
+  // Whether `voxels` holds just what this engine's last enqueue_build wrote into it (the same
+  // buffer, written by nothing else since): the build then empties only the voxels that build
+  // filled, instead of clearing the whole grid.
+  bool voxels_kept = false;
 };
 
 // The engine's OpenCL objects, for code that shares buffers or events with it.
@@ -111,8 +115,7 @@ class Engine {
   // The same passes on buffers that are on the device already (see DeviceMap), enqueued on
   // native().queue without waiting and with nothing copied to or from the host. The engine's
   // own buffers serve only as scratch. Limits and errors as sort_and_build's.
-  void enqueue_build(const DeviceMap& map, uint32_t photons, const VoxelGrid& grid,
-                     SortKind kind);
+  void enqueue_build(const DeviceMap& map, uint32_t photons, const VoxelGrid& grid, SortKind kind);
   // The checks enqueue_build and sort_and_build make on these sizes, without allocating:
   // InputError naming the limit and the numbers.
   void check_sizes(uint32_t photons, const VoxelGrid& grid, SortKind kind) const;

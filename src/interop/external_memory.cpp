@@ -9,13 +9,14 @@
 //   GL signals `traced` after pass 1;  OpenCL waits on it, acquires the buffers, runs passes 2-3,
 //   releases them and signals `built`;  GL waits on `built` before pass 4.
 // The CPU waits for nothing. Without semaphores: glFinish, the OpenCL work, clFinish.
+#include "gl/external_memory.h"
+
 #include <CL/cl_ext.h>
 #include <glad/gl.h>
 
 #include <algorithm>
 
 #include "core/error.h"
-#include "gl/external_memory.h"
 #include "interop/builders.h"
 #include "interop/cl_call.h"
 #include "interop/vulkan_memory.h"
@@ -44,10 +45,8 @@ struct ClExternalCalls {
     create_semaphore = extension_function<clCreateSemaphoreWithPropertiesKHR_fn>(
         p, "clCreateSemaphoreWithPropertiesKHR");
     wait = extension_function<clEnqueueWaitSemaphoresKHR_fn>(p, "clEnqueueWaitSemaphoresKHR");
-    signal =
-        extension_function<clEnqueueSignalSemaphoresKHR_fn>(p, "clEnqueueSignalSemaphoresKHR");
-    release_semaphore =
-        extension_function<clReleaseSemaphoreKHR_fn>(p, "clReleaseSemaphoreKHR");
+    signal = extension_function<clEnqueueSignalSemaphoresKHR_fn>(p, "clEnqueueSignalSemaphoresKHR");
+    release_semaphore = extension_function<clReleaseSemaphoreKHR_fn>(p, "clReleaseSemaphoreKHR");
   }
   bool semaphores() const { return create_semaphore && wait && signal && release_semaphore; }
 };
@@ -116,7 +115,10 @@ class ExternalMemoryBuilder final : public BuilderBase {
     if (calls_.acquire)
       check_cl(calls_.acquire(queue, 4, mems, 0, nullptr, nullptr),
                "clEnqueueAcquireExternalMemObjectsKHR");
-    engine_.enqueue_build({mems[0], mems[1], mems[2], mems[3]}, photons, grid_, sort_);
+    // After the first build the voxel array holds only what the engine wrote: it then empties
+    // the voxels of the last build instead of the whole grid.
+    engine_.enqueue_build({mems[0], mems[1], mems[2], mems[3], kept_}, photons, grid_, sort_);
+    kept_ = true;
     if (calls_.release)
       check_cl(calls_.release(queue, 4, mems, 0, nullptr, nullptr),
                "clEnqueueReleaseExternalMemObjectsKHR");
@@ -133,11 +135,13 @@ class ExternalMemoryBuilder final : public BuilderBase {
   cl::StageTimes last_times() override { return engine_.last_times(); }
 
  private:
+  bool kept_ = false;  // the voxel array holds the engine's last build
   void share(SharedBuffer& b, uint64_t bytes) {
     b.memory = exporter_->allocate(bytes);
-    b.gl_memory = gl::import_memory_fd(b.memory->export_fd(), b.memory->size(),
-                                       b.memory->dedicated());
-    b.gl = gl::Buffer::over_memory(b.gl_memory.id(), size_t(bytes));
+    b.gl_memory =
+        gl::import_memory_fd(b.memory->export_fd(), b.memory->size(), b.memory->dedicated());
+    b.gl = gl::buffer_over(b.gl_memory, size_t(bytes));  // checked: Mesa reports a failed
+                                                         // import only here
     // OpenCL is given an fd of its own. Whether a successful import takes the fd over is left
     // to the driver by cl_khr_external_memory_opaque_fd (NVIDIA's does, as Vulkan's and GL's
     // imports do), so it is not closed here.
@@ -210,8 +214,7 @@ Check check(const cl::DeviceInfo& device) {
     return c;
   }
   c.semaphores = c.exporter->has_semaphores() && gl::has_external_semaphores() &&
-                 has_cl_semaphores(device) &&
-                 ClExternalCalls(platform_of(device)).semaphores();
+                 has_cl_semaphores(device) && ClExternalCalls(platform_of(device)).semaphores();
   c.support.available = true;
   why = "memory allocated by Vulkan on " + c.exporter->device_name() +
         (c.semaphores ? ", semaphores shared" : ", no shared semaphores (glFinish / clFinish)");
@@ -231,8 +234,9 @@ std::unique_ptr<OpenClBuilder> make_external_memory(const gl::Renderer& renderer
   if (!c.support.available)
     throw InputError("--handover external_memory cannot run here: " + c.support.reason);
   if (options.sync == Sync::semaphores && !c.semaphores)
-    throw InputError("--handover-sync semaphores cannot run here: GL, OpenCL or Vulkan does not "
-                     "share opaque-fd semaphores");
+    throw InputError(
+        "--handover-sync semaphores cannot run here: GL, OpenCL or Vulkan does not "
+        "share opaque-fd semaphores");
   const bool semaphores = c.semaphores && options.sync != Sync::finish;
   cl::EngineOptions engine_options;
   engine_options.device = options.device;

@@ -33,8 +33,8 @@ cl_device_id device_for_gl_context(const cl::DeviceInfo& device, std::string* wh
     return nullptr;
   }
   cl_device_id id = nullptr;
-  cl_int err = get_info(properties.data(), CL_CURRENT_DEVICE_FOR_GL_CONTEXT_KHR, sizeof id, &id,
-                        nullptr);
+  cl_int err =
+      get_info(properties.data(), CL_CURRENT_DEVICE_FOR_GL_CONTEXT_KHR, sizeof id, &id, nullptr);
   if (err != CL_SUCCESS || !id) {
     *why = "clGetGLContextInfoKHR finds no device for this GL context: " + cl_error_name(err);
     return nullptr;
@@ -75,7 +75,10 @@ class GlSharingBuilder final : public BuilderBase {
     glFinish();  // GL's writes done before OpenCL acquires the buffers
     check_cl(clEnqueueAcquireGLObjects(queue, 4, mems_, 0, nullptr, nullptr),
              "clEnqueueAcquireGLObjects");
-    engine_.enqueue_build({mems_[0], mems_[1], mems_[2], mems_[3]}, photons, grid_, sort_);
+    // After the first build the voxel array holds only what the engine wrote: it then empties
+    // the voxels of the last build instead of the whole grid.
+    engine_.enqueue_build({mems_[0], mems_[1], mems_[2], mems_[3], kept_}, photons, grid_, sort_);
+    kept_ = true;
     check_cl(clEnqueueReleaseGLObjects(queue, 4, mems_, 0, nullptr, nullptr),
              "clEnqueueReleaseGLObjects");
     check_cl(clFinish(queue), "clFinish");
@@ -84,6 +87,7 @@ class GlSharingBuilder final : public BuilderBase {
   cl::StageTimes last_times() override { return engine_.last_times(); }
 
  private:
+  bool kept_ = false;  // the voxel array holds the engine's last build
   gl::Buffer traced_, sorted_, voxels_, count_;
   cl_mem mems_[4] = {};
 };

@@ -16,7 +16,8 @@
 //   gl::Renderer renderer(scene, settings);                 // a current GL context
 //   auto builder = interop::make_opencl_builder(renderer, {.sort = cl::SortKind::counting});
 //   renderer.render_frame({.external = builder.get()});     // passes 2-3 by OpenCL
-//   builder->describe();  // "opencl counting on [1.0] NVIDIA H100 ..., external_memory (semaphores)"
+//   builder->describe();  // "opencl counting on [1.0] NVIDIA H100 ..., external_memory
+//   (semaphores)"
 //
 // docs/opencl.md describes the paths and what each costs.
 #pragma once
@@ -31,8 +32,8 @@
 namespace caustics::interop {
 
 enum class Path { automatic, gl_sharing, external_memory, staged };
-const char* path_name(Path path);          // "auto" | "gl_sharing" | "external_memory" | "staged"
-Path parse_path(const std::string& name);  // else InputError naming the choices
+const char* path_name(Path path);           // "auto" | "gl_sharing" | "external_memory" | "staged"
+Path parse_path(const std::string& name);   // else InputError naming the choices
 const std::vector<Path>& concrete_paths();  // gl_sharing, external_memory, staged: auto's order
 
 // How the external_memory path waits: for semaphores (GPU-side, no CPU wait) or, without them,
