@@ -40,9 +40,10 @@ SortMethod default_sort(uint32_t gather);
 
 struct FrameOptions {
   SortMethod sort = SortMethod::counting;  // voxel gather: any; lexicographic: radix or bitonic
-  std::optional<uint32_t> gather;  // GATHER_*, instead of the settings' (same scene and sizes)
-  bool fuse_histogram = true;      // counting sort: pass 1 builds the histogram as it traces
-  bool read_image = true;          // copy the image back into FrameResult::image
+  // GATHER_*, instead of the settings' (same scene and sizes).
+  std::optional<uint32_t> gather = std::nullopt;
+  bool fuse_histogram = true;  // counting sort: pass 1 builds the histogram as it traces
+  bool read_image = true;      // copy the image back into FrameResult::image
   bool raster = false;  // passes 1 and 4 as fragment shaders over PX x PY and W x H rectangles,
                         // the paper's structure (the same shader functions; slower on GPUs
                         // with few graphics units)
@@ -63,10 +64,10 @@ struct PassTimes {
 
 // One frame, as cpu::FrameResult reports it.
 struct FrameResult : PassTimes {
-  Image image;            // empty unless FrameOptions::read_image
-  uint32_t emitted = 0;   // photons traced
-  uint32_t stored = 0;    // of those, stored on a diffuse surface
-  uint32_t gathered = 0;  // in the gather's map (FrameParams.photon_count)
+  Image image;               // empty unless FrameOptions::read_image
+  uint32_t emitted = 0;      // photons traced
+  uint32_t stored = 0;       // of those, stored on a diffuse surface
+  uint32_t gathered = 0;     // in the gather's map (FrameParams.photon_count)
   uint64_t voxels_used = 0;  // voxels holding photons (0 with an external builder: not counted)
 };
 
