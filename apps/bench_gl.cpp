@@ -134,8 +134,8 @@ void compare_with_gl(std::vector<BenchRow>& rows, size_t first_of_grid) {
     if (r.skipped || r.method.rfind("opencl", 0) != 0 || gl_ms <= 0) continue;
     char text[160];
     std::snprintf(text, sizeof text, "; passes 2-3 %.3f ms = %.2fx %s's %.3f ms",
-                  r.sort_ms + r.build_ms, (r.sort_ms + r.build_ms) / gl_ms,
-                  gl_row->method.c_str(), gl_ms);
+                  r.sort_ms + r.build_ms, (r.sort_ms + r.build_ms) / gl_ms, gl_row->method.c_str(),
+                  gl_ms);
     r.note += text;
   }
 }
@@ -218,12 +218,11 @@ int bench_gl(const BenchOptions& o) {
                  device.renderer.c_str());
   }
   BenchHeader header =
-      make_bench_header("gl (" + device.summary() + ")", scene.name, o.settings,
-                        warmup, frames);
+      make_bench_header("gl (" + device.summary() + ")", scene.name, o.settings, warmup, frames);
 
   std::string no_cl_why;
-  const bool any_opencl = std::any_of(methods.begin(), methods.end(),
-                                      [](const GlMethod& m) { return m.opencl >= 0; });
+  const bool any_opencl =
+      std::any_of(methods.begin(), methods.end(), [](const GlMethod& m) { return m.opencl >= 0; });
   const std::vector<ClVariant> variants =
       any_opencl ? cl_variants(o, no_cl_why) : std::vector<ClVariant>{};
 
@@ -265,7 +264,8 @@ int bench_gl(const BenchOptions& o) {
         // A probe is one dispatch in which every pixel visits every photon: beyond about
         // 4e10 photon visits (16K photons at 1920x1080) it runs for seconds, and on the H100 a
         // probe of 1M photons lost the context. Such maps are skipped unprobed.
-        const double visits = double(row.photons) * o.settings.image_width * o.settings.image_height;
+        const double visits =
+            double(row.photons) * o.settings.image_width * o.settings.image_height;
         if (brute_ms_per_photon == 0.0 && visits > 4e10) {
           row.skipped = true;
           char note[160];
@@ -290,8 +290,8 @@ int bench_gl(const BenchOptions& o) {
       }
       FrameSamples samples;
       for (unsigned f = 0; f < warmup + frames; ++f) {
-        gl::FrameResult r = renderer.render_frame(
-            {method.sort, method.gather, method.fused, false, method.raster});
+        gl::FrameResult r =
+            renderer.render_frame({method.sort, method.gather, method.fused, false, method.raster});
         if (f < warmup) continue;
         samples.add(r);
         row.stored = r.stored;
