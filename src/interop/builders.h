@@ -35,6 +35,28 @@ class BuilderBase : public OpenClBuilder {
   cl::SortKind sort_;
 };
 
+// A builder whose four buffers are ordinary GL buffers it owns (the staged and gl_sharing paths;
+// the external-memory path puts its buffers on imported memory instead).
+class GlBufferBuilder : public BuilderBase {
+ public:
+  GlBufferBuilder(cl::Engine engine, const gl::Renderer& renderer, cl::SortKind sort)
+      : BuilderBase(std::move(engine), renderer, sort),
+        traced_(size_t(capacity_) * sizeof(Photon)),
+        sorted_(size_t(capacity_) * sizeof(Photon)),
+        voxels_(size_t(grid_.cell_count()) * sizeof(VoxelRange)),
+        count_(sizeof(uint32_t)) {
+    gl::throw_gl_errors("allocating the handover's GL buffers");
+  }
+
+  const gl::Buffer& traced_photons() const override { return traced_; }
+  const gl::Buffer& sorted_photons() const override { return sorted_; }
+  const gl::Buffer& voxels() const override { return voxels_; }
+  const gl::Buffer& valid_count() const override { return count_; }
+
+ protected:
+  gl::Buffer traced_, sorted_, voxels_, count_;
+};
+
 // Each path: whether it can run with `device` and the current GL context (and why not), and its
 // builder (InputError with the reason where it cannot).
 PathSupport probe_gl_sharing(const cl::DeviceInfo& device);

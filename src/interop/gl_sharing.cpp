@@ -42,15 +42,10 @@ cl_device_id device_for_gl_context(const cl::DeviceInfo& device, std::string* wh
   return id;
 }
 
-class GlSharingBuilder final : public BuilderBase {
+class GlSharingBuilder final : public GlBufferBuilder {
  public:
   GlSharingBuilder(cl::Engine engine, const gl::Renderer& renderer, cl::SortKind sort)
-      : BuilderBase(std::move(engine), renderer, sort),
-        traced_(size_t(capacity_) * sizeof(Photon)),
-        sorted_(size_t(capacity_) * sizeof(Photon)),
-        voxels_(size_t(grid_.cell_count()) * sizeof(VoxelRange)),
-        count_(sizeof(uint32_t)) {
-    gl::throw_gl_errors("allocating the shared GL buffers");
+      : GlBufferBuilder(std::move(engine), renderer, sort) {
     const cl_context context = engine_.native().context;
     const gl::Buffer* buffers[] = {&traced_, &sorted_, &voxels_, &count_};
     for (int i = 0; i < 4; ++i) {
@@ -65,10 +60,6 @@ class GlSharingBuilder final : public BuilderBase {
   }
 
   Path path() const override { return Path::gl_sharing; }
-  const gl::Buffer& traced_photons() const override { return traced_; }
-  const gl::Buffer& sorted_photons() const override { return sorted_; }
-  const gl::Buffer& voxels() const override { return voxels_; }
-  const gl::Buffer& valid_count() const override { return count_; }
 
   void build(uint32_t photons) override {
     const cl_command_queue queue = engine_.native().queue;
@@ -88,7 +79,6 @@ class GlSharingBuilder final : public BuilderBase {
 
  private:
   bool kept_ = false;  // the voxel array holds the engine's last build
-  gl::Buffer traced_, sorted_, voxels_, count_;
   cl_mem mems_[4] = {};
 };
 

@@ -9,22 +9,11 @@
 namespace caustics::interop::detail {
 namespace {
 
-class StagedBuilder final : public BuilderBase {
+class StagedBuilder final : public GlBufferBuilder {
  public:
-  StagedBuilder(cl::Engine engine, const gl::Renderer& renderer, cl::SortKind sort)
-      : BuilderBase(std::move(engine), renderer, sort),
-        traced_(size_t(capacity_) * sizeof(Photon)),
-        sorted_(size_t(capacity_) * sizeof(Photon)),
-        voxels_(size_t(grid_.cell_count()) * sizeof(VoxelRange)),
-        count_(sizeof(uint32_t)) {
-    gl::throw_gl_errors("allocating the staged handover's GL buffers");
-  }
+  using GlBufferBuilder::GlBufferBuilder;
 
   Path path() const override { return Path::staged; }
-  const gl::Buffer& traced_photons() const override { return traced_; }
-  const gl::Buffer& sorted_photons() const override { return sorted_; }
-  const gl::Buffer& voxels() const override { return voxels_; }
-  const gl::Buffer& valid_count() const override { return count_; }
 
   void build(uint32_t photons) override {
     if (photons > capacity_)
@@ -41,7 +30,6 @@ class StagedBuilder final : public BuilderBase {
   cl::StageTimes last_times() override { return times_; }
 
  private:
-  gl::Buffer traced_, sorted_, voxels_, count_;
   cl::StageTimes times_;
 };
 
