@@ -346,6 +346,10 @@ int run(int argc, char** argv) {
       return bench_gl(bo);
     }
 #endif
+    if (bo.engine.handover != "auto" || !bo.engine.cl_platform.empty() ||
+        !bo.engine.cl_device.empty())
+      throw InputError("--handover, --cl-platform and --cl-device choose the GL bench's opencl "
+                       "rows; the CPU bench has none (use --backend gl)");
     return bench_cpu(bo);
   } catch (const InputError& e) {
     std::fprintf(stderr, "caustics: error: %s\n", e.what());

@@ -139,6 +139,10 @@ TEST(Cli, OpenClSortEngineRendersTheSameImage) {
                      "--backend gl", out);
   expect_input_error("render --handover staged", "--sort-engine opencl", out);
   expect_input_error("render --sort-engine opencl --handover shm", "--handover", out);
+  Outcome bench = run_cli("bench --backend cpu --handover staged --grids 8");
+  EXPECT_EQ(bench.code, 2) << bench.err;
+  EXPECT_EQ(lines(bench.err), 1) << bench.err;
+  EXPECT_NE(bench.err.find("--backend gl"), std::string::npos) << bench.err;
 }
 
 // With the GL backend, passes 2-3 by OpenCL between the GL passes (the staged handover on PoCL
