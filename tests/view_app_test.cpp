@@ -157,6 +157,22 @@ TEST(ViewApp, HeadlessPausedFramesAreWhatRenderMakes) {
       << "the paused viewer's frame differs from render's";
 }
 
+// Passes 2-3 by the OpenCL engine (the staged handover on PoCL in CI): the frame the GL engine's
+// stable radix sort gives, byte for byte.
+TEST(ViewApp, HeadlessOpenClFramesAreWhatRenderMakes) {
+  const fs::path shot = temp_dir() / "headless_cl.png", rendered = temp_dir() / "render_gl.png";
+  const Outcome v = shell(caustics("view --headless --paused --frames 3 " + kSmall +
+                                   " --sort-engine opencl --sort radix --screenshot '" +
+                                   shot.string() + "'"));
+  if (v.code != 0 && std::getenv("CI") == nullptr && v.err.find("no OpenCL") != std::string::npos)
+    GTEST_SKIP() << v.err;
+  ASSERT_EQ(v.code, 0) << v.err;
+  const Outcome r = shell(
+      caustics("render --backend gl -q " + kSmall + " --sort radix -o '" + rendered.string() + "'"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(read_file(shot), read_file(rendered)) << "the OpenCL engine's frame differs";
+}
+
 TEST(ViewApp, BenchFramesPrintsTheMeanFrameTime) {
   const Outcome r = shell(caustics("view --headless --bench-frames 6 --warmup 2 " + kSmall));
   ASSERT_EQ(r.code, 0) << r.err;
@@ -172,7 +188,8 @@ TEST(ViewApp, BadInputIsOneLineAndExitCode2) {
   for (const char* args :
        {"--eps -1", "--photons 0", "--bogus", "no-such-scene --headless --frames 1",
         "--gather lexicographic --sort counting --headless --frames 1", "--headless",
-        "--screenshot x.jpg"}) {
+        "--screenshot x.jpg", "--sort-engine opencl --gather brute --headless --frames 1",
+        "--handover staged --headless --frames 1"}) {
     const Outcome r = shell(caustics(std::string("view ") + args));
     EXPECT_EQ(r.code, 2) << args << ": " << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ": " << r.err;

@@ -4,6 +4,8 @@
 // pass (the tone map the window shows against the one a screenshot is written with).
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+
 #include <cmath>
 #include <vector>
 
@@ -275,6 +277,54 @@ TEST_F(ViewGlTest, AFailedChangeLeavesTheViewerAsItWas) {
   viewer.frame(0.1f, uvec2(32u, 20u), target.framebuffer.id());
   EXPECT_NO_THROW(gl::throw_gl_errors("a viewer frame"));
 }
+
+#ifdef CAUSTICS_HAVE_INTEROP
+// The panel's OpenCL switch: the OpenCL engine takes passes 2-3 (and a new one when the renderer
+// is remade), a choice it cannot take leaves the viewer as it was, and off gives the GL engine.
+TEST_F(ViewGlTest, TheOpenClEngineComesAndGoes) {
+  ViewSettings settings;
+  settings.photons = uvec2(32u, 32u);
+  settings.render = small_settings(small_scene());
+  Viewer viewer(settings, uvec2(32u, 20u));
+  const OffscreenTarget target(uvec2(32u, 20u));
+  EXPECT_EQ(viewer.engine_description(), "GL engine");
+  ViewSettings cl = viewer.settings();
+  cl.opencl = OpenClChoice{};
+  cl.opencl->handover = "staged";  // every machine has it
+  try {
+    viewer.apply(cl);
+  } catch (const RuntimeError& e) {
+    if (std::getenv("CI") == nullptr) GTEST_SKIP() << e.what();
+    throw;
+  }
+  EXPECT_NE(viewer.engine_description().find("opencl counting"), std::string::npos)
+      << viewer.engine_description();
+  viewer.frame(0.1f, uvec2(32u, 20u), target.framebuffer.id());
+  cl.photons = uvec2(40u, 24u);  // a new renderer, and with it a new builder
+  viewer.apply(cl);
+  viewer.frame(0.1f, uvec2(32u, 20u), target.framebuffer.id());
+  EXPECT_EQ(viewer.photons_emitted(), 40u * 24u);
+
+  ViewSettings bad = viewer.settings();
+  bad.render.gather = GATHER_BRUTE;
+  EXPECT_THROW(viewer.apply(bad), InputError);
+  bad = viewer.settings();
+  bad.opencl->handover = "gl_sharing";  // PoCL and NVIDIA offer none
+  if (viewer.engine_description().find("NVIDIA") != std::string::npos ||
+      viewer.engine_description().find("pthread") != std::string::npos) {
+    EXPECT_THROW(viewer.apply(bad), InputError);
+  }
+  EXPECT_NE(viewer.engine_description().find("staged"), std::string::npos);
+  EXPECT_EQ(viewer.settings().render.gather, uint(GATHER_VOXEL));
+
+  ViewSettings off = viewer.settings();
+  off.opencl.reset();
+  viewer.apply(off);
+  EXPECT_EQ(viewer.engine_description(), "GL engine");
+  viewer.frame(0.1f, uvec2(32u, 20u), target.framebuffer.id());
+  EXPECT_NO_THROW(gl::throw_gl_errors("a viewer frame"));
+}
+#endif
 
 }  // namespace
 }  // namespace caustics::view

@@ -14,6 +14,11 @@ target_link_libraries(caustics_view PUBLIC caustics_gl glfw ${IMGUI_LIBRARY} ${I
                       ${CMAKE_DL_LIBS}
                       PRIVATE caustics_warnings caustics_options)
 
+if(TARGET caustics_interop)  # --sort-engine opencl
+  target_link_libraries(caustics_view PUBLIC caustics_interop)
+  target_compile_definitions(caustics_view PUBLIC CAUSTICS_HAVE_INTEROP=1)
+endif()
+
 add_executable(caustics-view main.cpp)
 target_link_libraries(caustics-view PRIVATE caustics_view caustics_cli nlohmann_json::nlohmann_json
                       caustics_warnings caustics_options)

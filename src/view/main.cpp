@@ -32,6 +32,7 @@ namespace {
 struct Options {
   app::CommonOptions common;
   app::RawOptions raw;
+  app::SortEngineOptions engine;
   std::string screenshot;  // save the last frame here, then exit
   unsigned frames = 0;     // exit after this many frames (0: when the window closes)
   unsigned bench_frames = 0;
@@ -106,9 +107,17 @@ int run(Options& o) {
   app::resolve(o.common, o.raw, scene, settings.render);
   settings.scene = o.common.scene;
   if (o.common.photons_given) settings.photons = uvec2(o.common.photons_x, o.common.photons_y);
+  settings.raster = o.raw.raster;
+  if (o.engine.opencl()) {  // --sort then picks the OpenCL engine's sort
+    settings.opencl = OpenClChoice{o.engine.cl_platform, o.engine.cl_device,
+                                   o.raw.sort.empty() ? "counting" : o.raw.sort,
+                                   o.engine.handover, o.engine.handover_sync};
+    check_opencl(settings);
+  } else if (o.engine.handover != "auto" || o.engine.handover_sync != "auto") {
+    throw InputError("--handover and --handover-sync need --sort-engine opencl");
+  }
   if (!o.raw.sort.empty()) settings.sort = gl::parse_sort_method(o.raw.sort);
   check_sort(settings.render.gather, settings.sort);
-  settings.raster = o.raw.raster;
   settings.paused = o.paused;
   settings.speed = o.speed;
   uvec2 size(1280u, 720u);  // a window, not the scene's 1920 x 1080, unless --size says so
@@ -201,6 +210,7 @@ int main(int argc, char** argv) {
   app::add_settings_options(app, o.raw);
   app::add_frame_options(app, o.common, o.raw);
   app::add_pass_options(app, o.raw);
+  app::add_sort_engine_options(app, o.engine);
   app.add_option("--screenshot", o.screenshot,
                  "render --frames frames (default 1), save the last (.png, .pfm), exit");
   app.add_option("--frames", o.frames, "exit after this many frames");

@@ -101,6 +101,7 @@ void Ui::overlay(const Viewer& viewer, const FrameStats& stats) const {
   const ViewSettings& s = viewer.settings();
   ImGui::Text("%u photons, eps %.3g, %s gather, %s", viewer.photons_emitted(), double(s.render.eps),
               gather_name(s.render.gather), viewer.device().renderer.c_str());
+  ImGui::Text("passes 2-3: %s", viewer.engine_description().c_str());
   if (!message_.empty() && message_age_ < kMessageSeconds) ImGui::TextUnformatted(message_.c_str());
   ImGui::End();
 }
@@ -174,6 +175,7 @@ void Ui::panel(Viewer& viewer) {
       } else {
         e.sort = gl::SortMethod(sort - 1);
       }
+      if (e.opencl) e.opencl->sort = sort == 0 ? "counting" : kSorts[sort];
       apply_now = true;
     }
     int depth = int(e.render.max_depth);
@@ -201,6 +203,29 @@ void Ui::panel(Viewer& viewer) {
       apply_now = true;
     }
     apply_now |= ImGui::Checkbox("raster (passes 1 and 4 as fragment shaders)", &e.raster);
+    // The paper's division of the frame: the sort above is then the OpenCL engine's.
+    bool opencl = e.opencl.has_value();
+    if (ImGui::Checkbox("OpenCL engine for passes 2-3", &opencl)) {
+      if (opencl) {
+        e.opencl = OpenClChoice{};
+        if (e.sort) e.opencl->sort = gl::sort_method_name(*e.sort);
+        e.render.gather = GATHER_VOXEL;
+        e.raster = false;
+      } else {
+        e.opencl.reset();
+      }
+      apply_now = true;
+    }
+    if (e.opencl) {
+      static const char* const kHandovers[] = {"auto", "gl_sharing", "external_memory", "staged"};
+      int handover = 0;
+      for (int i = 0; i < 4; ++i)
+        if (e.opencl->handover == kHandovers[i]) handover = i;
+      if (ImGui::Combo("handover", &handover, kHandovers, 4)) {
+        e.opencl->handover = kHandovers[handover];
+        apply_now = true;
+      }
+    }
   }
 
   if (ImGui::CollapsingHeader("Animation, light, camera", ImGuiTreeNodeFlags_DefaultOpen)) {

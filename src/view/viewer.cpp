@@ -2,6 +2,9 @@
 
 #include "core/error.h"
 #include "core/image.h"
+#ifdef CAUSTICS_HAVE_INTEROP
+#include "interop/handover.h"
+#endif
 
 namespace caustics::view {
 
@@ -11,6 +14,38 @@ void check_sort(uint gather, std::optional<gl::SortMethod> sort) {
         "the counting sort builds the voxel map only; the lexicographic map needs "
         "--sort radix or bitonic");
   }
+}
+
+void check_opencl(const ViewSettings& settings) {
+  if (!settings.opencl) return;
+#ifndef CAUSTICS_HAVE_INTEROP
+  throw InputError("--sort-engine opencl: this build has no GL-OpenCL handover");
+#endif
+  if (settings.render.gather != GATHER_VOXEL)
+    throw InputError("--sort-engine opencl builds the voxel map: use --gather voxel");
+  if (settings.raster)
+    throw InputError("--raster runs the paper's GLSL passes; it takes no --sort-engine opencl");
+}
+
+std::unique_ptr<gl::ExternalBuilder> Viewer::make_builder(const gl::Renderer& for_renderer,
+                                                          const ViewSettings& settings) {
+  if (!settings.opencl) return nullptr;
+#ifdef CAUSTICS_HAVE_INTEROP
+  const OpenClChoice& c = *settings.opencl;
+  interop::BuilderOptions options;
+  options.device = {c.platform, c.device};
+  options.sort = cl::parse_sort_kind(c.sort);
+  options.path = interop::parse_path(c.handover);
+  options.sync = interop::parse_sync(c.sync);
+  return interop::make_opencl_builder(for_renderer, options);
+#else
+  (void)for_renderer;
+  throw InputError("--sort-engine opencl: this build has no GL-OpenCL handover");
+#endif
+}
+
+std::string Viewer::engine_description() const {
+  return builder_ ? builder_->describe() : std::string("GL engine");
 }
 
 namespace {
@@ -56,8 +91,10 @@ Viewer::Viewer(const ViewSettings& settings, uvec2 size)
       camera_(base_.camera),
       size_(size) {
   check_sort(settings_.render.gather, settings_.sort);
+  check_opencl(settings_);
   renderer_ = std::make_unique<gl::Renderer>(
       posed_scene(base_, animation_, time_, light_offset, camera_), sized(settings_.render, size_));
+  builder_ = make_builder(*renderer_, settings_);
 }
 
 vec3 Viewer::light_position() const {
@@ -66,6 +103,7 @@ vec3 Viewer::light_position() const {
 
 void Viewer::apply(const ViewSettings& next) {
   check_sort(next.render.gather, next.sort);
+  check_opencl(next);
   const bool new_scene = next.scene != settings_.scene;
   // Everything the change needs is made before anything is replaced, so that a failure (a
   // bad file, a grid over the limits) leaves the viewer as it was.
@@ -77,16 +115,22 @@ void Viewer::apply(const ViewSettings& next) {
   const RenderSettings s = sized(next.render, size_);
   std::unique_ptr<gl::Renderer> renderer;
   if (!renderer_->accepts(scene, s)) renderer = std::make_unique<gl::Renderer>(scene, s);
+  // A builder is sized by its renderer: a new renderer needs a new one, as a new choice does.
+  const bool new_builder = renderer || next.opencl != settings_.opencl;
+  std::unique_ptr<gl::ExternalBuilder> builder =
+      new_builder ? make_builder(renderer ? *renderer : *renderer_, next) : nullptr;
 
   settings_ = with_grid(next, base);
   base_ = std::move(base);
   animation_ = std::move(animation);
   camera_ = camera;
   light_offset = offset;
+  if (new_builder) builder_.reset();  // before the renderer it was made for
   if (renderer) {
     renderer_ = std::move(renderer);
     pass_times_.reset();
   }
+  if (new_builder) builder_ = std::move(builder);
 }
 
 void Viewer::frame(float dt, uvec2 size, GLuint framebuffer) {
@@ -97,6 +141,7 @@ void Viewer::frame(float dt, uvec2 size, GLuint framebuffer) {
   gl::FrameOptions options;
   options.sort = settings_.sort.value_or(gl::default_sort(settings_.render.gather));
   options.raster = settings_.raster;
+  options.external = builder_.get();
   renderer_->submit_frame(options);
   if (std::optional<gl::PassTimes> times = renderer_->poll_times()) {
     pass_times_ = times;

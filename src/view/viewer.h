@@ -21,6 +21,16 @@
 
 namespace caustics::view {
 
+// Passes 2-3 by the OpenCL engine between the GL passes (--sort-engine opencl): the names are
+// the CLI's (src/interop/handover.h).
+struct OpenClChoice {
+  std::string platform, device;  // --cl-platform, --cl-device ("" = the first GPU, else first)
+  std::string sort = "counting";  // counting | radix | bitonic
+  std::string handover = "auto";  // auto | gl_sharing | external_memory | staged
+  std::string sync = "auto";      // auto | semaphores | finish
+  bool operator==(const OpenClChoice&) const = default;
+};
+
 // Everything the panel can change; the command line sets the first values.
 struct ViewSettings {
   std::string scene = "metaballs";     // built-in name or .json file
@@ -30,12 +40,16 @@ struct ViewSettings {
                                        // limit; the image size is the framebuffer's
   std::optional<gl::SortMethod> sort;  // empty: the gather's default (gl::default_sort)
   bool raster = false;                 // passes 1 and 4 as fragment shaders (--raster)
+  std::optional<OpenClChoice> opencl;  // passes 2-3 by OpenCL; empty: by the GL engine
   bool paused = false;                 // the blobs' animation
   float speed = 1.0f;                  // animation seconds per second
 };
 
 // Throws InputError for a sort the gather cannot use (counting builds only the voxel map).
 void check_sort(uint gather, std::optional<gl::SortMethod> sort);
+// Throws InputError where the OpenCL engine cannot take passes 2-3 (it builds the voxel map, and
+// --raster is the paper's all-GLSL frame), or this build has no GL-OpenCL handover.
+void check_opencl(const ViewSettings& settings);
 
 class Viewer {
  public:
@@ -73,6 +87,8 @@ class Viewer {
   uint64_t timed_frames() const { return timed_frames_; }
   uint32_t photons_emitted() const { return emitted_photon_count(base_); }
   const gl::DeviceInfo& device() const { return renderer_->device(); }
+  // Who runs passes 2-3: "GL engine", or the OpenCL builder's description (device, path).
+  std::string engine_description() const;
 
  private:
   // The scene of `settings` at rest, with its grid and frozen bounds.
@@ -86,7 +102,11 @@ class Viewer {
   OrbitCamera camera_;
   uvec2 size_;
   float time_ = 0.0f;
+  // The OpenCL half of the frame, sized by the renderer (`for_renderer`); null without one.
+  static std::unique_ptr<gl::ExternalBuilder> make_builder(const gl::Renderer& for_renderer,
+                                                           const ViewSettings& settings);
   std::unique_ptr<gl::Renderer> renderer_;
+  std::unique_ptr<gl::ExternalBuilder> builder_;  // passes 2-3 where settings_.opencl says so
   Display display_;
   std::optional<gl::PassTimes> pass_times_;
   uint64_t timed_frames_ = 0;
