@@ -97,6 +97,7 @@ class Scratch {
   // Which allocation the buffer is, unique in the process (0: none yet): a new buffer may get
   // the handle of a freed one, so handles do not tell.
   uint64_t generation() const { return generation_; }
+  uint64_t bytes() const { return bytes_; }
 
  private:
   ocl::Buffer buffer_;
@@ -368,8 +369,8 @@ struct Engine::Impl {
 
   Pairs sort_counting(const Sizes& s, const ocl::Buffer& voxels_out) {
     const ocl::Buffer& counts = cell_counts.get();
-    if (zero_counts != cell_counts.generation())
-      fill_zero(Stage::sort, counts, uint64_t(s.cells) * 4);
+    if (zero_counts != cell_counts.generation())  // the whole buffer: a larger grid may follow
+      fill_zero(Stage::sort, counts, cell_counts.bytes());
     zero_counts = 0;  // until write_ranges has cleared them again
     fill_zero(Stage::sort, bucket_marks.get(), uint64_t(s.buckets) * 4);
     fill_zero(Stage::sort, touched_count.get(), 4);
