@@ -105,7 +105,7 @@ std::vector<ClVariant> cl_variants(const BenchOptions& o, std::string& why) {
       v.label = "external/finish";
       v.sync = interop::Sync::finish;
       out.push_back(v);
-      if (p.reason.find("semaphores shared") == std::string::npos) continue;
+      if (!p.semaphores) continue;
       v.label = "external/semaphores";
       v.sync = interop::Sync::semaphores;
     }

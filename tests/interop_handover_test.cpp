@@ -65,7 +65,7 @@ class InteropTest : public gl::testing::GlTest {
       if (p.path == Path::external_memory) {
         o.sync = Sync::finish;
         out.push_back(o);
-        if (p.reason.find("semaphores shared") == std::string::npos) continue;
+        if (!p.semaphores) continue;
         o.sync = Sync::semaphores;
       }
       out.push_back(o);

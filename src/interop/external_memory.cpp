@@ -216,6 +216,7 @@ Check check(const cl::DeviceInfo& device) {
   c.semaphores = c.exporter->has_semaphores() && gl::has_external_semaphores() &&
                  has_cl_semaphores(device) && ClExternalCalls(platform_of(device)).semaphores();
   c.support.available = true;
+  c.support.semaphores = c.semaphores;
   why = "memory allocated by Vulkan on " + c.exporter->device_name() +
         (c.semaphores ? ", semaphores shared" : ", no shared semaphores (glFinish / clFinish)");
   return c;

@@ -53,7 +53,8 @@ struct BuilderOptions {
 struct PathSupport {
   Path path = Path::staged;
   bool available = false;
-  std::string reason;  // why not, where not; what it would use, where it can
+  bool semaphores = false;  // external_memory: GL, OpenCL and Vulkan share semaphores
+  std::string reason;       // why not, where not; what it would use, where it can
 };
 
 // The OpenCL half of the frame, as gl::Renderer's external build.
