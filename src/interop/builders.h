@@ -57,15 +57,18 @@ class GlBufferBuilder : public BuilderBase {
   gl::Buffer traced_, sorted_, voxels_, count_;
 };
 
-// Each path: whether it can run with `device` and the current GL context (and why not), and its
-// builder (InputError with the reason where it cannot).
+// Each path: whether it can run with `device` (the one options.device selects) and the current
+// GL context, and why not; and its builder, or null with the reason in *why where it cannot
+// run (the probe's reason: the builder makes the same checks once, not twice).
 PathSupport probe_gl_sharing(const cl::DeviceInfo& device);
 PathSupport probe_external_memory(const cl::DeviceInfo& device);
 
 std::unique_ptr<OpenClBuilder> make_gl_sharing(const gl::Renderer& renderer,
-                                               const BuilderOptions& options);
+                                               const BuilderOptions& options,
+                                               const cl::DeviceInfo& device, std::string* why);
 std::unique_ptr<OpenClBuilder> make_external_memory(const gl::Renderer& renderer,
-                                                    const BuilderOptions& options);
+                                                    const BuilderOptions& options,
+                                                    const cl::DeviceInfo& device, std::string* why);
 std::unique_ptr<OpenClBuilder> make_staged(const gl::Renderer& renderer,
                                            const BuilderOptions& options);
 

@@ -229,11 +229,14 @@ PathSupport probe_external_memory(const cl::DeviceInfo& device) {
 }
 
 std::unique_ptr<OpenClBuilder> make_external_memory(const gl::Renderer& renderer,
-                                                    const BuilderOptions& options) {
-  const cl::DeviceInfo device = cl::select_device(cl::list_devices(), options.device);
+                                                    const BuilderOptions& options,
+                                                    const cl::DeviceInfo& device,
+                                                    std::string* why) {
   Check c = check(device);
-  if (!c.support.available)
-    throw InputError("--handover external_memory cannot run here: " + c.support.reason);
+  if (!c.support.available) {
+    *why = c.support.reason;
+    return nullptr;
+  }
   if (options.sync == Sync::semaphores && !c.semaphores)
     throw InputError(
         "--handover-sync semaphores cannot run here: GL, OpenCL or Vulkan does not "

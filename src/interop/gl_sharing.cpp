@@ -107,11 +107,13 @@ PathSupport probe_gl_sharing(const cl::DeviceInfo& device) {
 }
 
 std::unique_ptr<OpenClBuilder> make_gl_sharing(const gl::Renderer& renderer,
-                                               const BuilderOptions& options) {
-  const cl::DeviceInfo device = cl::select_device(cl::list_devices(), options.device);
+                                               const BuilderOptions& options,
+                                               const cl::DeviceInfo& device, std::string* why) {
   const PathSupport support = probe_gl_sharing(device);
-  if (!support.available)
-    throw InputError("--handover gl_sharing cannot run here: " + support.reason);
+  if (!support.available) {
+    *why = support.reason;
+    return nullptr;
+  }
   cl::EngineOptions engine_options;
   engine_options.device = options.device;
   engine_options.context_properties = sharing_properties();

@@ -60,25 +60,21 @@ std::vector<PathSupport> probe_paths(const cl::DeviceInfo& device) {
 
 std::unique_ptr<OpenClBuilder> make_opencl_builder(const gl::Renderer& renderer,
                                                    const BuilderOptions& options) {
-  Path path = options.path;
-  if (path == Path::automatic) {
-    // The device is chosen once here, as the builder will choose it, to see what it offers.
-    const cl::DeviceInfo device = cl::select_device(cl::list_devices(), options.device);
-    for (const PathSupport& support : probe_paths(device)) {
-      if (support.available) {
-        path = support.path;
-        break;
-      }
-    }
+  // The device the engine will select, to see what it offers.
+  const cl::DeviceInfo device = cl::select_device(cl::list_devices(), options.device);
+  for (Path path : concrete_paths()) {
+    if (options.path != Path::automatic && options.path != path) continue;
+    std::string why;
+    std::unique_ptr<OpenClBuilder> builder =
+        path == Path::gl_sharing ? detail::make_gl_sharing(renderer, options, device, &why)
+        : path == Path::external_memory
+            ? detail::make_external_memory(renderer, options, device, &why)
+            : detail::make_staged(renderer, options);
+    if (builder) return builder;
+    if (options.path == path)
+      throw InputError(std::string("--handover ") + path_name(path) + " cannot run here: " + why);
   }
-  switch (path) {
-    case Path::gl_sharing:
-      return detail::make_gl_sharing(renderer, options);
-    case Path::external_memory:
-      return detail::make_external_memory(renderer, options);
-    default:
-      return detail::make_staged(renderer, options);
-  }
+  throw RuntimeError("no handover path made a builder");  // staged always does
 }
 
 }  // namespace caustics::interop
