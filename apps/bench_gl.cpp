@@ -68,54 +68,39 @@ std::vector<GlMethod> selected_methods(const std::vector<std::string>& names) {
   return out;
 }
 
-// One way an opencl method runs: a handover path and, for external memory, its sync.
-struct ClVariant {
-  std::string label;  // "staged", "external/semaphores", "external/finish", "gl_sharing"
 #ifdef CAUSTICS_HAVE_INTEROP
-  interop::Path path = interop::Path::staged;
-  interop::Sync sync = interop::Sync::finish;
+using ClVariant = interop::BuilderOptions;  // a handover path and, for external memory, its sync
+
+// The method name's suffix: "staged", "gl_sharing", "external/semaphores", "external/finish".
+std::string variant_label(const ClVariant& v) {
+  if (v.path != interop::Path::external_memory) return interop::path_name(v.path);
+  return std::string("external/") + interop::sync_name(v.sync);
+}
+#else
+struct ClVariant {};
 #endif
-};
 
 // The variants the opencl rows take here, or why there are none (`why`). Needs the GL context.
 std::vector<ClVariant> cl_variants(const BenchOptions& o, std::string& why) {
-  std::vector<ClVariant> out;
 #ifdef CAUSTICS_HAVE_INTEROP
   if (cl::list_devices().empty()) {
     why = "no OpenCL platform installed";
-    return out;
+    return {};
   }
-  const cl::DeviceInfo device =
-      cl::select_device(cl::list_devices(), {o.engine.cl_platform, o.engine.cl_device});
-  const interop::Path wanted = interop::parse_path(o.engine.handover);
-  for (const interop::PathSupport& p : interop::probe_paths(device)) {
-    if (wanted != interop::Path::automatic && wanted != p.path) continue;
+  interop::BuilderOptions base;
+  base.device = {o.engine.cl_platform, o.engine.cl_device};
+  base.path = interop::parse_path(o.engine.handover);
+  const std::vector<interop::PathSupport> paths =
+      interop::probe_paths(cl::select_device(cl::list_devices(), base.device));
+  for (const interop::PathSupport& p : paths)
     std::fprintf(stderr, "  handover %s: %s%s\n", interop::path_name(p.path),
                  p.available ? "" : "not here: ", p.reason.c_str());
-    if (!p.available) {
-      if (wanted == p.path)
-        throw InputError(std::string("--handover ") + interop::path_name(p.path) +
-                         " cannot run here: " + p.reason);
-      continue;
-    }
-    ClVariant v;
-    v.path = p.path;
-    v.label = interop::path_name(p.path);
-    if (p.path == interop::Path::external_memory) {
-      v.label = "external/finish";
-      v.sync = interop::Sync::finish;
-      out.push_back(v);
-      if (!p.semaphores) continue;
-      v.label = "external/semaphores";
-      v.sync = interop::Sync::semaphores;
-    }
-    out.push_back(v);
-  }
+  return interop::runnable_options(base, paths);
 #else
   (void)o;
   why = "this build has no GL-OpenCL handover";
+  return {};
 #endif
-  return out;
 }
 
 // The opencl rows of one grid, compared with the GL engine's passes 2-3 in the same run: the
@@ -141,7 +126,7 @@ void compare_with_gl(std::vector<BenchRow>& rows, size_t first_of_grid) {
 }
 
 // The rows of an opencl method on one grid: one per variant, or one saying why there are none.
-void bench_opencl(gl::Renderer& renderer, const GlMethod& method, const SortEngineOptions& engine,
+void bench_opencl(gl::Renderer& renderer, const GlMethod& method,
                   const std::vector<ClVariant>& variants, const std::string& no_cl_why,
                   unsigned grid, unsigned warmup, unsigned frames, std::vector<BenchRow>& rows) {
   if (variants.empty()) {
@@ -160,12 +145,9 @@ void bench_opencl(gl::Renderer& renderer, const GlMethod& method, const SortEngi
     BenchRow row;
     row.grid = grid;
     row.photons = grid * grid;
-    row.method = std::string("opencl/") + cl::sort_kind_name(kind) + "@" + v.label;
-    interop::BuilderOptions bo;
-    bo.device = {engine.cl_platform, engine.cl_device};
+    row.method = std::string("opencl/") + cl::sort_kind_name(kind) + "@" + variant_label(v);
+    interop::BuilderOptions bo = v;
     bo.sort = kind;
-    bo.path = v.path;
-    bo.sync = v.sync;
     std::unique_ptr<interop::OpenClBuilder> builder;
     try {
       builder = interop::make_opencl_builder(renderer, bo);
@@ -195,7 +177,6 @@ void bench_opencl(gl::Renderer& renderer, const GlMethod& method, const SortEngi
 #else
   (void)renderer;
   (void)method;
-  (void)engine;
   (void)warmup;
   (void)frames;
 #endif
@@ -250,7 +231,7 @@ int bench_gl(const BenchOptions& o) {
     gl::Renderer& renderer = *renderer_ptr;
     for (const GlMethod& method : methods) {
       if (method.opencl >= 0) {
-        bench_opencl(renderer, method, o.engine, variants, no_cl_why, grid, warmup, frames, rows);
+        bench_opencl(renderer, method, variants, no_cl_why, grid, warmup, frames, rows);
         continue;
       }
       BenchRow row;

@@ -51,26 +51,14 @@ class InteropTest : public gl::testing::GlTest {
   }
   // The paths (and syncs) this machine can run, each as builder options.
   static std::vector<BuilderOptions> runnable() {
-    std::vector<BuilderOptions> out;
-    const cl::DeviceInfo device = cl::select_device(cl::list_devices(), test_device());
-    for (const PathSupport& p : probe_paths(device)) {
-      if (!p.available) {
-        std::printf("handover %s: not here (%s)\n", path_name(p.path), p.reason.c_str());
-        continue;
-      }
-      std::printf("handover %s: %s\n", path_name(p.path), p.reason.c_str());
-      BuilderOptions o;
-      o.device = test_device();
-      o.path = p.path;
-      if (p.path == Path::external_memory) {
-        o.sync = Sync::finish;
-        out.push_back(o);
-        if (!p.semaphores) continue;
-        o.sync = Sync::semaphores;
-      }
-      out.push_back(o);
-    }
-    return out;
+    BuilderOptions base;
+    base.device = test_device();
+    const std::vector<PathSupport> paths =
+        probe_paths(cl::select_device(cl::list_devices(), base.device));
+    for (const PathSupport& p : paths)
+      std::printf("handover %s: %s%s\n", path_name(p.path),
+                  p.available ? "" : "not here: ", p.reason.c_str());
+    return runnable_options(base, paths);
   }
 };
 
@@ -186,6 +174,44 @@ TEST_F(InteropTest, TheExternalBuildMakesOnlyTheVoxelMap) {
   EXPECT_THROW(renderer.render_frame({.raster = true, .external = builder.get()}), InputError);
   // The renderer is still usable after the refusals.
   EXPECT_GT(renderer.render_frame({.external = builder.get()}).gathered, 0u);
+}
+
+// The bench's and the tests' variants from a probe: every available path, external memory once
+// per sync it offers, a path or sync that was asked for and cannot run refused with the reason.
+TEST(InteropNames, RunnableOptionsFollowTheProbe) {
+  std::vector<PathSupport> paths(3);
+  paths[0] = {Path::gl_sharing, false, false, "no cl_khr_gl_sharing"};
+  paths[1] = {Path::external_memory, true, true, "Vulkan"};
+  paths[2] = {Path::staged, true, false, "host"};
+  BuilderOptions base;
+  base.sort = cl::SortKind::radix;
+  std::vector<BuilderOptions> all = runnable_options(base, paths);
+  ASSERT_EQ(all.size(), 3u);
+  EXPECT_EQ(all[0].path, Path::external_memory);
+  EXPECT_EQ(all[0].sync, Sync::finish);
+  EXPECT_EQ(all[1].path, Path::external_memory);
+  EXPECT_EQ(all[1].sync, Sync::semaphores);
+  EXPECT_EQ(all[2].path, Path::staged);
+  for (const BuilderOptions& o : all) EXPECT_EQ(o.sort, cl::SortKind::radix);
+
+  base.sync = Sync::finish;
+  EXPECT_EQ(runnable_options(base, paths).size(), 2u);
+  base.sync = Sync::automatic;
+  base.path = Path::staged;
+  ASSERT_EQ(runnable_options(base, paths).size(), 1u);
+  base.path = Path::gl_sharing;
+  try {
+    runnable_options(base, paths);
+    ADD_FAILURE() << "gl_sharing was offered";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no cl_khr_gl_sharing"), std::string::npos) << e.what();
+  }
+  paths[1].semaphores = false;
+  base.path = Path::external_memory;
+  base.sync = Sync::semaphores;
+  EXPECT_THROW(runnable_options(base, paths), InputError);
+  base.sync = Sync::automatic;
+  EXPECT_EQ(runnable_options(base, paths).size(), 1u);
 }
 
 TEST(InteropNames, ParseAndPrint) {

@@ -58,6 +58,34 @@ std::vector<PathSupport> probe_paths(const cl::DeviceInfo& device) {
   return {detail::probe_gl_sharing(device), detail::probe_external_memory(device), staged};
 }
 
+std::vector<BuilderOptions> runnable_options(const BuilderOptions& base,
+                                             const std::vector<PathSupport>& paths) {
+  std::vector<BuilderOptions> out;
+  for (const PathSupport& p : paths) {
+    if (base.path != Path::automatic && base.path != p.path) continue;
+    if (!p.available) {
+      if (base.path == p.path)
+        throw InputError(std::string("--handover ") + path_name(p.path) +
+                         " cannot run here: " + p.reason);
+      continue;
+    }
+    BuilderOptions o = base;
+    o.path = p.path;
+    o.sync = Sync::finish;
+    if (p.path == Path::external_memory) {
+      if (base.sync == Sync::semaphores && !p.semaphores)
+        throw InputError(
+            "--handover-sync semaphores cannot run here: GL, OpenCL or Vulkan does not share "
+            "opaque-fd semaphores");
+      if (base.sync != Sync::semaphores) out.push_back(o);
+      if (!p.semaphores || base.sync == Sync::finish) continue;
+      o.sync = Sync::semaphores;
+    }
+    out.push_back(o);
+  }
+  return out;
+}
+
 std::unique_ptr<OpenClBuilder> make_opencl_builder(const gl::Renderer& renderer,
                                                    const BuilderOptions& options) {
   // The device the engine will select, to see what it offers.

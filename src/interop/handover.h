@@ -72,6 +72,13 @@ class OpenClBuilder : public gl::ExternalBuilder {
 // Each concrete path's support for `device` and the current GL context, in auto's order.
 std::vector<PathSupport> probe_paths(const cl::DeviceInfo& device);
 
+// Every way a builder can run, from probe_paths()'s `paths`: each available path (only
+// base.path unless automatic), external memory once per sync it offers (finish, then
+// semaphores where shared; only base.sync unless automatic), with base's device and sort. What
+// the bench times and the tests compare. InputError where base names a path that cannot run.
+std::vector<BuilderOptions> runnable_options(const BuilderOptions& base,
+                                             const std::vector<PathSupport>& paths);
+
 // The builder for `renderer`'s photon capacity and voxel grid, with the current GL context (the
 // renderer's). InputError where a path that was asked for cannot run here (saying why), where no
 // OpenCL device matches, or where the sizes exceed a limit; RuntimeError where OpenCL, GL or
