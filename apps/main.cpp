@@ -96,12 +96,10 @@ struct RenderOptions {
   SortEngineOptions engine;
 };
 
-// The --sort-engine opencl builder of cpu::render_frame, or none.
-cpu::VoxelBuilder make_voxel_builder(const RenderOptions& o, const RenderSettings& s,
-                                     std::string& sort_used) {
+// The --sort-engine opencl builder of cpu::render_frame (the voxel gather: run_render checks),
+// or none.
+cpu::VoxelBuilder make_voxel_builder(const RenderOptions& o, std::string& sort_used) {
   if (!o.engine.opencl()) return {};
-  if (s.gather != GATHER_VOXEL)
-    throw InputError("--sort-engine opencl builds the voxel map: use --gather voxel");
 #ifdef CAUSTICS_HAVE_OPENCL
   cl::EngineOptions options;
   options.device.platform = o.engine.cl_platform;
@@ -140,10 +138,12 @@ int run_render(RenderOptions& o) {
   make_frame_params(scene, s, make_voxel_grid(scene, s.eps, s.max_voxels));
 
   const bool opencl = o.engine.opencl();
-  if (opencl && o.raw.raster)
-    throw InputError("--raster runs the paper's GLSL passes; it takes no --sort-engine opencl");
-  if (opencl && s.gather != GATHER_VOXEL)
+#ifdef CAUSTICS_HAVE_GL
+  if (opencl) gl::check_external_build(s.gather, o.raw.raster);
+#else
+  if (opencl && (s.gather != GATHER_VOXEL || o.raw.raster))
     throw InputError("--sort-engine opencl builds the voxel map: use --gather voxel");
+#endif
   if (!opencl && (o.engine.handover != "auto" || o.engine.handover_sync != "auto"))
     throw InputError("--handover and --handover-sync need --sort-engine opencl");
   if (!opencl && (!o.raw.sort.empty() || o.raw.raster) && o.common.backend == "cpu")
@@ -165,7 +165,7 @@ int run_render(RenderOptions& o) {
   if (backend == "cpu") {
     bool show_progress = !o.quiet && (o.progress || isatty(STDERR_FILENO));
     ProgressBar bar(show_progress);
-    cpu::VoxelBuilder builder = make_voxel_builder(o, s, sort_used);
+    cpu::VoxelBuilder builder = make_voxel_builder(o, sort_used);
     r = cpu::render_frame(scene, s, threads, [&](double f) { bar(f); }, builder);
   } else {
 #ifdef CAUSTICS_HAVE_GL

@@ -35,6 +35,15 @@ Availability probe() {
   return a;
 }
 
+void check_external_build(uint32_t gather, bool raster) {
+  if (gather != GATHER_VOXEL)
+    throw InputError(std::string("--sort-engine opencl builds the voxel map: use --gather voxel "
+                                 "(not ") +
+                     gather_name(gather) + ")");
+  if (raster)
+    throw InputError("--raster runs the paper's GLSL passes; it takes no --sort-engine opencl");
+}
+
 SortMethod default_sort(uint32_t gather) {
   return gather == GATHER_LEXICOGRAPHIC ? SortMethod::radix : SortMethod::counting;
 }
@@ -293,12 +302,7 @@ void Renderer::submit_frame(const FrameOptions& options) {
   FrameParams frame = frame_;
   if (options.gather) frame.gather = *options.gather;
   ExternalBuilder* external = options.external;
-  if (external && frame.gather != GATHER_VOXEL)
-    throw InputError(std::string("an external build (--sort-engine opencl) makes the voxel map; "
-                                 "the gather is ") +
-                     gather_name(frame.gather));
-  if (external && options.raster)
-    throw InputError("--raster runs the paper's GLSL passes; it takes no external build");
+  if (external) check_external_build(frame.gather, options.raster);
   if (!external) prepare_builder(frame.gather);
   last_gather_ = frame.gather;
   last_external_ = external;

@@ -18,6 +18,11 @@
 
 namespace caustics::gl {
 
+// InputError where an external build cannot take passes 2-3 of a frame: it makes the voxel map
+// only, and the rasterised mode is the paper's all-GLSL frame. The renderer checks each frame;
+// the CLI and the viewer check before any work.
+void check_external_build(uint32_t gather, bool raster);
+
 class ExternalBuilder {
  public:
   virtual ~ExternalBuilder() = default;

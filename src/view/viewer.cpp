@@ -21,10 +21,7 @@ void check_opencl(const ViewSettings& settings) {
 #ifndef CAUSTICS_HAVE_INTEROP
   throw InputError("--sort-engine opencl: this build has no GL-OpenCL handover");
 #endif
-  if (settings.render.gather != GATHER_VOXEL)
-    throw InputError("--sort-engine opencl builds the voxel map: use --gather voxel");
-  if (settings.raster)
-    throw InputError("--raster runs the paper's GLSL passes; it takes no --sort-engine opencl");
+  gl::check_external_build(settings.render.gather, settings.raster);
 }
 
 std::unique_ptr<gl::ExternalBuilder> Viewer::make_builder(const gl::Renderer& for_renderer,
