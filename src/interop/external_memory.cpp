@@ -143,8 +143,8 @@ class ExternalMemoryBuilder final : public BuilderBase {
     b.gl = gl::buffer_over(b.gl_memory, size_t(bytes));  // checked: Mesa reports a failed
                                                          // import only here
     // OpenCL is given an fd of its own. Whether a successful import takes the fd over is left
-    // to the driver by cl_khr_external_memory_opaque_fd (NVIDIA's does, as Vulkan's and GL's
-    // imports do), so it is not closed here.
+    // to the driver by cl_khr_external_memory_opaque_fd, so it is not closed here: closing an
+    // fd the driver owns would be worse than leaving one open (docs/opencl.md).
     const int fd = b.memory->export_fd();
     const cl_mem_properties properties[] = {CL_EXTERNAL_MEMORY_HANDLE_OPAQUE_FD_KHR,
                                             cl_mem_properties(fd), 0};
