@@ -31,7 +31,7 @@ Photon photon_at(vec3 p, bool valid, uint tag) {
 VoxelGrid grid_of(vec3 origin, float eps, uvec3 dims) {
   VoxelGrid g;
   g.origin = origin;
-  g.eps = eps;
+  g.cell = eps;
   g.dims = dims;
   return g;
 }

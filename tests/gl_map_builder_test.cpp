@@ -22,7 +22,7 @@ namespace {
 // invalid; positions a function of (seed, index).
 std::vector<Photon> synthetic_photons(uint count, const VoxelGrid& grid, uint seed) {
   std::vector<Photon> photons(count);
-  vec3 size = vec3(grid.dims) * grid.eps;
+  vec3 size = vec3(grid.dims) * grid.cell;
   for (uint i = 0; i < count; ++i) {
     uint h = hash2_u32(i, seed);
     uint cluster = h % 37u;
@@ -30,7 +30,7 @@ std::vector<Photon> synthetic_photons(uint count, const VoxelGrid& grid, uint se
                   u01(hash_u32(cluster * 3u + 2u + seed)));
     vec3 jitter = vec3(u01(hash_u32(h + 1u)), u01(hash_u32(h + 2u)), u01(hash_u32(h + 3u)));
     Photon& p = photons[i];
-    p.position = grid.origin + (c * 1.1f - 0.05f) * size + (jitter - 0.5f) * 3.0f * grid.eps;
+    p.position = grid.origin + (c * 1.1f - 0.05f) * size + (jitter - 0.5f) * 3.0f * grid.cell;
     p.flags = (h >> 8) % 7u == 0u ? 0u : PHOTON_VALID;
     p.power = vec3(float(i), float(h & 0xffu), 1.0f);  // tells the photons apart
     p.wavelength = 0.0f;
@@ -60,7 +60,8 @@ class GlMapBuilderTest : public testing::GlTest {
                const std::vector<Photon>& photons, const VoxelGrid& grid) {
     FrameParams frame{};
     frame.grid_origin = grid.origin;
-    frame.eps = grid.eps;
+    frame.eps = grid.cell;
+    frame.cell = grid.cell;
     frame.grid_dims = grid.dims;
     frame.emitted_photons = uint(photons.size());
     Buffer frame_block(sizeof frame, &frame);
@@ -138,7 +139,7 @@ TEST_F(GlMapBuilderTest, EverySortGivesTheCpuVoxelMap) {
        {Case{5000, uvec3(20, 15, 25)}, Case{3001, uvec3(8, 7, 9)}, Case{700, uvec3(40, 30, 50)}}) {
     VoxelGrid grid;
     grid.origin = vec3(-1.0f, 0.5f, -2.0f);
-    grid.eps = 0.1f;
+    grid.cell = 0.1f;
     grid.dims = c.dims;
     for (SortMethod sort : {SortMethod::counting, SortMethod::radix, SortMethod::bitonic}) {
       SCOPED_TRACE(std::string(sort_method_name(sort)) + ", " + std::to_string(c.photons) +
@@ -155,7 +156,7 @@ TEST_F(GlMapBuilderTest, EverySortGivesTheCpuVoxelMap) {
 
 TEST_F(GlMapBuilderTest, SortsAgreeWithEachOther) {
   VoxelGrid grid;
-  grid.eps = 0.05f;
+  grid.cell = 0.05f;
   grid.dims = uvec3(33, 17, 29);
   std::vector<Photon> photons = synthetic_photons(4099, grid, 5u);
   MapBuilder builder(uint(photons.size()), grid.cell_count());
@@ -179,7 +180,7 @@ TEST_F(GlMapBuilderTest, SortsAgreeWithEachOther) {
 TEST_F(GlMapBuilderTest, LexicographicMapIsSortedByX) {
   VoxelGrid grid;
   grid.origin = vec3(-3.0f, -1.0f, 0.0f);  // x of both signs
-  grid.eps = 0.2f;
+  grid.cell = 0.2f;
   grid.dims = uvec3(30, 10, 10);
   std::vector<Photon> photons = synthetic_photons(2500, grid, 9u);
   cpu::SortedMap cpu_map = cpu::sort_lexicographic(photons, 1);
@@ -204,7 +205,7 @@ TEST_F(GlMapBuilderTest, LexicographicMapIsSortedByX) {
 
 TEST_F(GlMapBuilderTest, NoValidPhotons) {
   VoxelGrid grid;
-  grid.eps = 1.0f;
+  grid.cell = 1.0f;
   grid.dims = uvec3(4, 4, 4);
   std::vector<Photon> photons(300);
   for (Photon& p : photons) p = Photon{vec3(1.5f), 0u, vec3(1.0f), 0.0f};

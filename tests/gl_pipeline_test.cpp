@@ -120,11 +120,11 @@ TEST_F(GlPipelineTest, VoxelArrayMatchesTheCpuOnTheSamePhotons) {
   Scene scene = small_scene();
   RenderSettings settings = small_settings(scene, GATHER_VOXEL, 8, 8);
   settings.eps = 0.08f;  // 2M voxels: the reads of the arrays stay quick
-  VoxelGrid grid = make_voxel_grid(scene, settings.eps, settings.max_voxels);
   Renderer renderer(scene, settings);
   for (SortMethod sort : {SortMethod::counting, SortMethod::radix, SortMethod::bitonic}) {
     SCOPED_TRACE(sort_method_name(sort));
     FrameResult r = renderer.render_frame({sort, {}, true, false});
+    const VoxelGrid grid = r.grid;  // laid by the GPU over its photons (GRID_PHOTONS)
     cpu::SortedMap sorted = cpu::sort_by_voxel(renderer.read_traced_photons(), grid, 2);
     cpu::VoxelArray voxels = cpu::build_voxel_array(sorted.keys, grid.cell_count(), 2);
     std::vector<VoxelRange> gpu = renderer.read_voxels();

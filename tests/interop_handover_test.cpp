@@ -88,9 +88,9 @@ TEST_F(InteropTest, EveryPathAndSortGivesTheGlEnginesFrame) {
   // The reference: the GL engine's stable radix sort, and the CPU reference's map and voxels.
   gl::FrameResult want = renderer.render_frame({.sort = gl::SortMethod::radix});
   const std::vector<Photon> traced = renderer.read_traced_photons();
-  const cpu::SortedMap cpu_map = cpu::sort_by_voxel(traced, renderer.grid(), 2);
-  const cpu::VoxelArray cpu_voxels =
-      cpu::build_voxel_array(cpu_map.keys, renderer.grid().cell_count(), 2);
+  // The grid pass 1's photons gave this frame (GRID_PHOTONS): every path sorts over it.
+  const cpu::SortedMap cpu_map = cpu::sort_by_voxel(traced, want.grid, 2);
+  const cpu::VoxelArray cpu_voxels = cpu::build_voxel_array(cpu_map.keys, want.grid.cell_count(), 2);
   ASSERT_GT(want.gathered, 100u);
 
   for (const BuilderOptions& base : runnable()) {
@@ -118,7 +118,7 @@ TEST_F(InteropTest, EveryPathAndSortGivesTheGlEnginesFrame) {
       EXPECT_EQ(0, std::memcmp(map.data(), cpu_map.photons.data(), map.size() * sizeof(Photon)))
           << what;
       const std::vector<VoxelRange> voxels = renderer.read_voxels();
-      ASSERT_EQ(voxels.size(), renderer.grid().cell_count());
+      ASSERT_EQ(voxels.size(), want.grid.cell_count());
       EXPECT_EQ(0,
                 std::memcmp(voxels.data(), cpu_voxels.data(), voxels.size() * sizeof(VoxelRange)))
           << what;

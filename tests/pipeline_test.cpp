@@ -78,7 +78,7 @@ TEST(VoxelPasses, SortAndFillOnAHandMadeMap) {
   EXPECT_FLOAT_EQ(sorted.photons[1].position.x, -3.6f);
 
   cpu::VoxelArray voxels = cpu::build_voxel_array(sorted.keys, grid.cell_count(), 2);
-  auto key_of = [&](vec3 p) { return photon_voxel_key(p, PHOTON_VALID, grid.origin, grid.eps, grid.dims); };
+  auto key_of = [&](vec3 p) { return photon_voxel_key(p, PHOTON_VALID, grid.origin, grid.cell, grid.dims); };
   VoxelRange a = voxels[key_of(vec3(-3.5f, 0.5f, 0.5f))];
   VoxelRange b = voxels[key_of(vec3(0.5f, 0.5f, 0.5f))];
   VoxelRange c = voxels[key_of(vec3(0.5f, 0.5f, 1.5f))];
@@ -106,7 +106,7 @@ TEST(VoxelPasses, RadixSortMatchesStdStableSortOnManyKeys) {
   cpu::SortedMap sorted = cpu::sort_by_voxel(map, grid, 2);
   std::vector<std::pair<uint, uint>> want;
   for (uint i = 0; i < map.size(); ++i)
-    want.push_back({photon_voxel_key(map[i].position, map[i].flags, grid.origin, grid.eps, grid.dims), i});
+    want.push_back({photon_voxel_key(map[i].position, map[i].flags, grid.origin, grid.cell, grid.dims), i});
   std::stable_sort(want.begin(), want.end(),
                    [](auto& x, auto& y) { return x.first < y.first; });
   for (uint i = 0; i < map.size(); ++i) {
@@ -264,14 +264,21 @@ TEST(Photons, RouletteAndWeightingCarryTheSamePowerOnAverage) {
   Scene scene = ball_lens(2.0f, 0.9f, 128);
   RenderSettings s = small_settings(GATHER_NONE);
   VoxelGrid grid = make_voxel_grid(scene, 0.1f, 1u << 24);
-  auto total = [&](uint flags) {
+  // Weighting carries the power of the path that refracts at both surfaces, (1 - F1)(1 - F2)
+  // of it; roulette takes that path with that probability, with the whole power. (Its other
+  // photons, reflected inside the sphere once or more before they leave, are light the
+  // weighting drops.)
+  auto total = [&](uint flags, bool twice_refracted_only) {
     s.flags = flags;
     std::vector<Photon> map =
         cpu::trace_photons(cpu::scene_buffers(scene, make_frame_params(scene, s, grid)), 2);
     double sum = 0;
     for (const Photon& p : map)
-      if (p.flags & PHOTON_VALID) sum += p.power.x;
+      if ((p.flags & PHOTON_VALID) && (!twice_refracted_only || ((p.flags >> 8) & 255u) == 2u))
+        sum += p.power.x;
     return sum;
   };
-  EXPECT_NEAR(total(FRAME_PHOTON_ROULETTE) / total(0u), 1.0, 0.02);
+  const double weighted = total(0u, false);
+  EXPECT_NEAR(total(FRAME_PHOTON_ROULETTE, true) / weighted, 1.0, 0.02);
+  EXPECT_GT(total(FRAME_PHOTON_ROULETTE, false) / weighted, 1.02);  // the inner reflections
 }

@@ -174,12 +174,25 @@ TEST_F(ViewGlTest, AcceptsOnlyWhatItsAllocationsFit) {
   const RenderSettings s = small_settings(scene);
   gl::Renderer renderer(scene, s);
   EXPECT_TRUE(renderer.accepts(scene, s));
+  // A frame lays its own grid over its photons (GRID_PHOTONS), within the capacity: eps may
+  // change, the capacity may not.
   RenderSettings other_eps = s;
   other_eps.eps = 0.05f;
-  EXPECT_FALSE(renderer.accepts(scene, other_eps));
-  RenderSettings over_limit = s;
+  EXPECT_TRUE(renderer.accepts(scene, other_eps));
+  RenderSettings other_limit = s;
+  other_limit.max_voxels = s.max_voxels / 2;
+  EXPECT_FALSE(renderer.accepts(scene, other_limit));
+  // The paper's grid over the bounds is sized by eps.
+  RenderSettings b = s;
+  b.grid = GRID_BOUNDS;
+  gl::Renderer bounds_renderer(scene, b);
+  EXPECT_TRUE(bounds_renderer.accepts(scene, b));
+  other_eps.grid = GRID_BOUNDS;
+  EXPECT_FALSE(bounds_renderer.accepts(scene, other_eps));
+  RenderSettings over_limit = b;
   over_limit.eps = 0.001f;  // a grid over --max-voxels: not accepted, and no throw
-  EXPECT_FALSE(renderer.accepts(scene, over_limit));
+  EXPECT_FALSE(bounds_renderer.accepts(scene, over_limit));
+  EXPECT_FALSE(renderer.accepts(scene, b));  // another grid mode
   Scene more_photons = scene;
   set_photon_grid(more_photons, 64, 64);
   EXPECT_FALSE(renderer.accepts(more_photons, s));
@@ -241,7 +254,8 @@ TEST_F(ViewGlTest, AFailedChangeLeavesTheViewerAsItWas) {
   settings.render = small_settings(small_scene());
   Viewer viewer(settings, uvec2(32u, 20u));
   ViewSettings bad = viewer.settings();
-  bad.render.eps = 0.001f;  // a voxel grid over the limit
+  bad.render.grid = GRID_BOUNDS;
+  bad.render.eps = 0.001f;  // the bounds' voxel grid over the limit
   EXPECT_THROW(viewer.apply(bad), InputError);
   EXPECT_EQ(viewer.settings().render.eps, settings.render.eps);
   bad = viewer.settings();

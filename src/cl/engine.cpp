@@ -188,7 +188,8 @@ struct Engine::Impl {
   struct LastBuild {
     uint64_t voxels = 0;  // the voxel array it wrote: its generation, or kExternal
     uint64_t keys = 0;    // out_keys' generation, its sorted keys
-    uint cells = 0, photons = 0;
+    uint cells = 0;     // the array's cells that hold nothing but its runs (the rest zero)
+    uint photons = 0;   // its keys
   } last;
   static constexpr uint64_t kExternal = ~uint64_t(0);  // the caller's (DeviceMap::voxels_kept)
   std::deque<Scratch> scan_sums;  // one per level of the recursive scan (a deque: growing it
@@ -358,13 +359,20 @@ struct Engine::Impl {
 
   // Pass 3 and the counting sort's voxel ranges write into `voxels_out`: it must hold the runs
   // of the last build (in `last`), or be cleared whole.
-  void prepare_voxels(const Sizes& s, const ocl::Buffer& voxels_out, uint64_t voxels_id) {
-    if (voxels_id != 0 && last.voxels == voxels_id && last.cells == s.cells &&
-        last.keys == out_keys.generation())
+  // Empties the voxel array for this build: the last build's voxels by its keys, where the
+  // array holds only those (its keys index this same buffer whatever its grid was, so they
+  // empty it even where this build's grid differs: a GRID_PHOTONS frame lays a grid of its own)
+  // and this grid lies within the part known to be clean; else the grid's cells, whole.
+  // Returns the cells now known to be empty but for this build's runs.
+  uint prepare_voxels(const Sizes& s, const ocl::Buffer& voxels_out, uint64_t voxels_id) {
+    if (voxels_id != 0 && last.voxels == voxels_id && last.keys == out_keys.generation() &&
+        s.cells <= last.cells) {
       launch_items(Stage::voxels, "reset_voxels", last.photons, out_keys.get(), last.photons,
                    voxels_out);
-    else
-      fill_zero(Stage::voxels, voxels_out, uint64_t(s.cells) * sizeof(VoxelRange));
+      return last.cells;
+    }
+    fill_zero(Stage::voxels, voxels_out, uint64_t(s.cells) * sizeof(VoxelRange));
+    return s.cells;
   }
 
   Pairs sort_counting(const Sizes& s, const ocl::Buffer& voxels_out) {
@@ -431,12 +439,14 @@ struct Engine::Impl {
       last = {voxels_id, out_keys.generation(), s.cells, 0u};
       return;
     }
-    prepare_voxels(s, voxels_out, voxels_id);  // before the keys of the last build are overwritten
-    last = {};                                 // until this build's keys and runs are all enqueued
+    // Before the keys of the last build are overwritten; `last` is unknown until this build's
+    // keys and runs are all enqueued.
+    const uint clean = prepare_voxels(s, voxels_out, voxels_id);
+    last = {};
     cl_float4 origin = {{grid.origin.x, grid.origin.y, grid.origin.z, 0.0f}};
     cl_uint4 dims = {{grid.dims.x, grid.dims.y, grid.dims.z, 0u}};
     launch_items(Stage::keys, "photon_keys", s.padded, in, s.n, s.padded, origin,
-                 cl_float(grid.eps), dims, s.cells, keys.get(), order.get());
+                 cl_float(grid.cell), dims, s.cells, keys.get(), order.get());
 
     Pairs pairs = s.kind == SortKind::bitonic ? sort_bitonic(s)
                   : s.kind == SortKind::radix ? sort_radix(s)
@@ -445,7 +455,7 @@ struct Engine::Impl {
                  sorted, out_keys.get(), count);
     if (s.kind != SortKind::counting)  // the paper's pass 3 over the sorted keys
       launch_items(Stage::voxels, "fill_voxels", s.n, out_keys.get(), s.n, voxels_out);
-    last = {voxels_id, out_keys.generation(), s.cells, s.n};
+    last = {voxels_id, out_keys.generation(), clean, s.n};
   }
 
   SortResult run(const std::vector<Photon>& map, const VoxelGrid& grid, SortKind kind,

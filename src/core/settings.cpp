@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "shared/voxel.h"
 
 namespace caustics {
 
@@ -26,7 +27,7 @@ VoxelGrid make_voxel_grid(const Scene& scene, float eps, uint64_t max_voxels) {
   float pad = 1e-3f * std::max({size.x, size.y, size.z, 1e-3f});
   VoxelGrid grid;
   grid.origin = scene.bounds_min - vec3(pad);
-  grid.eps = eps;
+  grid.cell = eps;
   vec3 extent = size + vec3(2.0f * pad);
   double cells = 1.0;
   uint dims[3];
@@ -47,6 +48,74 @@ VoxelGrid make_voxel_grid(const Scene& scene, float eps, uint64_t max_voxels) {
   return grid;
 }
 
+namespace {
+// The voxel limit as the shared code takes it: a float, within the 32-bit keys.
+float max_cells_of(uint64_t max_voxels) {
+  return float(std::min<uint64_t>(std::max<uint64_t>(max_voxels, 1), uint64_t(1) << 31));
+}
+
+VoxelGrid from_fit(const GridFit& g) {
+  VoxelGrid grid;
+  grid.origin = g.origin;
+  grid.cell = g.cell;
+  grid.dims = g.dims;
+  grid.fit = g.fit;
+  return grid;
+}
+}  // namespace
+
+VoxelGrid photon_voxel_grid(const Scene& scene, vec3 lo, vec3 hi, float eps, uint64_t max_voxels) {
+  if (!(eps > 0.0f) || !std::isfinite(eps))
+    throw InputError("eps must be a positive number (got " + std::to_string(eps) + ")");
+  return from_fit(photon_grid(lo, hi, scene.bounds_min, scene.bounds_max, eps,
+                              max_cells_of(max_voxels)));
+}
+
+VoxelGrid initial_grid(const Scene& scene, const RenderSettings& settings) {
+  if (settings.grid == GRID_BOUNDS) return make_voxel_grid(scene, settings.eps, settings.max_voxels);
+  return photon_voxel_grid(scene, scene.bounds_min, scene.bounds_max, settings.eps,
+                           settings.max_voxels);
+}
+
+uint64_t voxel_capacity(const Scene& scene, const RenderSettings& settings) {
+  if (settings.grid == GRID_BOUNDS)
+    return make_voxel_grid(scene, settings.eps, settings.max_voxels).cell_count();
+  return uint64_t(max_cells_of(settings.max_voxels));
+}
+
+GridLoss photons_outside(const std::vector<Photon>& map, const VoxelGrid& grid) {
+  double total = 0.0, lost = 0.0;
+  GridLoss loss;
+  for (const Photon& p : map) {
+    if ((p.flags & PHOTON_VALID) == 0u) continue;
+    const double power = double(p.power.x) + double(p.power.y) + double(p.power.z);
+    total += power;
+    if (photon_voxel_key(p.position, p.flags, grid.origin, grid.cell, grid.dims) ==
+        VOXEL_KEY_INVALID) {
+      loss.photons++;
+      lost += power;
+    }
+  }
+  loss.power_share = total > 0.0 ? lost / total : 0.0;
+  return loss;
+}
+
+std::string describe_grid(const VoxelGrid& grid, float eps, const GridLoss& loss) {
+  std::ostringstream msg;
+  const bool grew = (grid.fit & GRID_FIT_COARSE) != 0u;
+  if (grew)
+    msg << "the voxel grid's cells grew from eps " << eps << " to " << grid.cell << " ("
+        << grid.cell / eps << "x) to fit --max-voxels";
+  if (grid.fit & GRID_FIT_CLIPPED)
+    msg << (grew ? "; " : "") << "the photons spread too far for the voxel limit, so the grid "
+        << "covers the scene's bounds only";
+  if (loss.photons > 0)
+    msg << (msg.tellp() > 0 ? "; " : "") << loss.photons << " stored photons ("
+        << 100.0 * loss.power_share << "% of their power) lie outside the voxel grid and are "
+        << "left out of the voxel gather";
+  return msg.str();
+}
+
 FrameParams make_frame_params(const Scene& scene, const RenderSettings& s, const VoxelGrid& grid) {
   if (s.image_width == 0 || s.image_height == 0)
     throw InputError("image size must be at least 1 x 1");
@@ -63,8 +132,11 @@ FrameParams make_frame_params(const Scene& scene, const RenderSettings& s, const
   f.light_count = uint(scene.lights.size());
   f.photon_count = 0;
   f.grid_origin = grid.origin;
-  f.eps = grid.eps;
+  f.eps = s.eps;
+  f.cell = grid.cell;
   f.grid_dims = grid.dims;
+  vec3 size = scene.bounds_max - scene.bounds_min;
+  f.scene_scale = std::max({size.x, size.y, size.z, 1e-30f});
   f.flags = s.flags;
   f.ambient = scene.ambient;
   f.seed = s.seed;
@@ -86,6 +158,14 @@ uint parse_gather(const std::string& name) {
   if (name == "none") return GATHER_NONE;
   throw InputError("unknown gather method '" + name + "' (brute, lexicographic, voxel, none)");
 }
+
+uint parse_grid_mode(const std::string& name) {
+  if (name == "photons") return GRID_PHOTONS;
+  if (name == "bounds") return GRID_BOUNDS;
+  throw InputError("unknown grid '" + name + "' (photons, bounds)");
+}
+
+const char* grid_mode_name(uint mode) { return mode == GRID_BOUNDS ? "bounds" : "photons"; }
 
 const char* kernel_name(uint kernel) { return kernel == KERNEL_SMOOTHSTEP ? "smoothstep" : "linear"; }
 

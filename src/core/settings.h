@@ -3,8 +3,10 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "core/scene.h"
+#include "shared/grid.h"
 
 namespace caustics {
 
@@ -18,6 +20,7 @@ struct RenderSettings {
   uint flags = 0u;  // FRAME_*
   uint seed = 0u;
   float exposure = 1.0f;
+  uint grid = GRID_PHOTONS;  // GRID_*: where the voxel grid lies (shared/grid.h)
   // Largest voxel grid accepted (cells). The paper keeps it at 256^3.
   uint64_t max_voxels = 256ull * 256ull * 256ull;
 };
@@ -25,18 +28,46 @@ struct RenderSettings {
 // Settings from the scene's defaults (the CLI then overrides what the user gave).
 RenderSettings default_settings(const Scene& scene);
 
-// The voxel grid over the scene's bounds for a given eps: cubic cells of side eps, covering the
-// bounds padded by a thousandth of their size so that photons exactly on a wall stay inside.
+// A voxel grid: cubic cells of side `cell` (eps, or more where the grid grew to fit the voxel
+// limit) from `origin`, dims cells per axis.
 struct VoxelGrid {
   vec3 origin{0.0f};
-  float eps = 0.0f;
+  float cell = 0.0f;
   uvec3 dims{0u};
+  uint fit = GRID_FIT_EXACT;  // GRID_FIT_*: how it was laid
   uint64_t cell_count() const { return uint64_t(dims.x) * dims.y * dims.z; }
 };
 
-// Throws InputError with the numbers when eps is not positive or the grid would exceed
-// max_voxels.
+// The paper's grid (GRID_BOUNDS): cells of side eps over the scene's bounds, padded by a
+// thousandth of their size so that photons exactly on a wall stay inside. Throws InputError
+// with the numbers when eps is not positive or the grid would exceed max_voxels.
 VoxelGrid make_voxel_grid(const Scene& scene, float eps, uint64_t max_voxels);
+
+// A GRID_PHOTONS frame's grid over the stored photons' box [lo, hi] (shared/grid.h's
+// photon_grid, the function the GPU runs): never refused, it grows its cells or clips the box
+// to the scene's bounds instead, and says which in `fit`.
+VoxelGrid photon_voxel_grid(const Scene& scene, vec3 lo, vec3 hi, float eps, uint64_t max_voxels);
+
+// The grid a frame starts with, before pass 1: the bounds grid (GRID_BOUNDS: InputError over
+// the limit), or for GRID_PHOTONS the grid over the bounds as photon_voxel_grid lays it, which
+// the frame replaces once it knows where its photons are.
+VoxelGrid initial_grid(const Scene& scene, const RenderSettings& settings);
+
+// Cells a renderer allocates its voxel arrays for: the bounds grid's (GRID_BOUNDS), or the
+// limit (GRID_PHOTONS: the frame's grid may be anywhere within it).
+uint64_t voxel_capacity(const Scene& scene, const RenderSettings& settings);
+
+// The photons a grid leaves out: valid photons whose voxel is outside it, and their share of
+// the valid photons' power (sum over the three channels).
+struct GridLoss {
+  uint photons = 0;
+  double power_share = 0.0;
+};
+GridLoss photons_outside(const std::vector<Photon>& map, const VoxelGrid& grid);
+
+// One line saying how the grid was laid where that is worth saying (cells grown, box clipped,
+// photons left out; empty otherwise): for the CLI's warning and --stats.
+std::string describe_grid(const VoxelGrid& grid, float eps, const GridLoss& loss);
 
 // The shared per-frame block: camera, image size, counts, grid, flags. photon_count is set by
 // the backend once it knows how many photons its map holds.
@@ -45,6 +76,8 @@ FrameParams make_frame_params(const Scene& scene, const RenderSettings& settings
 
 uint parse_kernel(const std::string& name);  // "linear" | "smoothstep", else InputError
 uint parse_gather(const std::string& name);  // "brute" | "lexicographic" | "voxel" | "none"
+uint parse_grid_mode(const std::string& name);  // "photons" | "bounds"
+const char* grid_mode_name(uint mode);
 const char* kernel_name(uint kernel);
 const char* gather_name(uint gather);
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <limits>
 #include <mutex>
 #include <numeric>
 
@@ -83,7 +84,7 @@ SortedMap sort_by_voxel(const std::vector<Photon>& map, const VoxelGrid& grid, u
   std::vector<uint> keys(map.size());
   parallel_for(map.size(), 8192, threads, [&](size_t b, size_t e) {
     for (size_t i = b; i < e; ++i) {
-      uint k = photon_voxel_key(map[i].position, map[i].flags, grid.origin, grid.eps, grid.dims);
+      uint k = photon_voxel_key(map[i].position, map[i].flags, grid.origin, grid.cell, grid.dims);
       keys[i] = k == VOXEL_KEY_INVALID ? uint(cells) : k;
     }
   });
@@ -101,6 +102,16 @@ SortedMap sort_by_voxel(const std::vector<Photon>& map, const VoxelGrid& grid, u
   out.valid_count = uint(std::lower_bound(out.keys.begin(), out.keys.end(), VOXEL_KEY_INVALID) -
                          out.keys.begin());
   return out;
+}
+
+void stored_photon_box(const std::vector<Photon>& map, vec3& lo, vec3& hi) {
+  lo = vec3(std::numeric_limits<float>::infinity());
+  hi = -lo;
+  for (const Photon& p : map) {
+    if ((p.flags & PHOTON_VALID) == 0u) continue;
+    lo = min(lo, p.position);
+    hi = max(hi, p.position);
+  }
 }
 
 SortedMap sort_lexicographic(const std::vector<Photon>& map, unsigned threads) {
@@ -170,14 +181,26 @@ FrameResult render_frame(const Scene& scene, const RenderSettings& settings, uns
                          const std::function<void(double)>& progress, const VoxelBuilder& builder) {
   FrameResult r;
   auto t_frame = Clock::now();
-  VoxelGrid grid = make_voxel_grid(scene, settings.eps, settings.max_voxels);
+  VoxelGrid grid = initial_grid(scene, settings);  // GRID_BOUNDS: refused over the limit here
   FrameParams frame = make_frame_params(scene, settings, grid);
   SceneBuffers buffers = scene_buffers(scene, frame);
 
   auto t0 = Clock::now();
   std::vector<Photon> map = trace_photons(buffers, threads);
+  if (settings.grid == GRID_PHOTONS && settings.gather == GATHER_VOXEL) {
+    vec3 lo, hi;
+    stored_photon_box(map, lo, hi);
+    grid = photon_voxel_grid(scene, lo, hi, settings.eps, settings.max_voxels);
+    buffers.frame.grid_origin = grid.origin;
+    buffers.frame.cell = grid.cell;
+    buffers.frame.grid_dims = grid.dims;
+  }
   r.trace_ms = ms_since(t0);
   r.emitted = uint(map.size());
+  if (settings.gather == GATHER_VOXEL) {
+    r.grid = grid;
+    r.outside = photons_outside(map, grid);
+  }
 
   SortedMap sorted;
   VoxelArray voxels(0);

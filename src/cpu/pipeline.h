@@ -83,12 +83,18 @@ struct VoxelBuild {
 };
 using VoxelBuilder = std::function<VoxelBuild(const std::vector<Photon>& map, const VoxelGrid& grid)>;
 
+// The stored photons' bounding box (lo > hi where none is stored): where a GRID_PHOTONS frame
+// lays its grid.
+void stored_photon_box(const std::vector<Photon>& map, vec3& lo, vec3& hi);
+
 // The whole frame with timings (milliseconds) of each pass.
 struct FrameResult {
   Image image;
   uint emitted = 0;
   uint stored = 0;
   uint64_t voxels_used = 0;
+  VoxelGrid grid;  // the voxel gather's grid (voxel gather only)
+  GridLoss outside;  // the stored photons that grid left out
   double trace_ms = 0, sort_ms = 0, build_ms = 0, render_ms = 0, total_ms = 0;
 };
 // `builder`, where given, does passes 2 and 3 of a voxel-gather frame instead of the CPU.

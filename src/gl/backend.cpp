@@ -95,6 +95,7 @@ struct Renderer::Gpu {
   std::unique_ptr<MapBuilder> builder;  // voxel and lexicographic gathers
   ComputeKernel trace;
   ComputeKernel trace_counting;  // with the histogram fused (compiled on first use)
+  ComputeKernel grid;            // lays a GRID_PHOTONS frame's grid (compiled on first use)
   ComputeKernel render;
   // Pass-boundary stamps of the last kTimedFrames frames, a ring indexed by frame number, so
   // that a frame's times can be read once the GPU is done with it, without waiting.
@@ -109,7 +110,7 @@ struct Renderer::Gpu {
   explicit Gpu(const Scene& s) : scene(s) {}
 };
 
-Renderer::Sizes Renderer::sizes_of(const Scene& scene, const VoxelGrid& grid) {
+Renderer::Sizes Renderer::sizes_of(const Scene& scene, const RenderSettings& settings) {
   Sizes s;
   s.photons = emitted_photon_count(scene);
   // The paper's photon rectangle: the light's grid; several lights' photons in rows of 4096.
@@ -119,18 +120,26 @@ Renderer::Sizes Renderer::sizes_of(const Scene& scene, const VoxelGrid& grid) {
   s.materials = scene.materials.size();
   s.blobs = scene.blobs.size();
   s.lights = scene.lights.size();
-  s.grid_origin = grid.origin;
-  s.eps = grid.eps;
-  s.grid_dims = grid.dims;
+  s.grid_mode = settings.grid;
+  s.cells = caustics::voxel_capacity(scene, settings);
+  if (settings.grid == GRID_BOUNDS) {
+    const VoxelGrid grid = make_voxel_grid(scene, settings.eps, settings.max_voxels);
+    s.grid_origin = grid.origin;
+    s.eps = grid.cell;
+    s.grid_dims = grid.dims;
+  }
   return s;
 }
 
 Renderer::Renderer(const Scene& scene, const RenderSettings& settings)
     : device_(query_device_info()) {
-  grid_ = make_voxel_grid(scene, settings.eps, settings.max_voxels);
+  grid_ = initial_grid(scene, settings);
   frame_ = make_frame_params(scene, settings, grid_);
-  sizes_ = sizes_of(scene, grid_);
-  cells_ = grid_.cell_count();
+  sizes_ = sizes_of(scene, settings);
+  cells_ = sizes_.cells;
+  grid_mode_ = settings.grid;
+  bounds_lo_ = scene.bounds_min;
+  bounds_hi_ = scene.bounds_max;
   const uint32_t photons = frame_.emitted_photons;
   check_limits(device_, photons, settings.gather == GATHER_VOXEL ? cells_ : 1, settings.image_width,
                settings.image_height, settings.gather);
@@ -167,7 +176,7 @@ void Renderer::allocate_image(uint32_t width, uint32_t height) {
 
 bool Renderer::accepts(const Scene& scene, const RenderSettings& settings) const {
   try {
-    return sizes_of(scene, make_voxel_grid(scene, settings.eps, settings.max_voxels)) == sizes_;
+    return sizes_of(scene, settings) == sizes_;
   } catch (const InputError&) {
     return false;  // a grid over the limit: the constructor says why
   }
@@ -177,6 +186,9 @@ void Renderer::update(const Scene& scene, const RenderSettings& settings) {
   if (!accepts(scene, settings)) {
     throw InputError("the photon grid, voxel grid or scene arrays changed: make a new renderer");
   }
+  if (grid_mode_ == GRID_PHOTONS) grid_ = initial_grid(scene, settings);  // eps may change
+  bounds_lo_ = scene.bounds_min;
+  bounds_hi_ = scene.bounds_max;
   FrameParams frame = make_frame_params(scene, settings, grid_);  // checks depth and size
   frame.photon_count = frame.emitted_photons;
   if (frame.image_size != frame_.image_size) {
@@ -259,6 +271,12 @@ FrameResult Renderer::render_frame(const FrameOptions& options) {
   } else {
     r.gathered = r.emitted;
   }
+  if (last_gather_ == GATHER_VOXEL) {
+    r.grid = grid_mode_ == GRID_PHOTONS ? frame_grid() : grid_;
+    // Every stored photon has a voxel but those outside the grid: where some are left out, the
+    // map says how much of the power they carry.
+    if (r.gathered < r.stored) r.outside = photons_outside(read_traced_photons(), r.grid);
+  }
   if (options.read_image) r.image = read_image();
   throw_gl_errors("rendering a frame");
   return r;
@@ -309,8 +327,11 @@ void Renderer::submit_frame(const FrameOptions& options) {
   const uint32_t photons = frame.emitted_photons;
   const bool voxel = frame.gather == GATHER_VOXEL;
   const bool builds = !external && (voxel || frame.gather == GATHER_LEXICOGRAPHIC);
-  const bool fused =
-      voxel && options.sort == SortMethod::counting && options.fuse_histogram && !options.raster;
+  // A GRID_PHOTONS frame knows its grid only after pass 1, so its keys cannot be made in it.
+  const bool photon_grid = voxel && grid_mode_ == GRID_PHOTONS;
+  const bool fused = voxel && !photon_grid && options.sort == SortMethod::counting &&
+                     options.fuse_histogram && !options.raster;
+  if (photon_grid && !gpu.grid) gpu.grid = ComputeKernel("gl/shaders/grid.comp");
   // Everything this frame runs is compiled before its first time stamp.
   if (options.raster) prepare_raster();
   if (fused && !gpu.trace_counting) {
@@ -326,7 +347,9 @@ void Renderer::submit_frame(const FrameOptions& options) {
   gpu.scene.bind();
   (external ? external->traced_photons() : gpu.photons).bind_storage(BINDING_PHOTONS);
   gpu.stats.bind_storage(BINDING_STATS);
-  gpu.stats.fill_u32(0u);
+  // An empty box (lo all ones, hi zero), no photon stored yet.
+  gpu.stats.fill_u32(0xffffffffu, offsetof(FrameStats, box_lo), sizeof(uvec3));
+  gpu.stats.fill_u32(0u, offsetof(FrameStats, stored_photons), sizeof(FrameStats) - sizeof(uvec3));
 
   stamp(0);
   if (builds) {
@@ -345,10 +368,20 @@ void Renderer::submit_frame(const FrameOptions& options) {
     (fused ? gpu.trace_counting : gpu.trace).dispatch(group_count(photons, PHOTON_GROUP_SIZE));
   }
   shader_write_barrier();
+  if (photon_grid) {
+    gpu.scene.frame_buffer().bind_storage(BINDING_FRAME_WRITE);
+    gpu.grid.set("bounds_lo", bounds_lo_)
+        .set("bounds_hi", bounds_hi_)
+        .set("max_cells", float(cells_))
+        .dispatch(1);
+    shader_write_barrier();
+  }
   stamp(2);
   if (external) {
     glMemoryBarrier(GL_ALL_BARRIER_BITS);  // the other API reads what pass 1 wrote
-    external->build(photons);              // hands over and back: in the sort time
+    // Hands over and back: in the sort time. The other API takes the grid from the host, so a
+    // GRID_PHOTONS frame waits here for it.
+    external->build(photons, photon_grid ? frame_grid() : grid_);
   } else if (builds) {
     if (!fused) gpu.builder->compute_keys();
     gpu.builder->sort();
@@ -400,8 +433,20 @@ std::vector<Photon> Renderer::read_gather_map() const {
 
 std::vector<VoxelRange> Renderer::read_voxels() const {
   if (last_gather_ != GATHER_VOXEL) return {};
-  if (last_external_) return last_external_->voxels().read<VoxelRange>(cells_);
-  return gpu_->builder->voxels().read<VoxelRange>(gpu_->builder->cell_count());
+  const size_t cells = size_t(frame_grid().cell_count());
+  if (last_external_) return last_external_->voxels().read<VoxelRange>(cells);
+  return gpu_->builder->voxels().read<VoxelRange>(cells);
+}
+
+VoxelGrid Renderer::frame_grid() const {
+  if (grid_mode_ == GRID_BOUNDS) return grid_;
+  const FrameParams frame = gpu_->scene.frame_buffer().read<FrameParams>(1)[0];
+  VoxelGrid grid;
+  grid.origin = frame.grid_origin;
+  grid.cell = frame.cell;
+  grid.dims = frame.grid_dims;
+  grid.fit = gpu_->stats.read<FrameStats>(1)[0].grid_fit;
+  return grid;
 }
 
 GLuint Renderer::image_texture() const {

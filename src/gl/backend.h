@@ -69,6 +69,8 @@ struct FrameResult : PassTimes {
   uint32_t stored = 0;       // of those, stored on a diffuse surface
   uint32_t gathered = 0;     // in the gather's map (FrameParams.photon_count)
   uint64_t voxels_used = 0;  // voxels holding photons (0 with an external builder: not counted)
+  VoxelGrid grid;            // the voxel gather's grid (voxel gather only)
+  GridLoss outside;          // the stored photons that grid left out
 };
 
 class Renderer {
@@ -94,8 +96,9 @@ class Renderer {
   static constexpr int kTimedFrames = 4;
 
   // Whether update() can take this scene and these settings: the allocations are sized by the
-  // photon grids, the voxel grid (bounds, eps, --max-voxels) and the scene's array lengths, so
-  // a change of any of these needs a new Renderer.
+  // photon grids, the voxel capacity (--max-voxels; with GRID_BOUNDS the bounds' grid: bounds
+  // and eps), the grid mode and the scene's array lengths, so a change of any of these needs a
+  // new Renderer.
   bool accepts(const Scene& scene, const RenderSettings& settings) const;
   // Takes the scene's values (moved blobs and lights, the camera, materials) and the settings'
   // kernel, depth, gather, flags, seed and image size for the next frames, without re-creating
@@ -106,7 +109,7 @@ class Renderer {
   // Readback of the last frame's buffers (synchronising; for tests).
   std::vector<Photon> read_traced_photons() const;  // pass 1's map, in emission order
   std::vector<Photon> read_gather_map() const;      // the map pass 4 read, in its order
-  std::vector<VoxelRange> read_voxels() const;      // the voxel array (after a voxel frame)
+  std::vector<VoxelRange> read_voxels() const;      // the voxel array over frame_grid()
   Image read_image() const;
 
   // The rgba32f image pass 4 writes (row 0 = the top row), for a viewer to draw without a
@@ -115,7 +118,13 @@ class Renderer {
 
   const DeviceInfo& device() const { return device_; }
   const FrameParams& frame_params() const { return frame_; }
+  // The grid the voxel arrays are sized for (voxel_capacity() cells): with GRID_BOUNDS every
+  // frame's grid; with GRID_PHOTONS each frame lays its own, of at most as many cells, on the
+  // GPU (frame_grid() reads it back).
   const VoxelGrid& grid() const { return grid_; }
+  uint64_t voxel_capacity() const { return cells_; }
+  uint32_t grid_mode() const { return grid_mode_; }
+  VoxelGrid frame_grid() const;  // the last frame's grid (synchronising)
   uint32_t photon_capacity() const { return frame_.emitted_photons; }
 
   // Bytes of GPU memory a renderer of these sizes allocates.
@@ -131,12 +140,14 @@ class Renderer {
     uint32_t photons = 0;
     uint32_t raster_width = 0;  // rasterised pass 1: the photon rectangle's width (PX)
     size_t shapes = 0, materials = 0, blobs = 0, lights = 0;
-    vec3 grid_origin{0.0f};
+    uint32_t grid_mode = GRID_PHOTONS;
+    uint64_t cells = 0;  // voxel capacity
+    vec3 grid_origin{0.0f};  // GRID_BOUNDS only: its fixed grid
     float eps = 0.0f;
     uvec3 grid_dims{0u};
     bool operator==(const Sizes&) const = default;
   };
-  static Sizes sizes_of(const Scene& scene, const VoxelGrid& grid);
+  static Sizes sizes_of(const Scene& scene, const RenderSettings& settings);
   void prepare_builder(uint32_t gather);
   void prepare_raster();
   void allocate_image(uint32_t width, uint32_t height);
@@ -144,7 +155,9 @@ class Renderer {
   DeviceInfo device_;
   Sizes sizes_;
   VoxelGrid grid_;
-  uint64_t cells_ = 0;          // voxels of the grid
+  uint64_t cells_ = 0;          // voxels the arrays hold: voxel_capacity()
+  uint32_t grid_mode_ = GRID_PHOTONS;
+  vec3 bounds_lo_{0.0f}, bounds_hi_{0.0f};  // the scene's, where grid.comp clips
   uint32_t raster_width_ = 0;   // rasterised pass 1: the photon rectangle's width (PX) ...
   uint32_t raster_height_ = 0;  // ... and height (PY)
   uint64_t submitted_ = 0;      // frames submitted so far

@@ -2,7 +2,7 @@
 // OpenCL sorts the photon map and fills the voxel array (src/interop gives the OpenCL engine this
 // shape). The renderer keeps passes 1 and 4:
 //
-//   pass 1 traces into traced_photons();  barrier;  build(photons);
+//   pass 1 traces into traced_photons();  barrier;  build(photons, the frame's grid);
 //   FrameParams.photon_count <- valid_count() (a GPU-side copy);  pass 4 gathers from
 //   sorted_photons() at BINDING_PHOTONS and voxels() at BINDING_VOXELS.
 //
@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <string>
 
+#include "core/settings.h"
 #include "gl/objects.h"
 
 namespace caustics::gl {
@@ -30,9 +31,10 @@ class ExternalBuilder {
   // What pass 1 writes: room for the renderer's emitted photons.
   virtual const Buffer& traced_photons() const = 0;
   // Passes 2 and 3 on the first `photons` records of traced_photons(), whose writes pass 1 has
-  // made visible (glMemoryBarrier with every bit). On return, GL commands issued next see the
-  // results. Throws RuntimeError where the other API fails.
-  virtual void build(uint32_t photons) = 0;
+  // made visible (glMemoryBarrier with every bit), over `grid` (of at most the renderer's
+  // voxel_capacity() cells). On return, GL commands issued next see the results. Throws
+  // RuntimeError where the other API fails.
+  virtual void build(uint32_t photons, const VoxelGrid& grid) = 0;
 
   // The results, for pass 4.
   virtual const Buffer& sorted_photons() const = 0;  // the map in gather order

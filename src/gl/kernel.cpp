@@ -17,6 +17,12 @@ ComputeKernel& ComputeKernel::set(const char* name, float value) {
   return *this;
 }
 
+ComputeKernel& ComputeKernel::set(const char* name, vec3 value) {
+  glProgramUniform3f(program_.id(), glGetUniformLocation(program_.id(), name), value.x, value.y,
+                     value.z);
+  return *this;
+}
+
 void ComputeKernel::dispatch(uint32_t groups_x, uint32_t groups_y) {
   if (groups_x == 0 || groups_y == 0) return;
   glUseProgram(program_.id());

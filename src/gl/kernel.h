@@ -4,6 +4,7 @@
 #include <string>
 
 #include "gl/objects.h"
+#include "shared/prelude.h"
 #include "gl/shader_loader.h"
 
 namespace caustics::gl {
@@ -17,6 +18,7 @@ class ComputeKernel {
   // Sets a uint uniform (ignored where the compiler removed it).
   ComputeKernel& set(const char* name, uint32_t value);
   ComputeKernel& set(const char* name, float value);
+  ComputeKernel& set(const char* name, vec3 value);
   void dispatch(uint32_t groups_x, uint32_t groups_y = 1);
   // Group counts from `args` at `offset` (three uints written on the GPU).
   void dispatch_indirect(const Buffer& args, size_t offset = 0);

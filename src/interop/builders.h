@@ -13,7 +13,7 @@ class BuilderBase : public OpenClBuilder {
  public:
   BuilderBase(cl::Engine engine, const gl::Renderer& renderer, cl::SortKind sort)
       : engine_(std::move(engine)),
-        grid_(renderer.grid()),
+        cells_(renderer.voxel_capacity()),
         capacity_(renderer.photon_capacity()),
         sort_(sort) {}
 
@@ -30,10 +30,17 @@ class BuilderBase : public OpenClBuilder {
 
  protected:
   cl::Engine engine_;
-  VoxelGrid grid_;
+  uint64_t cells_;     // voxels the voxel array holds: any frame's grid fits
   uint32_t capacity_;  // photons pass 1 writes
   cl::SortKind sort_;
 };
+
+// A grid of `renderer`'s voxel capacity, for the engine's size checks before the first frame.
+inline VoxelGrid capacity_grid(const gl::Renderer& renderer) {
+  VoxelGrid grid = renderer.grid();
+  grid.dims = uvec3(uint(renderer.voxel_capacity()), 1u, 1u);
+  return grid;
+}
 
 // A builder whose four buffers are ordinary GL buffers it owns (the staged and gl_sharing paths;
 // the external-memory path puts its buffers on imported memory instead).
@@ -43,7 +50,7 @@ class GlBufferBuilder : public BuilderBase {
       : BuilderBase(std::move(engine), renderer, sort),
         traced_(size_t(capacity_) * sizeof(Photon)),
         sorted_(size_t(capacity_) * sizeof(Photon)),
-        voxels_(size_t(grid_.cell_count()) * sizeof(VoxelRange)),
+        voxels_(size_t(cells_) * sizeof(VoxelRange)),
         count_(sizeof(uint32_t)) {
     gl::throw_gl_errors("allocating the handover's GL buffers");
   }

@@ -75,7 +75,7 @@ class ExternalMemoryBuilder final : public BuilderBase {
         exporter_(std::move(exporter)),
         calls_(engine_.native().platform) {
     const uint64_t map_bytes = uint64_t(capacity_) * sizeof(Photon);
-    const uint64_t sizes[4] = {map_bytes, map_bytes, grid_.cell_count() * sizeof(VoxelRange),
+    const uint64_t sizes[4] = {map_bytes, map_bytes, cells_ * sizeof(VoxelRange),
                                sizeof(uint32_t)};
     for (int i = 0; i < 4; ++i) share(buffers_[i], std::max<uint64_t>(sizes[i], 4));
     gl::throw_gl_errors("importing the shared memory into GL");
@@ -101,7 +101,7 @@ class ExternalMemoryBuilder final : public BuilderBase {
   const gl::Buffer& voxels() const override { return buffers_[2].gl; }
   const gl::Buffer& valid_count() const override { return buffers_[3].gl; }
 
-  void build(uint32_t photons) override {
+  void build(uint32_t photons, const VoxelGrid& grid) override {
     const cl_command_queue queue = engine_.native().queue;
     cl_mem mems[4] = {buffers_[0].cl, buffers_[1].cl, buffers_[2].cl, buffers_[3].cl};
     if (sync_ == Sync::semaphores) {
@@ -117,7 +117,7 @@ class ExternalMemoryBuilder final : public BuilderBase {
                "clEnqueueAcquireExternalMemObjectsKHR");
     // After the first build the voxel array holds only what the engine wrote: it then empties
     // the voxels of the last build instead of the whole grid.
-    engine_.enqueue_build({mems[0], mems[1], mems[2], mems[3], kept_}, photons, grid_, sort_);
+    engine_.enqueue_build({mems[0], mems[1], mems[2], mems[3], kept_}, photons, grid, sort_);
     kept_ = true;
     if (calls_.release)
       check_cl(calls_.release(queue, 4, mems, 0, nullptr, nullptr),
@@ -245,7 +245,7 @@ std::unique_ptr<OpenClBuilder> make_external_memory(const gl::Renderer& renderer
   cl::EngineOptions engine_options;
   engine_options.device = options.device;
   cl::Engine engine(engine_options);
-  engine.check_sizes(renderer.photon_capacity(), renderer.grid(), options.sort);
+  engine.check_sizes(renderer.photon_capacity(), capacity_grid(renderer), options.sort);
   return std::make_unique<ExternalMemoryBuilder>(std::move(engine), renderer, options.sort,
                                                  std::move(c.exporter), semaphores);
 }

@@ -61,14 +61,14 @@ class GlSharingBuilder final : public GlBufferBuilder {
 
   Path path() const override { return Path::gl_sharing; }
 
-  void build(uint32_t photons) override {
+  void build(uint32_t photons, const VoxelGrid& grid) override {
     const cl_command_queue queue = engine_.native().queue;
     glFinish();  // GL's writes done before OpenCL acquires the buffers
     check_cl(clEnqueueAcquireGLObjects(queue, 4, mems_, 0, nullptr, nullptr),
              "clEnqueueAcquireGLObjects");
     // After the first build the voxel array holds only what the engine wrote: it then empties
     // the voxels of the last build instead of the whole grid.
-    engine_.enqueue_build({mems_[0], mems_[1], mems_[2], mems_[3], kept_}, photons, grid_, sort_);
+    engine_.enqueue_build({mems_[0], mems_[1], mems_[2], mems_[3], kept_}, photons, grid, sort_);
     kept_ = true;
     check_cl(clEnqueueReleaseGLObjects(queue, 4, mems_, 0, nullptr, nullptr),
              "clEnqueueReleaseGLObjects");
@@ -118,7 +118,7 @@ std::unique_ptr<OpenClBuilder> make_gl_sharing(const gl::Renderer& renderer,
   engine_options.device = options.device;
   engine_options.context_properties = sharing_properties();
   cl::Engine engine(engine_options);
-  engine.check_sizes(renderer.photon_capacity(), renderer.grid(), options.sort);
+  engine.check_sizes(renderer.photon_capacity(), capacity_grid(renderer), options.sort);
   return std::make_unique<GlSharingBuilder>(std::move(engine), renderer, options.sort);
 }
 

@@ -15,12 +15,12 @@ class StagedBuilder final : public GlBufferBuilder {
 
   Path path() const override { return Path::staged; }
 
-  void build(uint32_t photons) override {
+  void build(uint32_t photons, const VoxelGrid& grid) override {
     if (photons > capacity_)
       throw RuntimeError("the staged handover holds " + std::to_string(capacity_) +
                          " photons, not " + std::to_string(photons));
     const std::vector<Photon> map = traced_.read<Photon>(photons);
-    cl::SortResult r = engine_.sort_and_build(map, grid_, sort_);
+    cl::SortResult r = engine_.sort_and_build(map, grid, sort_);
     if (!r.photons.empty()) sorted_.upload(r.photons.data(), r.photons.size() * sizeof(Photon));
     voxels_.upload(r.voxels.data(), r.voxels.size() * sizeof(VoxelRange));
     count_.upload(&r.valid_count, sizeof(uint32_t));

@@ -15,7 +15,6 @@
 
 CAUSTICS_BEGIN
 
-CONST float RAY_EPSILON = 1e-4f;  // offset of secondary rays from their surface, scene units
 CONST float T_INFINITY = 1e30f;
 
 INLINE Ray make_ray(vec3 origin, vec3 dir, float tmin, float tmax) {
@@ -23,11 +22,48 @@ INLINE Ray make_ray(vec3 origin, vec3 dir, float tmin, float tmax) {
   return r;
 }
 
+// ---- Precision at any scale ------------------------------------------------------------------------
+//
+// A float position carries an error proportional to its magnitude, and a hit point computed as
+// origin + t dir carries one proportional to |origin| + t: from a light 10^4 units away that is
+// 1e-3, far more than any fixed offset off a surface. So, after Wächter and Binder ("A Fast and
+// Robust Method for Avoiding Self-Intersection", Ray Tracing Gems, 2019) and pbrt-v4:
+//   1. each shape's hit point is projected back onto its surface (project_onto_surface below),
+//      so that its error is that of the surface's own coordinates, not of the ray's length;
+//   2. a secondary ray starts at that point moved off the surface by a fixed number of float
+//      steps (ulps) along the normal: an offset that grows with the coordinates, and so with
+//      the scene, instead of one constant in scene units. Near zero, where ulps vanish, the
+//      offset is a fixed fraction of the scene's size (FrameParams.scene_scale) instead: the
+//      paper's 10-unit room gets Wächter and Binder's constants, 1/32 and 1/65536.
+CONST float OFFSET_ORIGIN = 1.0f / 320.0f;       // times the scale: below this |coordinate| ...
+CONST float OFFSET_FLOAT_SCALE = 1.0f / 655360.0f;  // ... the offset is this times the scale
+CONST float OFFSET_INT_SCALE = 256.0f;             // ulps moved per unit of normal component
+
+INLINE float offset_coordinate(float p, float n, float scale) {
+  int ulps = int(OFFSET_INT_SCALE * n);
+  float stepped = intBitsToFloat(floatBitsToInt(p) + (p < 0.0f ? -ulps : ulps));
+  return abs(p) < OFFSET_ORIGIN * scale ? p + OFFSET_FLOAT_SCALE * scale * n : stepped;
+}
+
+// Point p on a surface, moved off it to the side of unit vector n, in a scene of size `scale`.
+INLINE vec3 offset_point(vec3 p, vec3 n, float scale) {
+  return vec3(offset_coordinate(p.x, n.x, scale), offset_coordinate(p.y, n.y, scale),
+              offset_coordinate(p.z, n.z, scale));
+}
+
 // A ray leaving surface point p in direction d, lifted off the surface along normal n to the
 // side d goes to, so that it does not hit the surface it starts on.
-INLINE Ray spawn_ray(vec3 p, vec3 n, vec3 d) {
-  vec3 offset = (dot(d, n) >= 0.0f ? RAY_EPSILON : -RAY_EPSILON) * n;
-  return make_ray(p + offset, d, RAY_EPSILON, T_INFINITY);
+INLINE Ray spawn_ray(vec3 p, vec3 n, vec3 d, float scale) {
+  return make_ray(offset_point(p, dot(d, n) >= 0.0f ? n : -n, scale), d, 0.0f, T_INFINITY);
+}
+
+// A shadow ray from surface point p (normal n) to the point `target`, stopping short of it by
+// a relative margin.
+INLINE Ray shadow_ray(vec3 p, vec3 n, vec3 target, float scale) {
+  vec3 origin = offset_point(p, dot(target - p, n) >= 0.0f ? n : -n, scale);
+  vec3 to = target - origin;
+  float dist = length(to);
+  return make_ray(origin, to / dist, 0.0f, dist * (1.0f - 1e-5f));
 }
 
 // ---- Analytic shapes -----------------------------------------------------------------------------
@@ -54,6 +90,18 @@ INLINE bool box_interval(vec3 lo, vec3 hi, Ray ray, OUT(float) t_near, OUT(float
   return t_near <= t_far && t_far > ray.tmin && t_near < ray.tmax;
 }
 
+// The face of the box that point p lies on, as its outward normal: the axis of largest relative
+// offset from the centre.
+INLINE vec3 box_face_normal(vec3 lo, vec3 hi, vec3 p) {
+  vec3 c = 0.5f * (lo + hi);
+  vec3 h = max(0.5f * (hi - lo), vec3(1e-30f));
+  vec3 q = (p - c) / h;
+  vec3 aq = abs(q);
+  if (aq.x >= aq.y && aq.x >= aq.z) return vec3(sign(q.x), 0.0f, 0.0f);
+  if (aq.y >= aq.z) return vec3(0.0f, sign(q.y), 0.0f);
+  return vec3(0.0f, 0.0f, sign(q.z));
+}
+
 // Box seen from outside (its entry) or from inside (its exit: a room's walls).
 INLINE bool intersect_box(vec3 lo, vec3 hi, Ray ray, OUT(float) t, OUT(vec3) normal) {
   float t_near;
@@ -63,36 +111,43 @@ INLINE bool intersect_box(vec3 lo, vec3 hi, Ray ray, OUT(float) t, OUT(vec3) nor
   if (!box_interval(lo, hi, ray, t_near, t_far)) return false;
   t = t_near > ray.tmin ? t_near : t_far;
   if (t >= ray.tmax) return false;
-  // The face hit is the one the point lies on; pick the axis of largest relative offset.
-  vec3 p = ray.origin + t * ray.dir;
-  vec3 c = 0.5f * (lo + hi);
-  vec3 h = max(0.5f * (hi - lo), vec3(1e-20f));
-  vec3 q = (p - c) / h;
-  vec3 aq = abs(q);
-  if (aq.x >= aq.y && aq.x >= aq.z) {
-    normal = vec3(sign(q.x), 0.0f, 0.0f);
-  } else if (aq.y >= aq.z) {
-    normal = vec3(0.0f, sign(q.y), 0.0f);
-  } else {
-    normal = vec3(0.0f, 0.0f, sign(q.z));
-  }
+  normal = box_face_normal(lo, hi, ray.origin + t * ray.dir);
+  return true;
+}
+
+// The two roots t0 <= t1 of |origin + t dir - centre| = radius for a unit `dir`, or false.
+// The discriminant is radius^2 - |f - (f.d) d|^2 (f = origin - centre): the squared distance
+// of the line from the centre, whose error grows with the square of (f.d)'s rounding, where
+// b^2 - c loses every digit once |f| is far larger than the radius (a light 10^3 units away).
+// The near root comes from c / q, which does not cancel (Haines et al., "Precision Improvements
+// for Ray/Sphere Intersection", Ray Tracing Gems, 2019).
+INLINE bool sphere_roots(vec3 centre, float radius, Ray ray, OUT(float) t0, OUT(float) t1) {
+  vec3 f = ray.origin - centre;
+  float b = -dot(f, ray.dir);
+  vec3 l = f + b * ray.dir;
+  float disc = radius * radius - dot(l, l);
+  t0 = 0.0f;
+  t1 = 0.0f;
+  if (disc < 0.0f) return false;
+  float q = b + (b >= 0.0f ? sqrt(disc) : -sqrt(disc));
+  float c = dot(f, f) - radius * radius;
+  float ta = q;
+  float tb = q != 0.0f ? c / q : 0.0f;
+  t0 = min(ta, tb);
+  t1 = max(ta, tb);
   return true;
 }
 
 INLINE bool intersect_sphere(vec4 sphere, Ray ray, OUT(float) t, OUT(vec3) normal) {
   vec3 c = vec3(sphere);
-  vec3 oc = ray.origin - c;
-  float b = dot(oc, ray.dir);
-  float cc = dot(oc, oc) - sphere.w * sphere.w;
-  float disc = b * b - cc;
+  float t0;
+  float t1;
   t = 0.0f;
   normal = vec3(0.0f, 1.0f, 0.0f);
-  if (disc < 0.0f) return false;
-  float s = sqrt(disc);
-  t = -b - s;
-  if (t <= ray.tmin) t = -b + s;
+  if (!sphere_roots(c, sphere.w, ray, t0, t1)) return false;
+  t = t0 > ray.tmin ? t0 : t1;
   if (t <= ray.tmin || t >= ray.tmax) return false;
-  normal = (ray.origin + t * ray.dir - c) / sphere.w;
+  normal = normalize(ray.origin + t * ray.dir - c);
   return true;
 }
 
@@ -233,17 +288,7 @@ INLINE float poly6_first_root(Poly6 power) {
 
 // Support interval [t0, t1] of one blob along the ray (unclipped).
 INLINE bool blob_interval(Blob blob, Ray ray, OUT(float) t0, OUT(float) t1) {
-  vec3 oc = ray.origin - blob.center;
-  float b = dot(oc, ray.dir);
-  float c = dot(oc, oc) - blob.radius * blob.radius;
-  float disc = b * b - c;
-  t0 = 0.0f;
-  t1 = 0.0f;
-  if (disc <= 0.0f) return false;
-  float s = sqrt(disc);
-  t0 = -b - s;
-  t1 = -b + s;
-  return true;
+  return sphere_roots(blob.center, blob.radius, ray, t0, t1) && t0 < t1;
 }
 
 // Field value sum_i w_i (1 - r_i^2 / R_i^2)^3 of a metaball shape at p, and its gradient.
@@ -338,6 +383,33 @@ INLINE bool intersect_shape(SCENE_IN Shape shape, Ray ray, OUT(float) t, OUT(vec
   return false;
 }
 
+// Step 1 of "Precision at any scale": the hit point p of `shape` (with its normal from the
+// intersection) moved onto the surface, and the normal taken there. Exact for planes, boxes
+// and spheres; one Newton step along the field's gradient for metaballs, which from a point
+// 1e-3 off the surface lands within 1e-6 of it.
+INLINE void project_onto_surface(SCENE_IN Shape shape, INOUT(vec3) p, INOUT(vec3) normal) {
+  if (shape.type == SHAPE_PLANE) {
+    vec3 n = vec3(shape.p0);
+    p -= (dot(n, p) - shape.p0.w) * n;
+  } else if (shape.type == SHAPE_BOX) {
+    if (normal.x != 0.0f) p.x = normal.x > 0.0f ? shape.p1.x : shape.p0.x;
+    if (normal.y != 0.0f) p.y = normal.y > 0.0f ? shape.p1.y : shape.p0.y;
+    if (normal.z != 0.0f) p.z = normal.z > 0.0f ? shape.p1.z : shape.p0.z;
+  } else if (shape.type == SHAPE_SPHERE) {
+    vec3 c = vec3(shape.p0);
+    normal = normalize(p - c);
+    p = c + shape.p0.w * normal;
+  } else if (shape.type == SHAPE_METABALLS) {
+    vec3 gradient;
+    float f = metaball_field(SCENE shape, p, gradient) - shape.p0.w;
+    float g2 = dot(gradient, gradient);
+    if (g2 > 0.0f) p -= (f / g2) * gradient;
+    metaball_field(SCENE shape, p, gradient);
+    float g = length(gradient);
+    if (g > 0.0f) normal = -gradient / g;
+  }
+}
+
 // Closest hit along the ray within (tmin, tmax).
 INLINE bool intersect_scene(SCENE_IN Ray ray, OUT(Hit) hit) {
   bool found = false;
@@ -356,6 +428,7 @@ INLINE bool intersect_scene(SCENE_IN Ray ray, OUT(Hit) hit) {
     }
   }
   best.position = ray.origin + best.t * ray.dir;
+  if (found) project_onto_surface(SCENE SHAPE(best.shape), best.position, best.normal);
   hit = best;
   return found;
 }

@@ -76,7 +76,7 @@ INLINE bool emit_photon(SCENE_IN uint index, OUT(Ray) ray, OUT(vec3) power) {
     float b = fract(u01(hash_u32(h)) + float(local) * 0.5698402910f);
     vec3 origin = light.corner + u * light.edge_u + v * light.edge_v;
     power = light.power / count;
-    ray = make_ray(origin + RAY_EPSILON * n, cosine_direction(n, a, b), 0.0f, T_INFINITY);
+    ray = make_ray(offset_point(origin, n, FRAME.scene_scale), cosine_direction(n, a, b), 0.0f, T_INFINITY);
     return true;
   }
   return false;
@@ -123,7 +123,7 @@ INLINE Photon trace_photon(SCENE_IN uint index) {
       dir = reflects ? reflect_dir(ray.dir, side.normal) : refracted;
     }
     if (max(max(power.x, power.y), power.z) <= 0.0f) return photon;
-    ray = spawn_ray(hit.position, hit.normal, dir);
+    ray = spawn_ray(hit.position, hit.normal, dir, FRAME.scene_scale);
     bounces++;
   }
   return photon;
@@ -178,9 +178,9 @@ INLINE vec3 caustic_irradiance(SCENE_IN vec3 p) {
     uint end = lower_bound_x(SCENE count, p.x + eps);
     sum = gather_run(SCENE begin, end, p);
   } else {
-    // Formula (5): the 27 voxels around p's voxel. The three voxels (x, y, z-1..z+1) have
+    // Formula (5): the 27 voxels around p's voxel (voxels of side >= eps). The three voxels (x, y, z-1..z+1) have
     // consecutive keys, so their photons form one run: 9 runs in all.
-    ivec3 v = voxel_coords(p, FRAME.grid_origin, eps);
+    ivec3 v = voxel_coords(p, FRAME.grid_origin, FRAME.cell);
     ivec3 dims = ivec3(FRAME.grid_dims);
     int z0 = max(v.z - 1, 0);
     int z1 = min(v.z + 1, dims.z - 1);
@@ -227,15 +227,14 @@ INLINE vec3 direct_irradiance(SCENE_IN vec3 p, vec3 n) {
           h = hash_u32(h);
           float u = (float(a) + u01(h)) / float(s);
           float v = (float(b) + u01(hash_u32(h + 1u))) / float(s);
-          vec3 to = light.corner + u * light.edge_u + v * light.edge_v - p;
+          vec3 target = light.corner + u * light.edge_u + v * light.edge_v;
+          vec3 to = target - p;
           float dist2 = dot(to, to);
           vec3 dir = to * inversesqrt(dist2);
           float cos_surface = dot(n, dir);
           float cos_light = -dot(ln, dir);
           if (cos_surface <= 0.0f || cos_light <= 0.0f) continue;
-          Ray shadow = spawn_ray(p, n, dir);
-          shadow.tmax = sqrt(dist2) - 2.0f * RAY_EPSILON;
-          if (occluded(SCENE shadow)) continue;
+          if (occluded(SCENE shadow_ray(p, n, target, FRAME.scene_scale))) continue;
           // Radiance power / (pi A) times the sample's solid angle A cos_light / (s^2 dist2).
           irradiance += light.power * (cos_surface * cos_light / (PI * float(s * s) * dist2));
         }
@@ -246,9 +245,7 @@ INLINE vec3 direct_irradiance(SCENE_IN vec3 p, vec3 n) {
       vec3 dir = to * inversesqrt(dist2);
       float cos_surface = dot(n, dir);
       if (cos_surface <= 0.0f) continue;
-      Ray shadow = spawn_ray(p, n, dir);
-      shadow.tmax = sqrt(dist2) - 2.0f * RAY_EPSILON;
-      if (occluded(SCENE shadow)) continue;
+      if (occluded(SCENE shadow_ray(p, n, light.position, FRAME.scene_scale))) continue;
       irradiance += light.power * (cos_surface / (4.0f * PI * dist2));
     }
   }
@@ -313,7 +310,7 @@ INLINE vec3 trace_radiance(SCENE_IN Ray primary) {
     if (m.type == MATERIAL_MIRROR) {
       vec3 w = vertex.weight * m.color;
       if (path_weight_matters(w)) {
-        stack[top].ray = spawn_ray(hit.position, hit.normal, reflect_dir(vertex.ray.dir, hit.normal));
+        stack[top].ray = spawn_ray(hit.position, hit.normal, reflect_dir(vertex.ray.dir, hit.normal), FRAME.scene_scale);
         stack[top].weight = w;
         stack[top].depth = depth;
         top++;
@@ -328,14 +325,15 @@ INLINE vec3 trace_radiance(SCENE_IN Ray primary) {
     float fresnel = can_refract ? fresnel_dielectric(side.cos_i, side.eta) : 1.0f;
     vec3 w_reflect = w * fresnel;
     if (path_weight_matters(w_reflect)) {
-      stack[top].ray = spawn_ray(hit.position, hit.normal, reflect_dir(vertex.ray.dir, side.normal));
+      stack[top].ray = spawn_ray(hit.position, hit.normal, reflect_dir(vertex.ray.dir, side.normal),
+                                    FRAME.scene_scale);
       stack[top].weight = w_reflect;
       stack[top].depth = depth;
       top++;
     }
     vec3 w_refract = w * (1.0f - fresnel);
     if (can_refract && path_weight_matters(w_refract)) {
-      stack[top].ray = spawn_ray(hit.position, hit.normal, refracted);
+      stack[top].ray = spawn_ray(hit.position, hit.normal, refracted, FRAME.scene_scale);
       stack[top].weight = w_refract;
       stack[top].depth = depth;
       top++;

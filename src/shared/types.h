@@ -118,14 +118,20 @@ struct FrameParams {
   uint light_count;
   uint photon_count;     // photons in the map: all of them (brute force) or the valid ones,
                          // sorted first (lexicographic, voxel)
-  vec3 grid_origin;      // min corner of the voxel grid (the scene bounds, slightly padded)
-  float eps;             // gather radius = voxel side
+  vec3 grid_origin;      // min corner of the voxel grid (see voxel.h: over the stored photons
+                         // or the scene bounds, slightly padded)
+  float eps;             // gather radius
   uvec3 grid_dims;       // voxels per axis
   uint flags;            // FRAME_*
   vec3 ambient;          // constant irradiance-like term, times albedo, for unlit regions
   uint seed;
   vec3 background;       // radiance of rays that leave the scene
   uint emitted_photons;  // photons emitted per frame (sum of the lights' grids)
+  float cell;            // voxel side: eps, or more where the grid grew to fit the voxel limit
+                         // (the 27 voxels around a point still hold every photon within eps)
+  float scene_scale;     // longest side of the scene's bounds: the scale of ray offsets
+  uint pad0;
+  uint pad1;
 };
 
 // ---- Photon map and voxel array ------------------------------------------------------------------
@@ -191,7 +197,7 @@ static_assert(sizeof(Light) == 96 && offsetof(Light, power) == 32 && offsetof(Li
 static_assert(sizeof(Camera) == 64);
 static_assert(offsetof(FrameParams, image_size) == 64 && offsetof(FrameParams, grid_origin) == 96);
 static_assert(offsetof(FrameParams, grid_dims) == 112 && offsetof(FrameParams, ambient) == 128);
-static_assert(sizeof(FrameParams) == 160);
+static_assert(sizeof(FrameParams) == 176 && offsetof(FrameParams, cell) == 160);
 static_assert(sizeof(Photon) == 32 && offsetof(Photon, power) == 16);
 static_assert(sizeof(VoxelRange) == 8);
 

@@ -1,4 +1,5 @@
-// The voxel grid of passes 2-4: cubic voxels of side eps over the scene's bounding box.
+// The voxel grid of passes 2-4: cubic voxels of side `cell` (the gather radius eps, or more)
+// over a box, and how that box is chosen.
 #ifndef CAUSTICS_SHARED_VOXEL_H
 #define CAUSTICS_SHARED_VOXEL_H
 
@@ -7,7 +8,10 @@
 CAUSTICS_BEGIN
 
 // Formula (4): integer voxel coordinates of point p (may fall outside the grid).
-INLINE ivec3 voxel_coords(vec3 p, vec3 origin, float eps) { return ivec3(floor((p - origin) / eps)); }
+INLINE ivec3 voxel_coords(vec3 p, vec3 origin, float cell) {
+  // Clamped (beyond the grid either way) before the conversion, which has no value out of range.
+  return ivec3(clamp(floor((p - origin) / cell), -1.0f, 2147483520.0f));
+}
 
 INLINE bool voxel_in_grid(ivec3 v, uvec3 dims) {
   return v.x >= 0 && v.y >= 0 && v.z >= 0 && uint(v.x) < dims.x && uint(v.y) < dims.y &&
@@ -20,9 +24,9 @@ INLINE uint voxel_index(uvec3 v, uvec3 dims) { return (v.x * dims.y + v.y) * dim
 
 // Sort key of a photon: its voxel's index, or VOXEL_KEY_INVALID for an invalid photon or one
 // outside the grid (those sort to the end of the map).
-INLINE uint photon_voxel_key(vec3 position, uint flags, vec3 origin, float eps, uvec3 dims) {
+INLINE uint photon_voxel_key(vec3 position, uint flags, vec3 origin, float cell, uvec3 dims) {
   if ((flags & PHOTON_VALID) == 0u) return VOXEL_KEY_INVALID;
-  ivec3 v = voxel_coords(position, origin, eps);
+  ivec3 v = voxel_coords(position, origin, cell);
   if (!voxel_in_grid(v, dims)) return VOXEL_KEY_INVALID;
   return voxel_index(uvec3(v), dims);
 }

@@ -51,10 +51,10 @@ typedef struct {
 
 // The sort key of a photon: its voxel's index, or `cell_count` (one past every voxel) for an
 // invalid photon, so that a radix sort needs only the bits of cell_count, as the CPU's does.
-uint photon_sort_key(PhotonData p, float4 grid_origin, float eps, uint4 grid_dims,
+uint photon_sort_key(PhotonData p, float4 grid_origin, float cell, uint4 grid_dims,
                      uint cell_count) {
   uint key = photon_voxel_key(p.position_flags.xyz, as_uint(p.position_flags.w), grid_origin.xyz,
-                              eps, grid_dims.xyz);
+                              cell, grid_dims.xyz);
   return key == VOXEL_KEY_INVALID ? cell_count : key;
 }
 

@@ -5,11 +5,11 @@
 // `count` to `padded_count` (the bitonic sort's power of two) get the invalid key: with their
 // indices, all above the real ones, they sort after every photon.
 GROUP_KERNEL void photon_keys(global const PhotonData* photons, uint count, uint padded_count,
-                              float4 grid_origin, float eps, uint4 grid_dims, uint cell_count,
+                              float4 grid_origin, float cell, uint4 grid_dims, uint cell_count,
                               global uint* keys, global uint* order) {
   uint i = get_global_id(0);
   if (i >= padded_count) return;
-  keys[i] = i < count ? photon_sort_key(photons[i], grid_origin, eps, grid_dims, cell_count)
+  keys[i] = i < count ? photon_sort_key(photons[i], grid_origin, cell, grid_dims, cell_count)
                       : cell_count;
   order[i] = i;
 }

@@ -4,6 +4,7 @@
 #define CAUSTICS_GL_BUILD_GLSL
 
 #include "layout.h"
+#include "shared/grid.h"
 #include "shared/voxel.h"
 
 // Each pass declares only the blocks it uses (USE_<block> before including this file): Mesa
@@ -62,10 +63,9 @@ layout(std430, binding = BINDING_SCAN_BLOCKS) buffer ScanBlockBlock { uint scan_
 uint photon_sort_key(Photon p) {
 #ifdef LEXICOGRAPHIC
   if ((p.flags & PHOTON_VALID) == 0u) return VOXEL_KEY_INVALID;
-  uint bits = floatBitsToUint(p.position.x);
-  return (bits & 0x80000000u) != 0u ? ~bits : bits | 0x80000000u;
+  return float_order_key(p.position.x);
 #else
-  return photon_voxel_key(p.position, p.flags, FRAME.grid_origin, FRAME.eps, FRAME.grid_dims);
+  return photon_voxel_key(p.position, p.flags, FRAME.grid_origin, FRAME.cell, FRAME.grid_dims);
 #endif
 }
 

@@ -25,6 +25,8 @@ CONST uint BINDING_COUNTERS = 17u;       // BuildCounters
 CONST uint BINDING_SCAN_DATA = 18u;      // the array an exclusive scan works on, in place
 CONST uint BINDING_SCAN_BLOCKS = 19u;    // its per-block sums
 CONST uint BINDING_STATS = 20u;          // FrameStats
+CONST uint BINDING_FRAME_WRITE = 21u;    // the frame block as a storage block: grid.comp lays
+                                         // the frame's grid in it
 
 // Work-group sizes. All fit llvmpipe's limits (1024 invocations, 32 KiB of shared memory).
 CONST uint PHOTON_GROUP_SIZE = 256u;  // one invocation per photon: pass 1 and the build
@@ -64,19 +66,19 @@ struct BuildCounters {
   uint pad0;
 };
 
-// What pass 1 counts as it traces (for the frame's report; the passes do not need it).
+// What pass 1 counts as it traces, and how the frame's grid was laid (grid.comp).
 struct FrameStats {
+  uvec3 box_lo;         // the stored photons' bounding box, as shared/grid.h's float_order_key
   uint stored_photons;  // photons stored on a diffuse surface (PHOTON_VALID)
-  uint pad0;
-  uint pad1;
-  uint pad2;
+  uvec3 box_hi;         // (box_lo starts at all ones, box_hi at zero: an empty box)
+  uint grid_fit;        // GRID_FIT_* of the frame's grid (GRID_PHOTONS frames)
 };
 
 CAUSTICS_END
 
 #ifndef GLSL
 namespace caustics {
-static_assert(sizeof(BuildCounters) == 32 && sizeof(FrameStats) == 16);
+static_assert(sizeof(BuildCounters) == 32 && sizeof(FrameStats) == 32);
 static_assert(BUCKET_CELLS == SCAN_BLOCK && RADIX_DIGITS == (1u << RADIX_BITS));
 }  // namespace caustics
 #endif

@@ -5,6 +5,7 @@
 #define USE_STATS
 #include "bindings.glsl"
 #include "build.glsl"
+#include "shared/grid.h"
 #include "shared/trace.h"
 
 uniform uint raster_width;
@@ -14,5 +15,12 @@ void main() {
   if (i >= FRAME.emitted_photons) return;
   Photon photon = trace_photon(SCENE i);
   PHOTON(i) = photon;
-  if ((photon.flags & PHOTON_VALID) != 0u) atomicAdd(stats.stored_photons, 1u);
+  if ((photon.flags & PHOTON_VALID) == 0u) return;
+  atomicAdd(stats.stored_photons, 1u);
+  // The stored photons' box, as trace.comp keeps it (a fragment has no shared memory).
+  for (int a = 0; a < 3; ++a) {
+    uint k = float_order_key(photon.position[a]);
+    atomicMin(stats.box_lo[a], k);
+    atomicMax(stats.box_hi[a], k);
+  }
 }

@@ -1,0 +1,100 @@
+// Where the voxel grid of passes 2-4 lies, chosen each frame on the CPU and on the GPU alike.
+#ifndef CAUSTICS_SHARED_GRID_H
+#define CAUSTICS_SHARED_GRID_H
+
+#include "types.h"
+
+CAUSTICS_BEGIN
+
+// The grid covers the box where this frame's photons landed (GRID_PHOTONS, the default): pass 1
+// records the stored photons' bounding box, and the grid is laid over it, so that no photon is
+// left out, wherever the light goes (an infinite floor, bounds drawn too tight). Its cells have
+// side eps while the box fits the voxel limit; a larger box first grows the cells, up to
+// GRID_MAX_GROWTH times eps (every photon within eps of a point still lies in the 27 voxels
+// around it, so the picture does not change; each gather visits more photons). A box that
+// needs more growth than that (a few photons far away) is clipped to the scene's bounds, and
+// the photons beyond them are left out and reported. GRID_BOUNDS is the paper's grid: the
+// scene's bounds, fixed, known before pass 1.
+CONST uint GRID_PHOTONS = 0u;
+CONST uint GRID_BOUNDS = 1u;
+CONST float GRID_MAX_GROWTH = 4.0f;
+
+// How a grid was laid (GridFit::fit, VoxelGrid::fit).
+CONST uint GRID_FIT_EXACT = 0u;    // cells of side eps
+CONST uint GRID_FIT_GREW = 1u;     // cells larger than eps, to fit the voxel limit
+CONST uint GRID_FIT_COARSE = 3u;   // no fit within the growth allowed: one cell over the box
+CONST uint GRID_FIT_CLIPPED = 4u;  // flag: the photons' box was clipped to the scene's bounds
+
+// A float as an unsigned integer of the same order (negative floats have their bits flipped,
+// positive ones their sign bit set), so that integer atomics can take minima and maxima.
+INLINE uint float_order_key(float x) {
+  uint bits = floatBitsToUint(x);
+  return (bits & 0x80000000u) != 0u ? ~bits : bits | 0x80000000u;
+}
+INLINE float float_from_order_key(uint k) {
+  return uintBitsToFloat((k & 0x80000000u) != 0u ? k & 0x7fffffffu : ~k);
+}
+
+struct GridFit {
+  vec3 origin;
+  float cell;
+  uvec3 dims;
+  uint fit;  // GRID_FIT_*
+};
+
+// Cubic cells of side >= eps over the box [lo, hi] (padded by a thousandth of its size, so that
+// points on its faces stay inside), at most max_cells of them, the cells growing by at most
+// max_growth; GRID_FIT_COARSE where that is not enough. An empty box (lo > hi) gives one cell
+// at the origin.
+INLINE GridFit fit_grid(vec3 lo, vec3 hi, float eps, float max_cells, float max_growth) {
+  if (!(lo.x <= hi.x && lo.y <= hi.y && lo.z <= hi.z)) {
+    lo = vec3(0.0f);
+    hi = vec3(0.0f);
+  }
+  vec3 size = hi - lo;
+  float pad = 1e-3f * max(max(size.x, size.y), max(size.z, eps));
+  vec3 extent = size + vec3(2.0f * pad);
+  GridFit g;
+  g.origin = lo - vec3(pad);
+  g.cell = eps;
+  g.dims = uvec3(1u);
+  g.fit = GRID_FIT_EXACT;
+  for (int attempt = 0; attempt < 8; ++attempt) {
+    vec3 n = max(ceil(extent / g.cell), vec3(1.0f));
+    float cells = n.x * n.y * n.z;
+    if (cells <= max_cells) {
+      if (g.cell > max_growth * eps) break;
+      g.dims = uvec3(n);
+      g.fit = g.cell > eps ? GRID_FIT_GREW : GRID_FIT_EXACT;
+      return g;
+    }
+    // The cube root of the excess, and a little more for each axis's rounding up.
+    g.cell = min(g.cell * max(pow(cells / max_cells, 1.0f / 3.0f), 1.0f) * 1.0001f, 3.0e38f);
+  }
+  g.cell = max(max(max(extent.x, extent.y), extent.z), eps);
+  g.dims = uvec3(1u);
+  g.fit = GRID_FIT_COARSE;
+  return g;
+}
+
+// The grid of a GRID_PHOTONS frame: over the stored photons' box [lo, hi], or, where that
+// cannot fit with cells of at most GRID_MAX_GROWTH eps, over its part within the scene's
+// bounds [bounds_lo, bounds_hi], the cells growing as much as that needs.
+INLINE GridFit photon_grid(vec3 lo, vec3 hi, vec3 bounds_lo, vec3 bounds_hi, float eps,
+                           float max_cells) {
+  GridFit g = fit_grid(lo, hi, eps, max_cells, GRID_MAX_GROWTH);
+  if (g.fit != GRID_FIT_COARSE) return g;
+  vec3 clip_lo = max(lo, bounds_lo);
+  vec3 clip_hi = min(hi, bounds_hi);
+  if (!(clip_lo.x <= clip_hi.x && clip_lo.y <= clip_hi.y && clip_lo.z <= clip_hi.z)) {
+    clip_lo = bounds_lo;  // no photon within the bounds: any grid will do
+    clip_hi = bounds_hi;
+  }
+  g = fit_grid(clip_lo, clip_hi, eps, max_cells, 3.0e38f);
+  g.fit |= GRID_FIT_CLIPPED;
+  return g;
+}
+
+CAUSTICS_END
+
+#endif  // CAUSTICS_SHARED_GRID_H

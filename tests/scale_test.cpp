@@ -1,0 +1,198 @@
+// Caustics that stay right at any scale (docs/scene-format.md, "Scale"): photons and camera rays
+// from far away, and the same scene at other sizes. Each test checks optics against what the
+// geometry says, not the code against itself.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "cpu/pipeline.h"
+#include "shared/trace.h"
+
+using namespace caustics;
+
+namespace {
+
+Material diffuse(vec3 albedo) { return Material{albedo, MATERIAL_DIFFUSE, vec3(0.0f), 1.0f}; }
+Material glass(float ior) { return Material{vec3(1.0f), MATERIAL_GLASS, vec3(0.0f), ior}; }
+
+// A glass shape of radius about 1 whose top is at y = 2.5, over a floor at y = 0, under an
+// aimed point light `height` units up whose power keeps 1 W per unit area at the shape. The
+// aim rectangle is the square [-a, a]^2 at the shape's top.
+Scene glass_over_floor(uint shape_type, float height, float a, uint photons) {
+  Scene s;
+  s.name = "test-glass-over-floor";
+  s.materials = {diffuse(vec3(0.8f)), glass(1.5f)};
+  s.material_names = {"floor", "glass"};
+  s.shapes.push_back(Shape{SHAPE_PLANE, 0, 0, 0, vec4(0.0f, 1.0f, 0.0f, 0.0f), vec4(0.0f)});
+  if (shape_type == SHAPE_SPHERE) {
+    s.shapes.push_back(Shape{SHAPE_SPHERE, 1, 0, 0, vec4(0.0f, 1.5f, 0.0f, 1.0f), vec4(0.0f)});
+  } else if (shape_type == SHAPE_BOX) {
+    s.shapes.push_back(
+        Shape{SHAPE_BOX, 1, 0, 0, vec4(-1.0f, 0.5f, -1.0f, 0.0f), vec4(1.0f, 2.5f, 1.0f, 0.0f)});
+  } else {
+    // A lone blob: its surface is the sphere where (1 - r^2/R^2)^3 = threshold.
+    s.blobs.push_back(Blob{vec3(0.0f, 1.5f, 0.0f), 1.4f, 1.0f, 0.0f, 0.0f, 0.0f});
+    s.shapes.push_back(Shape{SHAPE_METABALLS, 1, 0, 1, vec4(0.0f, 0.0f, 0.0f, 0.3f), vec4(0.0f)});
+  }
+  Light l{};
+  l.type = LIGHT_POINT_AIMED;
+  l.grid_x = l.grid_y = photons;
+  l.position = vec3(0.0f, height, 0.0f);
+  l.power = vec3(4.0f * PI * (height - 2.5f) * (height - 2.5f));
+  l.corner = vec3(-a, 2.5f, -a);
+  l.edge_u = vec3(2.0f * a, 0.0f, 0.0f);
+  l.edge_v = vec3(0.0f, 0.0f, 2.0f * a);
+  s.lights.push_back(l);
+  s.has_bounds = true;
+  s.bounds_min = vec3(-4.0f, 0.0f, -4.0f);
+  s.bounds_max = vec3(4.0f, 8.0f, 4.0f);
+  s.camera.position = vec3(0.0f, 6.0f, 6.0f);
+  s.camera.target = vec3(0.0f);
+  finalize_scene(s);
+  return s;
+}
+
+std::vector<Photon> trace(const Scene& scene) {
+  RenderSettings s;
+  FrameParams frame = make_frame_params(scene, s, make_voxel_grid(scene, s.eps, s.max_voxels));
+  return cpu::trace_photons(cpu::scene_buffers(scene, frame), 2);
+}
+
+// Caustic irradiance at `p` from the scene's voxel photon map with gather radius eps.
+double caustic_at(const Scene& scene, float eps, vec3 p) {
+  RenderSettings s;
+  s.eps = eps;
+  SceneBuffers b = cpu::scene_buffers(scene, make_frame_params(scene, s, initial_grid(scene, s)));
+  std::vector<Photon> map = cpu::trace_photons(b, 2);
+  vec3 lo, hi;
+  cpu::stored_photon_box(map, lo, hi);
+  VoxelGrid grid = photon_voxel_grid(scene, lo, hi, eps, s.max_voxels);
+  EXPECT_EQ(grid.fit, GRID_FIT_EXACT);
+  b.frame.grid_origin = grid.origin;
+  b.frame.cell = grid.cell;
+  b.frame.grid_dims = grid.dims;
+  cpu::SortedMap sorted = cpu::sort_by_voxel(map, grid, 2);
+  cpu::VoxelArray voxels = cpu::build_voxel_array(sorted.keys, grid.cell_count(), 2);
+  b.photons = sorted.photons.data();
+  b.voxels = voxels.data();
+  b.frame.photon_count = sorted.valid_count;
+  return caustic_irradiance(b, p).x;
+}
+
+// The scene with every length times k: the same picture, if the optics do not depend on the
+// scale. Powers scale by k^2 so that irradiance (power / area) and radiance stay the same;
+// absorption coefficients (per unit length) by 1/k.
+Scene scaled(Scene s, float k) {
+  for (Shape& shape : s.shapes) {
+    if (shape.type == SHAPE_PLANE) {
+      shape.p0.w *= k;
+    } else if (shape.type == SHAPE_BOX) {
+      shape.p0 = vec4(vec3(shape.p0) * k, shape.p0.w);
+      shape.p1 = vec4(vec3(shape.p1) * k, shape.p1.w);
+    } else if (shape.type == SHAPE_SPHERE) {
+      shape.p0 *= k;
+    }  // metaballs: their box is derived from the blobs by finalize_scene
+  }
+  for (Blob& blob : s.blobs) {
+    blob.center *= k;
+    blob.radius *= k;
+  }
+  for (Material& m : s.materials) m.absorption /= k;
+  for (Light& l : s.lights) {
+    l.position *= k;
+    l.corner *= k;
+    l.edge_u *= k;
+    l.edge_v *= k;
+    l.power *= k * k;
+  }
+  s.camera.position *= k;
+  s.camera.target *= k;
+  s.bounds_min *= k;
+  s.bounds_max *= k;
+  s.defaults.eps *= k;
+  finalize_scene(s);
+  return s;
+}
+
+}  // namespace
+
+// Light that passes through a sphere, or a lone blob (a sphere too), leaves it after exactly
+// two refractions: inside a sphere a ray meets the surface at the angle it entered at, so it
+// cannot be totally reflected. A box lit through its top face only leaves through its bottom.
+// A hit point off the surface by more than the secondary ray's offset adds a bounce or loses
+// one, which is what a float hit point from 10^3 units away did.
+TEST(Scale, PhotonsThroughASphereABoxOrABlobBounceExactlyTwice) {
+  for (uint type : {SHAPE_SPHERE, SHAPE_BOX, SHAPE_METABALLS}) {
+    for (float height : {1e2f, 1e3f, 1e4f, 1e5f}) {
+      // The box's aim stays inside its top face, so that no photon meets a side wall.
+      Scene scene = glass_over_floor(type, height, type == SHAPE_BOX ? 0.9f : 1.0f, 128);
+      uint stored = 0, two = 0;
+      for (const Photon& p : trace(scene)) {
+        if (!(p.flags & PHOTON_VALID)) continue;
+        stored++;
+        two += ((p.flags >> 8) & 255u) == 2u;
+      }
+      // The sphere (and blob) catch about pi/4 of the square's photons; the box all of them.
+      EXPECT_GT(stored, type == SHAPE_BOX ? 16000u : 8000u) << "shape " << type << " at " << height;
+      EXPECT_EQ(two, stored) << "shape " << type << ", light " << height << " units up";
+    }
+  }
+}
+
+// A ball lens (n = 1.5, R = 1) focuses parallel light nR / (2 (n - 1)) = 1.5 below its centre.
+// From a point u units from the centre the image lies v below it, 1/u + 1/v = 1/f (a ball lens's
+// principal planes pass through its centre). With the floor there and the light's power scaled
+// with the square of its distance, the irradiance at the focus is the same from 10^2 to 10^4
+// units away.
+TEST(Scale, BallLensPutsTheSameIrradianceAtItsFocusFromAnyDistance) {
+  const float f = 1.5f;
+  double reference = 0;
+  for (float height : {1e4f, 1e2f, 1e3f, 3e3f}) {
+    const float u = height - 1.5f;
+    const float v = 1.0f / (1.0f / f - 1.0f / u);
+    Scene scene = glass_over_floor(SHAPE_SPHERE, height, 0.25f, 256);
+    scene.shapes[0].p0.w = 1.5f - v;  // the floor through the focus
+    double e = caustic_at(scene, 0.01f, vec3(0.0f, 1.5f - v, 0.0f));
+    if (reference == 0) {
+      reference = e;
+      // The paraxial light of the 0.5 x 0.5 aim, 1 W per unit area, focused to a spot that
+      // spherical aberration widens: many times the incident irradiance.
+      ASSERT_GT(reference, 50.0);
+      continue;
+    }
+    EXPECT_NEAR(e / reference, 1.0, 0.05) << "light " << height << " units up";
+  }
+}
+
+// The same scene at a hundred times and a hundredth of its size renders the same picture
+// (lengths, eps, bounds and the light's distance scaled; power by the square).
+TEST(Scale, TheSameSceneAtAnotherScaleRendersTheSameImage) {
+  for (const char* name : {"metaballs", "ball-lens"}) {
+    Scene base = load_scene(name);
+    set_photon_grid(base, 96, 96);
+    RenderSettings settings;
+    settings.image_width = 96;
+    settings.image_height = 54;
+    settings.eps = base.defaults.eps;
+    cpu::FrameResult want = cpu::render_frame(base, settings, 2);
+    double mean = 0;
+    for (const vec3& p : want.image.pixels) mean += p.x + p.y + p.z;
+    mean /= 3.0 * double(want.image.pixels.size());
+    ASSERT_GT(mean, 0.0);
+    for (float k : {100.0f, 0.01f}) {
+      Scene big = scaled(base, k);
+      RenderSettings s = settings;
+      s.eps = big.defaults.eps;
+      cpu::FrameResult got = cpu::render_frame(big, s, 2);
+      EXPECT_EQ(got.stored, want.stored) << name << " x" << k;
+      double diff = 0;
+      for (size_t i = 0; i < got.image.pixels.size(); ++i) {
+        vec3 d = abs(got.image.pixels[i] - want.image.pixels[i]);
+        diff += d.x + d.y + d.z;
+      }
+      diff /= 3.0 * double(got.image.pixels.size());
+      EXPECT_LT(diff / mean, 2e-3) << name << " x" << k;
+    }
+  }
+}
