@@ -135,7 +135,7 @@ int run_render(RenderOptions& o) {
     throw InputError("--hdr '" + o.hdr_output + "': unsupported image type (use .pfm or .png)");
 
   // Every size check before any message or work: a refused frame prints only its error.
-  make_frame_params(scene, s, make_voxel_grid(scene, s.eps, s.max_voxels));
+  make_frame_params(scene, s, initial_grid(scene, s));
 
   const bool opencl = o.engine.opencl();
 #ifdef CAUSTICS_HAVE_GL
@@ -198,6 +198,8 @@ int run_render(RenderOptions& o) {
     r.emitted = g.emitted;
     r.stored = g.stored;
     r.voxels_used = g.voxels_used;
+    r.grid = g.grid;
+    r.outside = g.outside;
 #ifdef CAUSTICS_HAVE_INTEROP
     if (cl_builder && o.stats) {  // the external build counts no voxels: count them here
       r.voxels_used = 0;
@@ -218,6 +220,13 @@ int run_render(RenderOptions& o) {
     r.total_ms = g.total_ms;
 #endif
   }
+  // Photons the voxel grid left out change the picture: say so where they carry more than a
+  // thousandth of the power, or where the grid had to be laid otherwise than asked.
+  const std::string grid_note = s.gather == GATHER_VOXEL ? describe_grid(r.grid, s.eps, r.outside) : "";
+  const bool worth_a_warning =
+      r.outside.power_share > 1e-3 || (r.grid.fit & GRID_FIT_COARSE) != 0u;
+  if (!grid_note.empty() && !o.quiet && worth_a_warning)
+    std::fprintf(stderr, "caustics: warning: %s\n", grid_note.c_str());
   write_image(r.image, o.output, s.exposure);
   if (!o.hdr_output.empty()) write_image(r.image, o.hdr_output, s.exposure);
 
@@ -237,6 +246,15 @@ int run_render(RenderOptions& o) {
         {"photons_emitted", r.emitted},
         {"photons_stored", r.stored},
         {"voxels_used", r.voxels_used},
+        {"grid",
+         {{"mode", grid_mode_name(s.grid)},
+          {"origin", {r.grid.origin.x, r.grid.origin.y, r.grid.origin.z}},
+          {"cell", r.grid.cell},
+          {"dims", {r.grid.dims.x, r.grid.dims.y, r.grid.dims.z}},
+          {"grew", (r.grid.fit & GRID_FIT_COARSE) != 0u},
+          {"clipped", (r.grid.fit & GRID_FIT_CLIPPED) != 0u},
+          {"photons_outside", r.outside.photons},
+          {"power_outside", r.outside.power_share}}},
         {"times_ms",
          {{"trace", r.trace_ms},
           {"sort", r.sort_ms},

@@ -57,6 +57,10 @@ void add_settings_options(CLI::App& cmd, RawOptions& raw) {
                "at glass, pick reflection or refraction at random by Fresnel (default: refract, "
                "carrying the transmitted fraction)");
   cmd.add_flag("--jitter", raw.jitter, "jitter photons inside their grid cells");
+  cmd.add_option("--grid", raw.grid,
+                 "where the voxel grid lies: photons (each frame over the stored photons, the "
+                 "default) or bounds (the scene's bounds, fixed: the paper's)")
+      ->check(CLI::IsMember({"photons", "bounds"}));
   cmd.add_option("--max-voxels", raw.max_voxels, "largest voxel grid accepted (default 256^3)");
 }
 
@@ -118,6 +122,7 @@ void resolve(CommonOptions& common, const RawOptions& raw, Scene& scene, RenderS
   if (raw.roulette) s.flags |= FRAME_PHOTON_ROULETTE;
   if (raw.jitter) s.flags |= FRAME_JITTER;
   if (raw.max_voxels > 0) s.max_voxels = raw.max_voxels;
+  if (!raw.grid.empty()) s.grid = parse_grid_mode(raw.grid);
 }
 
 }  // namespace caustics::app

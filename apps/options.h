@@ -21,7 +21,7 @@ struct CommonOptions {
 
 // The settings as given; values the user did not give keep the scene's defaults.
 struct RawOptions {
-  std::string photons, size, kernel, gather, depth_text;
+  std::string photons, size, kernel, gather, depth_text, grid;
   float eps = 0.0f, exposure = 0.0f;
   unsigned depth = 0;
   uint seed = 0;
@@ -40,7 +40,7 @@ CLI::Validator pair_validator(const std::string& what);
 void add_common_options(CLI::App& cmd, CommonOptions& common, RawOptions& raw);
 // --scene alone.
 void add_scene_option(CLI::App& cmd, CommonOptions& common);
-// --eps, --kernel, --depth, --seed, --store-direct, --roulette, --jitter, --max-voxels.
+// --eps, --kernel, --depth, --seed, --store-direct, --roulette, --jitter, --grid, --max-voxels.
 void add_settings_options(CLI::App& cmd, RawOptions& raw);
 // The positional SCENE, --photons, --size, --gather, --exposure (render and view).
 void add_frame_options(CLI::App& cmd, CommonOptions& common, RawOptions& raw);

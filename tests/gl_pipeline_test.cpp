@@ -187,6 +187,52 @@ TEST_F(GlPipelineTest, GathersAndSortsAgree) {
   }
 }
 
+// The GPU lays a GRID_PHOTONS frame's grid with the CPU's function over the box of its own
+// photons, on a scene whose caustic lies outside its bounds (scenes/open-floor.json), and its
+// picture is the CPU's.
+TEST_F(GlPipelineTest, GridOverThePhotonsIsTheCpusOnAnOpenFloor) {
+  Scene scene = load_scene(std::string(CAUSTICS_SOURCE_DIR) + "/scenes/open-floor.json");
+  set_photon_grid(scene, 64, 64);
+  RenderSettings settings = small_settings(scene, GATHER_VOXEL, 64, 36);
+  Renderer renderer(scene, settings);
+  FrameResult gpu = renderer.render_frame();
+  std::vector<Photon> traced = renderer.read_traced_photons();
+  vec3 lo, hi;
+  cpu::stored_photon_box(traced, lo, hi);
+  const VoxelGrid want = photon_voxel_grid(scene, lo, hi, settings.eps, settings.max_voxels);
+  EXPECT_EQ(gpu.grid.fit, want.fit);
+  EXPECT_NEAR(gpu.grid.cell, want.cell, 1e-5f * want.cell);
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_NEAR(gpu.grid.origin[a], want.origin[a], 1e-5f * (1.0f + std::abs(want.origin[a])));
+    EXPECT_NEAR(double(gpu.grid.dims[a]), double(want.dims[a]), 1.0);
+  }
+  EXPECT_EQ(gpu.outside.photons, photons_outside(traced, gpu.grid).photons);
+  cpu::FrameResult cpu = cpu::render_frame(scene, settings, 2);
+  ImageDiff d = compare(gpu.image, cpu.image, 0.01, 0.001);
+  EXPECT_LT(d.mean_abs, 0.002 * d.mean) << "max " << d.max_abs;
+  EXPECT_LT(d.outside_fraction, 0.01);
+  // The brute-force gather on the GPU sees what the voxel one does.
+  FrameResult brute = renderer.render_frame({.gather = GATHER_BRUTE});
+  d = compare(gpu.image, brute.image, 1e-4, 1e-6);
+  EXPECT_EQ(d.outside_fraction, 0.0) << "max " << d.max_abs;
+}
+
+// The paper's fixed grid over the bounds, which lets pass 1 build the histogram as it traces,
+// gives the grid over the photons' picture.
+TEST_F(GlPipelineTest, BoundsGridWithTheFusedHistogramGivesTheSameImage) {
+  Scene scene = small_scene();
+  RenderSettings settings = small_settings(scene, GATHER_VOXEL);
+  Image photons = Renderer(scene, settings).render_frame().image;
+  settings.grid = GRID_BOUNDS;
+  Renderer bounds(scene, settings);
+  for (SortMethod sort : {SortMethod::counting, SortMethod::radix}) {
+    FrameResult r = bounds.render_frame({.sort = sort});
+    EXPECT_EQ(r.grid.cell_count(), make_voxel_grid(scene, settings.eps, settings.max_voxels).cell_count());
+    ImageDiff d = compare(r.image, photons, 1e-4, 1e-6);
+    EXPECT_EQ(d.outside_fraction, 0.0) << sort_method_name(sort) << ", max " << d.max_abs;
+  }
+}
+
 TEST_F(GlPipelineTest, RasterisedModeGivesTheComputeResult) {
   Scene scene = small_scene();
   Renderer renderer(scene, small_settings(scene, GATHER_VOXEL));

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/scene.h"
 #include "cpu/pipeline.h"
 #include "shared/trace.h"
 
@@ -195,4 +196,74 @@ TEST(Scale, TheSameSceneAtAnotherScaleRendersTheSameImage) {
       EXPECT_LT(diff / mean, 2e-3) << name << " x" << k;
     }
   }
+}
+
+// An open floor carries a ball's caustic outside the scene's bounds (scenes/open-floor.json: no
+// bounds given, so they are the ball's box). The grid laid over the photons keeps every photon
+// the brute-force gather sees, so the three gathers agree; the paper's fixed grid over the
+// bounds loses the caustic, and says so.
+TEST(Grid, AnOpenFloorsCausticIsGatheredByAllThreeMethods) {
+  Scene scene = load_scene(std::string(CAUSTICS_SOURCE_DIR) + "/scenes/open-floor.json");
+  set_photon_grid(scene, 64, 64);
+  RenderSettings s = default_settings(scene);
+  s.image_width = 64;
+  s.image_height = 36;
+  s.gather = GATHER_NONE;
+  const Image direct = cpu::render_frame(scene, s, 2).image;
+  Image images[3];
+  for (uint g : {GATHER_BRUTE, GATHER_LEXICOGRAPHIC, GATHER_VOXEL}) {
+    s.gather = g;
+    cpu::FrameResult r = cpu::render_frame(scene, s, 2);
+    images[g] = r.image;
+    if (g == GATHER_VOXEL) {
+      EXPECT_LT(r.outside.power_share, 1e-2) << r.outside.photons << " photons left out";
+      EXPECT_GT(r.stored, 1000u);
+    }
+  }
+  double caustic = 0, worst = 0;
+  for (size_t i = 0; i < direct.pixels.size(); ++i) {
+    for (int c = 0; c < 3; ++c) {
+      caustic += std::max(0.0f, images[GATHER_BRUTE].pixels[i][c] - direct.pixels[i][c]);
+      const double want = images[GATHER_BRUTE].pixels[i][c];
+      for (uint g : {GATHER_LEXICOGRAPHIC, GATHER_VOXEL})
+        worst = std::max(worst, std::abs(images[g].pixels[i][c] - want) / std::max(1.0, want));
+    }
+  }
+  EXPECT_GT(caustic, 1.0);  // the caustic is there to agree on
+  // The voxel gather leaves out the few photons that landed hundreds of units away (outside
+  // the picture); everything in it agrees to float rounding.
+  EXPECT_LT(worst, 1e-4);
+
+  s.grid = GRID_BOUNDS;
+  cpu::FrameResult fixed = cpu::render_frame(scene, s, 2);
+  EXPECT_GT(fixed.outside.power_share, 0.99);  // all of the caustic is beyond the ball's box
+  EXPECT_FALSE(describe_grid(fixed.grid, s.eps, fixed.outside).empty());
+}
+
+// A box of photons too large for the limit grows the cells (the gather stays exact), and one
+// far too large is cut down around the bounds, the widest part that fits.
+TEST(Grid, PhotonGridGrowsItsCellsThenCutsTheBoxDown) {
+  Scene scene = load_scene("ball-lens");  // bounds [-4, 4] x [0, 8] x [-4, 4]
+  VoxelGrid exact = photon_voxel_grid(scene, vec3(-1.0f), vec3(1.0f), 0.1f, 1u << 20);
+  EXPECT_EQ(exact.fit, GRID_FIT_EXACT);
+  EXPECT_FLOAT_EQ(exact.cell, 0.1f);
+  EXPECT_EQ(exact.dims, uvec3(21u));  // 2 units and a thousandth on each side
+  VoxelGrid grown = photon_voxel_grid(scene, vec3(-1.0f), vec3(1.0f), 0.1f, 4096);
+  EXPECT_EQ(grown.fit, GRID_FIT_GREW);
+  EXPECT_LE(grown.cell_count(), 4096u);
+  EXPECT_GT(grown.cell, 0.1f);
+  EXPECT_LE(grown.cell, GRID_MAX_GROWTH * 0.1f);
+  VoxelGrid cut = photon_voxel_grid(scene, vec3(-1e4f, 0.0f, -1.0f), vec3(1e4f, 0.0f, 1.0f), 0.1f,
+                                    1u << 20);
+  EXPECT_TRUE(cut.fit & GRID_FIT_CLIPPED);
+  EXPECT_LE(cut.cell_count(), uint64_t(1) << 20);
+  EXPECT_LE(cut.cell, GRID_MAX_GROWTH * 0.1f);
+  // It still covers the bounds in x, and the photons' own extent in z.
+  EXPECT_LE(cut.origin.x, -4.0f);
+  EXPECT_GE(cut.origin.x + float(cut.dims.x) * cut.cell, 4.0f);
+  EXPECT_LE(cut.origin.z, -1.0f);
+  EXPECT_GE(cut.origin.z + float(cut.dims.z) * cut.cell, 1.0f);
+  // No photon: one cell, nothing to grow.
+  VoxelGrid empty = photon_voxel_grid(scene, vec3(1.0f), vec3(-1.0f), 0.1f, 1u << 20);
+  EXPECT_EQ(empty.cell_count(), 1u);
 }

@@ -64,7 +64,8 @@ VoxelGrid from_fit(const GridFit& g) {
 }
 }  // namespace
 
-VoxelGrid photon_voxel_grid(const Scene& scene, vec3 lo, vec3 hi, float eps, uint64_t max_voxels) {
+VoxelGrid photon_voxel_grid(const Scene& scene, vec3 lo, vec3 hi, float eps,
+                            uint64_t max_voxels) {
   if (!(eps > 0.0f) || !std::isfinite(eps))
     throw InputError("eps must be a positive number (got " + std::to_string(eps) + ")");
   return from_fit(photon_grid(lo, hi, scene.bounds_min, scene.bounds_max, eps,
@@ -102,13 +103,18 @@ GridLoss photons_outside(const std::vector<Photon>& map, const VoxelGrid& grid) 
 
 std::string describe_grid(const VoxelGrid& grid, float eps, const GridLoss& loss) {
   std::ostringstream msg;
-  const bool grew = (grid.fit & GRID_FIT_COARSE) != 0u;
-  if (grew)
-    msg << "the voxel grid's cells grew from eps " << eps << " to " << grid.cell << " ("
-        << grid.cell / eps << "x) to fit --max-voxels";
-  if (grid.fit & GRID_FIT_CLIPPED)
-    msg << (grew ? "; " : "") << "the photons spread too far for the voxel limit, so the grid "
-        << "covers the scene's bounds only";
+  const vec3 extent = vec3(grid.dims) * grid.cell;
+  if (grid.fit & GRID_FIT_CLIPPED) {
+    msg << "the stored photons spread too far for --max-voxels: the voxel grid covers their part "
+        << "within " << extent.x << " x " << extent.y << " x " << extent.z
+        << " around the scene's bounds";
+  } else if (grid.fit & GRID_FIT_COARSE) {
+    msg << "the stored photons spread over " << extent.x << " x " << extent.y << " x "
+        << extent.z;
+  }
+  if (grid.fit & GRID_FIT_COARSE)
+    msg << ", with cells grown from eps " << eps << " to " << grid.cell << " (" << grid.cell / eps
+        << "x) to fit: the same picture, each gather visiting more photons";
   if (loss.photons > 0)
     msg << (msg.tellp() > 0 ? "; " : "") << loss.photons << " stored photons ("
         << 100.0 * loss.power_share << "% of their power) lie outside the voxel grid and are "

@@ -44,9 +44,10 @@ struct VoxelGrid {
 VoxelGrid make_voxel_grid(const Scene& scene, float eps, uint64_t max_voxels);
 
 // A GRID_PHOTONS frame's grid over the stored photons' box [lo, hi] (shared/grid.h's
-// photon_grid, the function the GPU runs): never refused, it grows its cells or clips the box
-// to the scene's bounds instead, and says which in `fit`.
-VoxelGrid photon_voxel_grid(const Scene& scene, vec3 lo, vec3 hi, float eps, uint64_t max_voxels);
+// photon_grid, the function the GPU runs): never refused, it grows its cells or cuts the box
+// down instead, and says which in `fit`.
+VoxelGrid photon_voxel_grid(const Scene& scene, vec3 lo, vec3 hi, float eps,
+                            uint64_t max_voxels);
 
 // The grid a frame starts with, before pass 1: the bounds grid (GRID_BOUNDS: InputError over
 // the limit), or for GRID_PHOTONS the grid over the bounds as photon_voxel_grid lays it, which
@@ -65,8 +66,8 @@ struct GridLoss {
 };
 GridLoss photons_outside(const std::vector<Photon>& map, const VoxelGrid& grid);
 
-// One line saying how the grid was laid where that is worth saying (cells grown, box clipped,
-// photons left out; empty otherwise): for the CLI's warning and --stats.
+// One line saying how the grid was laid where that is worth saying (cells grown, photons left
+// out; empty otherwise): for the CLI's warning.
 std::string describe_grid(const VoxelGrid& grid, float eps, const GridLoss& loss);
 
 // The shared per-frame block: camera, image size, counts, grid, flags. photon_count is set by

@@ -370,8 +370,8 @@ void Renderer::submit_frame(const FrameOptions& options) {
   shader_write_barrier();
   if (photon_grid) {
     gpu.scene.frame_buffer().bind_storage(BINDING_FRAME_WRITE);
-    gpu.grid.set("bounds_lo", bounds_lo_)
-        .set("bounds_hi", bounds_hi_)
+    gpu.grid.set("bounds_lo", bounds_lo_.x, bounds_lo_.y, bounds_lo_.z)
+        .set("bounds_hi", bounds_hi_.x, bounds_hi_.y, bounds_hi_.z)
         .set("max_cells", float(cells_))
         .dispatch(1);
     shader_write_barrier();

@@ -157,7 +157,7 @@ class Renderer {
   VoxelGrid grid_;
   uint64_t cells_ = 0;          // voxels the arrays hold: voxel_capacity()
   uint32_t grid_mode_ = GRID_PHOTONS;
-  vec3 bounds_lo_{0.0f}, bounds_hi_{0.0f};  // the scene's, where grid.comp clips
+  vec3 bounds_lo_{0.0f}, bounds_hi_{0.0f};  // the scene's, where grid.comp cuts a box down
   uint32_t raster_width_ = 0;   // rasterised pass 1: the photon rectangle's width (PX) ...
   uint32_t raster_height_ = 0;  // ... and height (PY)
   uint64_t submitted_ = 0;      // frames submitted so far

@@ -17,9 +17,8 @@ ComputeKernel& ComputeKernel::set(const char* name, float value) {
   return *this;
 }
 
-ComputeKernel& ComputeKernel::set(const char* name, vec3 value) {
-  glProgramUniform3f(program_.id(), glGetUniformLocation(program_.id(), name), value.x, value.y,
-                     value.z);
+ComputeKernel& ComputeKernel::set(const char* name, float x, float y, float z) {
+  glProgramUniform3f(program_.id(), glGetUniformLocation(program_.id(), name), x, y, z);
   return *this;
 }
 

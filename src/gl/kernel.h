@@ -4,7 +4,6 @@
 #include <string>
 
 #include "gl/objects.h"
-#include "shared/prelude.h"
 #include "gl/shader_loader.h"
 
 namespace caustics::gl {
@@ -18,7 +17,7 @@ class ComputeKernel {
   // Sets a uint uniform (ignored where the compiler removed it).
   ComputeKernel& set(const char* name, uint32_t value);
   ComputeKernel& set(const char* name, float value);
-  ComputeKernel& set(const char* name, vec3 value);
+  ComputeKernel& set(const char* name, float x, float y, float z);  // a vec3
   void dispatch(uint32_t groups_x, uint32_t groups_y = 1);
   // Group counts from `args` at `offset` (three uints written on the GPU).
   void dispatch_indirect(const Buffer& args, size_t offset = 0);

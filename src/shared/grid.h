@@ -12,9 +12,11 @@ CAUSTICS_BEGIN
 // side eps while the box fits the voxel limit; a larger box first grows the cells, up to
 // GRID_MAX_GROWTH times eps (every photon within eps of a point still lies in the 27 voxels
 // around it, so the picture does not change; each gather visits more photons). A box that
-// needs more growth than that (a few photons far away) is clipped to the scene's bounds, and
-// the photons beyond them are left out and reported. GRID_BOUNDS is the paper's grid: the
-// scene's bounds, fixed, known before pass 1.
+// needs more (a few photons that left a glass ball almost level and landed hundreds of units
+// away on an open floor) is cut down to its part within a margin of the scene's bounds, the
+// widest margin that fits: the photons beyond are left out of the voxel gather, and reported.
+// GRID_BOUNDS is the paper's grid: the scene's bounds, fixed, known before pass 1; photons
+// outside it are left out, and reported.
 CONST uint GRID_PHOTONS = 0u;
 CONST uint GRID_BOUNDS = 1u;
 CONST float GRID_MAX_GROWTH = 4.0f;
@@ -23,7 +25,7 @@ CONST float GRID_MAX_GROWTH = 4.0f;
 CONST uint GRID_FIT_EXACT = 0u;    // cells of side eps
 CONST uint GRID_FIT_GREW = 1u;     // cells larger than eps, to fit the voxel limit
 CONST uint GRID_FIT_COARSE = 3u;   // no fit within the growth allowed: one cell over the box
-CONST uint GRID_FIT_CLIPPED = 4u;  // flag: the photons' box was clipped to the scene's bounds
+CONST uint GRID_FIT_CLIPPED = 4u;  // flag: the photons' box was cut down to fit (see above)
 
 // A float as an unsigned integer of the same order (negative floats have their bits flipped,
 // positive ones their sign bit set), so that integer atomics can take minima and maxima.
@@ -77,22 +79,31 @@ INLINE GridFit fit_grid(vec3 lo, vec3 hi, float eps, float max_cells, float max_
   return g;
 }
 
-// The grid of a GRID_PHOTONS frame: over the stored photons' box [lo, hi], or, where that
-// cannot fit with cells of at most GRID_MAX_GROWTH eps, over its part within the scene's
-// bounds [bounds_lo, bounds_hi], the cells growing as much as that needs.
+// The grid of a GRID_PHOTONS frame over the stored photons' box [lo, hi], as said above;
+// [bounds_lo, bounds_hi] are the scene's bounds.
 INLINE GridFit photon_grid(vec3 lo, vec3 hi, vec3 bounds_lo, vec3 bounds_hi, float eps,
                            float max_cells) {
   GridFit g = fit_grid(lo, hi, eps, max_cells, GRID_MAX_GROWTH);
   if (g.fit != GRID_FIT_COARSE) return g;
-  vec3 clip_lo = max(lo, bounds_lo);
-  vec3 clip_hi = min(hi, bounds_hi);
-  if (!(clip_lo.x <= clip_hi.x && clip_lo.y <= clip_hi.y && clip_lo.z <= clip_hi.z)) {
-    clip_lo = bounds_lo;  // no photon within the bounds: any grid will do
-    clip_hi = bounds_hi;
+  // The widest margin m around the bounds whose part of the box fits, by bisection: the part
+  // grows with m.
+  vec3 beyond = max(max(bounds_lo - lo, hi - bounds_hi), vec3(0.0f));
+  float m_fits = 0.0f;
+  float m_fails = max(max(beyond.x, beyond.y), beyond.z);
+  GridFit best = fit_grid(max(lo, bounds_lo), min(hi, bounds_hi), eps, max_cells, 3.0e38f);
+  for (int step = 0; step < 24; ++step) {
+    float m = 0.5f * (m_fits + m_fails);
+    GridFit part = fit_grid(max(lo, bounds_lo - vec3(m)), min(hi, bounds_hi + vec3(m)), eps,
+                            max_cells, GRID_MAX_GROWTH);
+    if (part.fit == GRID_FIT_COARSE) {
+      m_fails = m;
+    } else {
+      m_fits = m;
+      best = part;
+    }
   }
-  g = fit_grid(clip_lo, clip_hi, eps, max_cells, 3.0e38f);
-  g.fit |= GRID_FIT_CLIPPED;
-  return g;
+  best.fit |= GRID_FIT_CLIPPED;
+  return best;
 }
 
 CAUSTICS_END

@@ -123,7 +123,7 @@ int run(Options& o) {
   uvec2 size(1280u, 720u);  // a window, not the scene's 1920 x 1080, unless --size says so
   if (!o.raw.size.empty()) app::parse_pair(o.raw.size, size.x, size.y);
   make_frame_params(scene, settings.render,
-                    make_voxel_grid(scene, settings.render.eps, settings.render.max_voxels));
+                    initial_grid(scene, settings.render));
   if (!o.screenshot.empty() && !is_supported_image_path(o.screenshot))
     throw InputError("--screenshot '" + o.screenshot +
                      "': unsupported image type (use .png or .pfm)");

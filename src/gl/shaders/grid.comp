@@ -11,7 +11,7 @@ layout(local_size_x = 1) in;
 
 layout(std430, binding = BINDING_FRAME_WRITE) buffer FrameWriteBlock { FrameParams frame_write; };
 
-uniform vec3 bounds_lo;  // the scene's bounds, where a box too large for the limit is clipped
+uniform vec3 bounds_lo;  // the scene's bounds, around which a box too large is cut down
 uniform vec3 bounds_hi;
 uniform float max_cells;  // the voxel arrays' capacity
 
