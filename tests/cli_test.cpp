@@ -103,7 +103,21 @@ TEST(Cli, BadOptionsAreOneLineErrorsWithExitCodeTwo) {
 
 TEST(Cli, TooFineAVoxelGridIsRefusedWithTheNumbers) {
   fs::path out = temp_path("never.png");
-  expect_input_error("render --size 8x8 --eps 0.001", "exceeds the limit of 16777216 cells", out);
+  expect_input_error("render --size 8x8 --eps 0.001 --grid bounds",
+                     "exceeds the limit of 16777216 cells", out);
+}
+
+// Over the photons (the default) the same eps renders: the grid grows its cells to fit the
+// limit, and says so on stderr and in --stats.
+TEST(Cli, TooFineAGridOverThePhotonsGrowsItsCellsAndSaysSo) {
+  fs::path out = temp_path("grown.png");
+  Outcome r = run_cli("render --backend cpu --size 8x8 --photons 32 --eps 0.001 --stats -o '" +
+                      out.string() + "'");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("warning: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("cells grown from eps 0.001"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("\"grew\":true"), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::exists(out));
 }
 
 TEST(Cli, BadSceneFileNamesFileLineAndField) {
