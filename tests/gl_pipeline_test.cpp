@@ -22,6 +22,7 @@
 #include "cpu/pipeline.h"
 #include "gl/backend.h"
 #include "gl/testing.h"
+#include "test_scenes.h"
 
 namespace caustics::gl {
 namespace {
@@ -215,6 +216,23 @@ TEST_F(GlPipelineTest, GridOverThePhotonsIsTheCpusOnAnOpenFloor) {
   FrameResult brute = renderer.render_frame({.gather = GATHER_BRUTE});
   d = compare(gpu.image, brute.image, 1e-4, 1e-6);
   EXPECT_EQ(d.outside_fraction, 0.0) << "max " << d.max_abs;
+}
+
+// The GPU rounds as it likes (fused multiply-adds), so the scale invariance the CPU shows
+// (scale_test.cpp) is checked on it too: the default scene at 100 times and a hundredth of its
+// size gives the same picture.
+TEST_F(GlPipelineTest, TheSameSceneAtAnotherScaleRendersTheSameImage) {
+  Scene scene = small_scene();
+  RenderSettings settings = small_settings(scene, GATHER_VOXEL);
+  Image want = Renderer(scene, settings).render_frame().image;
+  for (float k : {100.0f, 0.01f}) {
+    Scene other = test_scenes::scaled(scene, k);
+    RenderSettings s = settings;
+    s.eps = other.defaults.eps;
+    ImageDiff d = compare(Renderer(other, s).render_frame().image, want, 0.01, 0.001);
+    EXPECT_LT(d.mean_abs, 0.002 * d.mean) << "x" << k << ", max " << d.max_abs;
+    EXPECT_LT(d.outside_fraction, 0.01) << "x" << k;
+  }
 }
 
 // The paper's fixed grid over the bounds, which lets pass 1 build the histogram as it traces,

@@ -8,6 +8,7 @@
 #include "core/error.h"
 #include "cpu/pipeline.h"
 #include "shared/trace.h"
+#include "test_scenes.h"
 
 using namespace caustics;
 
@@ -17,34 +18,10 @@ Photon photon_at(vec3 p, bool valid = true, vec3 power = vec3(1.0f)) {
   return Photon{p, valid ? PHOTON_VALID : 0u, power, 0.0f};
 }
 
-Material diffuse(vec3 albedo) { return Material{albedo, MATERIAL_DIFFUSE, vec3(0.0f), 1.0f}; }
-Material glass(float ior) { return Material{vec3(1.0f), MATERIAL_GLASS, vec3(0.0f), ior}; }
-
 // A glass sphere of radius 1 (centre height `centre_y`) over a floor at y = 0, under an aimed
 // point light 1000 units up whose photons cover the square [-a, a]^2 at the sphere's top.
 Scene ball_lens(float centre_y, float aperture, uint grid) {
-  Scene s;
-  s.name = "test-ball-lens";
-  s.materials = {diffuse(vec3(0.8f)), glass(1.5f)};
-  s.material_names = {"floor", "glass"};
-  s.shapes.push_back(Shape{SHAPE_PLANE, 0, 0, 0, vec4(0.0f, 1.0f, 0.0f, 0.0f), vec4(0.0f)});
-  s.shapes.push_back(Shape{SHAPE_SPHERE, 1, 0, 0, vec4(0.0f, centre_y, 0.0f, 1.0f), vec4(0.0f)});
-  Light l{};
-  l.type = LIGHT_POINT_AIMED;
-  l.grid_x = l.grid_y = grid;
-  l.position = vec3(0.0f, 1000.0f, 0.0f);
-  l.power = vec3(4.0f * PI * 1000.0f * 1000.0f);  // 1 W per unit area at the sphere
-  l.corner = vec3(-aperture, centre_y + 1.0f, -aperture);
-  l.edge_u = vec3(2.0f * aperture, 0.0f, 0.0f);
-  l.edge_v = vec3(0.0f, 0.0f, 2.0f * aperture);
-  s.lights.push_back(l);
-  s.has_bounds = true;
-  s.bounds_min = vec3(-4.0f, 0.0f, -4.0f);
-  s.bounds_max = vec3(4.0f, 8.0f, 4.0f);
-  s.camera.position = vec3(0.0f, 6.0f, 6.0f);
-  s.camera.target = vec3(0.0f);
-  finalize_scene(s);
-  return s;
+  return test_scenes::glass_over_floor(SHAPE_SPHERE, centre_y, 1000.0f, aperture, grid);
 }
 
 RenderSettings small_settings(uint gather, uint w = 64, uint h = 36) {

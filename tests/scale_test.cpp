@@ -9,50 +9,14 @@
 #include "core/scene.h"
 #include "cpu/pipeline.h"
 #include "shared/trace.h"
+#include "test_scenes.h"
 
 using namespace caustics;
 
 namespace {
 
-Material diffuse(vec3 albedo) { return Material{albedo, MATERIAL_DIFFUSE, vec3(0.0f), 1.0f}; }
-Material glass(float ior) { return Material{vec3(1.0f), MATERIAL_GLASS, vec3(0.0f), ior}; }
-
-// A glass shape of radius about 1 whose top is at y = 2.5, over a floor at y = 0, under an
-// aimed point light `height` units up whose power keeps 1 W per unit area at the shape. The
-// aim rectangle is the square [-a, a]^2 at the shape's top.
-Scene glass_over_floor(uint shape_type, float height, float a, uint photons) {
-  Scene s;
-  s.name = "test-glass-over-floor";
-  s.materials = {diffuse(vec3(0.8f)), glass(1.5f)};
-  s.material_names = {"floor", "glass"};
-  s.shapes.push_back(Shape{SHAPE_PLANE, 0, 0, 0, vec4(0.0f, 1.0f, 0.0f, 0.0f), vec4(0.0f)});
-  if (shape_type == SHAPE_SPHERE) {
-    s.shapes.push_back(Shape{SHAPE_SPHERE, 1, 0, 0, vec4(0.0f, 1.5f, 0.0f, 1.0f), vec4(0.0f)});
-  } else if (shape_type == SHAPE_BOX) {
-    s.shapes.push_back(
-        Shape{SHAPE_BOX, 1, 0, 0, vec4(-1.0f, 0.5f, -1.0f, 0.0f), vec4(1.0f, 2.5f, 1.0f, 0.0f)});
-  } else {
-    // A lone blob: its surface is the sphere where (1 - r^2/R^2)^3 = threshold.
-    s.blobs.push_back(Blob{vec3(0.0f, 1.5f, 0.0f), 1.4f, 1.0f, 0.0f, 0.0f, 0.0f});
-    s.shapes.push_back(Shape{SHAPE_METABALLS, 1, 0, 1, vec4(0.0f, 0.0f, 0.0f, 0.3f), vec4(0.0f)});
-  }
-  Light l{};
-  l.type = LIGHT_POINT_AIMED;
-  l.grid_x = l.grid_y = photons;
-  l.position = vec3(0.0f, height, 0.0f);
-  l.power = vec3(4.0f * PI * (height - 2.5f) * (height - 2.5f));
-  l.corner = vec3(-a, 2.5f, -a);
-  l.edge_u = vec3(2.0f * a, 0.0f, 0.0f);
-  l.edge_v = vec3(0.0f, 0.0f, 2.0f * a);
-  s.lights.push_back(l);
-  s.has_bounds = true;
-  s.bounds_min = vec3(-4.0f, 0.0f, -4.0f);
-  s.bounds_max = vec3(4.0f, 8.0f, 4.0f);
-  s.camera.position = vec3(0.0f, 6.0f, 6.0f);
-  s.camera.target = vec3(0.0f);
-  finalize_scene(s);
-  return s;
-}
+using test_scenes::glass_over_floor;
+using test_scenes::scaled;
 
 std::vector<Photon> trace(const Scene& scene) {
   RenderSettings s;
@@ -81,41 +45,6 @@ double caustic_at(const Scene& scene, float eps, vec3 p) {
   return caustic_irradiance(b, p).x;
 }
 
-// The scene with every length times k: the same picture, if the optics do not depend on the
-// scale. Powers scale by k^2 so that irradiance (power / area) and radiance stay the same;
-// absorption coefficients (per unit length) by 1/k.
-Scene scaled(Scene s, float k) {
-  for (Shape& shape : s.shapes) {
-    if (shape.type == SHAPE_PLANE) {
-      shape.p0.w *= k;
-    } else if (shape.type == SHAPE_BOX) {
-      shape.p0 = vec4(vec3(shape.p0) * k, shape.p0.w);
-      shape.p1 = vec4(vec3(shape.p1) * k, shape.p1.w);
-    } else if (shape.type == SHAPE_SPHERE) {
-      shape.p0 *= k;
-    }  // metaballs: their box is derived from the blobs by finalize_scene
-  }
-  for (Blob& blob : s.blobs) {
-    blob.center *= k;
-    blob.radius *= k;
-  }
-  for (Material& m : s.materials) m.absorption /= k;
-  for (Light& l : s.lights) {
-    l.position *= k;
-    l.corner *= k;
-    l.edge_u *= k;
-    l.edge_v *= k;
-    l.power *= k * k;
-  }
-  s.camera.position *= k;
-  s.camera.target *= k;
-  s.bounds_min *= k;
-  s.bounds_max *= k;
-  s.defaults.eps *= k;
-  finalize_scene(s);
-  return s;
-}
-
 }  // namespace
 
 // Light that passes through a sphere, or a lone blob (a sphere too), leaves it after exactly
@@ -127,7 +56,7 @@ TEST(Scale, PhotonsThroughASphereABoxOrABlobBounceExactlyTwice) {
   for (uint type : {SHAPE_SPHERE, SHAPE_BOX, SHAPE_METABALLS}) {
     for (float height : {1e2f, 1e3f, 1e4f, 1e5f}) {
       // The box's aim stays inside its top face, so that no photon meets a side wall.
-      Scene scene = glass_over_floor(type, height, type == SHAPE_BOX ? 0.9f : 1.0f, 128);
+      Scene scene = glass_over_floor(type, 1.5f, height, type == SHAPE_BOX ? 0.9f : 1.0f, 128);
       uint stored = 0, two = 0;
       for (const Photon& p : trace(scene)) {
         if (!(p.flags & PHOTON_VALID)) continue;
@@ -152,7 +81,7 @@ TEST(Scale, BallLensPutsTheSameIrradianceAtItsFocusFromAnyDistance) {
   for (float height : {1e4f, 1e2f, 1e3f, 3e3f}) {
     const float u = height - 1.5f;
     const float v = 1.0f / (1.0f / f - 1.0f / u);
-    Scene scene = glass_over_floor(SHAPE_SPHERE, height, 0.25f, 256);
+    Scene scene = glass_over_floor(SHAPE_SPHERE, 1.5f, height, 0.25f, 256);
     scene.shapes[0].p0.w = 1.5f - v;  // the floor through the focus
     double e = caustic_at(scene, 0.01f, vec3(0.0f, 1.5f - v, 0.0f));
     if (reference == 0) {
@@ -169,7 +98,9 @@ TEST(Scale, BallLensPutsTheSameIrradianceAtItsFocusFromAnyDistance) {
 // The same scene at a hundred times and a hundredth of its size renders the same picture
 // (lengths, eps, bounds and the light's distance scaled; power by the square).
 TEST(Scale, TheSameSceneAtAnotherScaleRendersTheSameImage) {
-  for (const char* name : {"metaballs", "ball-lens"}) {
+  // (Not rect-light: its shadow rays are jittered by a hash of the shaded point's bits, so at
+  // another scale they draw other noise, 0.5% of the mean.)
+  for (const char* name : {"metaballs", "ball-lens", "mirror"}) {
     Scene base = load_scene(name);
     set_photon_grid(base, 96, 96);
     RenderSettings settings;

@@ -1,0 +1,90 @@
+// Scenes the tests build by hand, where a known answer needs a known geometry.
+#pragma once
+
+#include "core/scene.h"
+#include "shared/optics.h"
+
+namespace caustics::test_scenes {
+
+inline Material diffuse(vec3 albedo) {
+  return Material{albedo, MATERIAL_DIFFUSE, vec3(0.0f), 1.0f};
+}
+inline Material glass(float ior) { return Material{vec3(1.0f), MATERIAL_GLASS, vec3(0.0f), ior}; }
+
+// A clear glass shape (n = 1.5) of radius about 1 centred at height `centre_y` over a floor at
+// y = 0: a sphere of radius 1, a 2 x 2 x 2 box, or a lone blob whose surface is a sphere of
+// radius 0.81. An aimed point light `height` units up sends `photons`^2 photons through the
+// square [-a, a]^2 at the shape's top (y = centre_y + 1), with the power that gives 1 W per
+// unit area there. Bounds [-4, 4] x [0, 8] x [-4, 4].
+inline Scene glass_over_floor(uint shape_type, float centre_y, float height, float a,
+                              uint photons) {
+  Scene s;
+  s.name = "test-glass-over-floor";
+  s.materials = {diffuse(vec3(0.8f)), glass(1.5f)};
+  s.material_names = {"floor", "glass"};
+  s.shapes.push_back(Shape{SHAPE_PLANE, 0, 0, 0, vec4(0.0f, 1.0f, 0.0f, 0.0f), vec4(0.0f)});
+  const vec3 c(0.0f, centre_y, 0.0f);
+  if (shape_type == SHAPE_SPHERE) {
+    s.shapes.push_back(Shape{SHAPE_SPHERE, 1, 0, 0, vec4(c, 1.0f), vec4(0.0f)});
+  } else if (shape_type == SHAPE_BOX) {
+    s.shapes.push_back(Shape{SHAPE_BOX, 1, 0, 0, vec4(c - vec3(1.0f), 0.0f), vec4(c + vec3(1.0f), 0.0f)});
+  } else {
+    // (1 - r^2/R^2)^3 = 0.3 at r = 0.81 for R = 1.4.
+    s.blobs.push_back(Blob{c, 1.4f, 1.0f, 0.0f, 0.0f, 0.0f});
+    s.shapes.push_back(Shape{SHAPE_METABALLS, 1, 0, 1, vec4(0.0f, 0.0f, 0.0f, 0.3f), vec4(0.0f)});
+  }
+  const float top = centre_y + 1.0f;
+  Light l{};
+  l.type = LIGHT_POINT_AIMED;
+  l.grid_x = l.grid_y = photons;
+  l.position = vec3(0.0f, height, 0.0f);
+  l.power = vec3(4.0f * PI * (height - top) * (height - top));
+  l.corner = vec3(-a, top, -a);
+  l.edge_u = vec3(2.0f * a, 0.0f, 0.0f);
+  l.edge_v = vec3(0.0f, 0.0f, 2.0f * a);
+  s.lights.push_back(l);
+  s.has_bounds = true;
+  s.bounds_min = vec3(-4.0f, 0.0f, -4.0f);
+  s.bounds_max = vec3(4.0f, 8.0f, 4.0f);
+  s.camera.position = vec3(0.0f, 6.0f, 6.0f);
+  s.camera.target = vec3(0.0f);
+  finalize_scene(s);
+  return s;
+}
+
+// The scene with every length times k: the same picture, if the optics do not depend on the
+// scale. Powers scale by k^2 so that irradiance (power / area) and radiance stay the same;
+// absorption coefficients (per unit length) by 1/k.
+inline Scene scaled(Scene s, float k) {
+  for (Shape& shape : s.shapes) {
+    if (shape.type == SHAPE_PLANE) {
+      shape.p0.w *= k;
+    } else if (shape.type == SHAPE_BOX) {
+      shape.p0 = vec4(vec3(shape.p0) * k, shape.p0.w);
+      shape.p1 = vec4(vec3(shape.p1) * k, shape.p1.w);
+    } else if (shape.type == SHAPE_SPHERE) {
+      shape.p0 *= k;
+    }  // metaballs: their box is derived from the blobs by finalize_scene
+  }
+  for (Blob& blob : s.blobs) {
+    blob.center *= k;
+    blob.radius *= k;
+  }
+  for (Material& m : s.materials) m.absorption /= k;
+  for (Light& l : s.lights) {
+    l.position *= k;
+    l.corner *= k;
+    l.edge_u *= k;
+    l.edge_v *= k;
+    l.power *= k * k;
+  }
+  s.camera.position *= k;
+  s.camera.target *= k;
+  s.bounds_min *= k;
+  s.bounds_max *= k;
+  s.defaults.eps *= k;
+  finalize_scene(s);
+  return s;
+}
+
+}  // namespace caustics::test_scenes
