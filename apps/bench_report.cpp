@@ -52,7 +52,8 @@ BenchHeader make_bench_header(std::string backend, const std::string& scene,
   return BenchHeader{std::move(backend),     scene,
                      settings.image_width,   settings.image_height,
                      settings.eps,           settings.max_depth,
-                     warmup,                 frames};
+                     warmup,                 frames,
+                     grid_mode_name(settings.grid)};
 }
 
 void report_bench(const BenchHeader& header, const std::vector<BenchRow>& rows,
@@ -63,10 +64,10 @@ void report_bench(const BenchHeader& header, const std::vector<BenchRow>& rows,
 }
 
 void print_bench_table(const BenchHeader& h, const std::vector<BenchRow>& rows) {
-  std::printf("caustics bench: backend %s, scene %s, %ux%u, eps %g, depth %u, median of %u frames "
-              "after %u warm-up\n",
+  std::printf("caustics bench: backend %s, scene %s, %ux%u, eps %g, depth %u, voxel grid over the "
+              "%s, median of %u frames after %u warm-up\n",
               h.backend.c_str(), h.scene.c_str(), h.width, h.height, double(h.eps), h.depth,
-              h.frames, h.warmup);
+              h.voxel_grid.c_str(), h.frames, h.warmup);
   std::printf("%-9s %-9s %-30s %10s %10s %10s %10s %10s %9s\n", "photons", "stored", "method",
               "trace ms", "sort ms", "build ms", "render ms", "frame ms", "fps");
   for (const BenchRow& r : rows) {
@@ -91,6 +92,7 @@ void write_bench_json(const std::string& path, const BenchHeader& h,
   j["depth"] = h.depth;
   j["warmup"] = h.warmup;
   j["frames"] = h.frames;
+  j["voxel_grid"] = h.voxel_grid;
   for (const BenchRow& r : rows) {
     nlohmann::json row = {{"grid", r.grid},       {"photons", r.photons}, {"stored", r.stored},
                           {"method", r.method},   {"skipped", r.skipped}, {"note", r.note}};
@@ -127,6 +129,7 @@ void read_bench_json(const std::string& path, BenchHeader& h, std::vector<BenchR
     h.depth = j.at("depth").get<unsigned>();
     h.warmup = j.at("warmup").get<unsigned>();
     h.frames = j.at("frames").get<unsigned>();
+    h.voxel_grid = j.value("voxel_grid", std::string("bounds"));
     for (const nlohmann::json& r : j.at("rows")) {
       BenchRow row;
       row.grid = r.at("grid").get<unsigned>();

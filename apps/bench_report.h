@@ -26,6 +26,7 @@ struct BenchHeader {
   float eps = 0;
   unsigned depth = 0;
   unsigned warmup = 0, frames = 0;
+  std::string voxel_grid = "bounds";  // --grid (results written before it existed: bounds)
 };
 
 // The header of a bench run: the backend's description and the settings every row shares.
