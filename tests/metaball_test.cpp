@@ -97,8 +97,7 @@ TEST(Metaballs, AgreesWithFineMarchOnRandomRays) {
     if (i % 3 == 0) origin = vec3(u(rng) * 0.7f, 2.3f + u(rng) * 0.7f, u(rng) * 0.7f);
     Ray ray = make_ray(origin, normalize(target - origin + vec3(0.01f, 0.0f, 0.0f)), 0.0f, 1e30f);
     float t;
-    vec3 n;
-    bool hit = intersect_metaballs(s.buffers, s.shape, ray, t, n);
+    bool hit = intersect_metaballs(s.buffers, s.shape, ray, t);
     double t_ref = 0, peak = 0;
     bool ref = s.march(ray, 2e-4, t_ref, peak);
     hits += hit;
@@ -124,8 +123,7 @@ TEST(Metaballs, NormalIsTheFieldGradient) {
   BlobScene s(cluster(), 0.25f);
   Ray ray = make_ray(vec3(0.1f, 8.0f, 0.2f), vec3(0.0f, -1.0f, 0.0f), 0.0f, 1e30f);
   float t;
-  vec3 n;
-  ASSERT_TRUE(intersect_metaballs(s.buffers, s.shape, ray, t, n));
+  ASSERT_TRUE(intersect_metaballs(s.buffers, s.shape, ray, t));
   glm::dvec3 p = glm::dvec3(ray.origin) + double(t) * glm::dvec3(ray.dir);
   EXPECT_NEAR(s.field(p), 0.0, 1e-5);  // on the surface
   const double h = 1e-5;
@@ -133,6 +131,7 @@ TEST(Metaballs, NormalIsTheFieldGradient) {
                (s.field(p + glm::dvec3(0, h, 0)) - s.field(p - glm::dvec3(0, h, 0))) / (2 * h),
                (s.field(p + glm::dvec3(0, 0, h)) - s.field(p - glm::dvec3(0, 0, h))) / (2 * h));
   glm::dvec3 want = -glm::normalize(g);  // outward: the field decreases outwards
+  const vec3 n = metaball_normal(s.buffers, s.shape, ray.origin + t * ray.dir, -ray.dir);
   EXPECT_NEAR(n.x, want.x, 1e-3);
   EXPECT_NEAR(n.y, want.y, 1e-3);
   EXPECT_NEAR(n.z, want.z, 1e-3);
@@ -147,15 +146,13 @@ TEST(Metaballs, GrazingRaysAtTheSilhouette) {
   for (float offset : {-1e-3f, -1e-4f}) {
     Ray ray = make_ray(vec3(-3.0f, rs + offset, 0.0f), vec3(1.0f, 0.0f, 0.0f), 0.0f, 1e30f);
     float t;
-    vec3 n;
-    EXPECT_TRUE(intersect_metaballs(s.buffers, s.shape, ray, t, n)) << offset;
+    EXPECT_TRUE(intersect_metaballs(s.buffers, s.shape, ray, t)) << offset;
     EXPECT_NEAR(t, 3.0f - std::sqrt(rs * rs - (rs + offset) * (rs + offset)), 2e-3f);
   }
   for (float offset : {1e-4f, 1e-3f}) {
     Ray ray = make_ray(vec3(-3.0f, rs + offset, 0.0f), vec3(1.0f, 0.0f, 0.0f), 0.0f, 1e30f);
     float t;
-    vec3 n;
-    EXPECT_FALSE(intersect_metaballs(s.buffers, s.shape, ray, t, n)) << offset;
+    EXPECT_FALSE(intersect_metaballs(s.buffers, s.shape, ray, t)) << offset;
   }
 }
 
@@ -170,8 +167,7 @@ TEST(Metaballs, ThinNeckIsFound) {
               mid_field * 0.98f);
   Ray ray = make_ray(vec3(0.0f, 3.0f, 0.0f), vec3(0.0f, -1.0f, 0.0f), 0.0f, 1e30f);
   float t;
-  vec3 n;
-  ASSERT_TRUE(intersect_metaballs(s.buffers, s.shape, ray, t, n));
+  ASSERT_TRUE(intersect_metaballs(s.buffers, s.shape, ray, t));
   double t_ref, peak;
   ASSERT_TRUE(s.march(ray, 1e-5, t_ref, peak));
   EXPECT_NEAR(t, t_ref, 1e-4);
@@ -184,9 +180,9 @@ TEST(Metaballs, RayStartingInsideFindsTheExit) {
   float rs = std::sqrt(1.0f - std::cbrt(0.25f));
   Ray ray = make_ray(vec3(0.0f), vec3(0.0f, 0.0f, 1.0f), 0.0f, 1e30f);
   float t;
-  vec3 n;
-  ASSERT_TRUE(intersect_metaballs(s.buffers, s.shape, ray, t, n));
+  ASSERT_TRUE(intersect_metaballs(s.buffers, s.shape, ray, t));
   EXPECT_NEAR(t, rs, 1e-5f);
+  const vec3 n = metaball_normal(s.buffers, s.shape, ray.origin + t * ray.dir, -ray.dir);
   EXPECT_NEAR(n.z, 1.0f, 1e-4f);  // outward normal, along the ray
 }
 

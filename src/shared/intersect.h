@@ -118,9 +118,12 @@ INLINE bool intersect_box(vec3 lo, vec3 hi, Ray ray, OUT(float) t, OUT(vec3) nor
 // The two roots t0 <= t1 of |origin + t dir - centre| = radius for a unit `dir`, or false.
 // The discriminant is radius^2 - |f - (f.d) d|^2 (f = origin - centre): the squared distance
 // of the line from the centre, whose error grows with the square of (f.d)'s rounding, where
-// b^2 - c loses every digit once |f| is far larger than the radius (a light 10^3 units away).
-// The near root comes from c / q, which does not cancel (Haines et al., "Precision Improvements
-// for Ray/Sphere Intersection", Ray Tracing Gems, 2019).
+// b^2 - c loses every digit once |f| is far larger than the radius (a light 10^3 units away;
+// Haines et al., "Precision Improvements for Ray/Sphere Intersection", Ray Tracing Gems,
+// 2019). The roots b -+ sqrt(disc) then err by about the rounding of b itself, which the hit
+// point's projection onto the surface takes away. (Their c / q form of the near root, which
+// also keeps its relative precision near t = 0, costs a division per blob and segment in the
+// metaball walk, 2% of a frame, for no change in the absolute error that matters here.)
 INLINE bool sphere_roots(vec3 centre, float radius, Ray ray, OUT(float) t0, OUT(float) t1) {
   vec3 f = ray.origin - centre;
   float b = -dot(f, ray.dir);
@@ -129,12 +132,9 @@ INLINE bool sphere_roots(vec3 centre, float radius, Ray ray, OUT(float) t0, OUT(
   t0 = 0.0f;
   t1 = 0.0f;
   if (disc < 0.0f) return false;
-  float q = b + (b >= 0.0f ? sqrt(disc) : -sqrt(disc));
-  float c = dot(f, f) - radius * radius;
-  float ta = q;
-  float tb = q != 0.0f ? c / q : 0.0f;
-  t0 = min(ta, tb);
-  t1 = max(ta, tb);
+  float s = sqrt(disc);
+  t0 = b - s;
+  t1 = b + s;
   return true;
 }
 
@@ -306,9 +306,10 @@ INLINE float metaball_field(SCENE_IN Shape shape, vec3 p, OUT(vec3) gradient) {
   return f;
 }
 
-INLINE bool intersect_metaballs(SCENE_IN Shape shape, Ray ray, OUT(float) t, OUT(vec3) normal) {
+// The first root t of the field along the ray. The hit's normal is left to
+// project_onto_surface, which takes the gradient once, where the hit point is settled.
+INLINE bool intersect_metaballs(SCENE_IN Shape shape, Ray ray, OUT(float) t) {
   t = 0.0f;
-  normal = vec3(0.0f, 1.0f, 0.0f);
   float box_near;
   float box_far;
   if (!box_interval(vec3(shape.p0), vec3(shape.p1), ray, box_near, box_far)) return false;
@@ -359,10 +360,6 @@ INLINE bool intersect_metaballs(SCENE_IN Shape shape, Ray ray, OUT(float) t, OUT
       float s = poly6_first_root(field);
       if (s >= 0.0f) {
         t = t_cur + s * len;
-        vec3 gradient;
-        metaball_field(SCENE shape, ray.origin + t * ray.dir, gradient);
-        float g = length(gradient);
-        normal = g > 0.0f ? -gradient / g : -ray.dir;
         return t > ray.tmin && t < ray.tmax;
       }
     }
@@ -377,17 +374,28 @@ INLINE bool intersect_shape(SCENE_IN Shape shape, Ray ray, OUT(float) t, OUT(vec
   if (shape.type == SHAPE_PLANE) return intersect_plane(shape.p0, ray, t, normal);
   if (shape.type == SHAPE_BOX) return intersect_box(vec3(shape.p0), vec3(shape.p1), ray, t, normal);
   if (shape.type == SHAPE_SPHERE) return intersect_sphere(shape.p0, ray, t, normal);
-  if (shape.type == SHAPE_METABALLS) return intersect_metaballs(SCENE shape, ray, t, normal);
+  normal = vec3(0.0f);  // metaballs: see intersect_metaballs
+  if (shape.type == SHAPE_METABALLS) return intersect_metaballs(SCENE shape, ray, t);
   t = 0.0f;
-  normal = vec3(0.0f);
   return false;
 }
 
-// Step 1 of "Precision at any scale": the hit point p of `shape` (with its normal from the
-// intersection) moved onto the surface, and the normal taken there. Exact for planes, boxes
-// and spheres; one Newton step along the field's gradient for metaballs, which from a point
-// 1e-3 off the surface lands within 1e-6 of it.
-INLINE void project_onto_surface(SCENE_IN Shape shape, INOUT(vec3) p, INOUT(vec3) normal) {
+// The outward unit normal of a metaball shape at surface point p: the field decreases outwards.
+INLINE vec3 metaball_normal(SCENE_IN Shape shape, vec3 p, vec3 fallback) {
+  vec3 gradient;
+  metaball_field(SCENE shape, p, gradient);
+  float g = length(gradient);
+  return g > 0.0f ? -gradient / g : fallback;
+}
+
+// Step 1 of "Precision at any scale": the hit point p = origin + t dir of `shape` (with its
+// normal from the intersection) moved onto the surface, and the normal taken there. Exact for
+// planes, boxes and spheres. Metaballs take one Newton step along the field's gradient (from
+// 1e-3 off the surface it lands within 1e-6), only where p can be off by more than a quarter of
+// the ray offset: where the ray came from further than 16 times |p| (origin + t > 16 |p|,
+// max norms; a float sum errs by 2^-23 of its magnitude, the offset is 256 ulps of |p|).
+INLINE void project_onto_surface(SCENE_IN Shape shape, Ray ray, float t, INOUT(vec3) p,
+                                 INOUT(vec3) normal) {
   if (shape.type == SHAPE_PLANE) {
     vec3 n = vec3(shape.p0);
     p -= (dot(n, p) - shape.p0.w) * n;
@@ -400,13 +408,17 @@ INLINE void project_onto_surface(SCENE_IN Shape shape, INOUT(vec3) p, INOUT(vec3
     normal = normalize(p - c);
     p = c + shape.p0.w * normal;
   } else if (shape.type == SHAPE_METABALLS) {
+    vec3 ao = abs(ray.origin);
+    vec3 ap = abs(p);
     vec3 gradient;
     float f = metaball_field(SCENE shape, p, gradient) - shape.p0.w;
     float g2 = dot(gradient, gradient);
-    if (g2 > 0.0f) p -= (f / g2) * gradient;
-    metaball_field(SCENE shape, p, gradient);
-    float g = length(gradient);
-    if (g > 0.0f) normal = -gradient / g;
+    if (max(max(ao.x, ao.y), ao.z) + t > 16.0f * max(max(ap.x, ap.y), ap.z) && g2 > 0.0f) {
+      p -= (f / g2) * gradient;
+      metaball_field(SCENE shape, p, gradient);
+      g2 = dot(gradient, gradient);
+    }
+    normal = g2 > 0.0f ? -gradient * inversesqrt(g2) : -ray.dir;
   }
 }
 
@@ -428,7 +440,7 @@ INLINE bool intersect_scene(SCENE_IN Ray ray, OUT(Hit) hit) {
     }
   }
   best.position = ray.origin + best.t * ray.dir;
-  if (found) project_onto_surface(SCENE SHAPE(best.shape), best.position, best.normal);
+  if (found) project_onto_surface(SCENE SHAPE(best.shape), ray, best.t, best.position, best.normal);
   hit = best;
   return found;
 }
