@@ -153,6 +153,14 @@ void Ui::panel(Viewer& viewer) {
       apply_now = true;
     }
 
+    // GRID_PHOTONS, GRID_BOUNDS (shared/grid.h): over this frame's photons, or the paper's.
+    static const char* const kGrids[] = {"photons", "bounds"};
+    int grid_mode = int(e.render.grid);
+    if (ImGui::Combo("voxel grid", &grid_mode, kGrids, 2)) {
+      e.render.grid = uint(grid_mode);
+      apply_now = true;
+    }
+
     static const char* const kKernels[] = {"linear", "smoothstep"};
     int kernel = int(e.render.kernel);
     if (ImGui::Combo("kernel", &kernel, kKernels, 2)) {
