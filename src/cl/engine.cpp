@@ -14,12 +14,6 @@
 namespace caustics::cl {
 namespace {
 
-static_assert(sizeof(Photon) == 32 && offsetof(Photon, flags) == 12 &&
-                  offsetof(Photon, power) == 16,
-              "PhotonData in kernels/common.cl reads this layout");
-static_assert(sizeof(VoxelRange) == 2 * sizeof(uint) && offsetof(VoxelRange, end) == 4,
-              "VoxelRangeData in kernels/common.cl has this layout");
-
 uint64_t groups_for(uint64_t items, uint64_t per_group) {
   return (items + per_group - 1) / per_group;
 }

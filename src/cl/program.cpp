@@ -56,8 +56,7 @@ std::string program_source(const std::string& path) {
 std::string build_options(const DeviceInfo& device) {
   std::ostringstream o;
   o << "-cl-std=CL1.2 -DGROUP_SIZE=" << kGroupSize << "u -DSCAN_ITEMS=" << kScanItems
-    << "u -DRADIX_BITS=" << kRadixBits << "u -DRADIX_ITEMS=" << kRadixItems
-    << "u -DPHOTON_VALID=" << PHOTON_VALID << "u -DVOXEL_KEY_INVALID=" << VOXEL_KEY_INVALID << "u";
+    << "u -DRADIX_BITS=" << kRadixBits << "u -DRADIX_ITEMS=" << kRadixItems << "u";
   if (device.correctly_rounded_divide) o << " -cl-fp32-correctly-rounded-divide-sqrt";
   return o.str();
 }

@@ -26,7 +26,7 @@ constexpr unsigned kBitonicTile = 2 * kGroupSize;  // bitonic.cl: pairs sorted i
 // messages pointing at the real file and line. `path` names one file instead of all of them.
 std::string program_source(const std::string& path = "");
 
-// The compile options: the sizes above, shared/types.h's constants, and exact rounding of
+// The compile options: the sizes above, and exact rounding of
 // division where the device offers it (the voxel key divides by eps, as the CPU does).
 std::string build_options(const DeviceInfo& device);
 

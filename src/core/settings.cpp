@@ -132,7 +132,7 @@ FrameParams make_frame_params(const Scene& scene, const RenderSettings& s, const
   f.camera = make_camera(scene.camera, s.image_width, s.image_height);
   f.image_size = uvec2(s.image_width, s.image_height);
   f.max_depth = s.max_depth;
-  f.kernel = s.kernel;
+  f.gather_kernel = s.kernel;
   f.gather = s.gather;
   f.shape_count = uint(scene.shapes.size());
   f.light_count = uint(scene.lights.size());

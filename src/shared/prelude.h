@@ -1,8 +1,10 @@
-// The common subset of C++20 and GLSL 4.50 that every file in src/shared/ is written in.
+// The common subset of C++20 and GLSL 4.50 that every file in src/shared/ is written in, and
+// of OpenCL C 1.2 that types.h and voxel.h are written in.
 //
-// Files in src/shared/ compile twice: as C++ (the CPU reference, the host side of the GPU
-// passes, the tests) and as GLSL (pasted into compute and fragment shaders by the GL shader
-// loader, which defines GLSL before including them). The rules of the subset:
+// Files in src/shared/ compile as C++ (the CPU reference, the host side of the GPU passes, the
+// tests) and as GLSL (pasted into compute and fragment shaders by the GL shader loader, which
+// defines GLSL before including them); types.h and voxel.h also as OpenCL C (pasted into the
+// kernels of src/cl, where the compiler defines __OPENCL_VERSION__). The rules of the subset:
 //   - types: float, int, uint, bool, vec2/3/4, ivec*, uvec*, mat3; structs of those; fixed-size
 //     local arrays. No pointers, references, templates, recursion, `auto` or `unsigned`.
 //   - float literals carry the f suffix (1.0f): GLSL accepts it and glm needs it, since a double
@@ -13,6 +15,11 @@
 //   - no swizzles beyond .x/.y/.z/.w; vec3(v4) and vec4(v3, w) for conversions.
 //   - every function is declared INLINE (C++ inline: the headers are included by many units).
 //   - file-scope constants are CONST (constexpr in C++, const in GLSL).
+//   - a vec3 member of a types.h struct is declared VEC3(name) (uvec3: UVEC3): OpenCL's float3
+//     takes 16 bytes where std430's and C++'s vec3 take 12, so OpenCL C spells it float name[3] (read with
+//     vload3(0, s.name)); every vec3 member is followed by a 4-byte scalar, so all three
+//     languages lay the structs out alike (types.h checks the offsets in C++, and
+//     tests/cl_layout_test.cpp the OpenCL ones);
 //   - scene buffers are reached through the accessor macros below (SHAPE(i), PHOTON(i), ...),
 //     and a function that uses them takes SCENE_IN as its first parameter and is called with
 //     SCENE as its first argument. In C++ these expand to a `const SceneBuffers&` parameter; in
@@ -20,7 +27,9 @@
 #ifndef CAUSTICS_SHARED_PRELUDE_H
 #define CAUSTICS_SHARED_PRELUDE_H
 
-#ifndef GLSL
+#if !defined(GLSL) && !defined(__OPENCL_VERSION__)
+
+#define CAUSTICS_CPP 1  // the C++ build: what only C++ has (static_asserts, SceneBuffers)
 
 #include <glm/glm.hpp>
 
@@ -66,21 +75,48 @@ using glm::sin;
 }  // namespace caustics
 
 #define CONST constexpr
+#define VEC3(name) vec3 name
+#define UVEC3(name) uvec3 name
 #define OUT(T) T&
 #define INOUT(T) T&
 #define INLINE inline  // shared functions live in headers
 #define CAUSTICS_BEGIN namespace caustics {
 #define CAUSTICS_END }
 
-#else  // GLSL
+#elif defined(GLSL)
 
 #define CONST const
+#define VEC3(name) vec3 name
+#define UVEC3(name) uvec3 name
 #define OUT(T) out T
 #define INOUT(T) inout T
 #define INLINE
 #define CAUSTICS_BEGIN
 #define CAUSTICS_END
 
-#endif  // GLSL
+#else  // OpenCL C: types.h and voxel.h only (no OUT/INOUT: nothing there writes through one)
+
+typedef float2 vec2;
+typedef float3 vec3;
+typedef float4 vec4;
+typedef int2 ivec2;
+typedef int3 ivec3;
+typedef int4 ivec4;
+typedef uint2 uvec2;
+typedef uint3 uvec3;
+typedef uint4 uvec4;
+// GLSL's constructor-style conversions (a type name followed by '(' expands, the type does not).
+#define ivec3(v) convert_int3(v)
+#define uvec3(v) convert_uint3(v)
+#define uint(v) ((uint)(v))
+
+#define CONST __constant
+#define VEC3(name) float name[3]
+#define UVEC3(name) uint name[3]
+#define INLINE
+#define CAUSTICS_BEGIN
+#define CAUSTICS_END
+
+#endif
 
 #endif  // CAUSTICS_SHARED_PRELUDE_H

@@ -156,7 +156,7 @@ INLINE vec3 photon_contribution(Photon photon, vec3 p, uint kernel, float eps) {
 // Sum of power * profile over the photons [begin, end) of the map.
 INLINE vec3 gather_run(SCENE_IN uint begin, uint end, vec3 p) {
   vec3 sum = vec3(0.0f);
-  for (uint i = begin; i < end; ++i) sum += photon_contribution(PHOTON(i), p, FRAME.kernel, FRAME.eps);
+  for (uint i = begin; i < end; ++i) sum += photon_contribution(PHOTON(i), p, FRAME.gather_kernel, FRAME.eps);
   return sum;
 }
 
@@ -170,7 +170,7 @@ INLINE vec3 caustic_irradiance(SCENE_IN vec3 p) {
   if (FRAME.gather == GATHER_BRUTE) {
     for (uint i = 0u; i < count; ++i) {
       Photon photon = PHOTON(i);
-      if ((photon.flags & PHOTON_VALID) != 0u) sum += photon_contribution(photon, p, FRAME.kernel, eps);
+      if ((photon.flags & PHOTON_VALID) != 0u) sum += photon_contribution(photon, p, FRAME.gather_kernel, eps);
     }
   } else if (FRAME.gather == GATHER_LEXICOGRAPHIC) {
     // Formula (3): the contiguous run of photons with x in [p.x - eps, p.x + eps].
@@ -204,7 +204,7 @@ INLINE vec3 caustic_irradiance(SCENE_IN vec3 p) {
       }
     }
   }
-  return sum * kernel_normalization(FRAME.kernel, eps);
+  return sum * kernel_normalization(FRAME.gather_kernel, eps);
 }
 
 // ---- Pass 4: direct light ------------------------------------------------------------------

@@ -1,8 +1,8 @@
 // Every data layout the passes exchange, defined once for C++ and GLSL (std430 / std140).
 //
-// Each vec3 is followed by a 4-byte scalar so that C++ (glm::vec3 is 12 bytes) and GLSL
-// (vec3 aligned to 16) agree; the C++ build checks sizes and offsets with static_assert at the
-// end of this file. Units: lengths in scene units (the default room is 10 units wide), power in
+// Each vec3 is followed by a 4-byte scalar so that C++ (glm::vec3 is 12 bytes), GLSL (vec3
+// aligned to 16) and OpenCL C (VEC3: three floats) agree; the C++ build checks sizes and
+// offsets with static_assert at the end of this file, tests/cl_layout_test.cpp OpenCL's. Units: lengths in scene units (the default room is 10 units wide), power in
 // watts per RGB channel, angles in radians.
 #ifndef CAUSTICS_SHARED_TYPES_H
 #define CAUSTICS_SHARED_TYPES_H
@@ -11,15 +11,29 @@
 
 CAUSTICS_BEGIN
 
+#ifdef __OPENCL_VERSION__
+// C's struct tags are not type names: declared here, defined below.
+typedef struct Material Material;
+typedef struct Shape Shape;
+typedef struct Blob Blob;
+typedef struct Light Light;
+typedef struct Camera Camera;
+typedef struct FrameParams FrameParams;
+typedef struct Photon Photon;
+typedef struct VoxelRange VoxelRange;
+typedef struct Ray Ray;
+typedef struct Hit Hit;
+#endif
+
 // ---- Materials -------------------------------------------------------------------------------
 CONST uint MATERIAL_DIFFUSE = 0u;  // Lambertian; receives photons (the caustic is gathered here)
 CONST uint MATERIAL_MIRROR = 1u;   // perfect specular reflection, scaled by `color`
 CONST uint MATERIAL_GLASS = 2u;    // dielectric: Fresnel reflection + Snell refraction, TIR
 
 struct Material {
-  vec3 color;       // diffuse: albedo; mirror: reflectance; glass: unused. Each in [0, 1]
+  VEC3(color);       // diffuse: albedo; mirror: reflectance; glass: unused. Each in [0, 1]
   uint type;        // MATERIAL_*
-  vec3 absorption;  // glass: Beer-Lambert coefficient per scene unit (>= 0); 0 = clear glass
+  VEC3(absorption);  // glass: Beer-Lambert coefficient per scene unit (>= 0); 0 = clear glass
   float ior;        // glass: index of refraction of the inside relative to the outside (> 0)
 };
 
@@ -43,7 +57,7 @@ struct Shape {
 // radius and 0 beyond (a compact-support "soft object" kernel, C2 at the support's edge); the
 // surface is where the sum over the shape's blobs equals the shape's threshold.
 struct Blob {
-  vec3 center;
+  VEC3(center);
   float radius;       // support radius (> 0)
   float weight;       // field strength at the centre (> 0)
   float inv_radius2;  // 1 / radius^2, filled by the scene builder
@@ -67,28 +81,28 @@ struct Light {
   uint grid_x;        // photons per row of the photon grid
   uint grid_y;        // rows of the photon grid
   uint first_photon;  // index of this light's first photon in the photon map
-  vec3 position;      // point lights: position
+  VEC3(position);      // point lights: position
   uint shadow_samples;  // rect light: shadow rays per shaded point, per axis (n x n)
-  vec3 power;         // total emitted power, W per channel (for the aimed light: over all
+  VEC3(power);         // total emitted power, W per channel (for the aimed light: over all
                       // directions, of which the aim rectangle receives its solid-angle share)
   float pad0;
-  vec3 corner;        // aim rectangle (aimed light) or emitting rectangle (rect light)
+  VEC3(corner);        // aim rectangle (aimed light) or emitting rectangle (rect light)
   float pad1;
-  vec3 edge_u;
+  VEC3(edge_u);
   float pad2;
-  vec3 edge_v;
+  VEC3(edge_v);
   float pad3;
 };
 
 // ---- Camera and per-frame parameters -----------------------------------------------------------
 struct Camera {
-  vec3 position;
+  VEC3(position);
   float tan_half_fov;  // tan of half the vertical field of view
-  vec3 forward;        // unit vectors of the camera frame
+  VEC3(forward);        // unit vectors of the camera frame
   float aspect;        // width / height
-  vec3 right;
+  VEC3(right);
   float pad0;
-  vec3 up;
+  VEC3(up);
   float pad1;
 };
 
@@ -112,20 +126,20 @@ struct FrameParams {
   Camera camera;
   uvec2 image_size;      // pixels
   uint max_depth;        // ray segments per path, 1..MAX_TRACE_DEPTH (paper: 5)
-  uint kernel;           // KERNEL_*
+  uint gather_kernel;    // KERNEL_*: the gather's kernel
   uint gather;           // GATHER_*
   uint shape_count;
   uint light_count;
   uint photon_count;     // photons in the map: all of them (brute force) or the valid ones,
                          // sorted first (lexicographic, voxel)
-  vec3 grid_origin;      // min corner of the voxel grid (see voxel.h: over the stored photons
+  VEC3(grid_origin);      // min corner of the voxel grid (see voxel.h: over the stored photons
                          // or the scene bounds, slightly padded)
   float eps;             // gather radius
-  uvec3 grid_dims;       // voxels per axis
+  UVEC3(grid_dims);      // voxels per axis
   uint flags;            // FRAME_*
-  vec3 ambient;          // constant irradiance-like term, times albedo, for unlit regions
+  VEC3(ambient);          // constant irradiance-like term, times albedo, for unlit regions
   uint seed;
-  vec3 background;       // radiance of rays that leave the scene
+  VEC3(background);       // radiance of rays that leave the scene
   uint emitted_photons;  // photons emitted per frame (sum of the lights' grids)
   float cell;            // voxel side: eps, or more where the grid grew to fit the voxel limit
                          // (the 27 voxels around a point still hold every photon within eps)
@@ -138,9 +152,9 @@ struct FrameParams {
 CONST uint PHOTON_VALID = 1u;  // flag: the photon was stored on a diffuse surface
 
 struct Photon {
-  vec3 position;     // hit point on the diffuse surface
+  VEC3(position);     // hit point on the diffuse surface
   uint flags;        // PHOTON_VALID; bits 8..15: specular bounces before storage
-  vec3 power;        // W per channel
+  VEC3(power);        // W per channel
   float wavelength;  // nm, for spectral photons; 0 for RGB photons
 };
 
@@ -157,16 +171,16 @@ struct VoxelRange {
 
 // ---- Rays and hits -------------------------------------------------------------------------------
 struct Ray {
-  vec3 origin;
+  VEC3(origin);
   float tmin;
-  vec3 dir;  // unit length
+  VEC3(dir);  // unit length
   float tmax;
 };
 
 struct Hit {
-  vec3 position;
+  VEC3(position);
   float t;
-  vec3 normal;  // unit geometric normal, pointing out of the shape (for planes: as given)
+  VEC3(normal);  // unit geometric normal, pointing out of the shape (for planes: as given)
   uint material;
   uint shape;
   uint pad0;
@@ -186,7 +200,8 @@ CONST uint BINDING_IMAGE = 7u;
 
 CAUSTICS_END
 
-#ifndef GLSL
+
+#ifdef CAUSTICS_CPP
 #include <cstddef>
 namespace caustics {
 // C++ and GLSL must agree byte for byte (std430; FrameParams also as std140).

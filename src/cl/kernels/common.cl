@@ -1,10 +1,9 @@
-// What every kernel of the program shares: the OpenCL C side of the C++/GLSL subset, so that the
-// voxel key and the run boundaries are shared/voxel.h's own functions (not a copy), the photon
-// layout, and a work-group prefix sum.
+// What every kernel of the program shares: shared/types.h's layouts and shared/voxel.h's voxel
+// key and run boundaries, compiled as OpenCL C (the prelude's OpenCL branch: one definition of
+// each, no copy), and a work-group prefix sum.
 //
 // The host builds one program from all kernel files (cl/program.cpp) and defines, from its C++
-// constants: GROUP_SIZE (every kernel's work-group size), SCAN_ITEMS, RADIX_BITS, RADIX_ITEMS,
-// and shared/types.h's PHOTON_VALID and VOXEL_KEY_INVALID.
+// constants: GROUP_SIZE (every kernel's work-group size), SCAN_ITEMS, RADIX_BITS and RADIX_ITEMS.
 #ifndef CAUSTICS_CL_COMMON_CL
 #define CAUSTICS_CL_COMMON_CL
 
@@ -12,49 +11,16 @@
 // correctly rounded division where the device offers it).
 #pragma OPENCL FP_CONTRACT OFF
 
-// ---- The subset of shared/prelude.h, in OpenCL C ------------------------------------------------
-// shared/prelude.h and shared/types.h are skipped (their guards are defined here): types.h's
-// structs hold vec3 members, which OpenCL C cannot lay out as C++ and std430 do (its float3 takes
-// 16 bytes), and the prelude has no OpenCL branch. The kernels read photons through PhotonData
-// below instead; the two constants of types.h that voxel.h uses come from the host.
-#define CAUSTICS_SHARED_PRELUDE_H
-#define CAUSTICS_SHARED_TYPES_H
-
-typedef float3 vec3;
-typedef int3 ivec3;
-typedef uint3 uvec3;
-// GLSL's constructor-style conversions (a type name followed by '(' expands, the type does not).
-#define ivec3(v) convert_int3(v)
-#define uvec3(v) convert_uint3(v)
-#define uint(v) ((uint)(v))
-
-#define CONST __constant
-#define INLINE
-#define CAUSTICS_BEGIN
-#define CAUSTICS_END
-
+#include "shared/prelude.h"
+#include "shared/types.h"
 #include "shared/voxel.h"
-
-// ---- Data layouts -------------------------------------------------------------------------------
-// shared/types.h's Photon (32 bytes): position and flags, then power and wavelength.
-typedef struct {
-  float4 position_flags;  // xyz: position; w: the flags' bits
-  float4 power_wavelength;
-} PhotonData;
-
-// shared/types.h's VoxelRange: the run [begin, end) of a voxel's photons in the sorted map. The
-// fields are written one at a time, by different work items (fill_voxels).
-typedef struct {
-  uint begin;
-  uint end;
-} VoxelRangeData;
 
 // The sort key of a photon: its voxel's index, or `cell_count` (one past every voxel) for an
 // invalid photon, so that a radix sort needs only the bits of cell_count, as the CPU's does.
-uint photon_sort_key(PhotonData p, float4 grid_origin, float cell, uint4 grid_dims,
+uint photon_sort_key(global const Photon* p, float4 grid_origin, float cell, uint4 grid_dims,
                      uint cell_count) {
-  uint key = photon_voxel_key(p.position_flags.xyz, as_uint(p.position_flags.w), grid_origin.xyz,
-                              cell, grid_dims.xyz);
+  uint key = photon_voxel_key(vload3(0, p->position), p->flags, grid_origin.xyz, cell,
+                              grid_dims.xyz);
   return key == VOXEL_KEY_INVALID ? cell_count : key;
 }
 

@@ -70,7 +70,7 @@ GROUP_KERNEL void sum_buckets(global const uint* cell_counts, uint cell_count,
 // the next build.
 GROUP_KERNEL void write_ranges(global uint* cell_counts, uint cell_count,
                                global const uint* touched, global const uint* touched_count,
-                               global const uint* bucket_starts, global VoxelRangeData* voxels) {
+                               global const uint* bucket_starts, global VoxelRange* voxels) {
   local uint scratch[GROUP_SIZE];
   uint touched_total = *touched_count;
   for (uint t = get_group_id(0); t < touched_total; t += get_num_groups(0)) {
@@ -81,7 +81,7 @@ GROUP_KERNEL void write_ranges(global uint* cell_counts, uint cell_count,
     uint first = bucket * BUCKET_CELLS + get_local_id(0) * SCAN_ITEMS;
     for (uint k = 0u; k < SCAN_ITEMS; ++k) {
       if (counts[k] == 0u) continue;
-      VoxelRangeData range = {next, next + counts[k]};
+      VoxelRange range = {next, next + counts[k]};
       voxels[first + k] = range;
       cell_counts[first + k] = 0u;
       next += counts[k];
@@ -93,7 +93,7 @@ GROUP_KERNEL void write_ranges(global uint* cell_counts, uint cell_count,
 // invalid ones after all valid photons (bucket_starts[bucket_count], the valid total) in their
 // own order.
 GROUP_KERNEL void scatter_cells(global const uint* keys, uint count, uint cell_count,
-                                global const VoxelRangeData* voxels,
+                                global const VoxelRange* voxels,
                                 global const uint* bucket_starts, uint bucket_count,
                                 global const uint* ranks,
                                 global const uint* invalid_before, global uint* sorted_keys,
@@ -114,7 +114,7 @@ GROUP_KERNEL void scatter_cells(global const uint* keys, uint count, uint cell_c
 
 // The valid photons' places in input order within their runs, as a stable sort leaves them.
 GROUP_KERNEL void order_runs(global const uint* sorted_keys, global const uint* arrival_order,
-                             uint count, uint cell_count, global const VoxelRangeData* voxels,
+                             uint count, uint cell_count, global const VoxelRange* voxels,
                              global uint* order) {
   uint p = get_global_id(0);
   if (p >= count) return;

@@ -5,7 +5,7 @@
 #include "common.cl"
 
 GROUP_KERNEL void fill_voxels(global const uint* sorted_keys, uint count,
-                              global VoxelRangeData* voxels) {
+                              global VoxelRange* voxels) {
   uint i = get_global_id(0);
   if (i >= count) return;
   uint key = sorted_keys[i];
@@ -17,10 +17,10 @@ GROUP_KERNEL void fill_voxels(global const uint* sorted_keys, uint count,
 // Empties the voxels the previous build filled, those of its sorted keys (out_keys): what a
 // build costs then follows the photons, not the grid, whose cells they do not bound.
 GROUP_KERNEL void reset_voxels(global const uint* previous_keys, uint count,
-                               global VoxelRangeData* voxels) {
+                               global VoxelRange* voxels) {
   uint i = get_global_id(0);
   if (i >= count) return;
   uint key = previous_keys[i];
-  VoxelRangeData empty = {0u, 0u};
+  VoxelRange empty = {0u, 0u};
   if (key != VOXEL_KEY_INVALID) voxels[key] = empty;
 }
