@@ -617,3 +617,71 @@ TEST(SceneErrors, MissingFileIsAnInputError) {
                  "cannot open scene file '/nonexistent/scene.json': No such file or directory");
   }
 }
+
+// ---- Hostile files: bounded work, the documented one-line errors (issue 9) ----------------------
+
+TEST(SceneHostile, NestingDeeperThan64IsRefusedAtItsLine) {
+  // One bracket a line: the 64th '[' opens level 65 (the root object is level 1).
+  std::string text = "{\n\"description\":\n";
+  for (int i = 0; i < 100; ++i) text += "[\n";
+  for (int i = 0; i < 100; ++i) text += "]";
+  text += "}\n";
+  expect_scene_error(text, 66, "", "nested deeper than 64 levels");
+}
+
+TEST(SceneHostile, NestingOf64LevelsIsParsed) {
+  // 63 arrays in the root object: parsed, then refused for what it is.
+  std::string text = "{\"description\": " + std::string(63, '[') + std::string(63, ']') + "}";
+  expect_scene_error(text, 1, "description", "expected a string, got an array");
+}
+
+TEST(SceneHostile, DeepNestingOfAHugeFileIsRefusedWithoutExhaustingMemory) {
+  // 200,000 levels (the issue's reproduction, which ended in std::bad_alloc).
+  for (char open : {'[', '{'}) {
+    std::string text = "{\"description\": ";
+    for (int i = 0; i < 200000; ++i) text += open == '[' ? "[" : "{\"a\":";
+    expect_scene_error(text, 1, "", "nested deeper than 64 levels");
+  }
+}
+
+TEST(SceneHostile, ManyMaterialsLoadInOrderAndShapesFindTheirs) {
+  // 50,000 keys in one object (quadratic before: 27 s); file order is kept.
+  std::vector<std::string> lines = base_lines();
+  std::string materials;
+  for (int i = 0; i < 50000; ++i)
+    materials += "\"m" + std::to_string(i) + "\": {\"type\": \"diffuse\", \"albedo\": " +
+                 (i == 49999 ? "0.25" : "0.5") + "}, ";
+  lines[3] = "    " + materials + lines[3].substr(4);
+  lines[12] = "     \"material\": \"m49999\"}";
+  Scene s = load_scene_json(join_lines(lines), "x.json");
+  ASSERT_EQ(s.materials.size(), 50002u);
+  EXPECT_EQ(s.material_names[0], "m0");
+  EXPECT_EQ(s.material_names[49999], "m49999");
+  EXPECT_EQ(s.material_names[50000], "white");
+  EXPECT_EQ(s.shapes[2].material, 49999u);
+  EXPECT_EQ(s.materials[49999].color.x, 0.25f);
+  // The lines still point at the right member, the duplicate check still holds.
+  lines[3] = "    " + materials + "\"m7\": {\"type\": \"diffuse\"},";
+  expect_scene_error(join_lines(lines), 4, "materials", "duplicate field 'm7'");
+  lines[3] = "    " + materials + "\n\"w\": {\"type\": \"diffuse\", \"albedo\": 2},";
+  expect_scene_error(join_lines(lines), 5, "materials.w.albedo", "must be in [0, 1.0]");
+}
+
+TEST(SceneHostile, BytesAfterANulAreNotIgnored) {
+  std::string valid = join_lines(base_lines());
+  ASSERT_NO_THROW(load_scene_json(valid, "x.json"));
+  expect_scene_error(valid + std::string(1, '\0') + "junk", 19, "", "a NUL byte");
+  std::string inside = with_line(12, "     \"radius\": 0.5,");
+  inside.insert(inside.find("0.5,"), 1, '\0');
+  expect_scene_error(inside, 12, "", "a NUL byte");
+}
+
+TEST(SceneHostile, ACameraFarAwayIsNamedAsSuch) {
+  // 3e38 is a float, but the view vector's length is not: not "the view direction is vertical".
+  expect_scene_error(
+      with_line(2, "  \"camera\": {\"position\": [3e38, 3e38, 0], \"target\": [0, 0, 0]},"), 2,
+      "camera.target", "too far from position");
+  expect_scene_error(
+      with_line(2, "  \"camera\": {\"position\": [0, 3e38, 0], \"target\": [0, -3e38, 0]},"), 2,
+      "camera.target", "too far from position");
+}

@@ -3,15 +3,20 @@
 //
 // nlohmann::json's DOM keeps no source positions, yet every error must name its line. So the
 // text is parsed through nlohmann's SAX interface with our own handler, which builds the DOM and
-// records, for every value, the line it starts on, keyed by its JSON pointer. The lexer reads the
+// records, for every value, the line it starts on, keyed (once parsed) by the value's address. The lexer reads the
 // text through a counting iterator, and each SAX callback reads the counter: it holds the line
 // of the last non-blank character consumed, which is the end of the token just reported (a
 // number is only ended by the character after it, hence "non-blank": a newline there must not
-// count). The validator then walks the DOM with (value, field path, pointer) triples, so any
-// message can say "<file>:<line>: <field path>: <what>".
+// count). The validator then walks the DOM with (value, field path) pairs, so any message can
+// say "<file>:<line>: <field path>: <what>".
+//
+// Hostile files cost time and memory linear in their size: nesting is limited (kMaxNesting), no
+// step searches an object by key except for the few fixed fields of a section, and a NUL byte
+// (where nlohmann's lexer would stop reading, silently) is an error.
 //
 // Every object is checked for unknown fields, so a typo ("raduis") is an error, never a silently
 // ignored key that leaves a default in place.
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
@@ -26,6 +31,8 @@
 #include <string>
 #include <string_view>
 #include <unordered_map>
+#include <unordered_set>
+#include <utility>
 #include <vector>
 
 #include "core/error.h"
@@ -82,33 +89,28 @@ class CountingIterator {
   size_t pos_;
 };
 
-using LineTable = std::unordered_map<std::string, int>;  // JSON pointer -> line
+// Deeper nesting is refused: no scene needs more than 5 levels, and the line table, the DOM and
+// nlohmann's destructor all walk it. docs/errors.md states the limit.
+constexpr size_t kMaxNesting = 64;
 
-// RFC 6901 escaping of one reference token.
-std::string pointer_token(std::string_view key) {
-  std::string out;
-  for (char c : key) {
-    if (c == '~') {
-      out += "~0";
-    } else if (c == '/') {
-      out += "~1";
-    } else {
-      out += c;
-    }
-  }
-  return out;
-}
+// The line of every value of the DOM, keyed by the value's address (stable once parsing is
+// done). For a member it is the line of its key (where a reader looks for "the field"); for an
+// array element or the root, the line its value starts on.
+using LineTable = std::unordered_map<const Json*, int>;
 
-// The SAX handler: builds the DOM like nlohmann's own, plus the line table. A member's line is
-// the line of its key (where a reader looks for "the field"); an array element's, the line its
-// value starts on.
+// The SAX handler: builds the DOM like nlohmann's own, plus the lines of its values in document
+// order (SAX events come in pre-order), which lines_by_value() then ties to the values' final
+// addresses. Everything is linear in the text: objects are appended to without nlohmann's
+// (linear) key search, duplicate keys are found with a hash set per open object, and each open
+// level keeps only its own display path.
 class DomBuilder {
  public:
-  explicit DomBuilder(const LineCounter& counter) : counter_(counter) {}
+  explicit DomBuilder(const LineCounter& counter) : counter_(counter) {
+    stack_.reserve(kMaxNesting);  // the frames never move
+  }
 
   Json root;
-  LineTable lines;
-  // Set when parsing stopped on an error (syntax, or a duplicate key).
+  // Set when parsing stopped on an error (syntax, a duplicate key, too deep).
   int error_line = 0;
   std::string error_field;
   std::string error_message;
@@ -121,15 +123,15 @@ class DomBuilder {
   bool string(Json::string_t& v) { return scalar(Json(std::move(v))); }
   bool binary(Json::binary_t&) { return scalar(Json()); }  // never produced by the JSON lexer
 
-  bool start_object(std::size_t) {
-    open(Json::object());
-    return true;
-  }
-  bool start_array(std::size_t) {
-    open(Json::array());
-    return true;
-  }
+  bool start_object(std::size_t) { return open(Json::object()); }
+  bool start_array(std::size_t) { return open(Json::array()); }
   bool end_object() {
+    // Moved in once, now that the count is known: ordered_map's elements hold a const key, so
+    // growing it would copy every member's whole subtree at each reallocation.
+    Frame& f = stack_.back();
+    Json::object_t& members = f.value->get_ref<Json::object_t&>();
+    members.reserve(f.members.size());
+    for (auto& m : f.members) members.Container::emplace_back(std::move(m.first), std::move(m.second));
     stack_.pop_back();
     return true;
   }
@@ -140,15 +142,14 @@ class DomBuilder {
 
   bool key(Json::string_t& k) {
     Frame& f = stack_.back();
-    std::string pointer = f.pointer + "/" + pointer_token(k);
     // A repeated key would silently replace the first value: reject it like an unknown field.
-    if (f.value->contains(k)) {
+    if (!f.keys.insert(k).second) {
       error_line = counter_.token_line;
       error_field = f.path;
       error_message = "duplicate field '" + k + "'";
       return false;
     }
-    lines[pointer] = counter_.token_line;
+    key_line_ = counter_.token_line;
     f.key = k;
     return true;
   }
@@ -165,34 +166,46 @@ class DomBuilder {
     return false;
   }
 
+  // The line table of the finished DOM.
+  LineTable lines_by_value() const {
+    LineTable table;
+    table.reserve(lines_.size());
+    size_t next = 0;
+    tie_lines(root, next, table);
+    return table;
+  }
+
  private:
   struct Frame {
     Json* value;
-    std::string pointer;
     std::string path;
-    std::string key;  // objects: the member being read
+    std::string key{};                       // objects: the member being read
+    std::unordered_set<std::string> keys{};  // objects: the keys read so far
+    // Objects: the members until end_object (a vector whose elements move, unlike the
+    // ordered_map's; it does not grow while a member is open, so pointers into it hold).
+    std::vector<std::pair<std::string, Json>> members{};
   };
 
   // Puts v where the parser is (the root, the next array element, or the member whose key was
-  // just read) and returns it with its pointer and display path.
+  // just read), records its line, and returns it with its display path.
   Frame place(Json&& v) {
     if (stack_.empty()) {
       root = std::move(v);
-      lines[""] = counter_.token_line;
-      return {&root, "", "", ""};
+      lines_.push_back(counter_.token_line);
+      return {&root, ""};
     }
     Frame& parent = stack_.back();
     if (parent.value->is_array()) {
       size_t index = parent.value->size();
       parent.value->push_back(std::move(v));
-      std::string pointer = parent.pointer + "/" + std::to_string(index);
-      lines[pointer] = counter_.token_line;
-      return {&parent.value->back(), pointer, parent.path + "[" + std::to_string(index) + "]", ""};
+      lines_.push_back(counter_.token_line);
+      return {&parent.value->back(), parent.path + "[" + std::to_string(index) + "]"};
     }
-    Json& slot = (*parent.value)[parent.key];
-    slot = std::move(v);
-    return {&slot, parent.pointer + "/" + pointer_token(parent.key),
-            parent.path.empty() ? parent.key : parent.path + "." + parent.key, ""};
+    // The key is new (key() checked): no lookup.
+    parent.members.emplace_back(parent.key, std::move(v));
+    lines_.push_back(key_line_);
+    return {&parent.members.back().second,
+            parent.path.empty() ? parent.key : parent.path + "." + parent.key};
   }
 
   bool scalar(Json&& v) {
@@ -201,20 +214,40 @@ class DomBuilder {
   }
   // The parent's storage does not move while a child is open (nothing else is added to the
   // parent meanwhile), so the pointer into it stays valid until the matching end_*.
-  void open(Json&& v) { stack_.push_back(place(std::move(v))); }
+  bool open(Json&& v) {
+    if (stack_.size() >= kMaxNesting) {
+      // The line says where; the path of 64 levels would not help to read it.
+      error_line = counter_.token_line;
+      error_message = "nested deeper than " + std::to_string(kMaxNesting) + " levels";
+      return false;
+    }
+    stack_.push_back(place(std::move(v)));
+    return true;
+  }
+
+  // Pre-order, as the values were placed (the nesting is at most kMaxNesting deep).
+  void tie_lines(const Json& v, size_t& next, LineTable& table) const {
+    table.emplace(&v, lines_[next++]);
+    if (v.is_object()) {
+      for (const auto& member : v.get_ref<const Json::object_t&>()) tie_lines(member.second, next, table);
+    } else if (v.is_array()) {
+      for (const Json& element : v) tie_lines(element, next, table);
+    }
+  }
 
   const LineCounter& counter_;
   std::vector<Frame> stack_;
+  std::vector<int> lines_;  // per value, in document order
+  int key_line_ = 0;        // line of the key just read
 };
 
 // ---- Validation ---------------------------------------------------------------------------------
 
-// One value of the DOM with its names: `path` for messages ("shapes[2].radius"), `pointer` for
-// the line table ("/shapes/2/radius").
+// One value of the DOM with its path for messages ("shapes[2].radius"); its address keys the
+// line table.
 struct Node {
   const Json* value;
   std::string path;
-  std::string pointer;
   const Json& operator*() const { return *value; }
   const Json* operator->() const { return value; }
 };
@@ -263,7 +296,7 @@ class Reader {
   }
 
   int line(const Node& n) const {
-    auto it = lines_.find(n.pointer);
+    auto it = lines_.find(n.value);
     return it == lines_.end() ? 0 : it->second;
   }
 
@@ -277,32 +310,33 @@ class Reader {
       for (const char* f : fields) known = known || it.key() == f;
       if (!known) {
         // The field's own line, the object's path: "shapes[0]: unknown field 'raduis'".
-        Node field = member(n, it.key());
+        Node field = member(n, it);
         throw SceneError(file_, line(field), n.path,
                          "unknown field '" + it.key() + "' (known: " + join(fields) + ")");
       }
     }
   }
 
-  Node member(const Node& obj, const std::string& key) const {
-    const Json* v = obj->contains(key) ? &(*obj)[key] : nullptr;
-    return {v, obj.path.empty() ? key : obj.path + "." + key,
-            obj.pointer + "/" + pointer_token(key)};
+  // The member an iterator over obj is at (no lookup: objects may be large, as materials).
+  Node member(const Node& obj, Json::const_iterator it) const {
+    return {&it.value(), obj.path.empty() ? it.key() : obj.path + "." + it.key()};
   }
 
+  // A named member: a linear search, used only for the few fixed fields of an object.
   std::optional<Node> optional(const Node& obj, const std::string& key) const {
-    if (!obj->contains(key)) return std::nullopt;
-    return member(obj, key);
+    auto it = obj->find(key);
+    if (it == obj->end()) return std::nullopt;
+    return member(obj, it);
   }
 
   Node required(const Node& obj, const std::string& key) const {
-    if (!obj->contains(key)) fail(obj, "missing field '" + key + "'");
-    return member(obj, key);
+    auto it = obj->find(key);
+    if (it == obj->end()) fail(obj, "missing field '" + key + "'");
+    return member(obj, it);
   }
 
   Node element(const Node& arr, size_t i) const {
-    return {&(*arr)[i], arr.path + "[" + std::to_string(i) + "]",
-            arr.pointer + "/" + std::to_string(i)};
+    return {&(*arr)[i], arr.path + "[" + std::to_string(i) + "]"};
   }
 
   // An array of `count` elements (any count when count is 0; then at least `min_count`).
@@ -402,6 +436,10 @@ void read_camera(const Reader& r, const Node& n, CameraDesc& cam) {
   Node target = r.required(n, "target");
   cam.target = r.vector(target);
   if (!(length(cam.target - cam.position) > 0.0f)) r.fail(target, "must differ from position");
+  // Far apart coordinates (3e38) overflow the view vector's length: say so, not "vertical".
+  if (!std::isfinite(length(cam.target - cam.position)))
+    r.fail(target, "is too far from position: the distance " + format_vec(cam.target - cam.position) +
+                       " overflows a float");
   if (auto up = r.optional(n, "up")) {
     cam.up = r.direction(*up);
     if (!(length(cross(normalize(cam.target - cam.position), normalize(cam.up))) > 1e-3f))
@@ -453,7 +491,7 @@ void read_materials(const Reader& r, const Node& n, Scene& scene) {
     r.fail(n, std::string("expected an object (name -> material), got ") + json_kind(*n));
   if (n->empty()) r.fail(n, "at least one material is needed");
   for (auto it = n->begin(); it != n->end(); ++it) {
-    Node m = r.member(n, it.key());
+    Node m = r.member(n, it);
     if (it.key().empty()) r.fail(m, "a material name must not be empty");
     if (!m->is_object()) r.fail(m, std::string("expected an object, got ") + json_kind(*m));
     Node type_node = r.required(m, "type");
@@ -486,10 +524,13 @@ void read_materials(const Reader& r, const Node& n, Scene& scene) {
   }
 }
 
-uint material_index(const Reader& r, const Node& n, const Scene& scene) {
+// Material name -> index: shapes name their material, and a scene may have many of both.
+using MaterialIds = std::unordered_map<std::string, uint>;
+
+uint material_index(const Reader& r, const Node& n, const Scene& scene, const MaterialIds& ids) {
   std::string name = r.string(n);
-  for (size_t i = 0; i < scene.material_names.size(); ++i)
-    if (scene.material_names[i] == name) return uint(i);
+  auto it = ids.find(name);
+  if (it != ids.end()) return it->second;
   std::string known;
   for (const std::string& m : scene.material_names) known += (known.empty() ? "" : ", ") + m;
   r.fail(n, "unknown material '" + name + "' (materials: " + known + ")");
@@ -520,7 +561,7 @@ void read_blobs(const Reader& r, const Node& n, Scene& scene, Shape& shape) {
                   "), else the surface is empty");
 }
 
-void read_shape(const Reader& r, const Node& n, Scene& scene) {
+void read_shape(const Reader& r, const Node& n, Scene& scene, const MaterialIds& ids) {
   if (!n->is_object()) r.fail(n, std::string("expected an object, got ") + json_kind(*n));
   Node type_node = r.required(n, "type");
   std::string type = r.string(type_node);
@@ -560,7 +601,7 @@ void read_shape(const Reader& r, const Node& n, Scene& scene) {
   } else {
     r.fail(type_node, "unknown shape type '" + type + "' (plane, box, sphere, metaballs)");
   }
-  s.material = material_index(r, r.required(n, "material"), scene);
+  s.material = material_index(r, r.required(n, "material"), scene, ids);
   scene.shapes.push_back(s);
 }
 
@@ -627,7 +668,7 @@ void read_light(const Reader& r, const Node& n, Scene& scene, uint64_t& photons_
       // Without a normal, the aim rectangle faces the light: what covering an object needs.
       vec3 towards_light(0.0f, 1.0f, 0.0f);
       if ((*aim)->contains("center")) {
-        vec3 c = r.vector(r.member(*aim, "center"));
+        vec3 c = r.vector(r.required(*aim, "center"));
         if (length(l.position - c) > 0.0f) towards_light = normalize(l.position - c);
       }
       Rect rect = read_rect(r, *aim, &towards_light);
@@ -674,6 +715,11 @@ void read_light(const Reader& r, const Node& n, Scene& scene, uint64_t& photons_
 }  // namespace
 
 Scene load_scene_json(const std::string& text, const std::string& file_name) {
+  // nlohmann's lexer takes a NUL for the end of the input, which would ignore what follows.
+  if (size_t nul = text.find('\0'); nul != std::string::npos) {
+    int line = 1 + int(std::count(text.begin(), text.begin() + std::ptrdiff_t(nul), '\n'));
+    throw SceneError(file_name, line, "", "a NUL byte (a scene file is UTF-8 text)");
+  }
   LineCounter counter;
   counter.text = &text;
   DomBuilder dom(counter);
@@ -681,8 +727,9 @@ Scene load_scene_json(const std::string& text, const std::string& file_name) {
       Json::sax_parse(CountingIterator(&counter, 0), CountingIterator(&counter, text.size()), &dom);
   if (!ok) throw SceneError(file_name, dom.error_line, dom.error_field, dom.error_message);
 
-  Reader r(file_name, dom.lines);
-  Node root{&dom.root, "", ""};
+  const LineTable lines = dom.lines_by_value();
+  Reader r(file_name, lines);
+  Node root{&dom.root, ""};
   if (!root->is_object())
     r.fail(root, std::string("a scene file holds one object, got ") + json_kind(*root));
   r.object(root, {"description", "camera", "render", "bounds", "ambient", "background", "materials",
@@ -701,7 +748,9 @@ Scene load_scene_json(const std::string& text, const std::string& file_name) {
 
   Node shapes = r.required(root, "shapes");
   r.array(shapes, 0, "an array of shapes", 1);
-  for (size_t i = 0; i < shapes->size(); ++i) read_shape(r, r.element(shapes, i), scene);
+  MaterialIds ids;
+  for (size_t i = 0; i < scene.material_names.size(); ++i) ids.emplace(scene.material_names[i], uint(i));
+  for (size_t i = 0; i < shapes->size(); ++i) read_shape(r, r.element(shapes, i), scene, ids);
   bool any_finite = false;
   for (const Shape& s : scene.shapes) any_finite = any_finite || s.type != SHAPE_PLANE;
   if (!scene.has_bounds && !any_finite)
