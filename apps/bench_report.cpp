@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
+#include "core/output_file.h"
 
 namespace caustics::app {
 namespace {
@@ -27,16 +28,6 @@ const PaperPoint kPaper[] = {
     {"paper voxel, FX 5600", 65536, 14.5},         {"paper voxel, FX 5600", 262144, 6.5},
     {"paper voxel, FX 5600", 1048576, 1.8},
 };
-
-void write_file(const std::string& path, const std::string& text) {
-  std::string tmp = path + ".partial";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    out << text;
-    if (!out) throw RuntimeError("cannot write '" + path + "'");
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw RuntimeError("cannot write '" + path + "'");
-}
 
 }  // namespace
 

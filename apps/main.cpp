@@ -7,12 +7,16 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
+#include <optional>
 #include <nlohmann/json.hpp>
 
 #include "apps/bench_report.h"
 #include "apps/commands.h"
 #include "core/error.h"
+#include "core/image.h"
+#include "core/output_file.h"
 #include "cpu/parallel.h"
 #include "cpu/pipeline.h"
 #ifdef CAUSTICS_HAVE_GL
@@ -129,10 +133,15 @@ int run_render(RenderOptions& o) {
   RenderSettings s;
   resolve(o.common, o.raw, scene, s);
   // Check the outputs before spending the render time on them.
-  if (!is_supported_image_path(o.output))
-    throw InputError("--output '" + o.output + "': unsupported image type (use .png or .pfm)");
-  if (!o.hdr_output.empty() && !is_supported_image_path(o.hdr_output))
-    throw InputError("--hdr '" + o.hdr_output + "': unsupported image type (use .pfm or .png)");
+  check_image_path(o.output, "--output");
+  if (!o.hdr_output.empty()) {
+    if (!is_pfm_path(o.hdr_output))
+      throw InputError("--hdr '" + o.hdr_output + "': the HDR copy is linear radiance: use .pfm");
+    std::error_code ec;
+    if (std::filesystem::weakly_canonical(o.hdr_output, ec) ==
+        std::filesystem::weakly_canonical(o.output, ec))
+      throw InputError("--hdr '" + o.hdr_output + "' is the --output file too");
+  }
 
   // Every size check before any message or work: a refused frame prints only its error.
   make_frame_params(scene, s, make_voxel_grid(scene, s.eps, s.max_voxels));
@@ -148,6 +157,12 @@ int run_render(RenderOptions& o) {
     throw InputError("--handover and --handover-sync need --sort-engine opencl");
   if (!opencl && (!o.raw.sort.empty() || o.raw.raster) && o.common.backend == "cpu")
     throw InputError(std::string(o.raw.raster ? "--raster" : "--sort") + " needs the GL backend");
+  // Created now (as .partial), so that an output that cannot be written is found before the
+  // render; renamed into place together at the end, or neither is left.
+  OutputFile output(o.output);
+  std::optional<OutputFile> hdr_output;
+  if (!o.hdr_output.empty()) hdr_output.emplace(o.hdr_output);
+
   BackendChoice choice = choose_backend(o.common.backend, o.quiet);
   const std::string& backend = choice.name;
   if (!opencl && backend != "gl" && (!o.raw.sort.empty() || o.raw.raster))
@@ -218,8 +233,10 @@ int run_render(RenderOptions& o) {
     r.total_ms = g.total_ms;
 #endif
   }
-  write_image(r.image, o.output, s.exposure);
-  if (!o.hdr_output.empty()) write_image(r.image, o.hdr_output, s.exposure);
+  write_image(r.image, output, s.exposure);
+  if (hdr_output) write_image(r.image, *hdr_output, s.exposure);
+  commit_all(hdr_output ? std::vector<OutputFile*>{&output, &*hdr_output}
+                        : std::vector<OutputFile*>{&output});
 
   if (o.stats) {
     nlohmann::json j = {

@@ -173,3 +173,114 @@ TEST(Cli, OpenClBetweenTheGlPassesRendersTheGlImage) {
   expect_input_error("render --backend gl --sort-engine opencl --gather brute", "--gather voxel",
                      out);
 }
+
+// ---- Outputs: whole or not at all, checked before the render (issue 9) ----------------------------
+
+namespace {
+
+std::string read_bytes(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(f), {}};
+}
+
+// A runtime failure: exit code 1, one line on stderr mentioning `needle`.
+void expect_runtime_error(const Outcome& r, const std::string& needle) {
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find(needle), std::string::npos) << r.err;
+}
+
+}  // namespace
+
+// A full disk, without mounting one: the shell's file-size limit (RLIMIT_FSIZE, which binds root
+// too) makes the kernel fail the writes past it, as ENOSPC would (EFBIG; SIGXFSZ ignored).
+TEST(CliOutputs, AFailedWriteExitsOneAndLeavesNoFile) {
+  const std::string render = "render --backend cpu --photons 16 -q ";
+  const std::string limit = "trap '' XFSZ; ulimit -f 1; ";  // 1 KiB
+  // 200x200: the PFM fails in fwrite; the PNG (noise-free, small) fails too once over 1 KiB.
+  // 16x16: the 3 KiB PFM sits in stdio's buffer, so the failure shows only at fflush/fclose.
+  for (const char* size : {"200x200", "16x16"}) {
+    for (const char* name : {"full.pfm", "full.png"}) {
+      if (std::string(size) == "16x16" && std::string(name) == "full.png") continue;  // < 1 KiB
+      fs::path out = temp_path(name);
+      Outcome r = caustics::testing::run_shell(
+          limit + "'" + CAUSTICS_BINARY + "' " + render + "--size " + size + " -o '" +
+              out.string() + "'",
+          test_dir());
+      expect_runtime_error(r, "cannot write '" + out.string() + "': File too large");
+      EXPECT_FALSE(fs::exists(out)) << size << " " << name;
+      EXPECT_FALSE(fs::exists(out.string() + ".partial")) << size << " " << name;
+    }
+  }
+  // An earlier file at the path is left as it was.
+  fs::path out = temp_path("kept.pfm");
+  std::ofstream(out) << "earlier";
+  Outcome r = caustics::testing::run_shell(
+      limit + "'" + CAUSTICS_BINARY + "' " + render + "--size 200x200 -o '" + out.string() + "'",
+      test_dir());
+  expect_runtime_error(r, "File too large");
+  EXPECT_EQ(read_bytes(out), "earlier");
+}
+
+TEST(CliOutputs, BothOutputsOrNeither) {
+  // The PNG (at most 200 x 200 x 3 bytes and zlib's framing) fits under 200 KiB, the 480 KB PFM
+  // does not: the --hdr failure must take the -o image with it.
+  fs::path png = temp_path("pair.png"), pfm = temp_path("pair.pfm");
+  Outcome r = caustics::testing::run_shell(
+      "trap '' XFSZ; ulimit -f 200; '" + std::string(CAUSTICS_BINARY) +
+          "' render --backend cpu --photons 16 --size 200x200 -q -o '" + png.string() +
+          "' --hdr '" + pfm.string() + "'",
+      test_dir());
+  expect_runtime_error(r, "cannot write '" + pfm.string() + "'");
+  for (const fs::path& p : {png, pfm}) {
+    EXPECT_FALSE(fs::exists(p)) << p;
+    EXPECT_FALSE(fs::exists(p.string() + ".partial")) << p;
+  }
+}
+
+TEST(CliOutputs, UnwritableOutputsAreRefusedBeforeTheRender) {
+  // --progress would draw a bar on stderr had the render started: one line means it did not.
+  const std::string render = "render --backend cpu --photons 16 --size 32x18 --progress ";
+  fs::path dir = test_dir();
+  fs::path ok = temp_path("ok.png");
+  for (const std::string& args :
+       {"-o '" + (dir / "no/such/folder/a.png").string() + "'",
+        "-o '" + ok.string() + "' --hdr '" + (dir / "missing/a.pfm").string() + "'"}) {
+    Outcome r = run_cli(render + args);
+    EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
+    EXPECT_EQ(lines(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find("does not exist"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(ok)) << args;
+    EXPECT_FALSE(fs::exists(ok.string() + ".partial")) << args;
+  }
+  fs::create_directories(dir / "folder.png");
+  fs::path hdr = temp_path("x.pfm");
+  Outcome folder = run_cli(render + "-o '" + (dir / "folder.png").string() + "'");
+  EXPECT_EQ(folder.code, 2) << folder.err;
+  EXPECT_NE(folder.err.find("is a folder"), std::string::npos) << folder.err;
+  expect_input_error(render + "--hdr '" + hdr.string() + "'", "is the --output file too", hdr);
+  // The HDR copy is linear radiance: a PNG cannot hold it.
+  expect_input_error(render + "--hdr '" + (dir / "hdr.png").string() + "'", "use .pfm", ok);
+  EXPECT_FALSE(fs::exists(dir / "hdr.png"));
+}
+
+// Decided (docs/errors.md): a symbolic link as an output is refused, and left as it is.
+TEST(CliOutputs, ASymlinkOutputIsRefusedAndLeftAlone) {
+  fs::path target = temp_path("target.png"), link = temp_path("link.png");
+  std::ofstream(target) << "target";
+  fs::create_symlink(target, link);
+  Outcome r = run_cli("render --backend cpu --photons 16 --size 32x18 -q -o '" + link.string() + "'");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("is a symbolic link"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::is_symlink(link));
+  EXPECT_EQ(read_bytes(target), "target");
+  EXPECT_FALSE(fs::exists(link.string() + ".partial"));
+  fs::remove(link);
+  // A dangling one too: nothing is created where it points.
+  fs::create_symlink(test_dir() / "nowhere.png", link);
+  r = run_cli("render --backend cpu --photons 16 --size 32x18 -q -o '" + link.string() + "'");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_FALSE(fs::exists(test_dir() / "nowhere.png"));
+  fs::remove(link);
+}

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <filesystem>
 #include <vector>
 
 #include "core/error.h"
@@ -32,25 +31,23 @@ bool ends_with(const std::string& s, const std::string& suffix) {
   return true;
 }
 
-void write_png(const Image& image, const std::string& path, float exposure) {
+void write_png(const Image& image, OutputFile& out, float exposure) {
   std::vector<unsigned char> bytes(size_t(image.width) * image.height * 3);
   for (size_t i = 0; i < image.pixels.size(); ++i)
     for (int c = 0; c < 3; ++c) bytes[i * 3 + c] = tonemap_srgb8(image.pixels[i][c], exposure);
-  if (!stbi_write_png(path.c_str(), int(image.width), int(image.height), 3, bytes.data(),
-                      int(image.width) * 3))
-    throw RuntimeError("cannot write '" + path + "': " + std::strerror(errno));
+  // stb encodes in memory and hands the bytes over; out checks every write.
+  auto sink = [](void* context, void* data, int size) {
+    static_cast<OutputFile*>(context)->write(data, size_t(size));
+  };
+  if (!stbi_write_png_to_func(sink, &out, int(image.width), int(image.height), 3, bytes.data(),
+                              int(image.width) * 3))
+    throw RuntimeError("cannot encode '" + out.path() + "' as PNG");
 }
 
 // Portable float map: "PF", size, scale (negative = little-endian), rows bottom to top.
-void write_pfm(const Image& image, const std::string& path) {
-  FILE* f = std::fopen(path.c_str(), "wb");
-  if (!f) throw RuntimeError("cannot write '" + path + "': " + std::strerror(errno));
-  std::fprintf(f, "PF\n%u %u\n-1.0\n", image.width, image.height);
-  bool ok = true;
-  for (uint y = image.height; y-- > 0;)
-    ok = ok && std::fwrite(&image.at(0, y), sizeof(vec3), image.width, f) == image.width;
-  ok = (std::fclose(f) == 0) && ok;
-  if (!ok) throw RuntimeError("cannot write '" + path + "': " + std::strerror(errno));
+void write_pfm(const Image& image, OutputFile& out) {
+  out.write("PF\n" + std::to_string(image.width) + " " + std::to_string(image.height) + "\n-1.0\n");
+  for (uint y = image.height; y-- > 0;) out.write(&image.at(0, y), sizeof(vec3) * image.width);
 }
 
 }  // namespace
@@ -63,25 +60,27 @@ bool is_supported_image_path(const std::string& path) {
   return ends_with(path, ".png") || ends_with(path, ".pfm");
 }
 
-void write_image(const Image& image, const std::string& path, float exposure) {
+bool is_pfm_path(const std::string& path) { return ends_with(path, ".pfm"); }
+
+void check_image_path(const std::string& path, const std::string& what) {
   if (!is_supported_image_path(path))
-    throw InputError("output '" + path + "': unsupported image type (use .png or .pfm)");
-  // Write beside the target and rename, so that a failure never leaves a partial file.
-  std::string tmp = path + ".partial";
-  try {
-    if (ends_with(path, ".png")) {
-      write_png(image, tmp, exposure);
-    } else {
-      write_pfm(image, tmp);
-    }
-    std::error_code ec;
-    std::filesystem::rename(tmp, path, ec);
-    if (ec) throw RuntimeError("cannot write '" + path + "': " + ec.message());
-  } catch (...) {
-    std::error_code ignored;
-    std::filesystem::remove(tmp, ignored);
-    throw;
+    throw InputError(what + " '" + path + "': unsupported image type (use .png or .pfm)");
+}
+
+void write_image(const Image& image, OutputFile& out, float exposure) {
+  check_image_path(out.path(), "output");
+  if (is_pfm_path(out.path())) {
+    write_pfm(image, out);
+  } else {
+    write_png(image, out, exposure);
   }
+}
+
+void write_image(const Image& image, const std::string& path, float exposure) {
+  check_image_path(path, "output");
+  OutputFile out(path);
+  write_image(image, out, exposure);
+  out.commit();
 }
 
 }  // namespace caustics

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "core/output_file.h"
 #include "shared/prelude.h"
 
 namespace caustics {
@@ -22,9 +23,14 @@ struct Image {
 // Linear value to an 8-bit sRGB code after multiplying by exposure.
 unsigned char tonemap_srgb8(float linear, float exposure);
 
-// Writes by extension: .png (tone mapped), .pfm (linear float). The file is written to a
-// temporary name and renamed, so a failure leaves no partial output. Throws RuntimeError.
+// Encodes by extension into out (core/output_file.h: a temporary, checked, renamed by the
+// caller's commit): .png tone mapped by exposure, .pfm linear float. RuntimeError on failure.
+void write_image(const Image& image, OutputFile& out, float exposure);
+// The same for one file: created, written and renamed into place, or not left at all.
 void write_image(const Image& image, const std::string& path, float exposure);
-bool is_supported_image_path(const std::string& path);
+bool is_supported_image_path(const std::string& path);  // .png or .pfm
+bool is_pfm_path(const std::string& path);
+// InputError "<what> '<path>': unsupported image type" unless .png or .pfm.
+void check_image_path(const std::string& path, const std::string& what);
 
 }  // namespace caustics
