@@ -14,6 +14,7 @@
 
 #include "apps/bench_report.h"
 #include "apps/commands.h"
+#include "core/checks.h"
 #include "core/error.h"
 #include "core/image.h"
 #include "core/output_file.h"
@@ -294,9 +295,9 @@ int run(int argc, char** argv) {
   CLI::App* bench = app.add_subcommand("bench", "time each pass per photon count and method");
   add_common_options(*bench, bo.common, braw);
   bench->add_option("--size", bench_size, "image size WxH (default 1920x1080)")
-      ->check(pair_validator("--size"));
+      ->check(pair_validator("--size", MAX_IMAGE_SIDE));
   bench->add_option("--grids", bo.photon_grids, "photon grid sides to sweep (default per backend)")
-      ->check(CLI::Range(1u, 65536u));
+      ->check(integer_validator(1, MAX_CLI_PHOTON_GRID_SIDE));
   bench->add_option("--methods", bo.methods, "methods to run (default: all)");
   bench->add_option("--warmup", bo.warmup, "warm-up frames per row (CPU 1, GL 5)");
   bench->add_option("--frames", bo.frames, "timed frames per row, median reported (CPU 3, GL 50)");

@@ -1,6 +1,12 @@
 #include "apps/options.h"
 
+#include <algorithm>
+#include <cerrno>
+#include <cstdint>
+#include <cstdlib>
 #include <sstream>
+
+#include "core/checks.h"
 
 namespace caustics::app {
 
@@ -14,19 +20,48 @@ bool parse_pair(const std::string& text, uint& a, uint& b) {
   } else {
     y = x;
   }
-  if (x == 0 || y == 0 || x > 65536 || y > 65536) return false;
+  if (x > 0xffffffffUL || y > 0xffffffffUL) return false;
   a = uint(x);
   b = uint(y);
   return true;
 }
 
-CLI::Validator pair_validator(const std::string& what) {
+// CLI11 puts the option's name in front: "--size: must be in 1..16384 on each side (got ...)".
+CLI::Validator pair_validator(const std::string& what, uint max_side) {
   return CLI::Validator(
-      [what](std::string& s) -> std::string {
-        uint a, b;
-        return parse_pair(s, a, b) ? "" : what + " must look like 256x256 or 256 (got '" + s + "')";
+      [max_side](std::string& s) -> std::string {
+        uint a = 0, b = 0;
+        if (!parse_pair(s, a, b)) return "must look like 256x256 or 256 (got '" + s + "')";
+        if (std::string c = range_complaint(std::min(a, b), 1, max_side, s); !c.empty()) return c;
+        return range_complaint(std::max(a, b), 1, max_side, s);
       },
       "WxH", what);
+}
+
+CLI::Validator number_validator(std::string (*check)(double, const std::string&)) {
+  return CLI::Validator(
+      [check](std::string& s) -> std::string {
+        double v = 0.0;
+        std::string complaint;
+        if (!parse_number(s, v, complaint)) return complaint;
+        return check(v, s);
+      },
+      "NUMBER");
+}
+
+CLI::Validator integer_validator(int64_t lo, int64_t hi) {
+  return CLI::Validator(
+      [lo, hi](std::string& s) -> std::string {
+        const char* begin = s.c_str();
+        char* end = nullptr;
+        errno = 0;
+        long long v = std::strtoll(begin, &end, 10);
+        if (s.empty() || end != begin + s.size())
+          return "expected an integer (got '" + s + "')";
+        if (errno == ERANGE) v = v < 0 ? INT64_MIN : INT64_MAX;
+        return range_complaint(v, lo, hi, s);
+      },
+      "INT");
 }
 
 void add_scene_option(CLI::App& cmd, CommonOptions& common) {
@@ -45,11 +80,11 @@ void add_common_options(CLI::App& cmd, CommonOptions& common, RawOptions& raw) {
 
 void add_settings_options(CLI::App& cmd, RawOptions& raw) {
   cmd.add_option("--eps,-e", raw.eps, "gather radius = voxel side, scene units (scene default)")
-      ->check(CLI::PositiveNumber);
+      ->check(number_validator(positive_complaint));
   cmd.add_option("--kernel,-k", raw.kernel, "gather kernel: linear (formula 1) or smoothstep (2)")
       ->check(CLI::IsMember({"linear", "smoothstep"}));
   cmd.add_option("--depth,-d", raw.depth, "trace depth: ray segments per path (scene default, 5)")
-      ->check(CLI::Range(1u, MAX_TRACE_DEPTH));
+      ->check(integer_validator(1, MAX_TRACE_DEPTH));
   cmd.add_option("--seed", raw.seed, "seed for --roulette and --jitter");
   cmd.add_flag("--store-direct", raw.store_direct,
                "store photons at direct diffuse hits too (the paper's literal text)");
@@ -57,19 +92,20 @@ void add_settings_options(CLI::App& cmd, RawOptions& raw) {
                "at glass, pick reflection or refraction at random by Fresnel (default: refract, "
                "carrying the transmitted fraction)");
   cmd.add_flag("--jitter", raw.jitter, "jitter photons inside their grid cells");
-  cmd.add_option("--max-voxels", raw.max_voxels, "largest voxel grid accepted (default 256^3)");
+  cmd.add_option("--max-voxels", raw.max_voxels, "largest voxel grid accepted (default 256^3)")
+      ->check(integer_validator(1, int64_t(VOXEL_KEY_INVALID) - 1));
 }
 
 void add_frame_options(CLI::App& cmd, CommonOptions& common, RawOptions& raw) {
   cmd.add_option("scene", common.scene, "built-in scene name or scene .json file");
   cmd.add_option("--photons,-p", raw.photons, "photon grid per light, PXxPY (or N for NxN)")
-      ->check(pair_validator("--photons"));
+      ->check(pair_validator("--photons", MAX_CLI_PHOTON_GRID_SIDE));
   cmd.add_option("--size", raw.size, "image size WxH (scene default 1920x1080)")
-      ->check(pair_validator("--size"));
+      ->check(pair_validator("--size", MAX_IMAGE_SIDE));
   cmd.add_option("--gather,-g", raw.gather, "brute, lexicographic, voxel (default) or none")
       ->check(CLI::IsMember({"brute", "lexicographic", "voxel", "none"}));
   cmd.add_option("--exposure", raw.exposure, "linear scale before tone mapping")
-      ->check(CLI::PositiveNumber);
+      ->check(number_validator(positive_complaint));
 }
 
 void add_pass_options(CLI::App& cmd, RawOptions& raw) {

@@ -4,8 +4,10 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <cstdint>
 #include <string>
 
+#include "core/checks.h"
 #include "core/settings.h"
 
 namespace caustics::app {
@@ -31,10 +33,17 @@ struct RawOptions {
   bool raster = false;  // GL: passes 1 and 4 as fragment shaders
 };
 
-// "256x256" or "256" (square) into a grid; "1920x1080" into an image size.
+// "256x256" or "256" (square) into a grid; "1920x1080" into an image size. False when malformed.
 bool parse_pair(const std::string& text, uint& a, uint& b);
-// Checks an option's value with parse_pair; `what` names the option in the message.
-CLI::Validator pair_validator(const std::string& what);
+// The validators of the options, with the scene format's own checks and words (core/checks.h):
+// a pair (parse_pair, each side in 1..max_side; `what` names the option in the help), a number
+// (e.g. positive_complaint), an integer in lo..hi.
+CLI::Validator pair_validator(const std::string& what, uint max_side);
+CLI::Validator number_validator(std::string (*check)(double, const std::string&));
+CLI::Validator integer_validator(int64_t lo, int64_t hi);
+// --photons takes up to 65536 a side (2^32 photons; the map holds fewer than 2^31 in all, which
+// the scene checks); a scene file's photons up to MAX_PHOTON_GRID_SIDE.
+constexpr uint MAX_CLI_PHOTON_GRID_SIDE = 65536u;
 
 // --scene, --backend, --threads, then add_settings_options (render and bench).
 void add_common_options(CLI::App& cmd, CommonOptions& common, RawOptions& raw);

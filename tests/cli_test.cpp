@@ -284,3 +284,48 @@ TEST(CliOutputs, ASymlinkOutputIsRefusedAndLeftAlone) {
   EXPECT_FALSE(fs::exists(test_dir() / "nowhere.png"));
   fs::remove(link);
 }
+
+// ---- Options: the scene format's checks and words (issue 9) --------------------------------------
+
+TEST(CliOptions, RefusedAsTheSceneFormatRefusesThem) {
+  fs::path out = temp_path("never.png");
+  // Each was accepted: infinity (a white image), NaN (ignored), 0 as a float (ignored), or a size
+  // the format caps (65536x65536 ended in std::bad_alloc).
+  expect_input_error("render --exposure 1e39", "--exposure: number out of range (got 1e39)", out);
+  expect_input_error("render --exposure nan", "--exposure: must be > 0 (got nan)", out);
+  expect_input_error("render --eps nan", "--eps: must be > 0 (got nan)", out);
+  expect_input_error("render --eps -inf", "--eps: number out of range (got -inf)", out);
+  expect_input_error("render --eps 1e-50", "--eps: number out of range (got 1e-50", out);
+  expect_input_error("render --eps 0.04x", "--eps: expected a number (got '0.04x')", out);
+  expect_input_error("render --size 65536x65536", "--size: must be in 1..16384 (got 65536x65536)",
+                     out);
+  expect_input_error("render --size 8x16385", "--size: must be in 1..16384", out);
+  expect_input_error("render --depth 17", "--depth: must be in 1..16 (got 17)", out);
+  expect_input_error("render --max-voxels 0", "--max-voxels: must be in 1..", out);
+  expect_input_error("bench --backend cpu --grids 0", "--grids: must be in 1..65536 (got 0)", out);
+
+  // The scene format says the same of the same values.
+  const std::string scene_head =
+      "{\"camera\": {\"position\": [0, 2, 5], \"target\": [0, 0, 0]}, \"render\": {";
+  const std::string scene_tail =
+      "}, \"materials\": {\"w\": {\"type\": \"diffuse\"}}, \"shapes\": [{\"type\": \"sphere\", "
+      "\"center\": [0, 0, 0], \"radius\": 1, \"material\": \"w\"}], \"lights\": [{\"type\": "
+      "\"point\", \"position\": [0, 5, 0], \"power\": 1}]}\n";
+  struct Pair {
+    const char* field;
+    const char* option;
+    const char* value;
+    const char* words;
+  };
+  for (const Pair& p : {Pair{"exposure", "--exposure", "1e39", "number out of range (got "},
+                        Pair{"eps", "--eps", "-1", "must be > 0 (got -1)"},
+                        Pair{"width", "--size", "16385", "must be in 1..16384 (got 16385"},
+                        Pair{"depth", "--depth", "17", "must be in 1..16 (got 17)"}}) {
+    fs::path scene = temp_path(std::string(p.field) + ".json");
+    std::ofstream(scene) << scene_head << "\"" << p.field << "\": " << p.value << scene_tail;
+    expect_input_error("render '" + scene.string() + "'", std::string("render.") + p.field + ": " + p.words,
+                       out);
+    expect_input_error(std::string("render ") + p.option + " " + p.value,
+                       std::string(p.option) + ": " + p.words, out);
+  }
+}

@@ -35,6 +35,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/checks.h"
 #include "core/error.h"
 #include "core/scene.h"
 
@@ -354,13 +355,12 @@ class Reader {
   float number(const Node& n) const {
     if (!n->is_number()) fail(n, std::string("expected a number, got ") + json_kind(*n));
     double d = n->get<double>();
-    float f = float(d);
-    if (!std::isfinite(f)) fail(n, "number out of range (got " + n->dump() + ")");
-    return f;
+    if (std::string c = float_complaint(d, n->dump()); !c.empty()) fail(n, c);
+    return float(d);
   }
   float positive(const Node& n) const {
     float f = number(n);
-    if (!(f > 0.0f)) fail(n, "must be > 0 (got " + n->dump() + ")");
+    if (std::string c = positive_complaint(n->get<double>(), n->dump()); !c.empty()) fail(n, c);
     return f;
   }
   float non_negative(const Node& n) const {
@@ -373,11 +373,11 @@ class Reader {
     if (!n->is_number_integer())
       fail(n, std::string("expected an integer, got ") +
                   (n->is_number() ? n->dump() : std::string(json_kind(*n))));
-    bool negative = n->is_number_integer() && !n->is_number_unsigned() && n->get<int64_t>() < 0;
-    if (negative || n->get<uint64_t>() < lo || n->get<uint64_t>() > hi)
-      fail(n, "must be in " + std::to_string(lo) + ".." + std::to_string(hi) + " (got " +
-                  n->dump() + ")");
-    return uint(n->get<uint64_t>());
+    bool negative = !n->is_number_unsigned() && n->get<int64_t>() < 0;
+    uint64_t u = negative ? 0 : n->get<uint64_t>();
+    int64_t v = negative ? -1 : int64_t(std::min<uint64_t>(u, uint64_t(INT64_MAX)));
+    if (std::string c = range_complaint(v, lo, hi, n->dump()); !c.empty()) fail(n, c);
+    return uint(u);
   }
 
   std::string string(const Node& n) const {
@@ -468,8 +468,8 @@ void read_render(const Reader& r, const Node& n, RenderDefaults& d) {
       r.fail(*v, "unknown kernel '" + k + "' (linear, smoothstep)");
     }
   }
-  if (auto v = r.optional(n, "width")) d.image_width = r.integer(*v, 1u, 16384u);
-  if (auto v = r.optional(n, "height")) d.image_height = r.integer(*v, 1u, 16384u);
+  if (auto v = r.optional(n, "width")) d.image_width = r.integer(*v, 1u, MAX_IMAGE_SIDE);
+  if (auto v = r.optional(n, "height")) d.image_height = r.integer(*v, 1u, MAX_IMAGE_SIDE);
   if (auto v = r.optional(n, "exposure")) d.exposure = r.positive(*v);
 }
 
@@ -700,8 +700,8 @@ void read_light(const Reader& r, const Node& n, Scene& scene, uint64_t& photons_
   auto photons = r.optional(n, "photons");
   if (photons) {
     r.array(*photons, 2, "[PX, PY]");
-    l.grid_x = r.integer(r.element(*photons, 0), 1u, 1u << 30);
-    l.grid_y = r.integer(r.element(*photons, 1), 1u, 1u << 30);
+    l.grid_x = r.integer(r.element(*photons, 0), 1u, MAX_PHOTON_GRID_SIDE);
+    l.grid_y = r.integer(r.element(*photons, 1), 1u, MAX_PHOTON_GRID_SIDE);
   }
   // The photon map is indexed by 32-bit signed integers in GLSL.
   photons_so_far += uint64_t(l.grid_x) * l.grid_y;
