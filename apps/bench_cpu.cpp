@@ -22,6 +22,15 @@ int bench_cpu(const BenchOptions& o) {
   BenchHeader header =
       make_bench_header("cpu (" + std::to_string(threads) + " threads)", scene.name, o.settings,
                         warmup, frames);
+  // Every row's memory before the first is timed: a refused bench prints only its error.
+  for (unsigned grid : grids) {
+    set_photon_grid(scene, grid, grid);
+    for (const std::string& method : methods) {
+      RenderSettings s = o.settings;
+      s.gather = parse_gather(method);
+      check_frame_memory(scene, s, make_voxel_grid(scene, s.eps, s.max_voxels), true);
+    }
+  }
   std::vector<BenchRow> rows;
   for (unsigned grid : grids) {
     set_photon_grid(scene, grid, grid);

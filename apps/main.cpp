@@ -54,12 +54,13 @@ class ProgressBar {
 // software rasteriser or where no context can be made, and says which and why on stderr.
 struct BackendChoice {
   std::string name;  // "cpu" or "gl"
+  std::string note;  // "backend: ... (why)" for stderr, printed once every check has passed
 #ifdef CAUSTICS_HAVE_GL
   std::unique_ptr<gl::HeadlessContext> context;  // current, for "gl"
 #endif
 };
 
-BackendChoice choose_backend(const std::string& requested, bool quiet) {
+BackendChoice choose_backend(const std::string& requested) {
   BackendChoice c;
   c.name = "cpu";
   if (requested == "cpu") return c;
@@ -73,19 +74,21 @@ BackendChoice choose_backend(const std::string& requested, bool quiet) {
   }
   if (c.context && !c.context->is_software()) {
     c.name = "gl";
-    if (!quiet) std::fprintf(stderr, "backend: gl (%s)\n", c.context->info().summary().c_str());
+    c.note = "backend: gl (" + c.context->info().summary() + ")";
     return c;
   }
-  if (!quiet)
-    std::fprintf(stderr, "backend: cpu (%s)\n",
-                 c.context ? (c.context->info().renderer + " is a software rasteriser").c_str()
-                           : reason.c_str());
+  c.note = "backend: cpu (" +
+           (c.context ? c.context->info().renderer + " is a software rasteriser" : reason) + ")";
   c.context.reset();
 #else
   if (requested == "gl") throw InputError("--backend gl: this build has no GL backend");
-  if (!quiet) std::fprintf(stderr, "backend: cpu (this build has no GL backend)\n");
+  c.note = "backend: cpu (this build has no GL backend)";
 #endif
   return c;
+}
+
+void announce(const BackendChoice& c, bool quiet) {
+  if (!quiet && !c.note.empty()) std::fprintf(stderr, "%s\n", c.note.c_str());
 }
 
 struct RenderOptions {
@@ -145,7 +148,8 @@ int run_render(RenderOptions& o) {
   }
 
   // Every size check before any message or work: a refused frame prints only its error.
-  make_frame_params(scene, s, make_voxel_grid(scene, s.eps, s.max_voxels));
+  const VoxelGrid grid = make_voxel_grid(scene, s.eps, s.max_voxels);
+  make_frame_params(scene, s, grid);
 
   const bool opencl = o.engine.opencl();
 #ifdef CAUSTICS_HAVE_GL
@@ -158,19 +162,20 @@ int run_render(RenderOptions& o) {
     throw InputError("--handover and --handover-sync need --sort-engine opencl");
   if (!opencl && (!o.raw.sort.empty() || o.raw.raster) && o.common.backend == "cpu")
     throw InputError(std::string(o.raw.raster ? "--raster" : "--sort") + " needs the GL backend");
-  // Created now (as .partial), so that an output that cannot be written is found before the
-  // render; renamed into place together at the end, or neither is left.
-  OutputFile output(o.output);
-  std::optional<OutputFile> hdr_output;
-  if (!o.hdr_output.empty()) hdr_output.emplace(o.hdr_output);
-
-  BackendChoice choice = choose_backend(o.common.backend, o.quiet);
+  BackendChoice choice = choose_backend(o.common.backend);
   const std::string& backend = choice.name;
+  check_frame_memory(scene, s, grid, backend == "cpu");
   if (!opencl && backend != "gl" && (!o.raw.sort.empty() || o.raw.raster))
     throw InputError(std::string(o.raw.raster ? "--raster" : "--sort") + " needs the GL backend");
   if (opencl && backend == "cpu" && (o.engine.handover != "auto" || o.engine.handover_sync != "auto"))
     throw InputError("--handover and --handover-sync choose how GL hands the map to OpenCL: "
                      "use --backend gl");
+  // Created now (as .partial), so that an output that cannot be written is found before the
+  // render; renamed into place together at the end, or neither is left.
+  OutputFile output(o.output);
+  std::optional<OutputFile> hdr_output;
+  if (!o.hdr_output.empty()) hdr_output.emplace(o.hdr_output);
+  announce(choice, o.quiet);
 
   unsigned threads = cpu::resolve_threads(o.common.threads);
   cpu::FrameResult r;
@@ -357,7 +362,8 @@ int run(int argc, char** argv) {
     Scene scene;
     braw.size = bench_size;
     resolve(bo.common, braw, scene, bo.settings);
-    BackendChoice choice = choose_backend(bo.common.backend, false);
+    BackendChoice choice = choose_backend(bo.common.backend);
+    announce(choice, false);
 #ifdef CAUSTICS_HAVE_GL
     if (choice.name == "gl") {
       choice.context.reset();  // the bench makes its own

@@ -19,8 +19,10 @@ using caustics::testing::Outcome;
 fs::path test_dir() { return caustics::testing::test_dir("caustics_cli_test"); }
 
 // Runs the caustics binary with `args` (shell words), capturing stdout and stderr.
+// The memory check sees 2 GiB, whatever the machine has (CliMemory).
 Outcome run_cli(const std::string& args) {
-  return caustics::testing::run_shell(std::string("'") + CAUSTICS_BINARY + "' " + args, test_dir());
+  return caustics::testing::run_shell(
+      std::string("CAUSTICS_MAX_MEMORY=2G '") + CAUSTICS_BINARY + "' " + args, test_dir());
 }
 
 fs::path temp_path(const std::string& name) {
@@ -328,4 +330,22 @@ TEST(CliOptions, RefusedAsTheSceneFormatRefusesThem) {
     expect_input_error(std::string("render ") + p.option + " " + p.value,
                        std::string(p.option) + ": " + p.words, out);
   }
+}
+
+// ---- Memory: estimated and checked before anything is allocated (issue 9) -------------------------
+
+TEST(CliMemory, AFrameThatDoesNotFitIsRefusedWithTheNumbers) {
+  // CAUSTICS_MAX_MEMORY stands for the machine's memory, so that the test does not depend on it.
+  fs::path out = temp_path("never.png");
+  // 16384 x 16384 on the CPU: 3.3 GB in one allocation, then hours of rendering.
+  expect_input_error("render --backend cpu --size 16384x16384 --progress",
+                     "the frame needs about 4.9 GiB of memory", out);
+  // 2 billion voxels: std::bad_alloc (exit 1) before.
+  expect_input_error("render --backend cpu --max-voxels 2000000000 -e 0.008 --size 8x8",
+                     "voxel array 14.7 GiB for 1967221277 cells", out);
+  // The bench checks every row before the first.
+  Outcome r = run_cli("bench --backend cpu --grids 8 8192 --size 8x8 --methods voxel");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("photon map 5.5 GiB for 67108864 photons"), std::string::npos) << r.err;
 }

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <iomanip>
 #include <sstream>
 
 #include "core/error.h"
@@ -29,21 +32,31 @@ VoxelGrid make_voxel_grid(const Scene& scene, float eps, uint64_t max_voxels) {
   grid.eps = eps;
   vec3 extent = size + vec3(2.0f * pad);
   double cells = 1.0;
-  uint dims[3];
+  double sides[3];
   for (int a = 0; a < 3; ++a) {
-    double n = std::max(1.0, std::ceil(double(extent[a]) / double(eps)));
-    cells *= n;
-    dims[a] = n < 4e9 ? uint(n) : 0xffffffffu;
+    sides[a] = std::max(1.0, std::ceil(double(extent[a]) / double(eps)));
+    cells *= sides[a];
   }
   if (cells > double(max_voxels) || cells >= double(VOXEL_KEY_INVALID)) {
+    // Beyond 2^64 (eps 1e-9 over large bounds) a cast to an integer would be undefined (UBSan's
+    // float-cast-overflow; it printed "= 0 cells"): such counts are said as floats.
+    auto count = [](double n) {
+      std::ostringstream c;
+      if (n < 0x1p64) {
+        c << uint64_t(n);
+      } else {
+        c << std::setprecision(3) << n;
+      }
+      return c.str();
+    };
     std::ostringstream msg;
-    msg << "voxel grid of " << dims[0] << " x " << dims[1] << " x " << dims[2] << " = "
-        << uint64_t(cells) << " cells exceeds the limit of " << max_voxels
+    msg << "voxel grid of " << count(sides[0]) << " x " << count(sides[1]) << " x "
+        << count(sides[2]) << " = " << count(cells) << " cells exceeds the limit of " << max_voxels
         << " cells (scene bounds " << size.x << " x " << size.y << " x " << size.z << ", eps "
         << eps << "); raise eps or --max-voxels";
     throw InputError(msg.str());
   }
-  grid.dims = uvec3(dims[0], dims[1], dims[2]);
+  grid.dims = uvec3(uint(sides[0]), uint(sides[1]), uint(sides[2]));  // each < 2^32 here
   return grid;
 }
 
@@ -71,6 +84,111 @@ FrameParams make_frame_params(const Scene& scene, const RenderSettings& s, const
   f.background = scene.background;
   f.emitted_photons = emitted_photon_count(scene);
   return f;
+}
+
+MemoryEstimate frame_memory(const Scene& scene, const RenderSettings& s, const VoxelGrid& grid,
+                            bool cpu_passes) {
+  const uint64_t pixels = uint64_t(s.image_width) * s.image_height;
+  MemoryEstimate m;
+  if (cpu_passes) {
+    const uint64_t photons = emitted_photon_count(scene);
+    // The map (32), its keys (4), the radix sort's order, next, keys and next keys (16), the
+    // sorted copy and its keys (36); lexicographic and brute take less.
+    m.photons = photons * 88u;
+    if (s.gather == GATHER_VOXEL) m.voxels = grid.cell_count() * sizeof(VoxelRange);
+    m.image = pixels * (sizeof(vec3) + 7u);  // + the PNG's bytes, filtered rows and output
+  } else {
+    m.image = pixels * (sizeof(vec4) + sizeof(vec3) + 7u);  // the read-back, the image, the PNG
+  }
+  return m;
+}
+
+namespace {
+
+// "16 GiB", "380 MiB".
+std::string format_bytes(uint64_t bytes) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(1);
+  if (bytes >= (uint64_t(1) << 30)) {
+    s << double(bytes) / double(uint64_t(1) << 30) << " GiB";
+  } else {
+    s << double(bytes) / double(1 << 20) << " MiB";
+  }
+  return s.str();
+}
+
+// A file's first number, or 0.
+uint64_t read_number(const char* path) {
+  std::ifstream in(path);
+  uint64_t v = 0;
+  return in >> v ? v : 0;
+}
+
+uint64_t parse_bytes(const std::string& text) {
+  size_t end = 0;
+  unsigned long long v = 0;
+  try {
+    if (text.empty() || text[0] < '0' || text[0] > '9') throw std::invalid_argument(text);
+    v = std::stoull(text, &end);
+  } catch (const std::exception&) {
+    throw InputError("CAUSTICS_MAX_MEMORY must be a size in bytes, as 4G or 512M (got '" + text +
+                     "')");
+  }
+  std::string suffix = text.substr(end);
+  int shift = suffix.empty()                     ? 0
+              : suffix == "K" || suffix == "k"   ? 10
+              : suffix == "M" || suffix == "m"   ? 20
+              : suffix == "G" || suffix == "g"   ? 30
+                                                 : -1;
+  if (shift < 0 || v > (~0ull >> shift))
+    throw InputError("CAUSTICS_MAX_MEMORY must be a size in bytes, as 4G or 512M (got '" + text +
+                     "')");
+  return uint64_t(v) << shift;
+}
+
+}  // namespace
+
+uint64_t available_memory() {
+  if (const char* limit = std::getenv("CAUSTICS_MAX_MEMORY"); limit && *limit)
+    return parse_bytes(limit);
+  uint64_t available = 0;
+  std::ifstream meminfo("/proc/meminfo");
+  std::string key;
+  uint64_t kib = 0;
+  std::string unit;
+  while (meminfo >> key >> kib) {
+    std::getline(meminfo, unit);
+    if (key == "MemAvailable:") {
+      available = kib * 1024u;
+      break;
+    }
+  }
+  // A container's limit, where /proc/meminfo tells the host's ("max" reads as 0: none).
+  uint64_t cgroup_max = read_number("/sys/fs/cgroup/memory.max");
+  if (cgroup_max > 0) {
+    uint64_t used = read_number("/sys/fs/cgroup/memory.current");
+    uint64_t left = cgroup_max > used ? cgroup_max - used : 0;
+    available = available == 0 ? left : std::min(available, left);
+  }
+  return available;
+}
+
+void check_frame_memory(const Scene& scene, const RenderSettings& s, const VoxelGrid& grid,
+                        bool cpu_passes) {
+  MemoryEstimate m = frame_memory(scene, s, grid, cpu_passes);
+  uint64_t available = available_memory();
+  if (available == 0 || m.total() <= available) return;
+  std::ostringstream msg;
+  msg << "the frame needs about " << format_bytes(m.total()) << " of memory (";
+  if (cpu_passes) {
+    msg << "photon map " << format_bytes(m.photons) << " for " << emitted_photon_count(scene)
+        << " photons, voxel array " << format_bytes(m.voxels) << " for " << grid.cell_count()
+        << " cells, ";
+  }
+  msg << "image " << format_bytes(m.image) << " for " << s.image_width << " x " << s.image_height
+      << "), but " << format_bytes(available) << " are available; lower --size or --photons"
+      << (cpu_passes && s.gather == GATHER_VOXEL ? ", or raise eps" : "");
+  throw InputError(msg.str());
 }
 
 uint parse_kernel(const std::string& name) {

@@ -43,6 +43,28 @@ VoxelGrid make_voxel_grid(const Scene& scene, float eps, uint64_t max_voxels);
 FrameParams make_frame_params(const Scene& scene, const RenderSettings& settings,
                               const VoxelGrid& grid);
 
+// The host memory a frame takes at its peak, in bytes, from the settings alone (before anything
+// is allocated). `cpu_passes`: the CPU reference's passes (or passes 2-3 by OpenCL on its map):
+// the photon map with its sort's copies (88 bytes a photon), the voxel array (8 bytes a cell,
+// all of it: calloc must find it) and the image with its PNG encoding (19 bytes a pixel).
+// Otherwise only what the GL backend keeps on the host: the image read back and encoded.
+struct MemoryEstimate {
+  uint64_t photons = 0, voxels = 0, image = 0;
+  uint64_t total() const { return photons + voxels + image; }
+};
+MemoryEstimate frame_memory(const Scene& scene, const RenderSettings& settings,
+                            const VoxelGrid& grid, bool cpu_passes);
+
+// The memory this process may still take, in bytes: MemAvailable of /proc/meminfo, within the
+// cgroup's memory.max; CAUSTICS_MAX_MEMORY (bytes, or with a K, M or G suffix) replaces both
+// where set. 0 when unknown.
+uint64_t available_memory();
+
+// The one check of every path that allocates a frame (render, bench, view): InputError with the
+// numbers where frame_memory exceeds available_memory().
+void check_frame_memory(const Scene& scene, const RenderSettings& settings, const VoxelGrid& grid,
+                        bool cpu_passes);
+
 uint parse_kernel(const std::string& name);  // "linear" | "smoothstep", else InputError
 uint parse_gather(const std::string& name);  // "brute" | "lexicographic" | "voxel" | "none"
 const char* kernel_name(uint kernel);

@@ -122,8 +122,12 @@ int run(Options& o) {
   settings.speed = o.speed;
   uvec2 size(1280u, 720u);  // a window, not the scene's 1920 x 1080, unless --size says so
   if (!o.raw.size.empty()) app::parse_pair(o.raw.size, size.x, size.y);
-  make_frame_params(scene, settings.render,
-                    make_voxel_grid(scene, settings.render.eps, settings.render.max_voxels));
+  const VoxelGrid grid = make_voxel_grid(scene, settings.render.eps, settings.render.max_voxels);
+  make_frame_params(scene, settings.render, grid);
+  RenderSettings on_host = settings.render;  // the host keeps a window's image (screenshots)
+  on_host.image_width = size.x;
+  on_host.image_height = size.y;
+  check_frame_memory(scene, on_host, grid, false);
   if (!o.screenshot.empty() && !is_supported_image_path(o.screenshot))
     throw InputError("--screenshot '" + o.screenshot +
                      "': unsupported image type (use .png or .pfm)");
