@@ -362,6 +362,10 @@ int run(int argc, char** argv) {
     Scene scene;
     braw.size = bench_size;
     resolve(bo.common, braw, scene, bo.settings);
+    // The reports are written after the whole bench: find out now that they can be. (The CPU
+    // bench checks each row's memory before the first.)
+    for (const std::string& path : {bo.json_path, bo.chart_path})
+      if (!path.empty()) OutputFile probe(path);  // created and removed again
     BackendChoice choice = choose_backend(bo.common.backend);
     announce(choice, false);
 #ifdef CAUSTICS_HAVE_GL

@@ -23,6 +23,7 @@ if(TARGET caustics_gl)
 endif()
 if(TARGET caustics_cl)
   target_link_libraries(caustics_tests PRIVATE caustics_cl)
+  target_compile_definitions(caustics_tests PRIVATE CAUSTICS_HAVE_OPENCL=1)
 endif()
 if(TARGET caustics_interop)
   target_link_libraries(caustics_tests PRIVATE caustics_interop)
@@ -39,3 +40,12 @@ set_source_files_properties(${TEST_SOURCES} PROPERTIES COMPILE_OPTIONS -Wno-doub
 target_compile_definitions(caustics_tests PRIVATE
   CAUSTICS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" CAUSTICS_BINARY="$<TARGET_FILE:caustics>")
 gtest_discover_tests(caustics_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+
+# The sanitizer build's CPU and CLI tests (preset asan) and a bounded fuzz run of the scene
+# loader (preset fuzz), each building its own tree: reachable from `ctest --preset release`, so
+# CI runs them on every push; `ctest -LE slow` leaves them out.
+if(CAUSTICS_SLOW_TESTS)
+  add_test(NAME sanitizers COMMAND ${PROJECT_SOURCE_DIR}/tests/run_sanitized.sh)
+  add_test(NAME fuzz_scene COMMAND ${PROJECT_SOURCE_DIR}/tests/fuzz/run.sh 60)
+  set_tests_properties(sanitizers fuzz_scene PROPERTIES LABELS slow TIMEOUT 2400)
+endif()

@@ -123,6 +123,9 @@ TEST(Cli, BadSceneFileNamesFileLineAndField) {
 // Passes 2-3 by the OpenCL engine (PoCL in CI) give the very image the CPU reference gives: the
 // engine's map and voxel array equal the CPU's byte for byte.
 TEST(Cli, OpenClSortEngineRendersTheSameImage) {
+#ifndef CAUSTICS_HAVE_OPENCL
+  GTEST_SKIP() << "this build has no OpenCL engine (the sanitizer preset)";
+#endif
   fs::path cpu = temp_path("cpu.png"), cl = temp_path("cl.png");
   const std::string common = "render --backend cpu --photons 64 --size 96x54 -q -o ";
   ASSERT_EQ(run_cli(common + "'" + cpu.string() + "'").code, 0);
@@ -151,6 +154,9 @@ TEST(Cli, OpenClSortEngineRendersTheSameImage) {
 // and Mesa in CI) give the GL engine's image: its stable radix sort's, byte for byte. A path
 // that cannot run here is refused before anything is rendered.
 TEST(Cli, OpenClBetweenTheGlPassesRendersTheGlImage) {
+#ifndef CAUSTICS_HAVE_INTEROP
+  GTEST_SKIP() << "this build has no GL backend or OpenCL engine (the sanitizer preset)";
+#endif
   fs::path gl = temp_path("gl.png"), cl = temp_path("gl_cl.png");
   const std::string common = "render --backend gl --photons 64 --size 96x54 -q -o ";
   Outcome g = run_cli(common + "'" + gl.string() + "' --sort radix");
@@ -348,4 +354,21 @@ TEST(CliMemory, AFrameThatDoesNotFitIsRefusedWithTheNumbers) {
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_EQ(lines(r.err), 1) << r.err;
   EXPECT_NE(r.err.find("photon map 5.5 GiB for 67108864 photons"), std::string::npos) << r.err;
+}
+
+TEST(CliOutputs, BenchReportsThatCannotBeWrittenAreRefusedBeforeTheBench) {
+  fs::path dir = test_dir();
+  for (const char* option : {"--json", "--chart"}) {
+    Outcome r = run_cli(std::string("bench --backend cpu --grids 8 --size 8x8 ") + option + " '" +
+                        (dir / "missing" / "report").string() + "'");
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_EQ(lines(r.err), 1) << r.err;  // no table, no row printed
+    EXPECT_NE(r.err.find("does not exist"), std::string::npos) << r.err;
+  }
+  fs::path json = temp_path("bench.json");
+  Outcome r = run_cli("bench --backend cpu --grids 8 --size 8x8 --methods voxel --frames 1 "
+                      "--warmup 0 --json '" + json.string() + "'");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NO_THROW(nlohmann::json::parse(read_bytes(json)));
+  EXPECT_FALSE(fs::exists(json.string() + ".partial"));
 }
