@@ -189,7 +189,10 @@ TEST(ViewApp, BadInputIsOneLineAndExitCode2) {
        {"--eps -1", "--photons 0", "--bogus", "no-such-scene --headless --frames 1",
         "--gather lexicographic --sort counting --headless --frames 1", "--headless",
         "--screenshot x.jpg", "--sort-engine opencl --gather brute --headless --frames 1",
-        "--handover staged --headless --frames 1"}) {
+        "--handover staged --headless --frames 1",
+        // Checked before the frames (issue 9): the screenshot's folder, the options' ranges.
+        "--headless --frames 1 --screenshot /no/such/folder/x.png", "--exposure nan",
+        "--size 16385x16"}) {
     const Outcome r = shell(caustics(std::string("view ") + args));
     EXPECT_EQ(r.code, 2) << args << ": " << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ": " << r.err;

@@ -131,6 +131,8 @@ int run(Options& o) {
   if (!o.screenshot.empty() && !is_supported_image_path(o.screenshot))
     throw InputError("--screenshot '" + o.screenshot +
                      "': unsupported image type (use .png or .pfm)");
+  // Written after the frames: find out now that it can be (created and removed again).
+  if (!o.screenshot.empty()) OutputFile probe(o.screenshot);
 
   const unsigned warmup = std::max(o.warmup, 1u);  // frame 0's time includes the start-up
   const unsigned stop_after = o.bench_frames > 0
