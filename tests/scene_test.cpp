@@ -685,3 +685,29 @@ TEST(SceneHostile, ACameraFarAwayIsNamedAsSuch) {
       with_line(2, "  \"camera\": {\"position\": [0, 3e38, 0], \"target\": [0, -3e38, 0]},"), 2,
       "camera.target", "too far from position");
 }
+
+TEST(SceneHostile, AFileThatIsNotAFileOrDoesNotFitIsRefusedBeforeReading) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "caustics_scene_test";
+  std::filesystem::create_directories(dir / "folder.json");
+  try {
+    load_scene_file((dir / "folder.json").string());
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("is not a regular file"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(load_scene_file("/dev/zero"), InputError);  // a device: endless
+  // 2 MiB of valid JSON against 16 MiB of memory: refused before it is read.
+  const std::filesystem::path big = dir / "big.json";
+  std::ofstream(big) << join_lines(base_lines()) << std::string(2u << 20, ' ');
+  ASSERT_EQ(::setenv("CAUSTICS_MAX_MEMORY", "16M", 1), 0);
+  try {
+    load_scene_file(big.string());
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("(2 MiB) needs about 32 MiB of memory to load, but 16 MiB"),
+              std::string::npos)
+        << e.what();
+  }
+  ::unsetenv("CAUSTICS_MAX_MEMORY");
+  EXPECT_NO_THROW(load_scene_file(big.string()));
+}

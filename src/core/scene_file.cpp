@@ -21,6 +21,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <initializer_list>
 #include <iterator>
@@ -38,6 +39,7 @@
 #include "core/checks.h"
 #include "core/error.h"
 #include "core/scene.h"
+#include "core/settings.h"
 
 namespace caustics {
 
@@ -768,6 +770,22 @@ Scene load_scene_json(const std::string& text, const std::string& file_name) {
 }
 
 Scene load_scene_file(const std::string& path) {
+  // A folder would read as an empty file, a device (a link to /dev/zero) as an endless one.
+  std::error_code ec;
+  auto status = std::filesystem::status(path, ec);
+  if (!ec && status.type() != std::filesystem::file_type::regular)
+    throw InputError("scene file '" + path + "' is not a regular file");
+  // The text, the DOM and the line table take about 12 bytes for each byte of the file: refuse
+  // a file that cannot fit before reading it.
+  if (!ec) {
+    const uint64_t size = std::filesystem::file_size(path, ec);
+    const uint64_t needed = 16u * size, available = available_memory();
+    if (!ec && available > 0 && needed > available)
+      throw InputError("scene file '" + path + "' (" + std::to_string(size >> 20) +
+                       " MiB) needs about " + std::to_string(needed >> 20) +
+                       " MiB of memory to load, but " + std::to_string(available >> 20) +
+                       " MiB are available");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError("cannot open scene file '" + path + "': " + std::strerror(errno));
   std::ostringstream text;
