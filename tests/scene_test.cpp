@@ -676,6 +676,16 @@ TEST(SceneHostile, BytesAfterANulAreNotIgnored) {
   expect_scene_error(inside, 12, "", "a NUL byte");
 }
 
+TEST(SceneHostile, NumbersBeyondTheFloatRangeAreNamedAsWritten) {
+  expect_scene_error(with_line(12, "     \"radius\": 1e39,"), 12, "shapes[2].radius",
+                     "number out of range (got 1e+39)");
+  // Beyond the double range too: infinity would print as "null".
+  expect_scene_error(with_line(12, "     \"radius\": -1e400,"), 12, "shapes[2].radius",
+                     "number out of range (got -1e400)");
+  expect_scene_error(with_line(11, "     \"center\": [2, 1e999, 0],"), 11, "shapes[2].center[1]",
+                     "number out of range (got 1e999)");
+}
+
 TEST(SceneHostile, ACameraFarAwayIsNamedAsSuch) {
   // 3e38 is a float, but the view vector's length is not: not "the view direction is vertical".
   expect_scene_error(

@@ -157,8 +157,13 @@ class DomBuilder {
     return true;
   }
 
-  bool parse_error(std::size_t, const std::string&, const Json::exception& e) {
+  bool parse_error(std::size_t, const std::string& last_token, const Json::exception& e) {
     error_line = counter_.token_line;
+    if (e.id == 406) {  // out_of_range.406: a number beyond the double range (1e400)
+      error_field = next_path();
+      error_message = "number out of range (got " + last_token + ")";
+      return false;
+    }
     // nlohmann's text is "[json.exception.parse_error.101] parse error at line L, column C:
     // syntax error while parsing ..."; we give our own line, so keep only the part after the
     // position.
@@ -189,6 +194,15 @@ class DomBuilder {
     std::vector<std::pair<std::string, Json>> members{};
   };
 
+  // The display path of the value about to be placed.
+  std::string next_path() const {
+    if (stack_.empty()) return "";
+    const Frame& parent = stack_.back();
+    if (parent.value->is_array())
+      return parent.path + "[" + std::to_string(parent.value->size()) + "]";
+    return parent.path.empty() ? parent.key : parent.path + "." + parent.key;
+  }
+
   // Puts v where the parser is (the root, the next array element, or the member whose key was
   // just read), records its line, and returns it with its display path.
   Frame place(Json&& v) {
@@ -199,16 +213,15 @@ class DomBuilder {
     }
     Frame& parent = stack_.back();
     if (parent.value->is_array()) {
-      size_t index = parent.value->size();
+      std::string path = next_path();
       parent.value->push_back(std::move(v));
       lines_.push_back(counter_.token_line);
-      return {&parent.value->back(), parent.path + "[" + std::to_string(index) + "]"};
+      return {&parent.value->back(), std::move(path)};
     }
     // The key is new (key() checked): no lookup.
     parent.members.emplace_back(parent.key, std::move(v));
     lines_.push_back(key_line_);
-    return {&parent.members.back().second,
-            parent.path.empty() ? parent.key : parent.path + "." + parent.key};
+    return {&parent.members.back().second, next_path()};
   }
 
   bool scalar(Json&& v) {
