@@ -319,6 +319,7 @@ int run(int argc, char** argv) {
       ->capture_default_str();
   bench->add_option("--brute-budget", bo.brute_budget_s,
                     "skip brute force where its estimated frame time exceeds this (s)")
+      ->check(number_validator(non_negative_complaint))
       ->capture_default_str();
 
   std::vector<std::string> chart_inputs;

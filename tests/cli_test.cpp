@@ -311,6 +311,8 @@ TEST(CliOptions, RefusedAsTheSceneFormatRefusesThem) {
   expect_input_error("render --depth 17", "--depth: must be in 1..16 (got 17)", out);
   expect_input_error("render --max-voxels 0", "--max-voxels: must be in 1..", out);
   expect_input_error("bench --backend cpu --grids 0", "--grids: must be in 1..65536 (got 0)", out);
+  expect_input_error("bench --backend cpu --brute-budget nan", "--brute-budget: must be >= 0 (got nan)",
+                     out);
 
   // The scene format says the same of the same values.
   const std::string scene_head =

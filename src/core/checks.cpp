@@ -23,6 +23,13 @@ std::string positive_complaint(double value, const std::string& shown) {
   return "";
 }
 
+std::string non_negative_complaint(double value, const std::string& shown) {
+  std::string c = float_complaint(value, shown);
+  if (!c.empty()) return c;
+  if (!(value >= 0.0)) return "must be >= 0 (got " + shown + ")";
+  return "";
+}
+
 std::string range_complaint(int64_t value, int64_t lo, int64_t hi, const std::string& shown) {
   if (value < lo || value > hi)
     return "must be in " + std::to_string(lo) + ".." + std::to_string(hi) + " (got " + shown + ")";

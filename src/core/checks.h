@@ -18,6 +18,8 @@ constexpr uint32_t MAX_PHOTON_GRID_SIDE = 1u << 30;  // a light's photon grid, e
 std::string float_complaint(double value, const std::string& shown);
 // float_complaint, then > 0, and not so small that it would be 0 as a float.
 std::string positive_complaint(double value, const std::string& shown);
+// float_complaint, then >= 0.
+std::string non_negative_complaint(double value, const std::string& shown);
 // An integer in lo..hi.
 std::string range_complaint(int64_t value, int64_t lo, int64_t hi, const std::string& shown);
 

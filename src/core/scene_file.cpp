@@ -380,7 +380,8 @@ class Reader {
   }
   float non_negative(const Node& n) const {
     float f = number(n);
-    if (!(f >= 0.0f)) fail(n, "must be >= 0 (got " + n->dump() + ")");
+    if (std::string c = non_negative_complaint(n->get<double>(), n->dump()); !c.empty())
+      fail(n, c);
     return f;
   }
 
