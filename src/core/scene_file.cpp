@@ -369,20 +369,24 @@ class Reader {
 
   float number(const Node& n) const {
     if (!n->is_number()) fail(n, std::string("expected a number, got ") + json_kind(*n));
-    double d = n->get<double>();
-    if (std::string c = float_complaint(d, n->dump()); !c.empty()) fail(n, c);
-    return float(d);
+    check(n, float_complaint);
+    return float(n->get<double>());
   }
   float positive(const Node& n) const {
     float f = number(n);
-    if (std::string c = positive_complaint(n->get<double>(), n->dump()); !c.empty()) fail(n, c);
+    check(n, positive_complaint);
     return f;
   }
   float non_negative(const Node& n) const {
     float f = number(n);
-    if (std::string c = non_negative_complaint(n->get<double>(), n->dump()); !c.empty())
-      fail(n, c);
+    check(n, non_negative_complaint);
     return f;
+  }
+  // A core/checks.h check of a number; the value is printed only for the message (printing
+  // every number of a large file would be a good part of its loading time).
+  void check(const Node& n, std::string (*complaint)(double, const std::string&)) const {
+    const double d = n->get<double>();
+    if (!complaint(d, std::string()).empty()) fail(n, complaint(d, n->dump()));
   }
 
   uint integer(const Node& n, uint lo, uint hi) const {
@@ -392,7 +396,7 @@ class Reader {
     bool negative = !n->is_number_unsigned() && n->get<int64_t>() < 0;
     uint64_t u = negative ? 0 : n->get<uint64_t>();
     int64_t v = negative ? -1 : int64_t(std::min<uint64_t>(u, uint64_t(INT64_MAX)));
-    if (std::string c = range_complaint(v, lo, hi, n->dump()); !c.empty()) fail(n, c);
+    if (!range_complaint(v, lo, hi, std::string()).empty()) fail(n, range_complaint(v, lo, hi, n->dump()));
     return uint(u);
   }
 
