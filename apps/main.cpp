@@ -346,7 +346,7 @@ int run(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     std::string what = e.what();
-    std::fprintf(stderr, "caustics: error: %s (see caustics --help)\n", what.c_str());
+    std::fprintf(stderr, "caustics: error: %s (see caustics --help)\n", one_line(what).c_str());
     return 2;
   }
 
@@ -381,10 +381,10 @@ int run(int argc, char** argv) {
                        "rows; the CPU bench has none (use --backend gl)");
     return bench_cpu(bo);
   } catch (const InputError& e) {
-    std::fprintf(stderr, "caustics: error: %s\n", e.what());
+    std::fprintf(stderr, "caustics: error: %s\n", one_line(e.what()).c_str());
     return 2;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "caustics: error: %s\n", e.what());
+    std::fprintf(stderr, "caustics: error: %s\n", one_line(e.what()).c_str());
     return 1;
   }
 }

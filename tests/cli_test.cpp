@@ -96,6 +96,8 @@ TEST(Cli, BadOptionsAreOneLineErrorsWithExitCodeTwo) {
   expect_input_error("render --no-such-option", "no-such-option", out);
   expect_input_error("render --scene nowhere", "unknown scene 'nowhere'", out);
   expect_input_error("render --scene /no/such/file.json", "/no/such/file.json", out);
+  // A newline in an option's value is shown escaped: still one line.
+  expect_input_error("render --scene \"$(printf 'two\\nlines')\"", "unknown scene 'two\\nlines'", out);
   fs::path bad_ext = temp_path("image.bmp");
   Outcome r = run_cli("render --size 8x8 -o '" + bad_ext.string() + "'");
   EXPECT_EQ(r.code, 2);

@@ -721,3 +721,20 @@ TEST(SceneHostile, AFileThatIsNotAFileOrDoesNotFitIsRefusedBeforeReading) {
   ::unsetenv("CAUSTICS_MAX_MEMORY");
   EXPECT_NO_THROW(load_scene_file(big.string()));
 }
+
+TEST(SceneHostile, NamesFromTheFileCannotBreakTheOneLineRule) {
+  // "\n" in a JSON string is a newline in the name; the message shows it escaped.
+  expect_scene_error(with_line(5, "    \"glass\": {\"type\": \"gl\\nass\\u001b\", \"ior\": 1.5}"), 5,
+                     "materials.glass.type", "unknown material type 'gl\\nass\\x1b'");
+  expect_scene_error(with_line(13, "     \"m\\ta\\r\": \"white\"}"), 13, "shapes[2]",
+                     "unknown field 'm\\ta\\r'");
+  // Thousands of materials are not listed in full.
+  std::vector<std::string> lines = base_lines();
+  std::string materials;
+  for (int i = 0; i < 1000; ++i)
+    materials += "\"m" + std::to_string(i) + "\": {\"type\": \"diffuse\"}, ";
+  lines[3] = "    " + materials + lines[3].substr(4);
+  lines[12] = "     \"material\": \"none\"}";
+  expect_scene_error(join_lines(lines), 13, "shapes[2].material",
+                     "(materials: m0, m1, m2, m3, m4, m5, m6, m7, m8, m9, m10, m11, and 990 more)");
+}

@@ -13,6 +13,31 @@
 
 namespace caustics {
 
+// A message as one printable line: control characters escaped ("\n", "\t", "\x1b"), so that a
+// name from a file or an option cannot break the one-line rule.
+inline std::string one_line(const std::string& s) {
+  static const char hex[] = "0123456789abcdef";
+  std::string out;
+  out.reserve(s.size());
+  for (char c : s) {
+    unsigned char u = static_cast<unsigned char>(c);
+    if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\t') {
+      out += "\\t";
+    } else if (c == '\r') {
+      out += "\\r";
+    } else if (u < 0x20 || u == 0x7f) {
+      out += "\\x";
+      out += hex[u >> 4];
+      out += hex[u & 15];
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
 class InputError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
@@ -39,7 +64,7 @@ class SceneError : public InputError {
     if (line > 0) s.append(":").append(std::to_string(line));
     s.append(": ");
     if (!field.empty()) s.append(field).append(": ");
-    return s.append(what);
+    return one_line(s.append(what));
   }
   std::string file_;
   int line_;

@@ -551,8 +551,13 @@ uint material_index(const Reader& r, const Node& n, const Scene& scene, const Ma
   std::string name = r.string(n);
   auto it = ids.find(name);
   if (it != ids.end()) return it->second;
+  // The first few names: a scene may have thousands, and the message is one line.
+  constexpr size_t kListed = 12;
   std::string known;
-  for (const std::string& m : scene.material_names) known += (known.empty() ? "" : ", ") + m;
+  for (size_t i = 0; i < std::min(kListed, scene.material_names.size()); ++i)
+    known += (i ? ", " : "") + scene.material_names[i];
+  if (scene.material_names.size() > kListed)
+    known += ", and " + std::to_string(scene.material_names.size() - kListed) + " more";
   r.fail(n, "unknown material '" + name + "' (materials: " + known + ")");
 }
 

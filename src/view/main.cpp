@@ -240,16 +240,17 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help
-    std::fprintf(stderr, "caustics view: error: %s (see caustics view --help)\n", e.what());
+    std::fprintf(stderr, "caustics view: error: %s (see caustics view --help)\n",
+                 one_line(e.what()).c_str());
     return 2;
   }
   try {
     return view::run(o);
   } catch (const InputError& e) {
-    std::fprintf(stderr, "caustics view: error: %s\n", e.what());
+    std::fprintf(stderr, "caustics view: error: %s\n", one_line(e.what()).c_str());
     return 2;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "caustics view: error: %s\n", e.what());
+    std::fprintf(stderr, "caustics view: error: %s\n", one_line(e.what()).c_str());
     return 1;
   }
 }
