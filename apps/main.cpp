@@ -7,12 +7,17 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
+#include <optional>
 #include <nlohmann/json.hpp>
 
 #include "apps/bench_report.h"
 #include "apps/commands.h"
+#include "core/checks.h"
 #include "core/error.h"
+#include "core/image.h"
+#include "core/output_file.h"
 #include "cpu/parallel.h"
 #include "cpu/pipeline.h"
 #ifdef CAUSTICS_HAVE_GL
@@ -49,12 +54,13 @@ class ProgressBar {
 // software rasteriser or where no context can be made, and says which and why on stderr.
 struct BackendChoice {
   std::string name;  // "cpu" or "gl"
+  std::string note;  // "backend: ... (why)" for stderr, printed once every check has passed
 #ifdef CAUSTICS_HAVE_GL
   std::unique_ptr<gl::HeadlessContext> context;  // current, for "gl"
 #endif
 };
 
-BackendChoice choose_backend(const std::string& requested, bool quiet) {
+BackendChoice choose_backend(const std::string& requested) {
   BackendChoice c;
   c.name = "cpu";
   if (requested == "cpu") return c;
@@ -68,19 +74,21 @@ BackendChoice choose_backend(const std::string& requested, bool quiet) {
   }
   if (c.context && !c.context->is_software()) {
     c.name = "gl";
-    if (!quiet) std::fprintf(stderr, "backend: gl (%s)\n", c.context->info().summary().c_str());
+    c.note = "backend: gl (" + c.context->info().summary() + ")";
     return c;
   }
-  if (!quiet)
-    std::fprintf(stderr, "backend: cpu (%s)\n",
-                 c.context ? (c.context->info().renderer + " is a software rasteriser").c_str()
-                           : reason.c_str());
+  c.note = "backend: cpu (" +
+           (c.context ? c.context->info().renderer + " is a software rasteriser" : reason) + ")";
   c.context.reset();
 #else
   if (requested == "gl") throw InputError("--backend gl: this build has no GL backend");
-  if (!quiet) std::fprintf(stderr, "backend: cpu (this build has no GL backend)\n");
+  c.note = "backend: cpu (this build has no GL backend)";
 #endif
   return c;
+}
+
+void announce(const BackendChoice& c, bool quiet) {
+  if (!quiet && !c.note.empty()) std::fprintf(stderr, "%s\n", c.note.c_str());
 }
 
 struct RenderOptions {
@@ -129,13 +137,19 @@ int run_render(RenderOptions& o) {
   RenderSettings s;
   resolve(o.common, o.raw, scene, s);
   // Check the outputs before spending the render time on them.
-  if (!is_supported_image_path(o.output))
-    throw InputError("--output '" + o.output + "': unsupported image type (use .png or .pfm)");
-  if (!o.hdr_output.empty() && !is_supported_image_path(o.hdr_output))
-    throw InputError("--hdr '" + o.hdr_output + "': unsupported image type (use .pfm or .png)");
+  check_image_path(o.output, "--output");
+  if (!o.hdr_output.empty()) {
+    if (!is_pfm_path(o.hdr_output))
+      throw InputError("--hdr '" + o.hdr_output + "': the HDR copy is linear radiance: use .pfm");
+    std::error_code ec;
+    if (std::filesystem::weakly_canonical(o.hdr_output, ec) ==
+        std::filesystem::weakly_canonical(o.output, ec))
+      throw InputError("--hdr '" + o.hdr_output + "' is the --output file too");
+  }
 
   // Every size check before any message or work: a refused frame prints only its error.
-  make_frame_params(scene, s, initial_grid(scene, s));
+  const VoxelGrid grid = initial_grid(scene, s);
+  make_frame_params(scene, s, grid);
 
   const bool opencl = o.engine.opencl();
 #ifdef CAUSTICS_HAVE_GL
@@ -148,13 +162,20 @@ int run_render(RenderOptions& o) {
     throw InputError("--handover and --handover-sync need --sort-engine opencl");
   if (!opencl && (!o.raw.sort.empty() || o.raw.raster) && o.common.backend == "cpu")
     throw InputError(std::string(o.raw.raster ? "--raster" : "--sort") + " needs the GL backend");
-  BackendChoice choice = choose_backend(o.common.backend, o.quiet);
+  BackendChoice choice = choose_backend(o.common.backend);
   const std::string& backend = choice.name;
+  check_frame_memory(scene, s, grid, backend == "cpu");
   if (!opencl && backend != "gl" && (!o.raw.sort.empty() || o.raw.raster))
     throw InputError(std::string(o.raw.raster ? "--raster" : "--sort") + " needs the GL backend");
   if (opencl && backend == "cpu" && (o.engine.handover != "auto" || o.engine.handover_sync != "auto"))
     throw InputError("--handover and --handover-sync choose how GL hands the map to OpenCL: "
                      "use --backend gl");
+  // Created now (as .partial), so that an output that cannot be written is found before the
+  // render; renamed into place together at the end, or neither is left.
+  OutputFile output(o.output);
+  std::optional<OutputFile> hdr_output;
+  if (!o.hdr_output.empty()) hdr_output.emplace(o.hdr_output);
+  announce(choice, o.quiet);
 
   unsigned threads = cpu::resolve_threads(o.common.threads);
   cpu::FrameResult r;
@@ -227,8 +248,10 @@ int run_render(RenderOptions& o) {
       r.outside.power_share > 1e-3 || (r.grid.fit & GRID_FIT_COARSE) != 0u;
   if (!grid_note.empty() && !o.quiet && worth_a_warning)
     std::fprintf(stderr, "caustics: warning: %s\n", grid_note.c_str());
-  write_image(r.image, o.output, s.exposure);
-  if (!o.hdr_output.empty()) write_image(r.image, o.hdr_output, s.exposure);
+  write_image(r.image, output, s.exposure);
+  if (hdr_output) write_image(r.image, *hdr_output, s.exposure);
+  commit_all(hdr_output ? std::vector<OutputFile*>{&output, &*hdr_output}
+                        : std::vector<OutputFile*>{&output});
 
   if (o.stats) {
     nlohmann::json j = {
@@ -295,9 +318,9 @@ int run(int argc, char** argv) {
   CLI::App* bench = app.add_subcommand("bench", "time each pass per photon count and method");
   add_common_options(*bench, bo.common, braw);
   bench->add_option("--size", bench_size, "image size WxH (default 1920x1080)")
-      ->check(pair_validator("--size"));
+      ->check(pair_validator("--size", MAX_IMAGE_SIDE));
   bench->add_option("--grids", bo.photon_grids, "photon grid sides to sweep (default per backend)")
-      ->check(CLI::Range(1u, 65536u));
+      ->check(integer_validator(1, MAX_CLI_PHOTON_GRID_SIDE));
   bench->add_option("--methods", bo.methods, "methods to run (default: all)");
   bench->add_option("--warmup", bo.warmup, "warm-up frames per row (CPU 1, GL 5)");
   bench->add_option("--frames", bo.frames, "timed frames per row, median reported (CPU 3, GL 50)");
@@ -314,6 +337,7 @@ int run(int argc, char** argv) {
       ->capture_default_str();
   bench->add_option("--brute-budget", bo.brute_budget_s,
                     "skip brute force where its estimated frame time exceeds this (s)")
+      ->check(number_validator(non_negative_complaint))
       ->capture_default_str();
 
   std::vector<std::string> chart_inputs;
@@ -340,7 +364,7 @@ int run(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     std::string what = e.what();
-    std::fprintf(stderr, "caustics: error: %s (see caustics --help)\n", what.c_str());
+    std::fprintf(stderr, "caustics: error: %s (see caustics --help)\n", one_line(what).c_str());
     return 2;
   }
 
@@ -357,7 +381,12 @@ int run(int argc, char** argv) {
     Scene scene;
     braw.size = bench_size;
     resolve(bo.common, braw, scene, bo.settings);
-    BackendChoice choice = choose_backend(bo.common.backend, false);
+    // The reports are written after the whole bench: find out now that they can be. (The CPU
+    // bench checks each row's memory before the first.)
+    for (const std::string& path : {bo.json_path, bo.chart_path})
+      if (!path.empty()) OutputFile probe(path);  // created and removed again
+    BackendChoice choice = choose_backend(bo.common.backend);
+    announce(choice, false);
 #ifdef CAUSTICS_HAVE_GL
     if (choice.name == "gl") {
       choice.context.reset();  // the bench makes its own
@@ -370,10 +399,10 @@ int run(int argc, char** argv) {
                        "rows; the CPU bench has none (use --backend gl)");
     return bench_cpu(bo);
   } catch (const InputError& e) {
-    std::fprintf(stderr, "caustics: error: %s\n", e.what());
+    std::fprintf(stderr, "caustics: error: %s\n", one_line(e.what()).c_str());
     return 2;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "caustics: error: %s\n", e.what());
+    std::fprintf(stderr, "caustics: error: %s\n", one_line(e.what()).c_str());
     return 1;
   }
 }

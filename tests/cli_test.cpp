@@ -19,8 +19,10 @@ using caustics::testing::Outcome;
 fs::path test_dir() { return caustics::testing::test_dir("caustics_cli_test"); }
 
 // Runs the caustics binary with `args` (shell words), capturing stdout and stderr.
+// The memory check sees 2 GiB, whatever the machine has (CliMemory).
 Outcome run_cli(const std::string& args) {
-  return caustics::testing::run_shell(std::string("'") + CAUSTICS_BINARY + "' " + args, test_dir());
+  return caustics::testing::run_shell(
+      std::string("CAUSTICS_MAX_MEMORY=2G '") + CAUSTICS_BINARY + "' " + args, test_dir());
 }
 
 fs::path temp_path(const std::string& name) {
@@ -94,6 +96,8 @@ TEST(Cli, BadOptionsAreOneLineErrorsWithExitCodeTwo) {
   expect_input_error("render --no-such-option", "no-such-option", out);
   expect_input_error("render --scene nowhere", "unknown scene 'nowhere'", out);
   expect_input_error("render --scene /no/such/file.json", "/no/such/file.json", out);
+  // A newline in an option's value is shown escaped: still one line.
+  expect_input_error("render --scene \"$(printf 'two\\nlines')\"", "unknown scene 'two\\nlines'", out);
   fs::path bad_ext = temp_path("image.bmp");
   Outcome r = run_cli("render --size 8x8 -o '" + bad_ext.string() + "'");
   EXPECT_EQ(r.code, 2);
@@ -135,6 +139,9 @@ TEST(Cli, BadSceneFileNamesFileLineAndField) {
 // Passes 2-3 by the OpenCL engine (PoCL in CI) give the very image the CPU reference gives: the
 // engine's map and voxel array equal the CPU's byte for byte.
 TEST(Cli, OpenClSortEngineRendersTheSameImage) {
+#ifndef CAUSTICS_HAVE_OPENCL
+  GTEST_SKIP() << "this build has no OpenCL engine (the sanitizer preset)";
+#endif
   fs::path cpu = temp_path("cpu.png"), cl = temp_path("cl.png");
   const std::string common = "render --backend cpu --photons 64 --size 96x54 -q -o ";
   ASSERT_EQ(run_cli(common + "'" + cpu.string() + "'").code, 0);
@@ -163,6 +170,9 @@ TEST(Cli, OpenClSortEngineRendersTheSameImage) {
 // and Mesa in CI) give the GL engine's image: its stable radix sort's, byte for byte. A path
 // that cannot run here is refused before anything is rendered.
 TEST(Cli, OpenClBetweenTheGlPassesRendersTheGlImage) {
+#ifndef CAUSTICS_HAVE_INTEROP
+  GTEST_SKIP() << "this build has no GL backend or OpenCL engine (the sanitizer preset)";
+#endif
   fs::path gl = temp_path("gl.png"), cl = temp_path("gl_cl.png");
   const std::string common = "render --backend gl --photons 64 --size 96x54 -q -o ";
   Outcome g = run_cli(common + "'" + gl.string() + "' --sort radix");
@@ -186,4 +196,200 @@ TEST(Cli, OpenClBetweenTheGlPassesRendersTheGlImage) {
                      "--handover gl_sharing", "cannot run here", out);
   expect_input_error("render --backend gl --sort-engine opencl --gather brute", "--gather voxel",
                      out);
+}
+
+// ---- Outputs: whole or not at all, checked before the render (issue 9) ----------------------------
+
+namespace {
+
+std::string read_bytes(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(f), {}};
+}
+
+// A runtime failure: exit code 1, one line on stderr mentioning `needle`.
+void expect_runtime_error(const Outcome& r, const std::string& needle) {
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find(needle), std::string::npos) << r.err;
+}
+
+}  // namespace
+
+// A full disk, without mounting one: the shell's file-size limit (RLIMIT_FSIZE, which binds root
+// too) makes the kernel fail the writes past it, as ENOSPC would (EFBIG; SIGXFSZ ignored).
+TEST(CliOutputs, AFailedWriteExitsOneAndLeavesNoFile) {
+  const std::string render = "render --backend cpu --photons 16 -q ";
+  const std::string limit = "trap '' XFSZ; ulimit -f 1; ";  // 1 KiB
+  // 200x200: the PFM fails in fwrite; the PNG (noise-free, small) fails too once over 1 KiB.
+  // 16x16: the 3 KiB PFM sits in stdio's buffer, so the failure shows only at fflush/fclose.
+  for (const char* size : {"200x200", "16x16"}) {
+    for (const char* name : {"full.pfm", "full.png"}) {
+      if (std::string(size) == "16x16" && std::string(name) == "full.png") continue;  // < 1 KiB
+      fs::path out = temp_path(name);
+      Outcome r = caustics::testing::run_shell(
+          limit + "'" + CAUSTICS_BINARY + "' " + render + "--size " + size + " -o '" +
+              out.string() + "'",
+          test_dir());
+      expect_runtime_error(r, "cannot write '" + out.string() + "': File too large");
+      EXPECT_FALSE(fs::exists(out)) << size << " " << name;
+      EXPECT_FALSE(fs::exists(out.string() + ".partial")) << size << " " << name;
+    }
+  }
+  // An earlier file at the path is left as it was.
+  fs::path out = temp_path("kept.pfm");
+  std::ofstream(out) << "earlier";
+  Outcome r = caustics::testing::run_shell(
+      limit + "'" + CAUSTICS_BINARY + "' " + render + "--size 200x200 -o '" + out.string() + "'",
+      test_dir());
+  expect_runtime_error(r, "File too large");
+  EXPECT_EQ(read_bytes(out), "earlier");
+}
+
+TEST(CliOutputs, BothOutputsOrNeither) {
+  // The PNG (at most 200 x 200 x 3 bytes and zlib's framing) fits under 200 KiB, the 480 KB PFM
+  // does not: the --hdr failure must take the -o image with it.
+  fs::path png = temp_path("pair.png"), pfm = temp_path("pair.pfm");
+  Outcome r = caustics::testing::run_shell(
+      "trap '' XFSZ; ulimit -f 200; '" + std::string(CAUSTICS_BINARY) +
+          "' render --backend cpu --photons 16 --size 200x200 -q -o '" + png.string() +
+          "' --hdr '" + pfm.string() + "'",
+      test_dir());
+  expect_runtime_error(r, "cannot write '" + pfm.string() + "'");
+  for (const fs::path& p : {png, pfm}) {
+    EXPECT_FALSE(fs::exists(p)) << p;
+    EXPECT_FALSE(fs::exists(p.string() + ".partial")) << p;
+  }
+}
+
+TEST(CliOutputs, UnwritableOutputsAreRefusedBeforeTheRender) {
+  // --progress would draw a bar on stderr had the render started: one line means it did not.
+  const std::string render = "render --backend cpu --photons 16 --size 32x18 --progress ";
+  fs::path dir = test_dir();
+  fs::path ok = temp_path("ok.png");
+  for (const std::string& args :
+       {"-o '" + (dir / "no/such/folder/a.png").string() + "'",
+        "-o '" + ok.string() + "' --hdr '" + (dir / "missing/a.pfm").string() + "'"}) {
+    Outcome r = run_cli(render + args);
+    EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
+    EXPECT_EQ(lines(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find("does not exist"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(ok)) << args;
+    EXPECT_FALSE(fs::exists(ok.string() + ".partial")) << args;
+  }
+  fs::create_directories(dir / "folder.png");
+  fs::path hdr = temp_path("x.pfm");
+  Outcome folder = run_cli(render + "-o '" + (dir / "folder.png").string() + "'");
+  EXPECT_EQ(folder.code, 2) << folder.err;
+  EXPECT_NE(folder.err.find("is a folder"), std::string::npos) << folder.err;
+  expect_input_error(render + "--hdr '" + hdr.string() + "'", "is the --output file too", hdr);
+  // The HDR copy is linear radiance: a PNG cannot hold it.
+  expect_input_error(render + "--hdr '" + (dir / "hdr.png").string() + "'", "use .pfm", ok);
+  EXPECT_FALSE(fs::exists(dir / "hdr.png"));
+}
+
+// Decided (docs/errors.md): a symbolic link as an output is refused, and left as it is.
+TEST(CliOutputs, ASymlinkOutputIsRefusedAndLeftAlone) {
+  fs::path target = temp_path("target.png"), link = temp_path("link.png");
+  std::ofstream(target) << "target";
+  fs::create_symlink(target, link);
+  Outcome r = run_cli("render --backend cpu --photons 16 --size 32x18 -q -o '" + link.string() + "'");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("is a symbolic link"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::is_symlink(link));
+  EXPECT_EQ(read_bytes(target), "target");
+  EXPECT_FALSE(fs::exists(link.string() + ".partial"));
+  fs::remove(link);
+  // A dangling one too: nothing is created where it points.
+  fs::create_symlink(test_dir() / "nowhere.png", link);
+  r = run_cli("render --backend cpu --photons 16 --size 32x18 -q -o '" + link.string() + "'");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_FALSE(fs::exists(test_dir() / "nowhere.png"));
+  fs::remove(link);
+}
+
+// ---- Options: the scene format's checks and words (issue 9) --------------------------------------
+
+TEST(CliOptions, RefusedAsTheSceneFormatRefusesThem) {
+  fs::path out = temp_path("never.png");
+  // Each was accepted: infinity (a white image), NaN (ignored), 0 as a float (ignored), or a size
+  // the format caps (65536x65536 ended in std::bad_alloc).
+  expect_input_error("render --exposure 1e39", "--exposure: number out of range (got 1e39)", out);
+  expect_input_error("render --exposure nan", "--exposure: must be > 0 (got nan)", out);
+  expect_input_error("render --eps nan", "--eps: must be > 0 (got nan)", out);
+  expect_input_error("render --eps -inf", "--eps: number out of range (got -inf)", out);
+  expect_input_error("render --eps 1e-50", "--eps: number out of range (got 1e-50", out);
+  expect_input_error("render --eps 0.04x", "--eps: expected a number (got '0.04x')", out);
+  expect_input_error("render --size 65536x65536", "--size: must be in 1..16384 (got 65536x65536)",
+                     out);
+  expect_input_error("render --size 8x16385", "--size: must be in 1..16384", out);
+  expect_input_error("render --depth 17", "--depth: must be in 1..16 (got 17)", out);
+  expect_input_error("render --max-voxels 0", "--max-voxels: must be in 1..", out);
+  expect_input_error("bench --backend cpu --grids 0", "--grids: must be in 1..65536 (got 0)", out);
+  expect_input_error("bench --backend cpu --brute-budget nan", "--brute-budget: must be >= 0 (got nan)",
+                     out);
+
+  // The scene format says the same of the same values.
+  const std::string scene_head =
+      "{\"camera\": {\"position\": [0, 2, 5], \"target\": [0, 0, 0]}, \"render\": {";
+  const std::string scene_tail =
+      "}, \"materials\": {\"w\": {\"type\": \"diffuse\"}}, \"shapes\": [{\"type\": \"sphere\", "
+      "\"center\": [0, 0, 0], \"radius\": 1, \"material\": \"w\"}], \"lights\": [{\"type\": "
+      "\"point\", \"position\": [0, 5, 0], \"power\": 1}]}\n";
+  struct Pair {
+    const char* field;
+    const char* option;
+    const char* value;
+    const char* words;
+  };
+  for (const Pair& p : {Pair{"exposure", "--exposure", "1e39", "number out of range (got "},
+                        Pair{"eps", "--eps", "-1", "must be > 0 (got -1)"},
+                        Pair{"width", "--size", "16385", "must be in 1..16384 (got 16385"},
+                        Pair{"depth", "--depth", "17", "must be in 1..16 (got 17)"}}) {
+    fs::path scene = temp_path(std::string(p.field) + ".json");
+    std::ofstream(scene) << scene_head << "\"" << p.field << "\": " << p.value << scene_tail;
+    expect_input_error("render '" + scene.string() + "'", std::string("render.") + p.field + ": " + p.words,
+                       out);
+    expect_input_error(std::string("render ") + p.option + " " + p.value,
+                       std::string(p.option) + ": " + p.words, out);
+  }
+}
+
+// ---- Memory: estimated and checked before anything is allocated (issue 9) -------------------------
+
+TEST(CliMemory, AFrameThatDoesNotFitIsRefusedWithTheNumbers) {
+  // CAUSTICS_MAX_MEMORY stands for the machine's memory, so that the test does not depend on it.
+  fs::path out = temp_path("never.png");
+  // 16384 x 16384 on the CPU: 3.3 GB in one allocation, then hours of rendering.
+  expect_input_error("render --backend cpu --size 16384x16384 --progress",
+                     "the frame needs about 4.9 GiB of memory", out);
+  // 2 billion voxels: std::bad_alloc (exit 1) before. Over the bounds the grid is known; over
+  // the photons, the frame may take the whole limit.
+  expect_input_error("render --backend cpu --max-voxels 2000000000 -e 0.008 --size 8x8 --grid bounds",
+                     "voxel array 14.7 GiB for 1967221277 cells", out);
+  expect_input_error("render --backend cpu --max-voxels 2000000000 -e 0.008 --size 8x8",
+                     "voxel array 14.9 GiB for 2000000000 cells", out);
+  // The bench checks every row before the first.
+  Outcome r = run_cli("bench --backend cpu --grids 8 8192 --size 8x8 --methods voxel");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("photon map 5.5 GiB for 67108864 photons"), std::string::npos) << r.err;
+}
+
+TEST(CliOutputs, BenchReportsThatCannotBeWrittenAreRefusedBeforeTheBench) {
+  fs::path dir = test_dir();
+  for (const char* option : {"--json", "--chart"}) {
+    Outcome r = run_cli(std::string("bench --backend cpu --grids 8 --size 8x8 ") + option + " '" +
+                        (dir / "missing" / "report").string() + "'");
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_EQ(lines(r.err), 1) << r.err;  // no table, no row printed
+    EXPECT_NE(r.err.find("does not exist"), std::string::npos) << r.err;
+  }
+  fs::path json = temp_path("bench.json");
+  Outcome r = run_cli("bench --backend cpu --grids 8 --size 8x8 --methods voxel --frames 1 "
+                      "--warmup 0 --json '" + json.string() + "'");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NO_THROW(nlohmann::json::parse(read_bytes(json)));
+  EXPECT_FALSE(fs::exists(json.string() + ".partial"));
 }

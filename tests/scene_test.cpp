@@ -617,3 +617,124 @@ TEST(SceneErrors, MissingFileIsAnInputError) {
                  "cannot open scene file '/nonexistent/scene.json': No such file or directory");
   }
 }
+
+// ---- Hostile files: bounded work, the documented one-line errors (issue 9) ----------------------
+
+TEST(SceneHostile, NestingDeeperThan64IsRefusedAtItsLine) {
+  // One bracket a line: the 64th '[' opens level 65 (the root object is level 1).
+  std::string text = "{\n\"description\":\n";
+  for (int i = 0; i < 100; ++i) text += "[\n";
+  for (int i = 0; i < 100; ++i) text += "]";
+  text += "}\n";
+  expect_scene_error(text, 66, "", "nested deeper than 64 levels");
+}
+
+TEST(SceneHostile, NestingOf64LevelsIsParsed) {
+  // 63 arrays in the root object: parsed, then refused for what it is.
+  std::string text = "{\"description\": " + std::string(63, '[') + std::string(63, ']') + "}";
+  expect_scene_error(text, 1, "description", "expected a string, got an array");
+}
+
+TEST(SceneHostile, DeepNestingOfAHugeFileIsRefusedWithoutExhaustingMemory) {
+  // 200,000 levels (the issue's reproduction, which ended in std::bad_alloc).
+  for (char open : {'[', '{'}) {
+    std::string text = "{\"description\": ";
+    for (int i = 0; i < 200000; ++i) text += open == '[' ? "[" : "{\"a\":";
+    expect_scene_error(text, 1, "", "nested deeper than 64 levels");
+  }
+}
+
+TEST(SceneHostile, ManyMaterialsLoadInOrderAndShapesFindTheirs) {
+  // 50,000 keys in one object (quadratic before: 27 s); file order is kept.
+  std::vector<std::string> lines = base_lines();
+  std::string materials;
+  for (int i = 0; i < 50000; ++i)
+    materials += "\"m" + std::to_string(i) + "\": {\"type\": \"diffuse\", \"albedo\": " +
+                 (i == 49999 ? "0.25" : "0.5") + "}, ";
+  lines[3] = "    " + materials + lines[3].substr(4);
+  lines[12] = "     \"material\": \"m49999\"}";
+  Scene s = load_scene_json(join_lines(lines), "x.json");
+  ASSERT_EQ(s.materials.size(), 50002u);
+  EXPECT_EQ(s.material_names[0], "m0");
+  EXPECT_EQ(s.material_names[49999], "m49999");
+  EXPECT_EQ(s.material_names[50000], "white");
+  EXPECT_EQ(s.shapes[2].material, 49999u);
+  EXPECT_EQ(s.materials[49999].color.x, 0.25f);
+  // The lines still point at the right member, the duplicate check still holds.
+  lines[3] = "    " + materials + "\"m7\": {\"type\": \"diffuse\"},";
+  expect_scene_error(join_lines(lines), 4, "materials", "duplicate field 'm7'");
+  lines[3] = "    " + materials + "\n\"w\": {\"type\": \"diffuse\", \"albedo\": 2},";
+  expect_scene_error(join_lines(lines), 5, "materials.w.albedo", "must be in [0, 1.0]");
+}
+
+TEST(SceneHostile, BytesAfterANulAreNotIgnored) {
+  std::string valid = join_lines(base_lines());
+  ASSERT_NO_THROW(load_scene_json(valid, "x.json"));
+  expect_scene_error(valid + std::string(1, '\0') + "junk", 19, "", "a NUL byte");
+  std::string inside = with_line(12, "     \"radius\": 0.5,");
+  inside.insert(inside.find("0.5,"), 1, '\0');
+  expect_scene_error(inside, 12, "", "a NUL byte");
+}
+
+TEST(SceneHostile, NumbersBeyondTheFloatRangeAreNamedAsWritten) {
+  expect_scene_error(with_line(12, "     \"radius\": 1e39,"), 12, "shapes[2].radius",
+                     "number out of range (got 1e+39)");
+  // Beyond the double range too: infinity would print as "null".
+  expect_scene_error(with_line(12, "     \"radius\": -1e400,"), 12, "shapes[2].radius",
+                     "number out of range (got -1e400)");
+  expect_scene_error(with_line(11, "     \"center\": [2, 1e999, 0],"), 11, "shapes[2].center[1]",
+                     "number out of range (got 1e999)");
+}
+
+TEST(SceneHostile, ACameraFarAwayIsNamedAsSuch) {
+  // 3e38 is a float, but the view vector's length is not: not "the view direction is vertical".
+  expect_scene_error(
+      with_line(2, "  \"camera\": {\"position\": [3e38, 3e38, 0], \"target\": [0, 0, 0]},"), 2,
+      "camera.target", "too far from position");
+  expect_scene_error(
+      with_line(2, "  \"camera\": {\"position\": [0, 3e38, 0], \"target\": [0, -3e38, 0]},"), 2,
+      "camera.target", "too far from position");
+}
+
+TEST(SceneHostile, AFileThatIsNotAFileOrDoesNotFitIsRefusedBeforeReading) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "caustics_scene_test";
+  std::filesystem::create_directories(dir / "folder.json");
+  try {
+    load_scene_file((dir / "folder.json").string());
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("is not a regular file"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(load_scene_file("/dev/zero"), InputError);  // a device: endless
+  // 2 MiB of valid JSON against 16 MiB of memory: refused before it is read.
+  const std::filesystem::path big = dir / "big.json";
+  std::ofstream(big) << join_lines(base_lines()) << std::string(2u << 20, ' ');
+  ASSERT_EQ(::setenv("CAUSTICS_MAX_MEMORY", "16M", 1), 0);
+  try {
+    load_scene_file(big.string());
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("(2 MiB) needs about 32 MiB of memory to load, but 16 MiB"),
+              std::string::npos)
+        << e.what();
+  }
+  ::unsetenv("CAUSTICS_MAX_MEMORY");
+  EXPECT_NO_THROW(load_scene_file(big.string()));
+}
+
+TEST(SceneHostile, NamesFromTheFileCannotBreakTheOneLineRule) {
+  // "\n" in a JSON string is a newline in the name; the message shows it escaped.
+  expect_scene_error(with_line(5, "    \"glass\": {\"type\": \"gl\\nass\\u001b\", \"ior\": 1.5}"), 5,
+                     "materials.glass.type", "unknown material type 'gl\\nass\\x1b'");
+  expect_scene_error(with_line(13, "     \"m\\ta\\r\": \"white\"}"), 13, "shapes[2]",
+                     "unknown field 'm\\ta\\r'");
+  // Thousands of materials are not listed in full.
+  std::vector<std::string> lines = base_lines();
+  std::string materials;
+  for (int i = 0; i < 1000; ++i)
+    materials += "\"m" + std::to_string(i) + "\": {\"type\": \"diffuse\"}, ";
+  lines[3] = "    " + materials + lines[3].substr(4);
+  lines[12] = "     \"material\": \"none\"}";
+  expect_scene_error(join_lines(lines), 13, "shapes[2].material",
+                     "(materials: m0, m1, m2, m3, m4, m5, m6, m7, m8, m9, m10, m11, and 990 more)");
+}

@@ -40,8 +40,11 @@ CONST float OFFSET_FLOAT_SCALE = 1.0f / 655360.0f;  // ... the offset is this ti
 CONST float OFFSET_INT_SCALE = 256.0f;             // ulps moved per unit of normal component
 
 INLINE float offset_coordinate(float p, float n, float scale) {
+  // Steps of the magnitude bits towards sign(n): up for a positive p, down for a negative one
+  // (unsigned arithmetic: a signed int would overflow for -0 and the smallest negatives, which
+  // take the other branch but are computed all the same).
   int ulps = int(OFFSET_INT_SCALE * n);
-  float stepped = intBitsToFloat(floatBitsToInt(p) + (p < 0.0f ? -ulps : ulps));
+  float stepped = uintBitsToFloat(floatBitsToUint(p) + uint(p < 0.0f ? -ulps : ulps));
   return abs(p) < OFFSET_ORIGIN * scale ? p + OFFSET_FLOAT_SCALE * scale * n : stepped;
 }
 

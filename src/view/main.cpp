@@ -122,11 +122,17 @@ int run(Options& o) {
   settings.speed = o.speed;
   uvec2 size(1280u, 720u);  // a window, not the scene's 1920 x 1080, unless --size says so
   if (!o.raw.size.empty()) app::parse_pair(o.raw.size, size.x, size.y);
-  make_frame_params(scene, settings.render,
-                    initial_grid(scene, settings.render));
+  const VoxelGrid grid = initial_grid(scene, settings.render);
+  make_frame_params(scene, settings.render, grid);
+  RenderSettings on_host = settings.render;  // the host keeps a window's image (screenshots)
+  on_host.image_width = size.x;
+  on_host.image_height = size.y;
+  check_frame_memory(scene, on_host, grid, false);
   if (!o.screenshot.empty() && !is_supported_image_path(o.screenshot))
     throw InputError("--screenshot '" + o.screenshot +
                      "': unsupported image type (use .png or .pfm)");
+  // Written after the frames: find out now that it can be (created and removed again).
+  if (!o.screenshot.empty()) OutputFile probe(o.screenshot);
 
   const unsigned warmup = std::max(o.warmup, 1u);  // frame 0's time includes the start-up
   const unsigned stop_after = o.bench_frames > 0
@@ -234,16 +240,17 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help
-    std::fprintf(stderr, "caustics view: error: %s (see caustics view --help)\n", e.what());
+    std::fprintf(stderr, "caustics view: error: %s (see caustics view --help)\n",
+                 one_line(e.what()).c_str());
     return 2;
   }
   try {
     return view::run(o);
   } catch (const InputError& e) {
-    std::fprintf(stderr, "caustics view: error: %s\n", e.what());
+    std::fprintf(stderr, "caustics view: error: %s\n", one_line(e.what()).c_str());
     return 2;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "caustics view: error: %s\n", e.what());
+    std::fprintf(stderr, "caustics view: error: %s\n", one_line(e.what()).c_str());
     return 1;
   }
 }
