@@ -209,9 +209,16 @@ TEST_P(ClSort, GridBeyondTheDeviceIsRefusedBeforeAllocating) {
   EXPECT_THROW(engine_->sort_and_build(map, grid_of(vec3(0.0f), 1.0f, uvec3(65536u, 65536u, 1u)),
                                        GetParam()),
                InputError);
+  // The smallest grid whose voxel array exceeds one buffer of this device. On a device that
+  // takes a buffer of 32 GiB (an H200 does) every grid that 32-bit keys index fits.
+  const uint64_t cells = engine_->device().max_allocation / sizeof(VoxelRange) + 1;
+  if (cells >= VOXEL_KEY_INVALID)
+    GTEST_SKIP() << "one buffer of " << engine_->device().max_allocation
+                 << " bytes holds the voxel array of any grid 32-bit keys index";
+  const uvec3 dims(65535u, uint((cells + 65534u) / 65535u), 1u);
   try {
-    engine_->sort_and_build(map, grid_of(vec3(0.0f), 1.0f, uvec3(65535u, 65535u, 1u)), GetParam());
-    ADD_FAILURE() << "a 32 GiB voxel array was accepted";
+    engine_->sort_and_build(map, grid_of(vec3(0.0f), 1.0f, dims), GetParam());
+    ADD_FAILURE() << "a voxel array of " << cells * sizeof(VoxelRange) << " bytes was accepted";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("CL_DEVICE_MAX_MEM_ALLOC_SIZE"), std::string::npos)
         << e.what();

@@ -289,21 +289,12 @@ INLINE float poly6_first_root(Poly6 power) {
   return -1.0f;
 }
 
-// Support interval [t0, t1] of one blob along the ray (unclipped). The plain b^2 - c: the
-// metaball walk moves the ray's origin to the shape's box first, so |origin - centre| is never
-// much more than the box.
+// Support interval [t0, t1] of one blob along the ray (unclipped), with sphere_roots'
+// discriminant, which a far origin does not spoil. (Moving the walk's origin to the shape's box
+// once per ray, and b^2 - c after it, is 20% faster on the CPU but took an H200's pass 4 from
+// 11.3 to 14.2 ms at 1M photons; the GPU keeps the walk as it is.)
 INLINE bool blob_interval(Blob blob, Ray ray, OUT(float) t0, OUT(float) t1) {
-  vec3 oc = ray.origin - blob.center;
-  float b = dot(oc, ray.dir);
-  float c = dot(oc, oc) - blob.radius * blob.radius;
-  float disc = b * b - c;
-  t0 = 0.0f;
-  t1 = 0.0f;
-  if (disc <= 0.0f) return false;
-  float s = sqrt(disc);
-  t0 = -b - s;
-  t1 = -b + s;
-  return true;
+  return sphere_roots(blob.center, blob.radius, ray, t0, t1) && t0 < t1;
 }
 
 // Field value sum_i w_i (1 - r_i^2 / R_i^2)^3 of a metaball shape at p, and its gradient.
@@ -328,12 +319,8 @@ INLINE bool intersect_metaballs(SCENE_IN Shape shape, Ray ray, OUT(float) t) {
   float box_near;
   float box_far;
   if (!box_interval(vec3(shape.p0), vec3(shape.p1), ray, box_near, box_far)) return false;
-  // The walk's ray starts where the ray enters the box (where it starts, if inside), so that
-  // its blob intervals need no care for a far origin; its t are from there.
-  float base = max(box_near, 0.0f);
-  Ray local = make_ray(ray.origin + base * ray.dir, ray.dir, ray.tmin - base, ray.tmax - base);
-  float t_cur = max(local.tmin, box_near - base);
-  float t_end = min(local.tmax, box_far - base);
+  float t_cur = max(ray.tmin, box_near);
+  float t_end = min(ray.tmax, box_far);
   float threshold = shape.p0.w;
   // Walk the segments between consecutive support-interval ends.
   for (uint segment = 0u; segment < 2u * MAX_BLOBS_PER_SHAPE + 1u && t_cur < t_end; ++segment) {
@@ -346,7 +333,7 @@ INLINE bool intersect_metaballs(SCENE_IN Shape shape, Ray ray, OUT(float) t) {
       Blob blob = BLOB(shape.first_blob + i);
       float t0;
       float t1;
-      if (!blob_interval(blob, local, t0, t1)) continue;
+      if (!blob_interval(blob, ray, t0, t1)) continue;
       if (t0 > t_cur) {
         t_next = min(t_next, t0);
         continue;
@@ -355,7 +342,7 @@ INLINE bool intersect_metaballs(SCENE_IN Shape shape, Ray ray, OUT(float) t) {
       t_next = min(t_next, t1);
       any_support = true;
       // q(tau) = 1 - |m + tau d|^2 / R^2 = q0 + q1 tau + q2 tau^2, with m the offset at t_cur.
-      vec3 m = local.origin + t_cur * ray.dir - blob.center;
+      vec3 m = ray.origin + t_cur * ray.dir - blob.center;
       float q0 = 1.0f - dot(m, m) * blob.inv_radius2;
       float q1 = -2.0f * dot(m, ray.dir) * blob.inv_radius2;
       float q2 = -blob.inv_radius2;
@@ -378,7 +365,7 @@ INLINE bool intersect_metaballs(SCENE_IN Shape shape, Ray ray, OUT(float) t) {
       }
       float s = poly6_first_root(field);
       if (s >= 0.0f) {
-        t = base + (t_cur + s * len);
+        t = t_cur + s * len;
         return t > ray.tmin && t < ray.tmax;
       }
     }
