@@ -314,7 +314,7 @@ INLINE float metaball_field(SCENE_IN Shape shape, vec3 p, OUT(vec3) gradient) {
 
 // The first root t of the field along the ray. The hit's normal is left to
 // project_onto_surface, which takes the gradient once, where the hit point is settled.
-INLINE bool intersect_metaballs(SCENE_IN Shape shape, Ray ray, OUT(float) t) {
+OUT_OF_LINE bool intersect_metaballs(SCENE_IN Shape shape, Ray ray, OUT(float) t) {
   t = 0.0f;
   float box_near;
   float box_far;
@@ -429,7 +429,7 @@ INLINE void project_onto_surface(SCENE_IN Shape shape, Ray ray, float t, INOUT(v
 }
 
 // Closest hit along the ray within (tmin, tmax).
-INLINE bool intersect_scene(SCENE_IN Ray ray, OUT(Hit) hit) {
+INLINE_ALWAYS bool intersect_scene(SCENE_IN Ray ray, OUT(Hit) hit) {
   bool found = false;
   Hit best = {vec3(0.0f), ray.tmax, vec3(0.0f), 0u, 0u, 0u, 0u, 0u};
   for (uint i = 0u; i < FRAME.shape_count; ++i) {

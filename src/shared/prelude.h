@@ -13,7 +13,10 @@
 //   - structs are built with initializer lists in declarations (`Ray r = {o, d, 0.0f, 1e30f};`),
 //     which GLSL 4.20+ and C++ aggregates both accept; no constructors.
 //   - no swizzles beyond .x/.y/.z/.w; vec3(v4) and vec4(v3, w) for conversions.
-//   - every function is declared INLINE (C++ inline: the headers are included by many units).
+//   - every function is declared INLINE (C++ inline: the headers are included by many units);
+//     INLINE_ALWAYS and OUT_OF_LINE override GCC's choice where it costs the CPU reference (the
+//     metaball walk inlined into every shape test, and the scene test not inlined, made pass 4
+//     30% slower); GLSL and OpenCL C read both as INLINE.
 //   - file-scope constants are CONST (constexpr in C++, const in GLSL).
 //   - a vec3 member of a types.h struct is declared VEC3(name) (uvec3: UVEC3): OpenCL's float3
 //     takes 16 bytes where std430's and C++'s vec3 take 12, so OpenCL C spells it float name[3] (read with
@@ -78,6 +81,8 @@ using glm::sin;
 #define OUT(T) T&
 #define INOUT(T) T&
 #define INLINE inline  // shared functions live in headers
+#define INLINE_ALWAYS inline __attribute__((always_inline))
+#define OUT_OF_LINE __attribute__((noinline)) inline
 #define CAUSTICS_BEGIN namespace caustics {
 #define CAUSTICS_END }
 
@@ -89,6 +94,8 @@ using glm::sin;
 #define OUT(T) out T
 #define INOUT(T) inout T
 #define INLINE
+#define INLINE_ALWAYS
+#define OUT_OF_LINE
 #define CAUSTICS_BEGIN
 #define CAUSTICS_END
 
@@ -112,6 +119,8 @@ typedef uint4 uvec4;
 #define VEC3(name) float name[3]
 #define UVEC3(name) uint name[3]
 #define INLINE
+#define INLINE_ALWAYS
+#define OUT_OF_LINE
 #define CAUSTICS_BEGIN
 #define CAUSTICS_END
 
