@@ -5,7 +5,7 @@
 #include "cl/device.h"
 #include "cl/engine.h"
 #include "cl/program.h"
-#include "cl/testing.h"
+#include "cl_testing.h"
 #include "core/error.h"
 
 using namespace caustics;

@@ -8,7 +8,7 @@
 
 #include "cl/clhpp.h"
 #include "cl/program.h"
-#include "cl/testing.h"
+#include "cl_testing.h"
 #include "shared/types.h"
 
 namespace caustics {

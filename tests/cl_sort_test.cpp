@@ -2,7 +2,7 @@
 // (keys, photon order, photon bytes) and cpu::build_voxel_array's voxel array, on hand-made maps
 // and random ones. Runs on the device the engine picks (PoCL's CPU device in CI; set
 // CAUSTICS_CL_PLATFORM / CAUSTICS_CL_DEVICE to choose), and skips, saying why, where no OpenCL
-// platform is installed, but fails there when CI is set (cl/testing.h).
+// platform is installed, but fails there when CI is set (tests/cl_testing.h).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -12,7 +12,7 @@
 
 #include "cl/engine.h"
 #include "cl/program.h"
-#include "cl/testing.h"
+#include "cl_testing.h"
 #include "core/error.h"
 #include "core/scene.h"
 #include "cpu/pipeline.h"

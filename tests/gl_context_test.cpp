@@ -5,7 +5,7 @@
 #include "core/error.h"
 #include "gl/context.h"
 #include "gl/objects.h"
-#include "gl/testing.h"
+#include "gl_testing.h"
 
 namespace caustics::gl {
 namespace {

@@ -9,7 +9,7 @@
 #include "cpu/pipeline.h"
 #include "gl/gpu_scene.h"
 #include "gl/shader_loader.h"
-#include "gl/testing.h"
+#include "gl_testing.h"
 #include "shared/intersect.h"
 #include "shared/sampling.h"
 

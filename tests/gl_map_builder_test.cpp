@@ -12,7 +12,7 @@
 #include "core/settings.h"
 #include "cpu/pipeline.h"
 #include "gl/map_builder.h"
-#include "gl/testing.h"
+#include "gl_testing.h"
 #include "shared/sampling.h"
 
 namespace caustics::gl {

@@ -21,7 +21,7 @@
 #include "core/settings.h"
 #include "cpu/pipeline.h"
 #include "gl/backend.h"
-#include "gl/testing.h"
+#include "gl_testing.h"
 #include "test_scenes.h"
 
 namespace caustics::gl {

@@ -8,7 +8,7 @@
 
 #include "core/error.h"
 #include "gl/shader_loader.h"
-#include "gl/testing.h"
+#include "gl_testing.h"
 
 namespace caustics::gl {
 namespace {

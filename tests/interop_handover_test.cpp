@@ -11,12 +11,12 @@
 #include <cstdlib>
 #include <cstring>
 
-#include "cl/testing.h"
+#include "cl_testing.h"
 #include "core/error.h"
 #include "core/scene.h"
 #include "cpu/pipeline.h"
 #include "gl/backend.h"
-#include "gl/testing.h"
+#include "gl_testing.h"
 #include "interop/handover.h"
 
 namespace caustics::interop {

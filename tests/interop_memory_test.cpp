@@ -18,7 +18,7 @@
 
 #include "core/error.h"
 #include "gl/external_memory.h"
-#include "gl/testing.h"
+#include "gl_testing.h"
 #include "interop/vulkan_memory.h"
 
 namespace caustics::interop {

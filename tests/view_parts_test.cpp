@@ -12,7 +12,7 @@
 #include "core/error.h"
 #include "core/image.h"
 #include "gl/backend.h"
-#include "gl/testing.h"
+#include "gl_testing.h"
 #include "view/animation.h"
 #include "view/display.h"
 #include "view/orbit_camera.h"
