@@ -397,13 +397,14 @@ struct Engine::Impl {
     return {&keys_alt.get(), &order.get()};
   }
 
-  // The sizes of a build of `n` photons over `grid`, checked against the 32-bit keys and
-  // indices and, before anything is allocated, against the device; then the buffers allocated.
-  Sizes plan(size_t n, const VoxelGrid& grid, SortKind kind, bool external, bool allocate = true) {
+  // The sizes of a build of `n` photons over a grid of `cells` voxels, checked against the
+  // 32-bit keys and indices and, before anything is allocated, against the device; then the
+  // buffers allocated.
+  Sizes plan(size_t n, uint64_t cells, SortKind kind, bool external, bool allocate = true) {
     // Keys are uints with one value past the voxels for the invalid photons; indices are uints,
     // and the bitonic sort's power of two must be one too.
-    if (grid.cell_count() >= VOXEL_KEY_INVALID)
-      throw InputError("OpenCL: a grid of " + std::to_string(grid.cell_count()) +
+    if (cells >= VOXEL_KEY_INVALID)
+      throw InputError("OpenCL: a grid of " + std::to_string(cells) +
                        " voxels has more than 32-bit keys can index");
     if (n > (size_t(1) << 31))
       throw InputError("OpenCL: " + std::to_string(n) +
@@ -411,7 +412,7 @@ struct Engine::Impl {
     Sizes s;
     s.kind = kind;
     s.n = uint(n);
-    s.cells = uint(grid.cell_count());
+    s.cells = uint(cells);
     s.padded = kind == SortKind::bitonic ? std::max(std::bit_ceil(s.n), kBitonicTile) : s.n;
     s.radix_tiles = uint(groups_for(s.n, kRadixTile));
     s.buckets = uint(groups_for(s.cells, kScanBlock));
@@ -454,7 +455,7 @@ struct Engine::Impl {
 
   SortResult run(const std::vector<Photon>& map, const VoxelGrid& grid, SortKind kind,
                  Readback readback) {
-    const Sizes s = plan(map.size(), grid, kind, false);
+    const Sizes s = plan(map.size(), grid.cell_count(), kind, false);
     SortResult result;
     if (readback.voxels) result.voxels.assign(s.cells, VoxelRange{0u, 0u});
     timeline = Timeline();
@@ -485,7 +486,7 @@ struct Engine::Impl {
   }
 
   void run_external(const DeviceMap& map, uint32_t n, const VoxelGrid& grid, SortKind kind) {
-    const Sizes s = plan(n, grid, kind, true);
+    const Sizes s = plan(n, grid.cell_count(), kind, true);
     timeline = Timeline();
     // Wrappers that retain the caller's buffers for the call, and release them after.
     enqueue(s, grid, ocl::Buffer(map.photons, true), ocl::Buffer(map.sorted_photons, true),
@@ -517,8 +518,8 @@ void Engine::enqueue_build(const DeviceMap& map, uint32_t photons, const VoxelGr
   }
 }
 
-void Engine::check_sizes(uint32_t photons, const VoxelGrid& grid, SortKind kind) const {
-  impl_->plan(photons, grid, kind, false, false);
+void Engine::check_sizes(uint32_t photons, uint64_t cells, SortKind kind) const {
+  impl_->plan(photons, cells, kind, false, false);
 }
 
 StageTimes Engine::last_times() {

@@ -116,9 +116,9 @@ class Engine {
   // native().queue without waiting and with nothing copied to or from the host. The engine's
   // own buffers serve only as scratch. Limits and errors as sort_and_build's.
   void enqueue_build(const DeviceMap& map, uint32_t photons, const VoxelGrid& grid, SortKind kind);
-  // The checks enqueue_build and sort_and_build make on these sizes, without allocating:
-  // InputError naming the limit and the numbers.
-  void check_sizes(uint32_t photons, const VoxelGrid& grid, SortKind kind) const;
+  // The checks enqueue_build and sort_and_build make on these sizes (a grid of `cells` voxels),
+  // without allocating: InputError naming the limit and the numbers.
+  void check_sizes(uint32_t photons, uint64_t cells, SortKind kind) const;
 
   // The device times of the last enqueue_build or sort_and_build; waits for the queue.
   StageTimes last_times();

@@ -136,12 +136,10 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings)
   grid_ = initial_grid(scene, settings);
   frame_ = make_frame_params(scene, settings, grid_);
   sizes_ = sizes_of(scene, settings);
-  cells_ = sizes_.cells;
-  grid_mode_ = settings.grid;
   bounds_lo_ = scene.bounds_min;
   bounds_hi_ = scene.bounds_max;
   const uint32_t photons = frame_.emitted_photons;
-  check_limits(device_, photons, settings.gather == GATHER_VOXEL ? cells_ : 1, settings.image_width,
+  check_limits(device_, photons, settings.gather == GATHER_VOXEL ? sizes_.cells : 1, settings.image_width,
                settings.image_height, settings.gather);
   frame_.photon_count = photons;  // brute force gathers the whole map; the builds overwrite it
   raster_width_ = sizes_.raster_width;
@@ -186,7 +184,7 @@ void Renderer::update(const Scene& scene, const RenderSettings& settings) {
   if (!accepts(scene, settings)) {
     throw InputError("the photon grid, voxel grid or scene arrays changed: make a new renderer");
   }
-  if (grid_mode_ == GRID_PHOTONS) grid_ = initial_grid(scene, settings);  // eps may change
+  if (sizes_.grid_mode == GRID_PHOTONS) grid_ = initial_grid(scene, settings);  // eps may change
   bounds_lo_ = scene.bounds_min;
   bounds_hi_ = scene.bounds_max;
   FrameParams frame = make_frame_params(scene, settings, grid_);  // checks depth and size
@@ -213,7 +211,7 @@ void Renderer::update(const Scene& scene, const RenderSettings& settings) {
 void Renderer::prepare_builder(uint32_t gather) {
   const bool voxel = gather == GATHER_VOXEL;
   if (!voxel && gather != GATHER_LEXICOGRAPHIC) return;
-  const uint64_t cells = voxel ? cells_ : 1;
+  const uint64_t cells = voxel ? sizes_.cells : 1;
   if (gpu_->builder && gpu_->builder->cell_count() >= cells) return;
   const uint32_t photons = frame_.emitted_photons;
   check_limits(device_, photons, cells, frame_.image_size.x, frame_.image_size.y, gather);
@@ -272,7 +270,7 @@ FrameResult Renderer::render_frame(const FrameOptions& options) {
     r.gathered = r.emitted;
   }
   if (last_gather_ == GATHER_VOXEL) {
-    r.grid = grid_mode_ == GRID_PHOTONS ? frame_grid() : grid_;
+    r.grid = sizes_.grid_mode == GRID_PHOTONS ? frame_grid() : grid_;
     // Every stored photon has a voxel but those outside the grid: where some are left out, the
     // map says how much of the power they carry.
     if (r.gathered < r.stored) r.outside = photons_outside(read_traced_photons(), r.grid);
@@ -328,7 +326,7 @@ void Renderer::submit_frame(const FrameOptions& options) {
   const bool voxel = frame.gather == GATHER_VOXEL;
   const bool builds = !external && (voxel || frame.gather == GATHER_LEXICOGRAPHIC);
   // A GRID_PHOTONS frame knows its grid only after pass 1, so its keys cannot be made in it.
-  const bool photon_grid = voxel && grid_mode_ == GRID_PHOTONS;
+  const bool photon_grid = voxel && sizes_.grid_mode == GRID_PHOTONS;
   const bool fused = voxel && !photon_grid && options.sort == SortMethod::counting &&
                      options.fuse_histogram && !options.raster;
   if (photon_grid && !gpu.grid) gpu.grid = ComputeKernel("gl/shaders/grid.comp");
@@ -372,7 +370,7 @@ void Renderer::submit_frame(const FrameOptions& options) {
     gpu.scene.frame_buffer().bind_storage(BINDING_FRAME_WRITE);
     gpu.grid.set("bounds_lo", bounds_lo_.x, bounds_lo_.y, bounds_lo_.z)
         .set("bounds_hi", bounds_hi_.x, bounds_hi_.y, bounds_hi_.z)
-        .set("max_cells", float(cells_))
+        .set("max_cells", float(sizes_.cells))
         .dispatch(1);
     shader_write_barrier();
   }
@@ -439,7 +437,7 @@ std::vector<VoxelRange> Renderer::read_voxels() const {
 }
 
 VoxelGrid Renderer::frame_grid() const {
-  if (grid_mode_ == GRID_BOUNDS) return grid_;
+  if (sizes_.grid_mode == GRID_BOUNDS) return grid_;
   const FrameParams frame = gpu_->scene.frame_buffer().read<FrameParams>(1)[0];
   VoxelGrid grid;
   grid.origin = frame.grid_origin;

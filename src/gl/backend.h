@@ -122,8 +122,7 @@ class Renderer {
   // frame's grid; with GRID_PHOTONS each frame lays its own, of at most as many cells, on the
   // GPU (frame_grid() reads it back).
   const VoxelGrid& grid() const { return grid_; }
-  uint64_t voxel_capacity() const { return cells_; }
-  uint32_t grid_mode() const { return grid_mode_; }
+  uint64_t voxel_capacity() const { return sizes_.cells; }
   VoxelGrid frame_grid() const;  // the last frame's grid (synchronising)
   uint32_t photon_capacity() const { return frame_.emitted_photons; }
 
@@ -155,8 +154,6 @@ class Renderer {
   DeviceInfo device_;
   Sizes sizes_;
   VoxelGrid grid_;
-  uint64_t cells_ = 0;          // voxels the arrays hold: voxel_capacity()
-  uint32_t grid_mode_ = GRID_PHOTONS;
   vec3 bounds_lo_{0.0f}, bounds_hi_{0.0f};  // the scene's, where grid.comp cuts a box down
   uint32_t raster_width_ = 0;   // rasterised pass 1: the photon rectangle's width (PX) ...
   uint32_t raster_height_ = 0;  // ... and height (PY)

@@ -35,13 +35,6 @@ class BuilderBase : public OpenClBuilder {
   cl::SortKind sort_;
 };
 
-// A grid of `renderer`'s voxel capacity, for the engine's size checks before the first frame.
-inline VoxelGrid capacity_grid(const gl::Renderer& renderer) {
-  VoxelGrid grid = renderer.grid();
-  grid.dims = uvec3(uint(renderer.voxel_capacity()), 1u, 1u);
-  return grid;
-}
-
 // A builder whose four buffers are ordinary GL buffers it owns (the staged and gl_sharing paths;
 // the external-memory path puts its buffers on imported memory instead).
 class GlBufferBuilder : public BuilderBase {

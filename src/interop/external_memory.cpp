@@ -245,7 +245,7 @@ std::unique_ptr<OpenClBuilder> make_external_memory(const gl::Renderer& renderer
   cl::EngineOptions engine_options;
   engine_options.device = options.device;
   cl::Engine engine(engine_options);
-  engine.check_sizes(renderer.photon_capacity(), capacity_grid(renderer), options.sort);
+  engine.check_sizes(renderer.photon_capacity(), renderer.voxel_capacity(), options.sort);
   return std::make_unique<ExternalMemoryBuilder>(std::move(engine), renderer, options.sort,
                                                  std::move(c.exporter), semaphores);
 }

@@ -118,7 +118,7 @@ std::unique_ptr<OpenClBuilder> make_gl_sharing(const gl::Renderer& renderer,
   engine_options.device = options.device;
   engine_options.context_properties = sharing_properties();
   cl::Engine engine(engine_options);
-  engine.check_sizes(renderer.photon_capacity(), capacity_grid(renderer), options.sort);
+  engine.check_sizes(renderer.photon_capacity(), renderer.voxel_capacity(), options.sort);
   return std::make_unique<GlSharingBuilder>(std::move(engine), renderer, options.sort);
 }
 
