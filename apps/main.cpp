@@ -241,13 +241,11 @@ int run_render(RenderOptions& o) {
     r.total_ms = g.total_ms;
 #endif
   }
-  // Photons the voxel grid left out change the picture: say so where they carry more than a
-  // thousandth of the power, or where the grid had to be laid otherwise than asked.
-  const std::string grid_note = s.gather == GATHER_VOXEL ? describe_grid(r.grid, s.eps, r.outside) : "";
-  const bool worth_a_warning =
-      r.outside.power_share > 1e-3 || (r.grid.fit & GRID_FIT_COARSE) != 0u;
-  if (!grid_note.empty() && !o.quiet && worth_a_warning)
-    std::fprintf(stderr, "caustics: warning: %s\n", grid_note.c_str());
+  // Photons the voxel grid left out change the picture, grown cells the speed: say so.
+  const std::string warning =
+      s.gather == GATHER_VOXEL ? grid_warning(r.grid, s.eps, r.outside) : "";
+  if (!warning.empty() && !o.quiet)
+    std::fprintf(stderr, "caustics: warning: %s\n", warning.c_str());
   write_image(r.image, output, s.exposure);
   if (hdr_output) write_image(r.image, *hdr_output, s.exposure);
   commit_all(hdr_output ? std::vector<OutputFile*>{&output, &*hdr_output}
@@ -274,8 +272,8 @@ int run_render(RenderOptions& o) {
           {"origin", {r.grid.origin.x, r.grid.origin.y, r.grid.origin.z}},
           {"cell", r.grid.cell},
           {"dims", {r.grid.dims.x, r.grid.dims.y, r.grid.dims.z}},
-          {"grew", (r.grid.fit & GRID_FIT_COARSE) != 0u},
-          {"clipped", (r.grid.fit & GRID_FIT_CLIPPED) != 0u},
+          {"grew", r.grid.grew()},
+          {"clipped", r.grid.clipped()},
           {"photons_outside", r.outside.photons},
           {"power_outside", r.outside.power_share}}},
         {"times_ms",

@@ -168,7 +168,7 @@ TEST(Grid, AnOpenFloorsCausticIsGatheredByAllThreeMethods) {
   s.grid = GRID_BOUNDS;
   cpu::FrameResult fixed = cpu::render_frame(scene, s, 2);
   EXPECT_GT(fixed.outside.power_share, 0.99);  // all of the caustic is beyond the ball's box
-  EXPECT_FALSE(describe_grid(fixed.grid, s.eps, fixed.outside).empty());
+  EXPECT_FALSE(grid_warning(fixed.grid, s.eps, fixed.outside).empty());
 }
 
 // A box of photons too large for the limit grows the cells (the gather stays exact), and one
@@ -186,7 +186,7 @@ TEST(Grid, PhotonGridGrowsItsCellsThenCutsTheBoxDown) {
   EXPECT_LE(grown.cell, GRID_MAX_GROWTH * 0.1f);
   VoxelGrid cut = photon_voxel_grid(scene, vec3(-1e4f, 0.0f, -1.0f), vec3(1e4f, 0.0f, 1.0f), 0.1f,
                                     1u << 20);
-  EXPECT_TRUE(cut.fit & GRID_FIT_CLIPPED);
+  EXPECT_TRUE(cut.clipped());
   EXPECT_LE(cut.cell_count(), uint64_t(1) << 20);
   EXPECT_LE(cut.cell, GRID_MAX_GROWTH * 0.1f);
   // It still covers the bounds in x, and the photons' own extent in z.

@@ -23,9 +23,15 @@ RenderSettings default_settings(const Scene& scene) {
   return s;
 }
 
-VoxelGrid make_voxel_grid(const Scene& scene, float eps, uint64_t max_voxels) {
+namespace {
+void check_eps(float eps) {
   if (!(eps > 0.0f) || !std::isfinite(eps))
     throw InputError("eps must be a positive number (got " + std::to_string(eps) + ")");
+}
+}  // namespace
+
+VoxelGrid make_voxel_grid(const Scene& scene, float eps, uint64_t max_voxels) {
+  check_eps(eps);
   vec3 size = scene.bounds_max - scene.bounds_min;
   float pad = 1e-3f * std::max({size.x, size.y, size.z, 1e-3f});
   VoxelGrid grid;
@@ -79,8 +85,7 @@ VoxelGrid from_fit(const GridFit& g) {
 
 VoxelGrid photon_voxel_grid(const Scene& scene, vec3 lo, vec3 hi, float eps,
                             uint64_t max_voxels) {
-  if (!(eps > 0.0f) || !std::isfinite(eps))
-    throw InputError("eps must be a positive number (got " + std::to_string(eps) + ")");
+  check_eps(eps);
   return from_fit(photon_grid(lo, hi, scene.bounds_min, scene.bounds_max, eps,
                               max_cells_of(max_voxels)));
 }
@@ -114,18 +119,19 @@ GridLoss photons_outside(const std::vector<Photon>& map, const VoxelGrid& grid) 
   return loss;
 }
 
-std::string describe_grid(const VoxelGrid& grid, float eps, const GridLoss& loss) {
+std::string grid_warning(const VoxelGrid& grid, float eps, const GridLoss& loss) {
+  if (!grid.grew() && !(loss.power_share > 1e-3)) return "";
   std::ostringstream msg;
   const vec3 extent = vec3(grid.dims) * grid.cell;
-  if (grid.fit & GRID_FIT_CLIPPED) {
+  if (grid.clipped()) {
     msg << "the stored photons spread too far for --max-voxels: the voxel grid covers their part "
         << "within " << extent.x << " x " << extent.y << " x " << extent.z
         << " around the scene's bounds";
-  } else if (grid.fit & GRID_FIT_COARSE) {
+  } else if (grid.grew()) {
     msg << "the stored photons spread over " << extent.x << " x " << extent.y << " x "
         << extent.z;
   }
-  if (grid.fit & GRID_FIT_COARSE)
+  if (grid.grew())
     msg << ", with cells grown from eps " << eps << " to " << grid.cell << " (" << grid.cell / eps
         << "x) to fit: the same picture, each gather visiting more photons";
   if (loss.photons > 0)

@@ -36,6 +36,8 @@ struct VoxelGrid {
   uvec3 dims{0u};
   uint fit = GRID_FIT_EXACT;  // GRID_FIT_*: how it was laid
   uint64_t cell_count() const { return uint64_t(dims.x) * dims.y * dims.z; }
+  bool grew() const { return (fit & GRID_FIT_COARSE) != 0u; }      // cells larger than eps
+  bool clipped() const { return (fit & GRID_FIT_CLIPPED) != 0u; }  // photons' box cut down
 };
 
 // The paper's grid (GRID_BOUNDS): cells of side eps over the scene's bounds, padded by a
@@ -66,9 +68,10 @@ struct GridLoss {
 };
 GridLoss photons_outside(const std::vector<Photon>& map, const VoxelGrid& grid);
 
-// One line saying how the grid was laid where that is worth saying (cells grown, photons left
-// out; empty otherwise): for the CLI's warning.
-std::string describe_grid(const VoxelGrid& grid, float eps, const GridLoss& loss);
+// The CLI's one-line warning about a voxel frame's grid, or "" where there is nothing worth a
+// warning: the cells grew (the gather is slower), or more than a thousandth of the stored
+// photons' power was left out.
+std::string grid_warning(const VoxelGrid& grid, float eps, const GridLoss& loss);
 
 // The shared per-frame block: camera, image size, counts, grid, flags. photon_count is set by
 // the backend once it knows how many photons its map holds.

@@ -197,10 +197,7 @@ FrameResult render_frame(const Scene& scene, const RenderSettings& settings, uns
   }
   r.trace_ms = ms_since(t0);
   r.emitted = uint(map.size());
-  if (settings.gather == GATHER_VOXEL) {
-    r.grid = grid;
-    r.outside = photons_outside(map, grid);
-  }
+  if (settings.gather == GATHER_VOXEL) r.grid = grid;
 
   SortedMap sorted;
   VoxelArray voxels(0);
@@ -237,6 +234,10 @@ FrameResult render_frame(const Scene& scene, const RenderSettings& settings, uns
   }
   r.stored = uint(std::count_if(map.begin(), map.end(),
                                 [](const Photon& p) { return (p.flags & PHOTON_VALID) != 0; }));
+  // Every stored photon has a voxel but those outside the grid: only where some are left out
+  // does the map need another pass, for the power they carry (as the GL renderer does).
+  if (settings.gather == GATHER_VOXEL && buffers.frame.photon_count < r.stored)
+    r.outside = photons_outside(map, grid);
 
   t0 = Clock::now();
   r.image = render(buffers, threads, progress);
