@@ -131,7 +131,10 @@ TEST(Metaballs, NormalIsTheFieldGradient) {
                (s.field(p + glm::dvec3(0, h, 0)) - s.field(p - glm::dvec3(0, h, 0))) / (2 * h),
                (s.field(p + glm::dvec3(0, 0, h)) - s.field(p - glm::dvec3(0, 0, h))) / (2 * h));
   glm::dvec3 want = -glm::normalize(g);  // outward: the field decreases outwards
-  const vec3 n = metaball_normal(s.buffers, s.shape, ray.origin + t * ray.dir, -ray.dir);
+  // The normal is taken where intersect_scene settles the hit point.
+  vec3 hit_point = ray.origin + t * ray.dir;
+  vec3 n(0.0f);
+  project_onto_surface(s.buffers, s.shape, ray, t, hit_point, n);
   EXPECT_NEAR(n.x, want.x, 1e-3);
   EXPECT_NEAR(n.y, want.y, 1e-3);
   EXPECT_NEAR(n.z, want.z, 1e-3);
@@ -182,7 +185,10 @@ TEST(Metaballs, RayStartingInsideFindsTheExit) {
   float t;
   ASSERT_TRUE(intersect_metaballs(s.buffers, s.shape, ray, t));
   EXPECT_NEAR(t, rs, 1e-5f);
-  const vec3 n = metaball_normal(s.buffers, s.shape, ray.origin + t * ray.dir, -ray.dir);
+  // The normal is taken where intersect_scene settles the hit point.
+  vec3 hit_point = ray.origin + t * ray.dir;
+  vec3 n(0.0f);
+  project_onto_surface(s.buffers, s.shape, ray, t, hit_point, n);
   EXPECT_NEAR(n.z, 1.0f, 1e-4f);  // outward normal, along the ray
 }
 

@@ -386,14 +386,6 @@ INLINE bool intersect_shape(SCENE_IN Shape shape, Ray ray, OUT(float) t, OUT(vec
   return false;
 }
 
-// The outward unit normal of a metaball shape at surface point p: the field decreases outwards.
-INLINE vec3 metaball_normal(SCENE_IN Shape shape, vec3 p, vec3 fallback) {
-  vec3 gradient;
-  metaball_field(SCENE shape, p, gradient);
-  float g = length(gradient);
-  return g > 0.0f ? -gradient / g : fallback;
-}
-
 // Step 1 of "Precision at any scale": the hit point p = origin + t dir of `shape` (with its
 // normal from the intersection) moved onto the surface, and the normal taken there. Exact for
 // planes, boxes and spheres. Metaballs take one Newton step along the field's gradient (from
@@ -424,7 +416,7 @@ INLINE void project_onto_surface(SCENE_IN Shape shape, Ray ray, float t, INOUT(v
       metaball_field(SCENE shape, p, gradient);
       g2 = dot(gradient, gradient);
     }
-    normal = g2 > 0.0f ? -gradient * inversesqrt(g2) : -ray.dir;
+    normal = g2 > 0.0f ? -gradient * inversesqrt(g2) : -ray.dir;  // the field falls outwards
   }
 }
 

@@ -19,8 +19,9 @@
 //     30% slower); GLSL and OpenCL C read both as INLINE.
 //   - file-scope constants are CONST (constexpr in C++, const in GLSL).
 //   - a vec3 member of a types.h struct is declared VEC3(name) (uvec3: UVEC3): OpenCL's float3
-//     takes 16 bytes where std430's and C++'s vec3 take 12, so OpenCL C spells it float name[3] (read with
-//     vload3(0, s.name)); every vec3 member is followed by a 4-byte scalar, so all three
+//     takes 16 bytes where std430's and C++'s vec3 take 12, so OpenCL C spells it
+//     float name[3] (read with vload3(0, s.name)); every vec3 member is followed by a 4-byte
+//     scalar, so all three
 //     languages lay the structs out alike (types.h checks the offsets in C++, and
 //     tests/cl_layout_test.cpp the OpenCL ones);
 //   - scene buffers are reached through the accessor macros below (SHAPE(i), PHOTON(i), ...),

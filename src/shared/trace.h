@@ -76,7 +76,8 @@ INLINE bool emit_photon(SCENE_IN uint index, OUT(Ray) ray, OUT(vec3) power) {
     float b = fract(u01(hash_u32(h)) + float(local) * 0.5698402910f);
     vec3 origin = light.corner + u * light.edge_u + v * light.edge_v;
     power = light.power / count;
-    ray = make_ray(offset_point(origin, n, FRAME.scene_scale), cosine_direction(n, a, b), 0.0f, T_INFINITY);
+    ray = make_ray(offset_point(origin, n, FRAME.scene_scale), cosine_direction(n, a, b), 0.0f,
+                   T_INFINITY);
     return true;
   }
   return false;
@@ -156,7 +157,8 @@ INLINE vec3 photon_contribution(Photon photon, vec3 p, uint kernel, float eps) {
 // Sum of power * profile over the photons [begin, end) of the map.
 INLINE vec3 gather_run(SCENE_IN uint begin, uint end, vec3 p) {
   vec3 sum = vec3(0.0f);
-  for (uint i = begin; i < end; ++i) sum += photon_contribution(PHOTON(i), p, FRAME.gather_kernel, FRAME.eps);
+  for (uint i = begin; i < end; ++i)
+    sum += photon_contribution(PHOTON(i), p, FRAME.gather_kernel, FRAME.eps);
   return sum;
 }
 
@@ -170,7 +172,8 @@ INLINE vec3 caustic_irradiance(SCENE_IN vec3 p) {
   if (FRAME.gather == GATHER_BRUTE) {
     for (uint i = 0u; i < count; ++i) {
       Photon photon = PHOTON(i);
-      if ((photon.flags & PHOTON_VALID) != 0u) sum += photon_contribution(photon, p, FRAME.gather_kernel, eps);
+      if ((photon.flags & PHOTON_VALID) != 0u)
+        sum += photon_contribution(photon, p, FRAME.gather_kernel, eps);
     }
   } else if (FRAME.gather == GATHER_LEXICOGRAPHIC) {
     // Formula (3): the contiguous run of photons with x in [p.x - eps, p.x + eps].
@@ -178,8 +181,8 @@ INLINE vec3 caustic_irradiance(SCENE_IN vec3 p) {
     uint end = lower_bound_x(SCENE count, p.x + eps);
     sum = gather_run(SCENE begin, end, p);
   } else {
-    // Formula (5): the 27 voxels around p's voxel (voxels of side >= eps). The three voxels (x, y, z-1..z+1) have
-    // consecutive keys, so their photons form one run: 9 runs in all.
+    // Formula (5): the 27 voxels around p's voxel (voxels of side >= eps). The three voxels
+    // (x, y, z-1..z+1) have consecutive keys, so their photons form one run: 9 runs in all.
     ivec3 v = voxel_coords(p, FRAME.grid_origin, FRAME.cell);
     ivec3 dims = ivec3(FRAME.grid_dims);
     int z0 = max(v.z - 1, 0);
@@ -310,7 +313,8 @@ INLINE vec3 trace_radiance(SCENE_IN Ray primary) {
     if (m.type == MATERIAL_MIRROR) {
       vec3 w = vertex.weight * m.color;
       if (path_weight_matters(w)) {
-        stack[top].ray = spawn_ray(hit.position, hit.normal, reflect_dir(vertex.ray.dir, hit.normal), FRAME.scene_scale);
+        stack[top].ray = spawn_ray(hit.position, hit.normal,
+                                   reflect_dir(vertex.ray.dir, hit.normal), FRAME.scene_scale);
         stack[top].weight = w;
         stack[top].depth = depth;
         top++;

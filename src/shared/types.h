@@ -2,7 +2,8 @@
 //
 // Each vec3 is followed by a 4-byte scalar so that C++ (glm::vec3 is 12 bytes), GLSL (vec3
 // aligned to 16) and OpenCL C (VEC3: three floats) agree; the C++ build checks sizes and
-// offsets with static_assert at the end of this file, tests/cl_layout_test.cpp OpenCL's. Units: lengths in scene units (the default room is 10 units wide), power in
+// offsets with static_assert at the end of this file, tests/cl_layout_test.cpp OpenCL's.
+// Units: lengths in scene units (the default room is 10 units wide), power in
 // watts per RGB channel, angles in radians.
 #ifndef CAUSTICS_SHARED_TYPES_H
 #define CAUSTICS_SHARED_TYPES_H
@@ -132,8 +133,8 @@ struct FrameParams {
   uint light_count;
   uint photon_count;     // photons in the map: all of them (brute force) or the valid ones,
                          // sorted first (lexicographic, voxel)
-  VEC3(grid_origin);      // min corner of the voxel grid (see voxel.h: over the stored photons
-                         // or the scene bounds, slightly padded)
+  VEC3(grid_origin);     // min corner of the voxel grid (shared/grid.h: over the stored
+                         // photons or the scene bounds, slightly padded)
   float eps;             // gather radius
   UVEC3(grid_dims);      // voxels per axis
   uint flags;            // FRAME_*

@@ -1,8 +1,8 @@
 // Pass 1: photon emission and tracing (shared/trace.h's trace_photon), one invocation per
 // emitted photon, into the photon map (emission order). Counts the stored photons, one atomic
 // per group, and their bounding box (where a GRID_PHOTONS frame lays its grid: grid.comp), a few
-// atomics per group. COUNT_PHOTONS fuses the counting sort's histogram (count_photon) into the pass:
-// the key is made while the photon is still in registers, so the map is not read again.
+// atomics per group. COUNT_PHOTONS fuses the counting sort's histogram (count_photon) into the
+// pass: the key is made while the photon is still in registers, so the map is not read again.
 #define PHOTON_MAP_ACCESS  // written here; read-write, since the gather code in trace.h reads it
 #define USE_STATS
 #ifdef COUNT_PHOTONS
