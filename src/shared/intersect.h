@@ -126,7 +126,7 @@ INLINE bool intersect_box(vec3 lo, vec3 hi, Ray ray, OUT(float) t, OUT(vec3) nor
 // 2019). The roots b -+ sqrt(disc) then err by about the rounding of b itself, which the hit
 // point's projection onto the surface takes away. (Their c / q form of the near root, which
 // also keeps its relative precision near t = 0, costs a division per blob and segment in the
-// metaball walk, 2% of a frame, for no change in the absolute error that matters here.)
+// metaball walk, for no change in the absolute error that matters here; docs/benchmarks.md.)
 INLINE bool sphere_roots(vec3 centre, float radius, Ray ray, OUT(float) t0, OUT(float) t1) {
   vec3 f = ray.origin - centre;
   float b = -dot(f, ray.dir);
@@ -291,8 +291,8 @@ INLINE float poly6_first_root(Poly6 power) {
 
 // Support interval [t0, t1] of one blob along the ray (unclipped), with sphere_roots'
 // discriminant, which a far origin does not spoil. (Moving the walk's origin to the shape's box
-// once per ray, and b^2 - c after it, is 20% faster on the CPU but took an H200's pass 4 from
-// 11.3 to 14.2 ms at 1M photons; the GPU keeps the walk as it is.)
+// once per ray, and b^2 - c after it, slowed the GPU's pass 4 by a quarter: docs/benchmarks.md.
+// The GPU keeps the walk as it is.)
 INLINE bool blob_interval(Blob blob, Ray ray, OUT(float) t0, OUT(float) t1) {
   return sphere_roots(blob.center, blob.radius, ray, t0, t1) && t0 < t1;
 }
