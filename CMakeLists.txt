@@ -3,7 +3,9 @@ project(caustics VERSION 0.1.0 LANGUAGES C CXX)
 
 # Real-time caustics by GPU photon mapping: shared C++/GLSL optics (src/shared), the scene model
 # (src/core), the CPU reference pipeline (src/cpu), the OpenGL compute pipeline (src/gl), the
-# OpenCL sort engine (src/cl) and its handover from GL (src/interop), the CLI (apps) and the tests.
+# OpenCL sort engine (src/cl) and its handover from GL (src/interop), the Renderer interface over
+# them all (src/render), the options (src/cli), the CLI (apps), the viewer (src/view) and the
+# tests. docs/architecture.md draws the layers.
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -43,6 +45,9 @@ endif()
 if(TARGET caustics_gl AND TARGET caustics_cl)
   add_subdirectory(src/interop)
 endif()
+# The Renderer interface over every backend, and the command line's options.
+add_subdirectory(src/render)
+add_subdirectory(src/cli)
 add_subdirectory(apps)
 # The viewer (src/view): only where its libraries are; `caustics view` says when it is missing.
 if(CAUSTICS_WITH_VIEWER AND TARGET caustics_gl)

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
+#include "core/names.h"
 #include "core/output_file.h"
 
 namespace caustics::app {
@@ -44,7 +45,7 @@ BenchHeader make_bench_header(std::string backend, const std::string& scene,
                      settings.image_width,   settings.image_height,
                      settings.eps,           settings.max_depth,
                      warmup,                 frames,
-                     grid_mode_name(settings.grid)};
+                     names::grid_modes.name(settings.grid)};
 }
 
 void report_bench(const BenchHeader& header, const std::vector<BenchRow>& rows,

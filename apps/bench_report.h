@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "core/frame.h"
 #include "core/settings.h"
 
 namespace caustics::app {
@@ -58,11 +59,10 @@ void read_bench_json(const std::string& path, BenchHeader& header, std::vector<B
 double median(std::vector<double> samples);
 
 // The per-pass times of a row's timed frames; fill() writes their medians (and the fps of the
-// median frame) into the row. Takes any backend's frame result (same field names).
+// median frame) into the row.
 struct FrameSamples {
   std::vector<double> trace, sort, build, render, frame;
-  template <class Result>
-  void add(const Result& r) {
+  void add(const PassTimes& r) {
     trace.push_back(r.trace_ms);
     sort.push_back(r.sort_ms);
     build.push_back(r.build_ms);

@@ -5,13 +5,14 @@
 #include <string>
 #include <vector>
 
-#include "apps/options.h"
+#include "cli/options.h"
 #include "core/settings.h"
+#include "render/renderer.h"
 
 namespace caustics::app {
 
 struct BenchOptions {
-  CommonOptions common;
+  cli::CommonOptions common;
   RenderSettings settings;            // image size, eps, depth, kernel (gather is swept)
   std::vector<uint> photon_grids;     // grid sides to sweep (128 = 128x128 photons)
   std::vector<std::string> methods;   // which methods to run; empty = all
@@ -22,15 +23,13 @@ struct BenchOptions {
   std::string chart_path;             // write an SVG chart ("" = no)
   double brute_budget_s = 60.0;       // skip brute force where its estimate exceeds this
   // GL: the OpenCL rows' device and handover paths (--handover auto: every path that runs).
-  SortEngineOptions engine;
+  cli::SortEngineOptions engine;
 };
 
-int bench_cpu(const BenchOptions& options);
+// The bench on `device` (apps/bench.cpp).
+int bench(const BenchOptions& options, Device& device);
 // Runs caustics-view from this binary's folder with `args` (apps/view.cpp); returns only if it
 // cannot (RuntimeError naming the missing file).
 int run_view(const std::vector<std::string>& args);
-#ifdef CAUSTICS_HAVE_GL
-int bench_gl(const BenchOptions& options);  // apps/bench_gl.cpp
-#endif
 
 }  // namespace caustics::app

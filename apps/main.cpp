@@ -19,16 +19,7 @@
 #include "core/image.h"
 #include "core/output_file.h"
 #include "cpu/parallel.h"
-#include "cpu/pipeline.h"
-#ifdef CAUSTICS_HAVE_GL
-#include "gl/backend.h"
-#endif
-#ifdef CAUSTICS_HAVE_OPENCL
-#include "cl/engine.h"
-#endif
-#ifdef CAUSTICS_HAVE_INTEROP
-#include "interop/handover.h"
-#endif
+#include "render/renderer.h"
 
 namespace caustics::app {
 namespace {
@@ -50,50 +41,9 @@ class ProgressBar {
   bool enabled_;
 };
 
-// The backend a run uses: "auto" picks the GL backend on a hardware GPU, the CPU reference on a
-// software rasteriser or where no context can be made, and says which and why on stderr.
-struct BackendChoice {
-  std::string name;  // "cpu" or "gl"
-  std::string note;  // "backend: ... (why)" for stderr, printed once every check has passed
-#ifdef CAUSTICS_HAVE_GL
-  std::unique_ptr<gl::HeadlessContext> context;  // current, for "gl"
-#endif
-};
-
-BackendChoice choose_backend(const std::string& requested) {
-  BackendChoice c;
-  c.name = "cpu";
-  if (requested == "cpu") return c;
-#ifdef CAUSTICS_HAVE_GL
-  std::string reason;
-  c.context = gl::HeadlessContext::try_create({}, &reason);
-  if (requested == "gl") {
-    if (!c.context) throw RuntimeError("--backend gl: no OpenGL 4.5 context: " + reason);
-    c.name = "gl";
-    return c;
-  }
-  if (c.context && !c.context->is_software()) {
-    c.name = "gl";
-    c.note = "backend: gl (" + c.context->info().summary() + ")";
-    return c;
-  }
-  c.note = "backend: cpu (" +
-           (c.context ? c.context->info().renderer + " is a software rasteriser" : reason) + ")";
-  c.context.reset();
-#else
-  if (requested == "gl") throw InputError("--backend gl: this build has no GL backend");
-  c.note = "backend: cpu (this build has no GL backend)";
-#endif
-  return c;
-}
-
-void announce(const BackendChoice& c, bool quiet) {
-  if (!quiet && !c.note.empty()) std::fprintf(stderr, "%s\n", c.note.c_str());
-}
-
 struct RenderOptions {
-  CommonOptions common;
-  RawOptions raw;  // with the GL pass choices, raw.sort and raw.raster
+  cli::CommonOptions common;
+  cli::RawOptions raw;  // with the pipeline's choices, raw.sort and raw.raster
   std::string output = "caustics.png";
   std::string hdr_output;
   bool stats = false;
@@ -101,41 +51,14 @@ struct RenderOptions {
   bool progress = false;
   // Passes 2-3 by the OpenCL engine (src/cl): on the CPU reference's photon map, or between the
   // GL passes through a handover (src/interop).
-  SortEngineOptions engine;
+  cli::SortEngineOptions engine;
 };
-
-// The --sort-engine opencl builder of cpu::render_frame (the voxel gather: run_render checks),
-// or none.
-cpu::VoxelBuilder make_voxel_builder(const RenderOptions& o, std::string& sort_used) {
-  if (!o.engine.opencl()) return {};
-#ifdef CAUSTICS_HAVE_OPENCL
-  cl::EngineOptions options;
-  options.device.platform = o.engine.cl_platform;
-  options.device.device = o.engine.cl_device;
-  auto engine = std::make_shared<cl::Engine>(options);
-  cl::SortKind kind = o.raw.sort.empty() ? cl::SortKind::counting : cl::parse_sort_kind(o.raw.sort);
-  sort_used = std::string("opencl ") + cl::sort_kind_name(kind) + " on " + engine->device().summary();
-  return [engine, kind](const std::vector<Photon>& map, const VoxelGrid& grid) {
-    cl::SortResult r = engine->sort_and_build(map, grid, kind);
-    cpu::VoxelBuild b;
-    b.photons = std::move(r.photons);
-    b.keys = std::move(r.keys);
-    b.voxels = std::move(r.voxels);
-    b.valid_count = r.valid_count;
-    b.sort_ms = r.times.upload_ms + r.times.keys_ms + r.times.sort_ms + r.times.gather_ms;
-    b.build_ms = r.times.voxels_ms + r.times.download_ms;
-    return b;
-  };
-#else
-  (void)sort_used;
-  throw InputError("--sort-engine opencl: this build has no OpenCL engine");
-#endif
-}
 
 int run_render(RenderOptions& o) {
   Scene scene;
   RenderSettings s;
-  resolve(o.common, o.raw, scene, s);
+  cli::resolve(o.common, o.raw, scene, s);
+  const PipelineOptions pipeline = cli::resolve_pipeline(o.raw, o.engine);
   // Check the outputs before spending the render time on them.
   check_image_path(o.output, "--output");
   if (!o.hdr_output.empty()) {
@@ -147,100 +70,24 @@ int run_render(RenderOptions& o) {
       throw InputError("--hdr '" + o.hdr_output + "' is the --output file too");
   }
 
-  // Every size check before any message or work: a refused frame prints only its error.
-  const VoxelGrid grid = initial_grid(scene, s);
-  make_frame_params(scene, s, grid);
-
-  const bool opencl = o.engine.opencl();
-#ifdef CAUSTICS_HAVE_GL
-  if (opencl) gl::check_external_build(s.gather, o.raw.raster);
-#else
-  if (opencl && (s.gather != GATHER_VOXEL || o.raw.raster))
-    throw InputError("--sort-engine opencl builds the voxel map: use --gather voxel");
-#endif
-  if (!opencl && (o.engine.handover != "auto" || o.engine.handover_sync != "auto"))
-    throw InputError("--handover and --handover-sync need --sort-engine opencl");
-  if (!opencl && (!o.raw.sort.empty() || o.raw.raster) && o.common.backend == "cpu")
-    throw InputError(std::string(o.raw.raster ? "--raster" : "--sort") + " needs the GL backend");
-  BackendChoice choice = choose_backend(o.common.backend);
-  const std::string& backend = choice.name;
-  check_frame_memory(scene, s, grid, backend == "cpu");
-  if (!opencl && backend != "gl" && (!o.raw.sort.empty() || o.raw.raster))
-    throw InputError(std::string(o.raw.raster ? "--raster" : "--sort") + " needs the GL backend");
-  if (opencl && backend == "cpu" && (o.engine.handover != "auto" || o.engine.handover_sync != "auto"))
-    throw InputError("--handover and --handover-sync choose how GL hands the map to OpenCL: "
-                     "use --backend gl");
+  // Every check before any message or work: a refused frame prints only its error.
+  make_frame_params(scene, s, initial_grid(scene, s));
+  std::string note;
+  std::unique_ptr<Device> device = open_device(cli::resolve_device(o.common), &note);
+  device->check(s, pipeline);
+  device->check_memory(scene, s);
+  std::unique_ptr<Renderer> renderer = device->make_renderer(scene, s, pipeline);
   // Created now (as .partial), so that an output that cannot be written is found before the
   // render; renamed into place together at the end, or neither is left.
   OutputFile output(o.output);
   std::optional<OutputFile> hdr_output;
   if (!o.hdr_output.empty()) hdr_output.emplace(o.hdr_output);
-  announce(choice, o.quiet);
+  if (!o.quiet && !note.empty()) std::fprintf(stderr, "%s\n", note.c_str());
 
-  unsigned threads = cpu::resolve_threads(o.common.threads);
-  cpu::FrameResult r;
-  nlohmann::json engine_stats = {{"engine", o.engine.engine}};
-  std::string sort_used = s.gather == GATHER_VOXEL           ? "radix"
-                          : s.gather == GATHER_LEXICOGRAPHIC ? "comparison"
-                                                             : "none";
-  if (backend == "cpu") {
-    bool show_progress = !o.quiet && (o.progress || isatty(STDERR_FILENO));
-    ProgressBar bar(show_progress);
-    cpu::VoxelBuilder builder = make_voxel_builder(o, sort_used);
-    r = cpu::render_frame(scene, s, threads, [&](double f) { bar(f); }, builder);
-  } else {
-#ifdef CAUSTICS_HAVE_GL
-    gl::Renderer renderer(scene, s);
-    gl::FrameOptions fo;
-    fo.raster = o.raw.raster;
-#ifdef CAUSTICS_HAVE_INTEROP
-    std::unique_ptr<interop::OpenClBuilder> cl_builder;
-    if (opencl) {
-      interop::BuilderOptions bo;
-      bo.device = {o.engine.cl_platform, o.engine.cl_device};
-      bo.sort = o.raw.sort.empty() ? cl::SortKind::counting : cl::parse_sort_kind(o.raw.sort);
-      bo.path = interop::parse_path(o.engine.handover);
-      bo.sync = interop::parse_sync(o.engine.handover_sync);
-      cl_builder = interop::make_opencl_builder(renderer, bo);
-      fo.external = cl_builder.get();
-      sort_used = cl_builder->describe();
-    }
-#else
-    if (opencl) throw InputError("--sort-engine opencl: this build has no GL-OpenCL handover");
-#endif
-    if (!opencl) {
-      fo.sort =
-          o.raw.sort.empty() ? gl::default_sort(s.gather) : gl::parse_sort_method(o.raw.sort);
-      if (s.gather == GATHER_VOXEL || s.gather == GATHER_LEXICOGRAPHIC)
-        sort_used = gl::sort_method_name(fo.sort);
-    }
-    gl::FrameResult g = renderer.render_frame(fo);
-    r.image = std::move(g.image);
-    r.emitted = g.emitted;
-    r.stored = g.stored;
-    r.voxels_used = g.voxels_used;
-    r.grid = g.grid;
-    r.outside = g.outside;
-#ifdef CAUSTICS_HAVE_INTEROP
-    if (cl_builder && o.stats) {  // the external build counts no voxels: count them here
-      r.voxels_used = 0;
-      for (const VoxelRange& v : renderer.read_voxels()) r.voxels_used += v.end > v.begin;
-      const cl::StageTimes t = cl_builder->last_times();
-      engine_stats["device"] = cl_builder->device().summary();
-      engine_stats["handover"] = interop::path_name(cl_builder->path());
-      engine_stats["handover_sync"] = interop::sync_name(cl_builder->sync());
-      engine_stats["opencl_ms"] = {{"upload", t.upload_ms}, {"keys", t.keys_ms},
-                                   {"sort", t.sort_ms},     {"gather", t.gather_ms},
-                                   {"voxels", t.voxels_ms}, {"download", t.download_ms}};
-    }
-#endif
-    r.trace_ms = g.trace_ms;
-    r.sort_ms = g.sort_ms;
-    r.build_ms = g.build_ms;
-    r.render_ms = g.render_ms;
-    r.total_ms = g.total_ms;
-#endif
-  }
+  // The CPU reference reports its progress; a GPU frame is over before a bar could move.
+  ProgressBar bar(!o.quiet && device->backend() == Backend::cpu &&
+                  (o.progress || isatty(STDERR_FILENO)));
+  FrameResult r = renderer->render_frame(true, [&](double f) { bar(f); });
   // Photons the voxel grid left out change the picture, grown cells the speed: say so.
   const std::string warning =
       s.gather == GATHER_VOXEL ? grid_warning(r.grid, s.eps, r.outside) : "";
@@ -252,23 +99,32 @@ int run_render(RenderOptions& o) {
                         : std::vector<OutputFile*>{&output});
 
   if (o.stats) {
+    nlohmann::json engine_stats = {{"engine", name_of(pipeline.sort_engine)}};
+    if (std::optional<EngineReport> e = renderer->engine_report()) {
+      engine_stats["device"] = e->device;
+      if (!e->handover.empty()) engine_stats["handover"] = e->handover;
+      if (!e->handover_sync.empty()) engine_stats["handover_sync"] = e->handover_sync;
+      nlohmann::json times = nlohmann::json::object();
+      for (const auto& [stage, ms] : e->times_ms) times[stage] = ms;
+      engine_stats["opencl_ms"] = times;
+    }
     nlohmann::json j = {
         {"scene", scene.name},
-        {"backend", backend},
-        {"threads", threads},
-        {"sort", sort_used},
+        {"backend", name_of(device->backend())},
+        {"threads", cpu::resolve_threads(o.common.threads)},
+        {"sort", renderer->sort_description()},
         {"sort_engine", engine_stats},
-        {"raster", o.raw.raster},
+        {"raster", pipeline.raster},
         {"image", {s.image_width, s.image_height}},
         {"eps", s.eps},
         {"depth", s.max_depth},
-        {"kernel", kernel_name(s.kernel)},
-        {"gather", gather_name(s.gather)},
+        {"kernel", names::kernels.name(s.kernel)},
+        {"gather", names::gathers.name(s.gather)},
         {"photons_emitted", r.emitted},
         {"photons_stored", r.stored},
-        {"voxels_used", r.voxels_used},
+        {"voxels_used", renderer->count_voxels_used()},
         {"grid",
-         {{"mode", grid_mode_name(s.grid)},
+         {{"mode", names::grid_modes.name(s.grid)},
           {"origin", {r.grid.origin.x, r.grid.origin.y, r.grid.origin.z}},
           {"cell", r.grid.cell},
           {"dims", {r.grid.dims.x, r.grid.dims.y, r.grid.dims.z}},
@@ -299,26 +155,26 @@ int run(int argc, char** argv) {
 
   RenderOptions ro;
   CLI::App* render = app.add_subcommand("render", "render one frame to an image");
-  add_common_options(*render, ro.common, ro.raw);
-  add_frame_options(*render, ro.common, ro.raw);
+  cli::add_common_options(*render, ro.common, ro.raw);
+  cli::add_frame_options(*render, ro.common, ro.raw);
   render->add_option("--output,-o", ro.output, "output image (.png tone mapped, .pfm linear HDR)")
       ->capture_default_str();
   render->add_option("--hdr", ro.hdr_output, "also write the linear image here (.pfm)");
-  add_pass_options(*render, ro.raw);
-  add_sort_engine_options(*render, ro.engine);
+  cli::add_pass_options(*render, ro.raw);
+  cli::add_sort_engine_options(*render, ro.engine);
   render->add_flag("--stats", ro.stats, "print a JSON line: photons, voxels, each pass's time");
   render->add_flag("--quiet,-q", ro.quiet, "no progress bar or summary");
   render->add_flag("--progress", ro.progress, "progress bar even when stderr is not a terminal");
 
   BenchOptions bo;
-  RawOptions braw;
+  cli::RawOptions braw;
   std::string bench_size;
   CLI::App* bench = app.add_subcommand("bench", "time each pass per photon count and method");
-  add_common_options(*bench, bo.common, braw);
+  cli::add_common_options(*bench, bo.common, braw);
   bench->add_option("--size", bench_size, "image size WxH (default 1920x1080)")
-      ->check(pair_validator("--size", MAX_IMAGE_SIDE));
+      ->check(cli::pair_validator("--size", MAX_IMAGE_SIDE));
   bench->add_option("--grids", bo.photon_grids, "photon grid sides to sweep (default per backend)")
-      ->check(integer_validator(1, MAX_CLI_PHOTON_GRID_SIDE));
+      ->check(cli::integer_validator(1, cli::MAX_CLI_PHOTON_GRID_SIDE));
   bench->add_option("--methods", bo.methods, "methods to run (default: all)");
   bench->add_option("--warmup", bo.warmup, "warm-up frames per row (CPU 1, GL 5)");
   bench->add_option("--frames", bo.frames, "timed frames per row, median reported (CPU 3, GL 50)");
@@ -335,7 +191,7 @@ int run(int argc, char** argv) {
       ->capture_default_str();
   bench->add_option("--brute-budget", bo.brute_budget_s,
                     "skip brute force where its estimated frame time exceeds this (s)")
-      ->check(number_validator(non_negative_complaint))
+      ->check(cli::number_validator(non_negative_complaint))
       ->capture_default_str();
 
   std::vector<std::string> chart_inputs;
@@ -378,29 +234,23 @@ int run(int argc, char** argv) {
     }
     Scene scene;
     braw.size = bench_size;
-    resolve(bo.common, braw, scene, bo.settings);
-    // The reports are written after the whole bench: find out now that they can be. (The CPU
-    // bench checks each row's memory before the first.)
+    cli::resolve(bo.common, braw, scene, bo.settings);
+    // The reports are written after the whole bench: find out now that they can be. (The bench
+    // checks each row before the first.)
     for (const std::string& path : {bo.json_path, bo.chart_path})
       if (!path.empty()) OutputFile probe(path);  // created and removed again
-    BackendChoice choice = choose_backend(bo.common.backend);
-    announce(choice, false);
-#ifdef CAUSTICS_HAVE_GL
-    if (choice.name == "gl") {
-      choice.context.reset();  // the bench makes its own
-      return bench_gl(bo);
-    }
-#endif
-    if (bo.engine.handover != "auto" || !bo.engine.cl_platform.empty() ||
-        !bo.engine.cl_device.empty())
-      throw InputError("--handover, --cl-platform and --cl-device choose the GL bench's opencl "
-                       "rows; the CPU bench has none (use --backend gl)");
-    return bench_cpu(bo);
+    std::string note;
+    std::unique_ptr<Device> device = open_device(cli::resolve_device(bo.common), &note);
+    if (!note.empty()) std::fprintf(stderr, "%s\n", note.c_str());
+    if (device->backend() == Backend::cpu && bo.engine.handover != "auto")
+      throw InputError("--handover chooses how the GL backend hands its map to the OpenCL rows; "
+                       "the CPU reference's goes through the host (use --backend gl)");
+    return caustics::app::bench(bo, *device);
   } catch (const InputError& e) {
-    std::fprintf(stderr, "caustics: error: %s\n", one_line(e.what()).c_str());
+    std::fprintf(stderr, "caustics: error: %s\n", cli::error_line(e).c_str());
     return 2;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "caustics: error: %s\n", one_line(e.what()).c_str());
+    std::fprintf(stderr, "caustics: error: %s\n", cli::error_line(e).c_str());
     return 1;
   }
 }

@@ -1,7 +1,7 @@
 // `caustics view`: the viewer is its own binary, caustics-view, built beside this one. A window
 // needs GLFW and X11, which this binary must not need (it runs on GPU machines that have only
 // the C/C++ runtime and the GL/EGL/OpenCL loaders), so `view` replaces this process with the
-// viewer, passing every word after `view` on: the viewer parses them (apps/options.h) itself.
+// viewer, passing every word after `view` on: the viewer parses them (src/cli/options.h) itself.
 #include <unistd.h>
 
 #include <filesystem>

@@ -43,7 +43,7 @@ long first_difference(const T* a, const T* b, size_t count) {
   return -1;
 }
 
-class ClSort : public ::testing::TestWithParam<cl::SortKind> {
+class ClSort : public ::testing::TestWithParam<SortMethod> {
  protected:
   void SetUp() override {
     CAUSTICS_CL_SKIP_WITHOUT_PLATFORM();
@@ -246,7 +246,7 @@ TEST_P(ClSort, DISABLED_BenchMillionPhotons) {
               engine_->device().driver_version.c_str(),
               cl::build_options(engine_->device()).c_str());
   std::printf("%s sort on %s: %zu photons (%u valid), %u^3-ish grid of %llu cells\n",
-              cl::sort_kind_name(GetParam()), engine_->device().device_name.c_str(), map.size(),
+              name_of(GetParam()), engine_->device().device_name.c_str(), map.size(),
               cpu::sort_by_voxel(map, grid, 0).valid_count, grid.dims.x,
               (unsigned long long)grid.cell_count());
   std::printf("  median of 20: passes 2+3 %.3f ms, device span %.3f ms, upload %.3f ms\n",
@@ -258,12 +258,12 @@ TEST_P(ClSort, DISABLED_BenchMillionPhotons) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllSorts, ClSort,
-                         ::testing::Values(cl::SortKind::bitonic, cl::SortKind::radix,
-                                           cl::SortKind::counting),
-                         [](const auto& p) { return cl::sort_kind_name(p.param); });
+                         ::testing::Values(SortMethod::bitonic, SortMethod::radix,
+                                           SortMethod::counting),
+                         [](const auto& p) { return name_of(p.param); });
 
 TEST(ClSortKind, NamesRoundTripAndUnknownOnesAreInputErrors) {
-  for (cl::SortKind k : cl::all_sort_kinds())
-    EXPECT_EQ(cl::parse_sort_kind(cl::sort_kind_name(k)), k);
-  EXPECT_THROW(cl::parse_sort_kind("quick"), InputError);
+  for (SortMethod k : names::sorts.values())
+    EXPECT_EQ(names::sorts.parse(name_of(k)), k);
+  EXPECT_THROW(names::sorts.parse("quick"), InputError);
 }

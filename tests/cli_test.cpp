@@ -154,11 +154,14 @@ TEST(Cli, OpenClSortEngineRendersTheSameImage) {
   std::string bytes_a((std::istreambuf_iterator<char>(a)), {}), bytes_b((std::istreambuf_iterator<char>(b)), {});
   EXPECT_EQ(bytes_a, bytes_b);
   fs::path out = temp_path("never.png");
+  // The library's errors name settings; the CLI says which flag gave them.
   expect_input_error("render --backend cpu --sort-engine opencl --gather lexicographic",
-                     "--gather voxel", out);
+                     "--sort-engine: the OpenCL engine builds the voxel map: use the voxel gather",
+                     out);
   expect_input_error("render --backend cpu --sort-engine opencl --handover staged",
-                     "--backend gl", out);
-  expect_input_error("render --handover staged", "--sort-engine opencl", out);
+                     "--handover: chooses how the GL backend hands its map", out);
+  expect_input_error("render --handover staged", "--handover: chooses how the map passes to the "
+                     "OpenCL engine, which this pipeline does not use", out);
   expect_input_error("render --sort-engine opencl --handover shm", "--handover", out);
   Outcome bench = run_cli("bench --backend cpu --handover staged --grids 8");
   EXPECT_EQ(bench.code, 2) << bench.err;
@@ -194,8 +197,8 @@ TEST(Cli, OpenClBetweenTheGlPassesRendersTheGlImage) {
   fs::path out = temp_path("never.png");
   expect_input_error("render --backend gl --sort-engine opencl --cl-platform portable "
                      "--handover gl_sharing", "cannot run here", out);
-  expect_input_error("render --backend gl --sort-engine opencl --gather brute", "--gather voxel",
-                     out);
+  expect_input_error("render --backend gl --sort-engine opencl --gather brute",
+                     "use the voxel gather (not brute)", out);
 }
 
 // ---- Outputs: whole or not at all, checked before the render (issue 9) ----------------------------

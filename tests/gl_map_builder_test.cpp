@@ -81,13 +81,13 @@ class GlMapBuilderTest : public testing::GlTest {
     out.valid = counters.valid_photons;
     out.voxels_used = counters.voxels_used;
     EXPECT_EQ(frame_block.read<FrameParams>(1)[0].photon_count, out.valid);
-    throw_gl_errors(sort_method_name(sort));
+    throw_gl_errors(name_of(sort));
     return out;
   }
 
   void expect_voxel_map(const GpuMap& gpu, const std::vector<Photon>& photons,
                         const VoxelGrid& grid, SortMethod sort) {
-    const char* name = sort_method_name(sort);
+    const char* name = name_of(sort);
     cpu::SortedMap cpu_map = cpu::sort_by_voxel(photons, grid, 1);
     cpu::VoxelArray cpu_voxels = cpu::build_voxel_array(cpu_map.keys, grid.cell_count(), 1);
     EXPECT_EQ(gpu.valid, cpu_map.valid_count) << name;
@@ -142,7 +142,7 @@ TEST_F(GlMapBuilderTest, EverySortGivesTheCpuVoxelMap) {
     grid.cell = 0.1f;
     grid.dims = c.dims;
     for (SortMethod sort : {SortMethod::counting, SortMethod::radix, SortMethod::bitonic}) {
-      SCOPED_TRACE(std::string(sort_method_name(sort)) + ", " + std::to_string(c.photons) +
+      SCOPED_TRACE(std::string(name_of(sort)) + ", " + std::to_string(c.photons) +
                    " photons, " + std::to_string(grid.cell_count()) + " voxels");
       MapBuilder builder(c.photons, grid.cell_count());
       for (uint frame = 0; frame < 2; ++frame) {  // the second frame resets the first's voxels
@@ -186,7 +186,7 @@ TEST_F(GlMapBuilderTest, LexicographicMapIsSortedByX) {
   cpu::SortedMap cpu_map = cpu::sort_lexicographic(photons, 1);
   MapBuilder builder(uint(photons.size()), grid.cell_count());
   for (SortMethod sort : {SortMethod::radix, SortMethod::bitonic}) {
-    SCOPED_TRACE(sort_method_name(sort));
+    SCOPED_TRACE(name_of(sort));
     GpuMap gpu = build(builder, MapOrder::lexicographic, sort, photons, grid);
     ASSERT_EQ(gpu.valid, cpu_map.valid_count);
     // The gather needs x in order (ties in x may come in any order of y and z).
@@ -212,7 +212,7 @@ TEST_F(GlMapBuilderTest, NoValidPhotons) {
   MapBuilder builder(uint(photons.size()), grid.cell_count());
   for (SortMethod sort : {SortMethod::counting, SortMethod::radix, SortMethod::bitonic}) {
     GpuMap gpu = build(builder, MapOrder::voxel, sort, photons, grid);
-    EXPECT_EQ(gpu.valid, 0u) << sort_method_name(sort);
+    EXPECT_EQ(gpu.valid, 0u) << name_of(sort);
     for (const VoxelRange& r : gpu.voxels) EXPECT_EQ(r.begin, r.end);
   }
 }

@@ -123,7 +123,7 @@ TEST_F(GlPipelineTest, VoxelArrayMatchesTheCpuOnTheSamePhotons) {
   settings.eps = 0.08f;  // 2M voxels: the reads of the arrays stay quick
   Renderer renderer(scene, settings);
   for (SortMethod sort : {SortMethod::counting, SortMethod::radix, SortMethod::bitonic}) {
-    SCOPED_TRACE(sort_method_name(sort));
+    SCOPED_TRACE(name_of(sort));
     FrameResult r = renderer.render_frame({sort, {}, true, false});
     const VoxelGrid grid = r.grid;  // laid by the GPU over its photons (GRID_PHOTONS)
     cpu::SortedMap sorted = cpu::sort_by_voxel(renderer.read_traced_photons(), grid, 2);
@@ -143,7 +143,7 @@ TEST_F(GlPipelineTest, ImageMatchesTheCpu) {
   RenderSettings settings = small_settings(scene, GATHER_VOXEL);
   Renderer renderer(scene, settings);
   FrameResult gpu = renderer.render_frame();
-  cpu::FrameResult cpu = cpu::render_frame(scene, settings, 2);
+  FrameResult cpu = cpu::render_frame(scene, settings, 2);
   ImageDiff d = compare(gpu.image, cpu.image, 0.01, 0.001);
   EXPECT_LT(d.mean_abs, 0.002 * d.mean) << "max " << d.max_abs;
   EXPECT_LT(d.outside_fraction, 0.01);
@@ -174,7 +174,7 @@ TEST_F(GlPipelineTest, GathersAndSortsAgree) {
   Image direct = renderer.render_frame().image;
   Image reference;
   for (const Variant& v : variants) {
-    SCOPED_TRACE(std::string(gather_name(v.gather)) + " / " + sort_method_name(v.sort) +
+    SCOPED_TRACE(std::string(names::gathers.name(v.gather)) + " / " + name_of(v.sort) +
                  (v.fuse ? "" : " unfused"));
     Image image = renderer.render_frame({v.sort, v.gather, v.fuse, true}).image;
     if (reference.pixels.empty()) {
@@ -208,7 +208,7 @@ TEST_F(GlPipelineTest, GridOverThePhotonsIsTheCpusOnAnOpenFloor) {
     EXPECT_NEAR(double(gpu.grid.dims[a]), double(want.dims[a]), 1.0);
   }
   EXPECT_EQ(gpu.outside.photons, photons_outside(traced, gpu.grid).photons);
-  cpu::FrameResult cpu = cpu::render_frame(scene, settings, 2);
+  FrameResult cpu = cpu::render_frame(scene, settings, 2);
   ImageDiff d = compare(gpu.image, cpu.image, 0.01, 0.001);
   EXPECT_LT(d.mean_abs, 0.002 * d.mean) << "max " << d.max_abs;
   EXPECT_LT(d.outside_fraction, 0.01);
@@ -247,7 +247,7 @@ TEST_F(GlPipelineTest, BoundsGridWithTheFusedHistogramGivesTheSameImage) {
     FrameResult r = bounds.render_frame({.sort = sort});
     EXPECT_EQ(r.grid.cell_count(), make_voxel_grid(scene, settings.eps, settings.max_voxels).cell_count());
     ImageDiff d = compare(r.image, photons, 1e-4, 1e-6);
-    EXPECT_EQ(d.outside_fraction, 0.0) << sort_method_name(sort) << ", max " << d.max_abs;
+    EXPECT_EQ(d.outside_fraction, 0.0) << name_of(sort) << ", max " << d.max_abs;
   }
 }
 

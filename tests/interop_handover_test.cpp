@@ -56,7 +56,7 @@ class InteropTest : public gl::testing::GlTest {
     const std::vector<PathSupport> paths =
         probe_paths(cl::select_device(cl::list_devices(), base.device));
     for (const PathSupport& p : paths)
-      std::printf("handover %s: %s%s\n", path_name(p.path),
+      std::printf("handover %s: %s%s\n", name_of(p.path),
                   p.available ? "" : "not here: ", p.reason.c_str());
     return runnable_options(base, paths);
   }
@@ -66,11 +66,11 @@ TEST_F(InteropTest, StagedIsAlwaysAvailableAndTheOthersSayWhyNot) {
   const cl::DeviceInfo device = cl::select_device(cl::list_devices(), test_device());
   std::vector<PathSupport> paths = probe_paths(device);
   ASSERT_EQ(paths.size(), 3u);
-  EXPECT_EQ(paths[0].path, Path::gl_sharing);
-  EXPECT_EQ(paths[1].path, Path::external_memory);
-  EXPECT_EQ(paths[2].path, Path::staged);
+  EXPECT_EQ(paths[0].path, HandoverPath::gl_sharing);
+  EXPECT_EQ(paths[1].path, HandoverPath::external_memory);
+  EXPECT_EQ(paths[2].path, HandoverPath::staged);
   EXPECT_TRUE(paths[2].available);
-  for (const PathSupport& p : paths) EXPECT_FALSE(p.reason.empty()) << path_name(p.path);
+  for (const PathSupport& p : paths) EXPECT_FALSE(p.reason.empty()) << name_of(p.path);
   if (!device.has_extension("cl_khr_gl_sharing")) {
     EXPECT_FALSE(paths[0].available);
     EXPECT_NE(paths[0].reason.find("cl_khr_gl_sharing"), std::string::npos) << paths[0].reason;
@@ -86,7 +86,7 @@ TEST_F(InteropTest, EveryPathAndSortGivesTheGlEnginesFrame) {
   RenderSettings rs = settings(s);
   gl::Renderer renderer(s, rs);
   // The reference: the GL engine's stable radix sort, and the CPU reference's map and voxels.
-  gl::FrameResult want = renderer.render_frame({.sort = gl::SortMethod::radix});
+  FrameResult want = renderer.render_frame({.sort = SortMethod::radix});
   const std::vector<Photon> traced = renderer.read_traced_photons();
   // The grid pass 1's photons gave this frame (GRID_PHOTONS): every path sorts over it.
   const cpu::SortedMap cpu_map = cpu::sort_by_voxel(traced, want.grid, 2);
@@ -94,7 +94,7 @@ TEST_F(InteropTest, EveryPathAndSortGivesTheGlEnginesFrame) {
   ASSERT_GT(want.gathered, 100u);
 
   for (const BuilderOptions& base : runnable()) {
-    for (cl::SortKind kind : cl::all_sort_kinds()) {
+    for (SortMethod kind : names::sorts.values()) {
       BuilderOptions o = base;
       o.sort = kind;
       std::unique_ptr<OpenClBuilder> builder = make_opencl_builder(renderer, o);
@@ -103,7 +103,7 @@ TEST_F(InteropTest, EveryPathAndSortGivesTheGlEnginesFrame) {
       EXPECT_EQ(builder->sort(), kind) << what;
       // Two frames: the second reuses the shared buffers and the OpenCL scratch.
       for (int frame = 0; frame < 2; ++frame) {
-        gl::FrameResult got = renderer.render_frame({.external = builder.get()});
+        FrameResult got = renderer.render_frame({.external = builder.get()});
         EXPECT_EQ(got.emitted, want.emitted) << what;
         EXPECT_EQ(got.stored, want.stored) << what;
         EXPECT_EQ(got.gathered, want.gathered) << what;
@@ -140,7 +140,7 @@ TEST_F(InteropTest, AutoTakesTheFirstPathThatRuns) {
     EXPECT_EQ(builder->path(), p.path) << p.reason;
     break;
   }
-  EXPECT_NE(builder->describe().find(path_name(builder->path())), std::string::npos);
+  EXPECT_NE(builder->describe().find(name_of(builder->path())), std::string::npos);
 }
 
 TEST_F(InteropTest, APathThatCannotRunIsAnInputErrorSayingWhy) {
@@ -154,10 +154,10 @@ TEST_F(InteropTest, APathThatCannotRunIsAnInputErrorSayingWhy) {
     o.path = p.path;
     try {
       make_opencl_builder(renderer, o);
-      ADD_FAILURE() << path_name(p.path) << " was made though " << p.reason;
+      ADD_FAILURE() << name_of(p.path) << " was made though " << p.reason;
     } catch (const InputError& e) {
       EXPECT_NE(std::string(e.what()).find(p.reason), std::string::npos) << e.what();
-      EXPECT_NE(std::string(e.what()).find(path_name(p.path)), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(name_of(p.path)), std::string::npos) << e.what();
     }
   }
 }
@@ -167,7 +167,7 @@ TEST_F(InteropTest, TheExternalBuildMakesOnlyTheVoxelMap) {
   gl::Renderer renderer(s, settings(s));
   BuilderOptions o;
   o.device = test_device();
-  o.path = Path::staged;
+  o.path = HandoverPath::staged;
   std::unique_ptr<OpenClBuilder> builder = make_opencl_builder(renderer, o);
   EXPECT_THROW(renderer.render_frame({.gather = GATHER_BRUTE, .external = builder.get()}),
                InputError);
@@ -180,26 +180,26 @@ TEST_F(InteropTest, TheExternalBuildMakesOnlyTheVoxelMap) {
 // per sync it offers, a path or sync that was asked for and cannot run refused with the reason.
 TEST(InteropNames, RunnableOptionsFollowTheProbe) {
   std::vector<PathSupport> paths(3);
-  paths[0] = {Path::gl_sharing, false, false, "no cl_khr_gl_sharing"};
-  paths[1] = {Path::external_memory, true, true, "Vulkan"};
-  paths[2] = {Path::staged, true, false, "host"};
+  paths[0] = {HandoverPath::gl_sharing, false, false, "no cl_khr_gl_sharing"};
+  paths[1] = {HandoverPath::external_memory, true, true, "Vulkan"};
+  paths[2] = {HandoverPath::staged, true, false, "host"};
   BuilderOptions base;
-  base.sort = cl::SortKind::radix;
+  base.sort = SortMethod::radix;
   std::vector<BuilderOptions> all = runnable_options(base, paths);
   ASSERT_EQ(all.size(), 3u);
-  EXPECT_EQ(all[0].path, Path::external_memory);
-  EXPECT_EQ(all[0].sync, Sync::finish);
-  EXPECT_EQ(all[1].path, Path::external_memory);
-  EXPECT_EQ(all[1].sync, Sync::semaphores);
-  EXPECT_EQ(all[2].path, Path::staged);
-  for (const BuilderOptions& o : all) EXPECT_EQ(o.sort, cl::SortKind::radix);
+  EXPECT_EQ(all[0].path, HandoverPath::external_memory);
+  EXPECT_EQ(all[0].sync, HandoverSync::finish);
+  EXPECT_EQ(all[1].path, HandoverPath::external_memory);
+  EXPECT_EQ(all[1].sync, HandoverSync::semaphores);
+  EXPECT_EQ(all[2].path, HandoverPath::staged);
+  for (const BuilderOptions& o : all) EXPECT_EQ(o.sort, SortMethod::radix);
 
-  base.sync = Sync::finish;
+  base.sync = HandoverSync::finish;
   EXPECT_EQ(runnable_options(base, paths).size(), 2u);
-  base.sync = Sync::automatic;
-  base.path = Path::staged;
+  base.sync = HandoverSync::automatic;
+  base.path = HandoverPath::staged;
   ASSERT_EQ(runnable_options(base, paths).size(), 1u);
-  base.path = Path::gl_sharing;
+  base.path = HandoverPath::gl_sharing;
   try {
     runnable_options(base, paths);
     ADD_FAILURE() << "gl_sharing was offered";
@@ -207,20 +207,20 @@ TEST(InteropNames, RunnableOptionsFollowTheProbe) {
     EXPECT_NE(std::string(e.what()).find("no cl_khr_gl_sharing"), std::string::npos) << e.what();
   }
   paths[1].semaphores = false;
-  base.path = Path::external_memory;
-  base.sync = Sync::semaphores;
+  base.path = HandoverPath::external_memory;
+  base.sync = HandoverSync::semaphores;
   EXPECT_THROW(runnable_options(base, paths), InputError);
-  base.sync = Sync::automatic;
+  base.sync = HandoverSync::automatic;
   EXPECT_EQ(runnable_options(base, paths).size(), 1u);
 }
 
 TEST(InteropNames, ParseAndPrint) {
-  for (Path p : concrete_paths()) EXPECT_EQ(parse_path(path_name(p)), p);
-  EXPECT_EQ(parse_path("auto"), Path::automatic);
-  EXPECT_THROW(parse_path("pcie"), InputError);
-  for (Sync s : {Sync::automatic, Sync::semaphores, Sync::finish})
-    EXPECT_EQ(parse_sync(sync_name(s)), s);
-  EXPECT_THROW(parse_sync("spin"), InputError);
+  for (HandoverPath p : concrete_paths()) EXPECT_EQ(names::handovers.parse(name_of(p)), p);
+  EXPECT_EQ(names::handovers.parse("auto"), HandoverPath::automatic);
+  EXPECT_THROW(names::handovers.parse("pcie"), InputError);
+  for (HandoverSync s : {HandoverSync::automatic, HandoverSync::semaphores, HandoverSync::finish})
+    EXPECT_EQ(names::handover_syncs.parse(name_of(s)), s);
+  EXPECT_THROW(names::handover_syncs.parse("spin"), InputError);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "core/names.h"
 #include "cpu/pipeline.h"
 #include "shared/trace.h"
 #include "test_scenes.h"
@@ -157,7 +158,7 @@ TEST(Energy, CausticPowerOnTheReceiverEqualsStoredPhotonPower) {
     for (float x = -3.0f; x < 3.0f; x += step)
       for (float z = -3.0f; z < 3.0f; z += step)
         integral += caustic_irradiance(b, vec3(x + 0.5f * step, 0.0f, z + 0.5f * step)).x * step * step;
-    EXPECT_NEAR(integral / stored.x, 1.0, 0.01) << kernel_name(kernel);
+    EXPECT_NEAR(integral / stored.x, 1.0, 0.01) << names::kernels.name(kernel);
   }
 }
 
@@ -194,7 +195,7 @@ TEST(Gather, ThreeMethodsAgreeOnTheDefaultScene) {
   Image images[3];
   uint stored = 0;
   for (uint g : {GATHER_BRUTE, GATHER_LEXICOGRAPHIC, GATHER_VOXEL}) {
-    cpu::FrameResult r = cpu::render_frame(scene, small_settings(g, 96, 54), 2);
+    FrameResult r = cpu::render_frame(scene, small_settings(g, 96, 54), 2);
     images[g] = r.image;
     stored = r.stored;
   }

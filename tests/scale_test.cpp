@@ -107,7 +107,7 @@ TEST(Scale, TheSameSceneAtAnotherScaleRendersTheSameImage) {
     settings.image_width = 96;
     settings.image_height = 54;
     settings.eps = base.defaults.eps;
-    cpu::FrameResult want = cpu::render_frame(base, settings, 2);
+    FrameResult want = cpu::render_frame(base, settings, 2);
     double mean = 0;
     for (const vec3& p : want.image.pixels) mean += p.x + p.y + p.z;
     mean /= 3.0 * double(want.image.pixels.size());
@@ -116,7 +116,7 @@ TEST(Scale, TheSameSceneAtAnotherScaleRendersTheSameImage) {
       Scene big = scaled(base, k);
       RenderSettings s = settings;
       s.eps = big.defaults.eps;
-      cpu::FrameResult got = cpu::render_frame(big, s, 2);
+      FrameResult got = cpu::render_frame(big, s, 2);
       EXPECT_EQ(got.stored, want.stored) << name << " x" << k;
       double diff = 0;
       for (size_t i = 0; i < got.image.pixels.size(); ++i) {
@@ -144,7 +144,7 @@ TEST(Grid, AnOpenFloorsCausticIsGatheredByAllThreeMethods) {
   Image images[3];
   for (uint g : {GATHER_BRUTE, GATHER_LEXICOGRAPHIC, GATHER_VOXEL}) {
     s.gather = g;
-    cpu::FrameResult r = cpu::render_frame(scene, s, 2);
+    FrameResult r = cpu::render_frame(scene, s, 2);
     images[g] = r.image;
     if (g == GATHER_VOXEL) {
       EXPECT_LT(r.outside.power_share, 1e-2) << r.outside.photons << " photons left out";
@@ -166,7 +166,7 @@ TEST(Grid, AnOpenFloorsCausticIsGatheredByAllThreeMethods) {
   EXPECT_LT(worst, 1e-4);
 
   s.grid = GRID_BOUNDS;
-  cpu::FrameResult fixed = cpu::render_frame(scene, s, 2);
+  FrameResult fixed = cpu::render_frame(scene, s, 2);
   EXPECT_GT(fixed.outside.power_share, 0.99);  // all of the caustic is beyond the ball's box
   EXPECT_FALSE(grid_warning(fixed.grid, s.eps, fixed.outside).empty());
 }

@@ -120,7 +120,16 @@ TEST(BlobAnimation, FreezeBoundsGrowsDerivedBoundsOnly) {
 
 // ---- What the viewer adds to the renderer ---------------------------------------------------
 
-class ViewGlTest : public gl::testing::GlTest {};
+// The viewer's device: the GL backend in the test's current context, as caustics-view opens it.
+class ViewGlTest : public gl::testing::GlTest {
+ protected:
+  void SetUp() override {
+    gl::testing::GlTest::SetUp();
+    if (!IsSkipped() && !HasFatalFailure())
+      view_device = open_device({.backend = Backend::gl, .use_current_context = true});
+  }
+  std::unique_ptr<Device> view_device;
+};
 
 Scene small_scene() {
   Scene scene = load_scene("metaballs");
@@ -205,7 +214,7 @@ TEST_F(ViewGlTest, SubmittedFramesReportTheirTimesLater) {
   EXPECT_FALSE(renderer.poll_times());  // nothing submitted
   for (int i = 0; i < 3; ++i) renderer.submit_frame();
   glFinish();
-  const std::optional<gl::PassTimes> times = renderer.poll_times();
+  const std::optional<PassTimes> times = renderer.poll_times();
   ASSERT_TRUE(times);
   EXPECT_GT(times->total_ms, 0.0);
   EXPECT_GE(times->total_ms + 1e-9, times->trace_ms + times->render_ms);
@@ -252,7 +261,7 @@ TEST_F(ViewGlTest, AFailedChangeLeavesTheViewerAsItWas) {
   ViewSettings settings;
   settings.photons = uvec2(32u, 32u);
   settings.render = small_settings(small_scene());
-  Viewer viewer(settings, uvec2(32u, 20u));
+  Viewer viewer(settings, uvec2(32u, 20u), *view_device);
   ViewSettings bad = viewer.settings();
   bad.render.grid = GRID_BOUNDS;
   bad.render.eps = 0.001f;  // the bounds' voxel grid over the limit
@@ -264,7 +273,7 @@ TEST_F(ViewGlTest, AFailedChangeLeavesTheViewerAsItWas) {
   EXPECT_EQ(viewer.settings().scene, "metaballs");
   bad = viewer.settings();
   bad.render.gather = GATHER_LEXICOGRAPHIC;
-  bad.sort = gl::SortMethod::counting;
+  bad.pipeline.sort = SortMethod::counting;
   EXPECT_THROW(viewer.apply(bad), InputError);
 
   ViewSettings good = viewer.settings();
@@ -299,12 +308,12 @@ TEST_F(ViewGlTest, TheOpenClEngineComesAndGoes) {
   ViewSettings settings;
   settings.photons = uvec2(32u, 32u);
   settings.render = small_settings(small_scene());
-  Viewer viewer(settings, uvec2(32u, 20u));
+  Viewer viewer(settings, uvec2(32u, 20u), *view_device);
   const OffscreenTarget target(uvec2(32u, 20u));
   EXPECT_EQ(viewer.engine_description(), "GL engine");
   ViewSettings cl = viewer.settings();
-  cl.opencl = OpenClChoice{};
-  cl.opencl->handover = "staged";  // every machine has it
+  cl.pipeline.sort_engine = SortEngine::opencl;
+  cl.pipeline.handover = HandoverPath::staged;  // every machine has it
   try {
     viewer.apply(cl);
   } catch (const RuntimeError& e) {
@@ -323,7 +332,7 @@ TEST_F(ViewGlTest, TheOpenClEngineComesAndGoes) {
   bad.render.gather = GATHER_BRUTE;
   EXPECT_THROW(viewer.apply(bad), InputError);
   bad = viewer.settings();
-  bad.opencl->handover = "gl_sharing";  // PoCL and NVIDIA offer none
+  bad.pipeline.handover = HandoverPath::gl_sharing;  // PoCL and NVIDIA offer none
   if (viewer.engine_description().find("NVIDIA") != std::string::npos ||
       viewer.engine_description().find("pthread") != std::string::npos) {
     EXPECT_THROW(viewer.apply(bad), InputError);
@@ -332,7 +341,7 @@ TEST_F(ViewGlTest, TheOpenClEngineComesAndGoes) {
   EXPECT_EQ(viewer.settings().render.gather, uint(GATHER_VOXEL));
 
   ViewSettings off = viewer.settings();
-  off.opencl.reset();
+  off.pipeline = PipelineOptions{};
   viewer.apply(off);
   EXPECT_EQ(viewer.engine_description(), "GL engine");
   viewer.frame(0.1f, uvec2(32u, 20u), target.framebuffer.id());

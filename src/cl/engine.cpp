@@ -107,7 +107,7 @@ struct Sizes {
   uint cells = 0;   // voxels; also the invalid photons' key
   uint radix_tiles = 0;
   uint buckets = 0;  // counting sort: cells in buckets of kScanBlock (counting.cl's BUCKET_CELLS)
-  SortKind kind = SortKind::radix;
+  SortMethod kind = SortMethod::radix;
 };
 
 // The program, built for one device; RuntimeError with the compiler's log on failure.
@@ -133,32 +133,6 @@ std::string mib(uint64_t bytes) {
 }
 
 }  // namespace
-
-// ---- Sort kinds ---------------------------------------------------------------------------------
-
-const char* sort_kind_name(SortKind kind) {
-  switch (kind) {
-    case SortKind::bitonic:
-      return "bitonic";
-    case SortKind::radix:
-      return "radix";
-    case SortKind::counting:
-      return "counting";
-  }
-  return "?";
-}
-
-const std::vector<SortKind>& all_sort_kinds() {
-  static const std::vector<SortKind> kinds = {SortKind::bitonic, SortKind::radix,
-                                              SortKind::counting};
-  return kinds;
-}
-
-SortKind parse_sort_kind(const std::string& name) {
-  for (SortKind k : all_sort_kinds())
-    if (name == sort_kind_name(k)) return k;
-  throw InputError("unknown OpenCL sort \"" + name + "\" (choose bitonic, radix or counting)");
-}
 
 // ---- The engine ---------------------------------------------------------------------------------
 
@@ -284,14 +258,14 @@ struct Engine::Impl {
       list.push_back({&voxels, "the voxel array", cells * sizeof(VoxelRange)});
       list.push_back({&valid_count, "the valid count", 4});
     }
-    if (s.kind != SortKind::bitonic) {  // the radix sort's other half, the counting sort's output
+    if (s.kind != SortMethod::bitonic) {  // the radix sort's other half, the counting sort's output
       list.push_back({&keys_alt, "the second key buffer", pairs * 4});
       list.push_back({&order_alt, "the second index buffer", pairs * 4});
     }
-    if (s.kind == SortKind::radix)
+    if (s.kind == SortMethod::radix)
       list.push_back(
           {&radix_counts, "the radix digit counts", uint64_t(s.radix_tiles) * kRadixDigits * 4});
-    if (s.kind == SortKind::counting) {
+    if (s.kind == SortMethod::counting) {
       list.push_back({&cell_counts, "the voxel counts", cells * 4});
       list.push_back({&ranks, "the ranks in voxels", n * 4});
       list.push_back({&invalid_before, "the invalid photons' places", n * 4});
@@ -314,7 +288,7 @@ struct Engine::Impl {
       total += need.bytes;
     }
     if (total > info.global_memory)
-      throw InputError("OpenCL: the " + std::string(sort_kind_name(s.kind)) + " sort of " +
+      throw InputError("OpenCL: the " + std::string(name_of(s.kind)) + " sort of " +
                        std::to_string(s.n) + " photons over " + std::to_string(s.cells) +
                        " voxels needs " + mib(total) + ", more than the " +
                        mib(info.global_memory) + " of " + info.device_name);
@@ -400,7 +374,7 @@ struct Engine::Impl {
   // The sizes of a build of `n` photons over a grid of `cells` voxels, checked against the
   // 32-bit keys and indices and, before anything is allocated, against the device; then the
   // buffers allocated.
-  Sizes plan(size_t n, uint64_t cells, SortKind kind, bool external, bool allocate = true) {
+  Sizes plan(size_t n, uint64_t cells, SortMethod kind, bool external, bool allocate = true) {
     // Keys are uints with one value past the voxels for the invalid photons; indices are uints,
     // and the bitonic sort's power of two must be one too.
     if (cells >= VOXEL_KEY_INVALID)
@@ -413,7 +387,7 @@ struct Engine::Impl {
     s.kind = kind;
     s.n = uint(n);
     s.cells = uint(cells);
-    s.padded = kind == SortKind::bitonic ? std::max(std::bit_ceil(s.n), kBitonicTile) : s.n;
+    s.padded = kind == SortMethod::bitonic ? std::max(std::bit_ceil(s.n), kBitonicTile) : s.n;
     s.radix_tiles = uint(groups_for(s.n, kRadixTile));
     s.buckets = uint(groups_for(s.cells, kScanBlock));
     std::vector<Need> buffers = needs(s, external);
@@ -443,17 +417,17 @@ struct Engine::Impl {
     launch_items(Stage::keys, "photon_keys", s.padded, in, s.n, s.padded, origin,
                  cl_float(grid.cell), dims, s.cells, keys.get(), order.get());
 
-    Pairs pairs = s.kind == SortKind::bitonic ? sort_bitonic(s)
-                  : s.kind == SortKind::radix ? sort_radix(s)
+    Pairs pairs = s.kind == SortMethod::bitonic ? sort_bitonic(s)
+                  : s.kind == SortMethod::radix ? sort_radix(s)
                                               : sort_counting(s, voxels_out);
     launch_items(Stage::gather, "gather_sorted", s.n, in, *pairs.keys, *pairs.order, s.n, s.cells,
                  sorted, out_keys.get(), count);
-    if (s.kind != SortKind::counting)  // the paper's pass 3 over the sorted keys
+    if (s.kind != SortMethod::counting)  // the paper's pass 3 over the sorted keys
       launch_items(Stage::voxels, "fill_voxels", s.n, out_keys.get(), s.n, voxels_out);
     last = {voxels_id, out_keys.generation(), clean, s.n};
   }
 
-  SortResult run(const std::vector<Photon>& map, const VoxelGrid& grid, SortKind kind,
+  SortResult run(const std::vector<Photon>& map, const VoxelGrid& grid, SortMethod kind,
                  Readback readback) {
     const Sizes s = plan(map.size(), grid.cell_count(), kind, false);
     SortResult result;
@@ -485,7 +459,7 @@ struct Engine::Impl {
     return result;
   }
 
-  void run_external(const DeviceMap& map, uint32_t n, const VoxelGrid& grid, SortKind kind) {
+  void run_external(const DeviceMap& map, uint32_t n, const VoxelGrid& grid, SortMethod kind) {
     const Sizes s = plan(n, grid.cell_count(), kind, true);
     timeline = Timeline();
     // Wrappers that retain the caller's buffers for the call, and release them after.
@@ -509,16 +483,16 @@ NativeHandles Engine::native() const {
 }
 
 void Engine::enqueue_build(const DeviceMap& map, uint32_t photons, const VoxelGrid& grid,
-                           SortKind kind) {
+                           SortMethod kind) {
   try {
     impl_->run_external(map, photons, grid, kind);
   } catch (const ocl::Error& e) {
-    throw_runtime_error(e, std::string(sort_kind_name(kind)) + " sort of " +
+    throw_runtime_error(e, std::string(name_of(kind)) + " sort of " +
                                std::to_string(photons) + " shared photons");
   }
 }
 
-void Engine::check_sizes(uint32_t photons, uint64_t cells, SortKind kind) const {
+void Engine::check_sizes(uint32_t photons, uint64_t cells, SortMethod kind) const {
   impl_->plan(photons, cells, kind, false, false);
 }
 
@@ -532,11 +506,11 @@ StageTimes Engine::last_times() {
 }
 
 SortResult Engine::sort_and_build(const std::vector<Photon>& photons, const VoxelGrid& grid,
-                                  SortKind kind, Readback readback) {
+                                  SortMethod kind, Readback readback) {
   try {
     return impl_->run(photons, grid, kind, readback);
   } catch (const ocl::Error& e) {
-    throw_runtime_error(e, std::string(sort_kind_name(kind)) + " sort of " +
+    throw_runtime_error(e, std::string(name_of(kind)) + " sort of " +
                                std::to_string(photons.size()) + " photons");
   }
 }

@@ -20,14 +20,10 @@
 #include <vector>
 
 #include "cl/device.h"
+#include "core/names.h"
 #include "core/settings.h"
 
 namespace caustics::cl {
-
-enum class SortKind : uint32_t { bitonic, radix, counting };
-const char* sort_kind_name(SortKind kind);          // "bitonic" | "radix" | "counting"
-SortKind parse_sort_kind(const std::string& name);  // else InputError naming the choices
-const std::vector<SortKind>& all_sort_kinds();
 
 struct EngineOptions {
   DeviceSelector device;  // empty: the first GPU, else the first device
@@ -110,15 +106,15 @@ class Engine {
   // InputError, naming the limit and the numbers, before allocating anything the device cannot
   // hold; RuntimeError when OpenCL fails.
   SortResult sort_and_build(const std::vector<Photon>& photons, const VoxelGrid& grid,
-                            SortKind kind, Readback readback = {});
+                            SortMethod kind, Readback readback = {});
 
   // The same passes on buffers that are on the device already (see DeviceMap), enqueued on
   // native().queue without waiting and with nothing copied to or from the host. The engine's
   // own buffers serve only as scratch. Limits and errors as sort_and_build's.
-  void enqueue_build(const DeviceMap& map, uint32_t photons, const VoxelGrid& grid, SortKind kind);
+  void enqueue_build(const DeviceMap& map, uint32_t photons, const VoxelGrid& grid, SortMethod kind);
   // The checks enqueue_build and sort_and_build make on these sizes (a grid of `cells` voxels),
   // without allocating: InputError naming the limit and the numbers.
-  void check_sizes(uint32_t photons, uint64_t cells, SortKind kind) const;
+  void check_sizes(uint32_t photons, uint64_t cells, SortMethod kind) const;
 
   // The device times of the last enqueue_build or sort_and_build; waits for the queue.
   StageTimes last_times();

@@ -48,6 +48,22 @@ class RuntimeError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// An InputError about one setting, in the library's words: `setting` is its name as
+// RenderSettings and PipelineOptions spell it ("eps", "max_voxels", "sort", "raster",
+// "sort_engine"), so that a front end can say where the user gave it (the CLI: "--max-voxels:
+// ...", the viewer: the panel's field). what() is "<setting>: <message>".
+class SettingError : public InputError {
+ public:
+  SettingError(const std::string& setting, const std::string& message)
+      : InputError(one_line(setting + ": " + message)), setting_(setting), message_(message) {}
+  const std::string& setting() const { return setting_; }
+  const std::string& message() const { return message_; }
+
+ private:
+  std::string setting_;
+  std::string message_;
+};
+
 // A scene-file error: "<file>:<line>: <field>: <message>".
 class SceneError : public InputError {
  public:

@@ -38,6 +38,7 @@
 
 #include "core/checks.h"
 #include "core/error.h"
+#include "core/names.h"
 #include "core/scene.h"
 #include "core/settings.h"
 
@@ -480,13 +481,9 @@ void read_render(const Reader& r, const Node& n, RenderDefaults& d) {
   if (auto v = r.optional(n, "depth")) d.max_depth = r.integer(*v, 1u, MAX_TRACE_DEPTH);
   if (auto v = r.optional(n, "kernel")) {
     std::string k = r.string(*v);
-    if (k == "linear") {
-      d.kernel = KERNEL_LINEAR;
-    } else if (k == "smoothstep") {
-      d.kernel = KERNEL_SMOOTHSTEP;
-    } else {
-      r.fail(*v, "unknown kernel '" + k + "' (linear, smoothstep)");
-    }
+    if (!names::kernels.contains(k))
+      r.fail(*v, "unknown kernel '" + k + "' (" + names::kernels.list() + ")");
+    d.kernel = names::kernels.parse(k);
   }
   if (auto v = r.optional(n, "width")) d.image_width = r.integer(*v, 1u, MAX_IMAGE_SIDE);
   if (auto v = r.optional(n, "height")) d.image_height = r.integer(*v, 1u, MAX_IMAGE_SIDE);

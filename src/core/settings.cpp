@@ -60,8 +60,8 @@ VoxelGrid make_voxel_grid(const Scene& scene, float eps, uint64_t max_voxels) {
     msg << "voxel grid of " << count(sides[0]) << " x " << count(sides[1]) << " x "
         << count(sides[2]) << " = " << count(cells) << " cells exceeds the limit of " << max_voxels
         << " cells (scene bounds " << size.x << " x " << size.y << " x " << size.z << ", eps "
-        << eps << "); raise eps or --max-voxels";
-    throw InputError(msg.str());
+        << eps << "); raise eps or the voxel limit";
+    throw SettingError("max_voxels", msg.str());
   }
   grid.dims = uvec3(uint(sides[0]), uint(sides[1]), uint(sides[2]));  // each < 2^32 here
   return grid;
@@ -124,7 +124,7 @@ std::string grid_warning(const VoxelGrid& grid, float eps, const GridLoss& loss)
   std::ostringstream msg;
   const vec3 extent = vec3(grid.dims) * grid.cell;
   if (grid.clipped()) {
-    msg << "the stored photons spread too far for --max-voxels: the voxel grid covers their part "
+    msg << "the stored photons spread too far for the voxel limit: the voxel grid covers their part "
         << "within " << extent.x << " x " << extent.y << " x " << extent.z
         << " around the scene's bounds";
   } else if (grid.grew()) {
@@ -272,42 +272,9 @@ void check_frame_memory(const Scene& scene, const RenderSettings& s, const Voxel
         << m.voxels / sizeof(VoxelRange) << " cells, ";
   }
   msg << "image " << format_bytes(m.image) << " for " << s.image_width << " x " << s.image_height
-      << "), but " << format_bytes(available) << " are available; lower --size or --photons"
+      << "), but " << format_bytes(available) << " are available; lower the image size or the photon count"
       << (cpu_passes && s.gather == GATHER_VOXEL ? ", or raise eps" : "");
   throw InputError(msg.str());
-}
-
-uint parse_kernel(const std::string& name) {
-  if (name == "linear") return KERNEL_LINEAR;
-  if (name == "smoothstep") return KERNEL_SMOOTHSTEP;
-  throw InputError("unknown kernel '" + name + "' (linear, smoothstep)");
-}
-
-uint parse_gather(const std::string& name) {
-  if (name == "brute") return GATHER_BRUTE;
-  if (name == "lexicographic") return GATHER_LEXICOGRAPHIC;
-  if (name == "voxel") return GATHER_VOXEL;
-  if (name == "none") return GATHER_NONE;
-  throw InputError("unknown gather method '" + name + "' (brute, lexicographic, voxel, none)");
-}
-
-uint parse_grid_mode(const std::string& name) {
-  if (name == "photons") return GRID_PHOTONS;
-  if (name == "bounds") return GRID_BOUNDS;
-  throw InputError("unknown grid '" + name + "' (photons, bounds)");
-}
-
-const char* grid_mode_name(uint mode) { return mode == GRID_BOUNDS ? "bounds" : "photons"; }
-
-const char* kernel_name(uint kernel) { return kernel == KERNEL_SMOOTHSTEP ? "smoothstep" : "linear"; }
-
-const char* gather_name(uint gather) {
-  switch (gather) {
-    case GATHER_BRUTE: return "brute";
-    case GATHER_LEXICOGRAPHIC: return "lexicographic";
-    case GATHER_VOXEL: return "voxel";
-    default: return "none";
-  }
 }
 
 }  // namespace caustics

@@ -101,11 +101,4 @@ uint64_t available_memory();
 void check_frame_memory(const Scene& scene, const RenderSettings& settings, const VoxelGrid& grid,
                         bool cpu_passes);
 
-uint parse_kernel(const std::string& name);  // "linear" | "smoothstep", else InputError
-uint parse_gather(const std::string& name);  // "brute" | "lexicographic" | "voxel" | "none"
-uint parse_grid_mode(const std::string& name);  // "photons" | "bounds"
-const char* grid_mode_name(uint mode);
-const char* kernel_name(uint kernel);
-const char* gather_name(uint gather);
-
 }  // namespace caustics

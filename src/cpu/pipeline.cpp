@@ -232,6 +232,7 @@ FrameResult render_frame(const Scene& scene, const RenderSettings& settings, uns
     buffers.photons = map.data();
     buffers.frame.photon_count = uint(map.size());
   }
+  r.gathered = buffers.frame.photon_count;
   r.stored = uint(std::count_if(map.begin(), map.end(),
                                 [](const Photon& p) { return (p.flags & PHOTON_VALID) != 0; }));
   // Every stored photon has a voxel but those outside the grid: only where some are left out

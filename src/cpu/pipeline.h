@@ -10,6 +10,7 @@
 #include <new>
 #include <vector>
 
+#include "core/frame.h"
 #include "core/image.h"
 #include "core/scene.h"
 #include "core/settings.h"
@@ -87,17 +88,8 @@ using VoxelBuilder = std::function<VoxelBuild(const std::vector<Photon>& map, co
 // lays its grid.
 void stored_photon_box(const std::vector<Photon>& map, vec3& lo, vec3& hi);
 
-// The whole frame with timings (milliseconds) of each pass.
-struct FrameResult {
-  Image image;
-  uint emitted = 0;
-  uint stored = 0;
-  uint64_t voxels_used = 0;
-  VoxelGrid grid;  // the voxel gather's grid (voxel gather only)
-  GridLoss outside;  // the stored photons that grid left out
-  double trace_ms = 0, sort_ms = 0, build_ms = 0, render_ms = 0, total_ms = 0;
-};
-// `builder`, where given, does passes 2 and 3 of a voxel-gather frame instead of the CPU.
+// The whole frame (core/frame.h) with the wall-clock times of each pass. `builder`, where
+// given, does passes 2 and 3 of a voxel-gather frame instead of the CPU.
 FrameResult render_frame(const Scene& scene, const RenderSettings& settings, unsigned threads,
                          const std::function<void(double)>& progress = {},
                          const VoxelBuilder& builder = {});

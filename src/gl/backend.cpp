@@ -37,15 +37,12 @@ Availability probe() {
 
 void check_external_build(uint32_t gather, bool raster) {
   if (gather != GATHER_VOXEL)
-    throw InputError(std::string("--sort-engine opencl builds the voxel map: use --gather voxel "
-                                 "(not ") +
-                     gather_name(gather) + ")");
+    throw SettingError("sort_engine", std::string("the OpenCL engine builds the voxel map: use "
+                                                  "the voxel gather (not ") +
+                                          names::gathers.name(gather) + ")");
   if (raster)
-    throw InputError("--raster runs the paper's GLSL passes; it takes no --sort-engine opencl");
-}
-
-SortMethod default_sort(uint32_t gather) {
-  return gather == GATHER_LEXICOGRAPHIC ? SortMethod::radix : SortMethod::counting;
+    throw SettingError("raster", "the rasterised passes are the paper's all-GLSL frame; they "
+                                 "take no OpenCL engine");
 }
 
 // ---- Limits ------------------------------------------------------------------------------------
@@ -194,7 +191,7 @@ void Renderer::update(const Scene& scene, const RenderSettings& settings) {
     const uint32_t h = frame.image_size.y;
     check_limits(device_, frame.emitted_photons, 1, w, h, GATHER_NONE);
     if (gpu_->image_target && std::max(w, h) > uint32_t(device_.max_framebuffer_size)) {
-      throw InputError("--raster: an image of " + std::to_string(w) + " x " + std::to_string(h) +
+      throw SettingError("raster", "an image of " + std::to_string(w) + " x " + std::to_string(h) +
                        " exceeds GL_MAX_FRAMEBUFFER_WIDTH/HEIGHT (" +
                        std::to_string(device_.max_framebuffer_size) + ") of " + device_.renderer);
     }
@@ -225,7 +222,7 @@ void Renderer::prepare_raster() {
   const uint32_t side =
       std::max({raster_width_, raster_height_, frame_.image_size.x, frame_.image_size.y});
   if (side > uint32_t(device_.max_framebuffer_size)) {
-    throw InputError("--raster: a rectangle of " + std::to_string(side) +
+    throw SettingError("raster", "a rectangle of " + std::to_string(side) +
                      " pixels a side exceeds GL_MAX_FRAMEBUFFER_WIDTH/HEIGHT or "
                      "GL_MAX_VIEWPORT_DIMS (" +
                      std::to_string(device_.max_framebuffer_size) + ") of " + device_.renderer);

@@ -4,7 +4,7 @@
 //
 //   gl::HeadlessContext::create({})   (or a window's context, current)
 //   gl::Renderer renderer(scene, settings);       // checks the GPU's limits, then allocates
-//   gl::FrameResult r = renderer.render_frame({.sort = gl::SortMethod::counting});
+//   FrameResult r = renderer.render_frame({.sort = SortMethod::counting});
 //
 // A viewer instead calls update() with the moved scene, then submit_frame(), which waits for
 // nothing; the pass times of earlier frames come from poll_times() as their queries complete.
@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "core/frame.h"
 #include "core/image.h"
 #include "core/scene.h"
 #include "core/settings.h"
@@ -34,10 +35,6 @@ struct Availability {
 };
 Availability probe();
 
-// The sort a gather method uses unless told otherwise: counting for the voxel map (the fastest),
-// radix for the lexicographic one (counting sorts voxels only).
-SortMethod default_sort(uint32_t gather);
-
 struct FrameOptions {
   SortMethod sort = SortMethod::counting;  // voxel gather: any; lexicographic: radix or bitonic
   // GATHER_*, instead of the settings' (same scene and sizes).
@@ -53,25 +50,8 @@ struct FrameOptions {
   ExternalBuilder* external = nullptr;
 };
 
-// A frame's GPU times from timer queries, ms.
-struct PassTimes {
-  double trace_ms = 0;   // pass 1 (with the fused histogram)
-  double sort_ms = 0;    // pass 2: keys, sort (counting: bucket sums, scan, ranges)
-  double build_ms = 0;   // pass 3: voxel fill (counting: the scatter)
-  double render_ms = 0;  // pass 4
-  double total_ms = 0;   // first pass start to last pass end
-};
-
-// One frame, as cpu::FrameResult reports it.
-struct FrameResult : PassTimes {
-  Image image;               // empty unless FrameOptions::read_image
-  uint32_t emitted = 0;      // photons traced
-  uint32_t stored = 0;       // of those, stored on a diffuse surface
-  uint32_t gathered = 0;     // in the gather's map (FrameParams.photon_count)
-  uint64_t voxels_used = 0;  // voxels holding photons (0 with an external builder: not counted)
-  VoxelGrid grid;            // the voxel gather's grid (voxel gather only)
-  GridLoss outside;          // the stored photons that grid left out
-};
+// FrameResult (core/frame.h): its image is empty unless FrameOptions::read_image, and with an
+// external builder voxels_used is 0 (not counted: read_voxels() has them).
 
 class Renderer {
  public:

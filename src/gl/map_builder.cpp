@@ -26,25 +26,6 @@ std::string mib(uint64_t bytes) {
 
 }  // namespace
 
-const char* sort_method_name(SortMethod method) {
-  switch (method) {
-    case SortMethod::counting:
-      return "counting";
-    case SortMethod::radix:
-      return "radix";
-    case SortMethod::bitonic:
-      return "bitonic";
-  }
-  return "?";
-}
-
-SortMethod parse_sort_method(const std::string& name) {
-  if (name == "counting") return SortMethod::counting;
-  if (name == "radix") return SortMethod::radix;
-  if (name == "bitonic") return SortMethod::bitonic;
-  throw InputError("unknown sort '" + name + "' (counting, radix, bitonic)");
-}
-
 // ---- Sizes and limits ------------------------------------------------------------------------
 
 uint64_t MapBuilder::memory_bytes(uint32_t photons, uint64_t cells) {
@@ -158,9 +139,8 @@ void MapBuilder::begin(MapOrder order, SortMethod sort, uint32_t photons) {
                      std::to_string(capacity_));
   }
   if (order == MapOrder::lexicographic && sort == SortMethod::counting) {
-    throw InputError(
-        "the counting sort builds the voxel map only; the lexicographic map needs "
-        "--sort radix or bitonic");
+    throw SettingError("sort", "the counting sort builds the voxel map only; the lexicographic "
+                               "map needs radix or bitonic");
   }
   order_ = order;
   sort_ = sort;

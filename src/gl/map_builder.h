@@ -19,6 +19,7 @@
 #include <map>
 #include <string>
 
+#include "core/names.h"
 #include "gl/context.h"
 #include "gl/kernel.h"
 #include "gl/objects.h"
@@ -26,9 +27,6 @@
 
 namespace caustics::gl {
 
-enum class SortMethod : uint32_t { counting, radix, bitonic };
-const char* sort_method_name(SortMethod method);
-SortMethod parse_sort_method(const std::string& name);  // else InputError naming the choices
 
 // Which order the map is built in: by voxel (GATHER_VOXEL) or by x (GATHER_LEXICOGRAPHIC).
 enum class MapOrder : uint32_t { voxel, lexicographic };

@@ -11,20 +11,20 @@ namespace caustics::interop::detail {
 // What every path shares: the engine, the renderer's sizes, the sort, and the description.
 class BuilderBase : public OpenClBuilder {
  public:
-  BuilderBase(cl::Engine engine, const gl::Renderer& renderer, cl::SortKind sort)
+  BuilderBase(cl::Engine engine, const gl::Renderer& renderer, SortMethod sort)
       : engine_(std::move(engine)),
         cells_(renderer.voxel_capacity()),
         capacity_(renderer.photon_capacity()),
         sort_(sort) {}
 
   const cl::DeviceInfo& device() const override { return engine_.device(); }
-  cl::SortKind sort() const override { return sort_; }
-  Sync sync() const override { return Sync::finish; }
+  SortMethod sort() const override { return sort_; }
+  HandoverSync sync() const override { return HandoverSync::finish; }
   std::string describe() const override {
     std::string s = "opencl ";
-    s += cl::sort_kind_name(sort_);
-    s += " on " + engine_.device().summary() + ", " + path_name(path());
-    if (path() == Path::external_memory) s += std::string(" (") + sync_name(sync()) + ")";
+    s += name_of(sort_);
+    s += " on " + engine_.device().summary() + ", " + name_of(path());
+    if (path() == HandoverPath::external_memory) s += std::string(" (") + name_of(sync()) + ")";
     return s;
   }
 
@@ -32,14 +32,14 @@ class BuilderBase : public OpenClBuilder {
   cl::Engine engine_;
   uint64_t cells_;     // voxels the voxel array holds: any frame's grid fits
   uint32_t capacity_;  // photons pass 1 writes
-  cl::SortKind sort_;
+  SortMethod sort_;
 };
 
 // A builder whose four buffers are ordinary GL buffers it owns (the staged and gl_sharing paths;
 // the external-memory path puts its buffers on imported memory instead).
 class GlBufferBuilder : public BuilderBase {
  public:
-  GlBufferBuilder(cl::Engine engine, const gl::Renderer& renderer, cl::SortKind sort)
+  GlBufferBuilder(cl::Engine engine, const gl::Renderer& renderer, SortMethod sort)
       : BuilderBase(std::move(engine), renderer, sort),
         traced_(size_t(capacity_) * sizeof(Photon)),
         sorted_(size_t(capacity_) * sizeof(Photon)),

@@ -69,7 +69,7 @@ struct SharedSemaphore {
 
 class ExternalMemoryBuilder final : public BuilderBase {
  public:
-  ExternalMemoryBuilder(cl::Engine engine, const gl::Renderer& renderer, cl::SortKind sort,
+  ExternalMemoryBuilder(cl::Engine engine, const gl::Renderer& renderer, SortMethod sort,
                         std::unique_ptr<VulkanExporter> exporter, bool semaphores)
       : BuilderBase(std::move(engine), renderer, sort),
         exporter_(std::move(exporter)),
@@ -83,7 +83,7 @@ class ExternalMemoryBuilder final : public BuilderBase {
       share(traced_);
       share(built_);
       gl::throw_gl_errors("importing the shared semaphores into GL");
-      sync_ = Sync::semaphores;
+      sync_ = HandoverSync::semaphores;
     }
   }
 
@@ -94,8 +94,8 @@ class ExternalMemoryBuilder final : public BuilderBase {
       if (b.cl) clReleaseMemObject(b.cl);
   }
 
-  Path path() const override { return Path::external_memory; }
-  Sync sync() const override { return sync_; }
+  HandoverPath path() const override { return HandoverPath::external_memory; }
+  HandoverSync sync() const override { return sync_; }
   const gl::Buffer& traced_photons() const override { return buffers_[0].gl; }
   const gl::Buffer& sorted_photons() const override { return buffers_[1].gl; }
   const gl::Buffer& voxels() const override { return buffers_[2].gl; }
@@ -104,7 +104,7 @@ class ExternalMemoryBuilder final : public BuilderBase {
   void build(uint32_t photons, const VoxelGrid& grid) override {
     const cl_command_queue queue = engine_.native().queue;
     cl_mem mems[4] = {buffers_[0].cl, buffers_[1].cl, buffers_[2].cl, buffers_[3].cl};
-    if (sync_ == Sync::semaphores) {
+    if (sync_ == HandoverSync::semaphores) {
       gl::signal(traced_.gl, {buffers_[0].gl.id()});
       glFlush();  // the signal must reach the GPU before OpenCL waits on it
       check_cl(calls_.wait(queue, 1, &traced_.cl, nullptr, 0, nullptr, nullptr),
@@ -122,7 +122,7 @@ class ExternalMemoryBuilder final : public BuilderBase {
     if (calls_.release)
       check_cl(calls_.release(queue, 4, mems, 0, nullptr, nullptr),
                "clEnqueueReleaseExternalMemObjectsKHR");
-    if (sync_ == Sync::semaphores) {
+    if (sync_ == HandoverSync::semaphores) {
       check_cl(calls_.signal(queue, 1, &built_.cl, nullptr, 0, nullptr, nullptr),
                "clEnqueueSignalSemaphoresKHR");
       check_cl(clFlush(queue), "clFlush");
@@ -167,7 +167,7 @@ class ExternalMemoryBuilder final : public BuilderBase {
 
   std::unique_ptr<VulkanExporter> exporter_;
   ClExternalCalls calls_;
-  Sync sync_ = Sync::finish;
+  HandoverSync sync_ = HandoverSync::finish;
   SharedBuffer buffers_[4];  // traced, sorted, voxels, valid count
   SharedSemaphore traced_, built_;
 };
@@ -181,7 +181,7 @@ struct Check {
 
 Check check(const cl::DeviceInfo& device) {
   Check c;
-  c.support.path = Path::external_memory;
+  c.support.path = HandoverPath::external_memory;
   std::string& why = c.support.reason;
   if (!device.has_extension("cl_khr_external_memory_opaque_fd")) {
     why = device.device_name + " does not offer cl_khr_external_memory_opaque_fd";
@@ -237,11 +237,11 @@ std::unique_ptr<OpenClBuilder> make_external_memory(const gl::Renderer& renderer
     *why = c.support.reason;
     return nullptr;
   }
-  if (options.sync == Sync::semaphores && !c.semaphores)
-    throw InputError(
-        "--handover-sync semaphores cannot run here: GL, OpenCL or Vulkan does not "
+  if (options.sync == HandoverSync::semaphores && !c.semaphores)
+    throw SettingError("handover_sync",
+        "semaphores cannot run here: GL, OpenCL or Vulkan does not "
         "share opaque-fd semaphores");
-  const bool semaphores = c.semaphores && options.sync != Sync::finish;
+  const bool semaphores = c.semaphores && options.sync != HandoverSync::finish;
   cl::EngineOptions engine_options;
   engine_options.device = options.device;
   cl::Engine engine(engine_options);

@@ -44,7 +44,7 @@ cl_device_id device_for_gl_context(const cl::DeviceInfo& device, std::string* wh
 
 class GlSharingBuilder final : public GlBufferBuilder {
  public:
-  GlSharingBuilder(cl::Engine engine, const gl::Renderer& renderer, cl::SortKind sort)
+  GlSharingBuilder(cl::Engine engine, const gl::Renderer& renderer, SortMethod sort)
       : GlBufferBuilder(std::move(engine), renderer, sort) {
     const cl_context context = engine_.native().context;
     const gl::Buffer* buffers[] = {&traced_, &sorted_, &voxels_, &count_};
@@ -59,7 +59,7 @@ class GlSharingBuilder final : public GlBufferBuilder {
       if (m) clReleaseMemObject(m);
   }
 
-  Path path() const override { return Path::gl_sharing; }
+  HandoverPath path() const override { return HandoverPath::gl_sharing; }
 
   void build(uint32_t photons, const VoxelGrid& grid) override {
     const cl_command_queue queue = engine_.native().queue;
@@ -86,7 +86,7 @@ class GlSharingBuilder final : public GlBufferBuilder {
 
 PathSupport probe_gl_sharing(const cl::DeviceInfo& device) {
   PathSupport s;
-  s.path = Path::gl_sharing;
+  s.path = HandoverPath::gl_sharing;
   if (!device.has_extension("cl_khr_gl_sharing")) {
     s.reason = device.device_name + " does not offer cl_khr_gl_sharing";
     return s;

@@ -14,7 +14,7 @@
 //                    uploaded to GL: works on every pair of drivers (PoCL with Mesa in CI).
 //
 //   gl::Renderer renderer(scene, settings);                 // a current GL context
-//   auto builder = interop::make_opencl_builder(renderer, {.sort = cl::SortKind::counting});
+//   auto builder = interop::make_opencl_builder(renderer, {.sort = SortMethod::counting});
 //   renderer.render_frame({.external = builder.get()});     // passes 2-3 by OpenCL
 //   builder->describe();  // "opencl counting on [1.0] NVIDIA H100 ..., external_memory
 //   (semaphores)"
@@ -31,27 +31,22 @@
 
 namespace caustics::interop {
 
-enum class Path { automatic, gl_sharing, external_memory, staged };
-const char* path_name(Path path);           // "auto" | "gl_sharing" | "external_memory" | "staged"
-Path parse_path(const std::string& name);   // else InputError naming the choices
-const std::vector<Path>& concrete_paths();  // gl_sharing, external_memory, staged: auto's order
-
-// How the external_memory path waits: for semaphores (GPU-side, no CPU wait) or, without them,
-// for glFinish and clFinish.
-enum class Sync { automatic, semaphores, finish };
-const char* sync_name(Sync sync);          // "auto" | "semaphores" | "finish"
-Sync parse_sync(const std::string& name);  // else InputError naming the choices
+// gl_sharing, external_memory, staged: the order HandoverPath::automatic tries them in.
+const std::vector<HandoverPath>& concrete_paths();
 
 struct BuilderOptions {
   cl::DeviceSelector device;  // the OpenCL device (empty: the first GPU, else the first device)
-  cl::SortKind sort = cl::SortKind::counting;
-  Path path = Path::automatic;  // automatic: the first of concrete_paths() that can run here
-  Sync sync = Sync::automatic;  // external_memory only
+  SortMethod sort = SortMethod::counting;
+  // automatic: the first of concrete_paths() that can run here
+  HandoverPath path = HandoverPath::automatic;
+  // external_memory: semaphores (GPU-side waits) or glFinish / clFinish; automatic: semaphores
+  // where GL, OpenCL and Vulkan share them
+  HandoverSync sync = HandoverSync::automatic;
 };
 
 // Whether a path can run between the current GL context and an OpenCL device, and why not.
 struct PathSupport {
-  Path path = Path::staged;
+  HandoverPath path = HandoverPath::staged;
   bool available = false;
   bool semaphores = false;  // external_memory: GL, OpenCL and Vulkan share semaphores
   std::string reason;       // why not, where not; what it would use, where it can
@@ -60,10 +55,10 @@ struct PathSupport {
 // The OpenCL half of the frame, as gl::Renderer's external build.
 class OpenClBuilder : public gl::ExternalBuilder {
  public:
-  virtual Path path() const = 0;
-  virtual Sync sync() const = 0;  // Sync::finish for the paths that have no choice
+  virtual HandoverPath path() const = 0;
+  virtual HandoverSync sync() const = 0;  // HandoverSync::finish for the paths that have no choice
   virtual const cl::DeviceInfo& device() const = 0;
-  virtual cl::SortKind sort() const = 0;
+  virtual SortMethod sort() const = 0;
   // The OpenCL device times of the last build (waits for the OpenCL queue). For the staged path
   // they include the upload and the readback; the GL side's copies are in the frame's GL times.
   virtual cl::StageTimes last_times() = 0;

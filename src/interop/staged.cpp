@@ -13,7 +13,7 @@ class StagedBuilder final : public GlBufferBuilder {
  public:
   using GlBufferBuilder::GlBufferBuilder;
 
-  Path path() const override { return Path::staged; }
+  HandoverPath path() const override { return HandoverPath::staged; }
 
   void build(uint32_t photons, const VoxelGrid& grid) override {
     if (photons > capacity_)

@@ -10,14 +10,10 @@ list(REMOVE_ITEM VIEW_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
 add_library(caustics_view STATIC ${VIEW_SOURCES})
 target_include_directories(caustics_view PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_include_directories(caustics_view SYSTEM PRIVATE ${IMGUI_INCLUDE_DIR})
-target_link_libraries(caustics_view PUBLIC caustics_gl glfw ${IMGUI_LIBRARY} ${IMGUI_STB_LIBRARY}
+target_link_libraries(caustics_view PUBLIC caustics_render caustics_gl glfw ${IMGUI_LIBRARY}
+                      ${IMGUI_STB_LIBRARY}
                       ${CMAKE_DL_LIBS}
                       PRIVATE caustics_warnings caustics_options)
-
-if(TARGET caustics_interop)  # --sort-engine opencl
-  target_link_libraries(caustics_view PUBLIC caustics_interop)
-  target_compile_definitions(caustics_view PUBLIC CAUSTICS_HAVE_INTEROP=1)
-endif()
 
 add_executable(caustics-view main.cpp)
 target_link_libraries(caustics-view PRIVATE caustics_view caustics_cli nlohmann_json::nlohmann_json

@@ -1,5 +1,5 @@
 // caustics-view: the interactive viewer (`caustics view` runs it). The same scene files and
-// render options as `caustics render` (apps/options.h), in a GLFW window where the four passes
+// render options as `caustics render` (src/cli/options.h), in a GLFW window where the four passes
 // run every frame, with the panel and overlay of ui.cpp; or, with --headless, in an offscreen
 // framebuffer of a headless EGL context, for timing the viewer's loop where no window can be
 // opened (a GPU server).
@@ -18,7 +18,7 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
-#include "apps/options.h"
+#include "cli/options.h"
 #include "core/error.h"
 #include "gl/context.h"
 #include "view/frame_pacer.h"
@@ -30,9 +30,9 @@ namespace caustics::view {
 namespace {
 
 struct Options {
-  app::CommonOptions common;
-  app::RawOptions raw;
-  app::SortEngineOptions engine;
+  cli::CommonOptions common;
+  cli::RawOptions raw;
+  cli::SortEngineOptions engine;
   std::string screenshot;  // save the last frame here, then exit
   unsigned frames = 0;     // exit after this many frames (0: when the window closes)
   unsigned bench_frames = 0;
@@ -66,32 +66,32 @@ struct Offscreen {
 // The bench's samples: wall times of frames and the GPU times that arrived for them.
 struct BenchLog {
   std::vector<double> frame_ms;
-  std::vector<gl::PassTimes> passes;
+  std::vector<PassTimes> passes;
 
   void print(const Viewer& viewer, uvec2 size) const {
     double sum = 0.0;
     for (double ms : frame_ms) sum += ms;
     const double mean = frame_ms.empty() ? 0.0 : sum / double(frame_ms.size());
-    auto pass = [&](double gl::PassTimes::*field) {
+    auto pass = [&](double PassTimes::*field) {
       std::vector<double> v;
-      for (const gl::PassTimes& t : passes) v.push_back(t.*field);
+      for (const PassTimes& t : passes) v.push_back(t.*field);
       return median(v);
     };
-    const double gpu_total = pass(&gl::PassTimes::total_ms);
+    const double gpu_total = pass(&PassTimes::total_ms);
     const ViewSettings& s = viewer.settings();
     nlohmann::json j = {{"scene", s.scene},
-                        {"device", viewer.device().summary()},
+                        {"device", viewer.device().device_name()},
                         {"image", {size.x, size.y}},
                         {"photons", viewer.photons_emitted()},
                         {"eps", s.render.eps},
-                        {"gather", gather_name(s.render.gather)},
+                        {"gather", names::gathers.name(s.render.gather)},
                         {"frames", frame_ms.size()},
                         {"frame_ms", {{"mean", mean}, {"median", median(frame_ms)}}},
                         {"gpu_ms",
-                         {{"trace", pass(&gl::PassTimes::trace_ms)},
-                          {"sort", pass(&gl::PassTimes::sort_ms)},
-                          {"build", pass(&gl::PassTimes::build_ms)},
-                          {"render", pass(&gl::PassTimes::render_ms)},
+                         {{"trace", pass(&PassTimes::trace_ms)},
+                          {"sort", pass(&PassTimes::sort_ms)},
+                          {"build", pass(&PassTimes::build_ms)},
+                          {"render", pass(&PassTimes::render_ms)},
                           {"total", gpu_total}}},
                         // How much longer a frame of the viewer takes than the four passes alone.
                         {"overhead", gpu_total > 0.0 ? mean / gpu_total - 1.0 : 0.0}};
@@ -104,24 +104,23 @@ struct BenchLog {
 int run(Options& o) {
   Scene scene;  // resolve() checks the scene and the options as `caustics render` does
   ViewSettings settings;
-  app::resolve(o.common, o.raw, scene, settings.render);
+  cli::resolve(o.common, o.raw, scene, settings.render);
   settings.scene = o.common.scene;
   if (o.common.photons_given) settings.photons = uvec2(o.common.photons_x, o.common.photons_y);
-  settings.raster = o.raw.raster;
-  if (o.engine.opencl()) {  // --sort then picks the OpenCL engine's sort
-    settings.opencl = OpenClChoice{o.engine.cl_platform, o.engine.cl_device,
-                                   o.raw.sort.empty() ? "counting" : o.raw.sort,
-                                   o.engine.handover, o.engine.handover_sync};
-    check_opencl(settings);
-  } else if (o.engine.handover != "auto" || o.engine.handover_sync != "auto") {
-    throw InputError("--handover and --handover-sync need --sort-engine opencl");
-  }
-  if (!o.raw.sort.empty()) settings.sort = gl::parse_sort_method(o.raw.sort);
-  check_sort(settings.render.gather, settings.sort);
+  settings.pipeline = cli::resolve_pipeline(o.raw, o.engine);
+  // The viewer draws the image where it was rendered, as a GL texture: a backend that cannot
+  // present is refused before a window opens (auto is the GL backend here, even in software).
+  DeviceOptions device_options = cli::resolve_device(o.common);
+  if (device_options.backend == Backend::cpu)
+    throw SettingError("backend", "cpu cannot present: the viewer draws each frame's image as a "
+                                  "GL texture where it was rendered, and the CPU reference "
+                                  "renders into host memory; use --backend gl (or auto)");
+  device_options.backend = Backend::gl;
+  check_pipeline(Backend::gl, settings.render, settings.pipeline);
   settings.paused = o.paused;
   settings.speed = o.speed;
   uvec2 size(1280u, 720u);  // a window, not the scene's 1920 x 1080, unless --size says so
-  if (!o.raw.size.empty()) app::parse_pair(o.raw.size, size.x, size.y);
+  if (!o.raw.size.empty()) cli::parse_pair(o.raw.size, size.x, size.y);
   const VoxelGrid grid = initial_grid(scene, settings.render);
   make_frame_params(scene, settings.render, grid);
   RenderSettings on_host = settings.render;  // the host keeps a window's image (screenshots)
@@ -156,7 +155,9 @@ int run(Options& o) {
   gl::enable_debug_output(o.gl_debug);
 
   {
-    Viewer viewer(settings, size);
+    device_options.use_current_context = true;
+    std::unique_ptr<Device> device = open_device(device_options);
+    Viewer viewer(settings, size, *device);
     Ui ui(window ? window->handle() : nullptr);
     ui.panel_visible = !o.no_panel;
     std::unique_ptr<Controls> controls;
@@ -212,11 +213,15 @@ int main(int argc, char** argv) {
   using namespace caustics;
   CLI::App app{"caustics view: real-time caustics in a window (the GPU pipeline every frame)"};
   view::Options o;
-  app::add_scene_option(app, o.common);
-  app::add_settings_options(app, o.raw);
-  app::add_frame_options(app, o.common, o.raw);
-  app::add_pass_options(app, o.raw);
-  app::add_sort_engine_options(app, o.engine);
+  cli::add_scene_option(app, o.common);
+  app.add_option("--backend,-b", o.common.backend,
+                 "gl or auto (both the GL pipeline: the viewer draws GL textures; cpu cannot)")
+      ->check(CLI::IsMember(names::backends.names()))
+      ->capture_default_str();
+  cli::add_settings_options(app, o.raw);
+  cli::add_frame_options(app, o.common, o.raw);
+  cli::add_pass_options(app, o.raw);
+  cli::add_sort_engine_options(app, o.engine);
   app.add_option("--screenshot", o.screenshot,
                  "render --frames frames (default 1), save the last (.png, .pfm), exit");
   app.add_option("--frames", o.frames, "exit after this many frames");
@@ -247,10 +252,10 @@ int main(int argc, char** argv) {
   try {
     return view::run(o);
   } catch (const InputError& e) {
-    std::fprintf(stderr, "caustics view: error: %s\n", one_line(e.what()).c_str());
+    std::fprintf(stderr, "caustics view: error: %s\n", cli::error_line(e).c_str());
     return 2;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "caustics view: error: %s\n", one_line(e.what()).c_str());
+    std::fprintf(stderr, "caustics view: error: %s\n", cli::error_line(e).c_str());
     return 1;
   }
 }

@@ -8,8 +8,10 @@
 #include <cstdio>
 #include <exception>
 #include <filesystem>
+#include <optional>
 
 #include "core/error.h"
+#include "core/names.h"
 #include "view/window.h"
 
 namespace caustics::view {
@@ -24,6 +26,42 @@ std::string next_screenshot_path() {
     std::snprintf(name, sizeof name, "caustics-%03d.png", i);
     if (!std::filesystem::exists(name)) return name;
   }
+}
+
+// A combo box over a table of names (core/names.h): true where the user picked another value.
+template <class T, size_t N>
+bool choice(const char* label, const NameTable<T, N>& table, T& value) {
+  bool changed = false;
+  if (ImGui::BeginCombo(label, table.name(value))) {
+    for (const NameEntry<T>& e : table.entries) {
+      if (ImGui::Selectable(e.name, e.value == value) && e.value != value) {
+        value = e.value;
+        changed = true;
+      }
+    }
+    ImGui::EndCombo();
+  }
+  return changed;
+}
+
+// The same with "default" first, for a choice left to the renderer (empty).
+template <class T, size_t N>
+bool optional_choice(const char* label, const NameTable<T, N>& table, std::optional<T>& value) {
+  bool changed = false;
+  if (ImGui::BeginCombo(label, value ? table.name(*value) : "default")) {
+    if (ImGui::Selectable("default", !value) && value) {
+      value.reset();
+      changed = true;
+    }
+    for (const NameEntry<T>& e : table.entries) {
+      if (ImGui::Selectable(e.name, value == e.value) && value != e.value) {
+        value = e.value;
+        changed = true;
+      }
+    }
+    ImGui::EndCombo();
+  }
+  return changed;
 }
 
 }  // namespace
@@ -92,7 +130,7 @@ void Ui::overlay(const Viewer& viewer, const FrameStats& stats) const {
   ImGui::Begin("overlay", nullptr, flags);
   const double fps = stats.frame_ms > 0.0 ? 1000.0 / stats.frame_ms : 0.0;
   ImGui::Text("%.1f fps  %.2f ms a frame", fps, stats.frame_ms);
-  if (const std::optional<gl::PassTimes>& t = viewer.pass_times()) {
+  if (const std::optional<PassTimes>& t = viewer.pass_times()) {
     ImGui::Text("GPU %.2f ms: trace %.2f  sort %.2f  build %.2f  render %.2f", t->total_ms,
                 t->trace_ms, t->sort_ms, t->build_ms, t->render_ms);
   } else {
@@ -100,7 +138,7 @@ void Ui::overlay(const Viewer& viewer, const FrameStats& stats) const {
   }
   const ViewSettings& s = viewer.settings();
   ImGui::Text("%u photons, eps %.3g, %s gather, %s", viewer.photons_emitted(), double(s.render.eps),
-              gather_name(s.render.gather), viewer.device().renderer.c_str());
+              names::gathers.name(s.render.gather), viewer.device().device_name().c_str());
   ImGui::Text("passes 2-3: %s", viewer.engine_description().c_str());
   if (!message_.empty() && message_age_ < kMessageSeconds) ImGui::TextUnformatted(message_.c_str());
   ImGui::End();
@@ -154,38 +192,14 @@ void Ui::panel(Viewer& viewer) {
     }
 
     // GRID_PHOTONS, GRID_BOUNDS (shared/grid.h): over this frame's photons, or the paper's.
-    static const char* const kGrids[] = {"photons", "bounds"};
-    int grid_mode = int(e.render.grid);
-    if (ImGui::Combo("voxel grid", &grid_mode, kGrids, 2)) {
-      e.render.grid = uint(grid_mode);
+    apply_now |= choice("voxel grid", names::grid_modes, e.render.grid);
+    apply_now |= choice("kernel", names::kernels, e.render.kernel);
+    if (choice("gather", names::gathers, e.render.gather)) {
+      if (e.render.gather == GATHER_LEXICOGRAPHIC && e.pipeline.sort == SortMethod::counting)
+        e.pipeline.sort.reset();
       apply_now = true;
     }
-
-    static const char* const kKernels[] = {"linear", "smoothstep"};
-    int kernel = int(e.render.kernel);
-    if (ImGui::Combo("kernel", &kernel, kKernels, 2)) {
-      e.render.kernel = uint(kernel);
-      apply_now = true;
-    }
-    static const char* const kGathers[] = {"brute", "lexicographic", "voxel", "none"};
-    int gather = int(e.render.gather);
-    if (ImGui::Combo("gather", &gather, kGathers, 4)) {
-      e.render.gather = uint(gather);
-      if (e.render.gather == GATHER_LEXICOGRAPHIC && e.sort == gl::SortMethod::counting)
-        e.sort.reset();
-      apply_now = true;
-    }
-    static const char* const kSorts[] = {"default", "counting", "radix", "bitonic"};
-    int sort = e.sort ? int(*e.sort) + 1 : 0;
-    if (ImGui::Combo("sort", &sort, kSorts, 4)) {
-      if (sort == 0) {
-        e.sort.reset();
-      } else {
-        e.sort = gl::SortMethod(sort - 1);
-      }
-      if (e.opencl) e.opencl->sort = sort == 0 ? "counting" : kSorts[sort];
-      apply_now = true;
-    }
+    apply_now |= optional_choice("sort", names::sorts, e.pipeline.sort);
     int depth = int(e.render.max_depth);
     if (ImGui::SliderInt("depth", &depth, 1, int(MAX_TRACE_DEPTH))) {
       e.render.max_depth = uint(depth);
@@ -210,30 +224,22 @@ void Ui::panel(Viewer& viewer) {
       e.render.seed = uint(std::max(seed, 0));
       apply_now = true;
     }
-    apply_now |= ImGui::Checkbox("raster (passes 1 and 4 as fragment shaders)", &e.raster);
+    apply_now |=
+        ImGui::Checkbox("raster (passes 1 and 4 as fragment shaders)", &e.pipeline.raster);
     // The paper's division of the frame: the sort above is then the OpenCL engine's.
-    bool opencl = e.opencl.has_value();
+    bool opencl = e.pipeline.sort_engine == SortEngine::opencl;
     if (ImGui::Checkbox("OpenCL engine for passes 2-3", &opencl)) {
+      e.pipeline.sort_engine = opencl ? SortEngine::opencl : SortEngine::native;
       if (opencl) {
-        e.opencl = OpenClChoice{};
-        if (e.sort) e.opencl->sort = gl::sort_method_name(*e.sort);
         e.render.gather = GATHER_VOXEL;
-        e.raster = false;
+        e.pipeline.raster = false;
       } else {
-        e.opencl.reset();
+        e.pipeline.handover = HandoverPath::automatic;
+        e.pipeline.handover_sync = HandoverSync::automatic;
       }
       apply_now = true;
     }
-    if (e.opencl) {
-      static const char* const kHandovers[] = {"auto", "gl_sharing", "external_memory", "staged"};
-      int handover = 0;
-      for (int i = 0; i < 4; ++i)
-        if (e.opencl->handover == kHandovers[i]) handover = i;
-      if (ImGui::Combo("handover", &handover, kHandovers, 4)) {
-        e.opencl->handover = kHandovers[handover];
-        apply_now = true;
-      }
-    }
+    if (opencl) apply_now |= choice("handover", names::handovers, e.pipeline.handover);
   }
 
   if (ImGui::CollapsingHeader("Animation, light, camera", ImGuiTreeNodeFlags_DefaultOpen)) {

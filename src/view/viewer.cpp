@@ -2,47 +2,20 @@
 
 #include "core/error.h"
 #include "core/image.h"
-#ifdef CAUSTICS_HAVE_INTEROP
-#include "interop/handover.h"
-#endif
 
 namespace caustics::view {
 
-void check_sort(uint gather, std::optional<gl::SortMethod> sort) {
-  if (gather == GATHER_LEXICOGRAPHIC && sort == gl::SortMethod::counting) {
-    throw InputError(
-        "the counting sort builds the voxel map only; the lexicographic map needs "
-        "--sort radix or bitonic");
-  }
-}
-
-void check_opencl(const ViewSettings& settings) {
-  if (!settings.opencl) return;
-#ifndef CAUSTICS_HAVE_INTEROP
-  throw InputError("--sort-engine opencl: this build has no GL-OpenCL handover");
-#endif
-  gl::check_external_build(settings.render.gather, settings.raster);
-}
-
-std::unique_ptr<gl::ExternalBuilder> Viewer::make_builder(const gl::Renderer& for_renderer,
-                                                          const ViewSettings& settings) {
-  if (!settings.opencl) return nullptr;
-#ifdef CAUSTICS_HAVE_INTEROP
-  const OpenClChoice& c = *settings.opencl;
-  interop::BuilderOptions options;
-  options.device = {c.platform, c.device};
-  options.sort = cl::parse_sort_kind(c.sort);
-  options.path = interop::parse_path(c.handover);
-  options.sync = interop::parse_sync(c.sync);
-  return interop::make_opencl_builder(for_renderer, options);
-#else
-  (void)for_renderer;
-  throw InputError("--sort-engine opencl: this build has no GL-OpenCL handover");
-#endif
+void check_presents(const Device& device) {
+  if (!device.can_present())
+    throw SettingError("backend", std::string(name_of(device.backend())) +
+                                      " cannot present: the viewer draws each frame's image as "
+                                      "a GL texture where it was rendered, and this backend "
+                                      "renders into host memory; use the GL backend");
 }
 
 std::string Viewer::engine_description() const {
-  return builder_ ? builder_->describe() : std::string("GL engine");
+  return settings_.pipeline.sort_engine == SortEngine::native ? std::string("GL engine")
+                                                              : renderer_->sort_description();
 }
 
 namespace {
@@ -81,17 +54,16 @@ ViewSettings Viewer::with_grid(ViewSettings settings, const Scene& scene) {
   return settings;
 }
 
-Viewer::Viewer(const ViewSettings& settings, uvec2 size)
-    : base_(load(settings)),
+Viewer::Viewer(const ViewSettings& settings, uvec2 size, Device& device)
+    : device_(device),
+      base_(load(settings)),
       settings_(with_grid(settings, base_)),
       animation_(base_),
       camera_(base_.camera),
       size_(size) {
-  check_sort(settings_.render.gather, settings_.sort);
-  check_opencl(settings_);
-  renderer_ = std::make_unique<gl::Renderer>(
-      posed_scene(base_, animation_, time_, light_offset, camera_), sized(settings_.render, size_));
-  builder_ = make_builder(*renderer_, settings_);
+  check_presents(device_);
+  renderer_ = device_.make_renderer(posed_scene(base_, animation_, time_, light_offset, camera_),
+                                    sized(settings_.render, size_), settings_.pipeline);
 }
 
 vec3 Viewer::light_position() const {
@@ -99,8 +71,7 @@ vec3 Viewer::light_position() const {
 }
 
 void Viewer::apply(const ViewSettings& next) {
-  check_sort(next.render.gather, next.sort);
-  check_opencl(next);
+  device_.check(next.render, next.pipeline);
   const bool new_scene = next.scene != settings_.scene;
   // Everything the change needs is made before anything is replaced, so that a failure (a
   // bad file, a grid over the limits) leaves the viewer as it was.
@@ -110,41 +81,35 @@ void Viewer::apply(const ViewSettings& next) {
   const vec3 offset = new_scene ? vec3(0.0f) : light_offset;
   const Scene scene = posed_scene(base, animation, time_, offset, camera);
   const RenderSettings s = sized(next.render, size_);
-  std::unique_ptr<gl::Renderer> renderer;
-  if (!renderer_->accepts(scene, s)) renderer = std::make_unique<gl::Renderer>(scene, s);
-  // A builder is sized by its renderer: a new renderer needs a new one, as a new choice does.
-  const bool new_builder = renderer || next.opencl != settings_.opencl;
-  std::unique_ptr<gl::ExternalBuilder> builder =
-      new_builder ? make_builder(renderer ? *renderer : *renderer_, next) : nullptr;
+  std::unique_ptr<Renderer> renderer;
+  if (!renderer_->accepts(scene, s, next.pipeline)) {
+    renderer = device_.make_renderer(scene, s, next.pipeline);
+  } else {
+    renderer_->update(scene, s, next.pipeline);  // a new OpenCL engine, where asked for
+  }
 
   settings_ = with_grid(next, base);
   base_ = std::move(base);
   animation_ = std::move(animation);
   camera_ = camera;
   light_offset = offset;
-  if (new_builder) builder_.reset();  // before the renderer it was made for
   if (renderer) {
     renderer_ = std::move(renderer);
     pass_times_.reset();
   }
-  if (new_builder) builder_ = std::move(builder);
 }
 
 void Viewer::frame(float dt, uvec2 size, GLuint framebuffer) {
   if (!settings_.paused) time_ += dt * settings_.speed;
   size_ = size;
   renderer_->update(posed_scene(base_, animation_, time_, light_offset, camera_),
-                    sized(settings_.render, size));
-  gl::FrameOptions options;
-  options.sort = settings_.sort.value_or(gl::default_sort(settings_.render.gather));
-  options.raster = settings_.raster;
-  options.external = builder_.get();
-  renderer_->submit_frame(options);
-  if (std::optional<gl::PassTimes> times = renderer_->poll_times()) {
+                    sized(settings_.render, size), settings_.pipeline);
+  renderer_->submit_frame();
+  if (std::optional<PassTimes> times = renderer_->poll_times()) {
     pass_times_ = times;
     ++timed_frames_;
   }
-  display_.show(renderer_->image_texture(), size, settings_.render.exposure, framebuffer);
+  display_.show(renderer_->gl_image_texture(), size, settings_.render.exposure, framebuffer);
 }
 
 void Viewer::screenshot(const std::string& path) const {

@@ -1,4 +1,4 @@
-#include "apps/options.h"
+#include "cli/options.h"
 
 #include <algorithm>
 #include <cerrno>
@@ -7,8 +7,10 @@
 #include <sstream>
 
 #include "core/checks.h"
+#include "core/error.h"
+#include "core/names.h"
 
-namespace caustics::app {
+namespace caustics::cli {
 
 bool parse_pair(const std::string& text, uint& a, uint& b) {
   unsigned long x = 0, y = 0;
@@ -56,8 +58,7 @@ CLI::Validator integer_validator(int64_t lo, int64_t hi) {
         char* end = nullptr;
         errno = 0;
         long long v = std::strtoll(begin, &end, 10);
-        if (s.empty() || end != begin + s.size())
-          return "expected an integer (got '" + s + "')";
+        if (s.empty() || end != begin + s.size()) return "expected an integer (got '" + s + "')";
         if (errno == ERANGE) v = v < 0 ? INT64_MIN : INT64_MAX;
         return range_complaint(v, lo, hi, s);
       },
@@ -72,7 +73,7 @@ void add_scene_option(CLI::App& cmd, CommonOptions& common) {
 void add_common_options(CLI::App& cmd, CommonOptions& common, RawOptions& raw) {
   add_scene_option(cmd, common);
   cmd.add_option("--backend,-b", common.backend, "cpu, gl, or auto (gl on a hardware GPU)")
-      ->check(CLI::IsMember({"cpu", "gl", "auto"}))
+      ->check(CLI::IsMember(names::backends.names()))
       ->capture_default_str();
   cmd.add_option("--threads,-j", common.threads, "CPU threads (0 = all cores)");
   add_settings_options(cmd, raw);
@@ -82,7 +83,7 @@ void add_settings_options(CLI::App& cmd, RawOptions& raw) {
   cmd.add_option("--eps,-e", raw.eps, "gather radius = voxel side, scene units (scene default)")
       ->check(number_validator(positive_complaint));
   cmd.add_option("--kernel,-k", raw.kernel, "gather kernel: linear (formula 1) or smoothstep (2)")
-      ->check(CLI::IsMember({"linear", "smoothstep"}));
+      ->check(CLI::IsMember(names::kernels.names()));
   cmd.add_option("--depth,-d", raw.depth, "trace depth: ray segments per path (scene default, 5)")
       ->check(integer_validator(1, MAX_TRACE_DEPTH));
   cmd.add_option("--seed", raw.seed, "seed for --roulette and --jitter");
@@ -95,7 +96,7 @@ void add_settings_options(CLI::App& cmd, RawOptions& raw) {
   cmd.add_option("--grid", raw.grid,
                  "where the voxel grid lies: photons (each frame over the stored photons, the "
                  "default) or bounds (the scene's bounds, fixed: the paper's)")
-      ->check(CLI::IsMember({"photons", "bounds"}));
+      ->check(CLI::IsMember(names::grid_modes.names()));
   cmd.add_option("--max-voxels", raw.max_voxels, "largest voxel grid accepted (default 256^3)")
       ->check(integer_validator(1, int64_t(VOXEL_KEY_INVALID) - 1));
 }
@@ -106,15 +107,18 @@ void add_frame_options(CLI::App& cmd, CommonOptions& common, RawOptions& raw) {
       ->check(pair_validator("--photons", MAX_CLI_PHOTON_GRID_SIDE));
   cmd.add_option("--size", raw.size, "image size WxH (scene default 1920x1080)")
       ->check(pair_validator("--size", MAX_IMAGE_SIDE));
-  cmd.add_option("--gather,-g", raw.gather, "brute, lexicographic, voxel (default) or none")
-      ->check(CLI::IsMember({"brute", "lexicographic", "voxel", "none"}));
+  cmd.add_option("--gather,-g", raw.gather,
+                 names::gathers.list() + " (default voxel): how pass 4 finds photons")
+      ->check(CLI::IsMember(names::gathers.names()));
   cmd.add_option("--exposure", raw.exposure, "linear scale before tone mapping")
       ->check(number_validator(positive_complaint));
 }
 
 void add_pass_options(CLI::App& cmd, RawOptions& raw) {
-  cmd.add_option("--sort", raw.sort, "GL sort: counting (voxel default), radix, bitonic")
-      ->check(CLI::IsMember({"counting", "radix", "bitonic"}));
+  cmd.add_option("--sort", raw.sort,
+                 "pass 2's sort on the GL or OpenCL engine: " + names::sorts.list() +
+                     " (default: counting for the voxel gather, radix for the lexicographic)")
+      ->check(CLI::IsMember(names::sorts.names()));
   cmd.add_flag("--raster", raw.raster,
                "GL: passes 1 and 4 as fragment shaders over rectangles, as in the paper");
 }
@@ -123,19 +127,20 @@ void add_sort_engine_options(CLI::App& cmd, SortEngineOptions& engine) {
   cmd.add_option("--sort-engine", engine.engine,
                  "passes 2-3 by: native (the backend's own) or opencl (the OpenCL engine; --sort "
                  "picks its sort: counting, radix, bitonic)")
-      ->check(CLI::IsMember({"native", "opencl"}))
+      ->check(CLI::IsMember(names::sort_engines.names()))
       ->capture_default_str();
   cmd.add_option("--cl-platform", engine.cl_platform, "OpenCL platform: index or part of the name");
   cmd.add_option("--cl-device", engine.cl_device, "OpenCL device: index or part of the name");
-  cmd.add_option("--handover", engine.handover,
-                 "GL backend with --sort-engine opencl: how the map passes between GL and OpenCL: "
-                 "auto, gl_sharing, external_memory, staged")
-      ->check(CLI::IsMember({"auto", "gl_sharing", "external_memory", "staged"}))
+  cmd.add_option(
+         "--handover", engine.handover,
+         "GL backend with --sort-engine opencl: how the map passes between GL and OpenCL: " +
+             names::handovers.list())
+      ->check(CLI::IsMember(names::handovers.names()))
       ->capture_default_str();
   cmd.add_option("--handover-sync", engine.handover_sync,
-                 "external_memory: wait by semaphores or by glFinish/clFinish: auto, semaphores, "
-                 "finish")
-      ->check(CLI::IsMember({"auto", "semaphores", "finish"}))
+                 "external_memory: wait by semaphores or by glFinish/clFinish: " +
+                     names::handover_syncs.list())
+      ->check(CLI::IsMember(names::handover_syncs.names()))
       ->capture_default_str();
 }
 
@@ -150,15 +155,60 @@ void resolve(CommonOptions& common, const RawOptions& raw, Scene& scene, RenderS
   if (!raw.size.empty()) parse_pair(raw.size, s.image_width, s.image_height);
   if (raw.eps > 0.0f) s.eps = raw.eps;
   if (raw.exposure > 0.0f) s.exposure = raw.exposure;
-  if (!raw.kernel.empty()) s.kernel = parse_kernel(raw.kernel);
-  if (!raw.gather.empty()) s.gather = parse_gather(raw.gather);
+  if (!raw.kernel.empty()) s.kernel = names::kernels.parse(raw.kernel);
+  if (!raw.gather.empty()) s.gather = names::gathers.parse(raw.gather);
   if (raw.depth > 0) s.max_depth = raw.depth;
   s.seed = raw.seed;
   if (raw.store_direct) s.flags |= FRAME_STORE_DIRECT;
   if (raw.roulette) s.flags |= FRAME_PHOTON_ROULETTE;
   if (raw.jitter) s.flags |= FRAME_JITTER;
   if (raw.max_voxels > 0) s.max_voxels = raw.max_voxels;
-  if (!raw.grid.empty()) s.grid = parse_grid_mode(raw.grid);
+  if (!raw.grid.empty()) s.grid = names::grid_modes.parse(raw.grid);
 }
 
-}  // namespace caustics::app
+PipelineOptions resolve_pipeline(const RawOptions& raw, const SortEngineOptions& engine) {
+  PipelineOptions p;
+  if (!raw.sort.empty()) p.sort = names::sorts.parse(raw.sort);
+  p.raster = raw.raster;
+  p.sort_engine = names::sort_engines.parse(engine.engine);
+  p.opencl_platform = engine.cl_platform;
+  p.opencl_device = engine.cl_device;
+  p.handover = names::handovers.parse(engine.handover);
+  p.handover_sync = names::handover_syncs.parse(engine.handover_sync);
+  return p;
+}
+
+DeviceOptions resolve_device(const CommonOptions& common) {
+  DeviceOptions d;
+  d.backend = names::backends.parse(common.backend);
+  d.threads = common.threads;
+  return d;
+}
+
+std::string flag_for(const std::string& setting) {
+  static const std::pair<const char*, const char*> kFlags[] = {
+      {"backend", "--backend"},
+      {"eps", "--eps"},
+      {"max_voxels", "--max-voxels"},
+      {"photons", "--photons"},
+      {"image_size", "--size"},
+      {"gather", "--gather"},
+      {"kernel", "--kernel"},
+      {"grid", "--grid"},
+      {"sort", "--sort"},
+      {"raster", "--raster"},
+      {"sort_engine", "--sort-engine"},
+      {"handover", "--handover"},
+      {"handover_sync", "--handover-sync"}};
+  for (const auto& [name, flag] : kFlags)
+    if (setting == name) return flag;
+  return setting;
+}
+
+std::string error_line(const std::exception& e) {
+  if (const auto* s = dynamic_cast<const SettingError*>(&e))
+    return one_line(flag_for(s->setting()) + ": " + s->message());
+  return one_line(e.what());
+}
+
+}  // namespace caustics::cli

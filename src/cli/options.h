@@ -1,6 +1,7 @@
-// The options that choose a scene and its render settings, as `caustics render`, `caustics
-// bench` and the viewer (caustics-view) take them: one definition, so that every command reads
-// the same words the same way.
+// The options that choose a scene, its render settings and the pipeline, as `caustics render`,
+// `caustics bench` and the viewer (caustics-view) take them: one definition, so that every
+// command reads the same words the same way. The choices' names come from core/names.h; the
+// library's errors name settings, which error_line() turns into these options' flags.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -9,13 +10,14 @@
 
 #include "core/checks.h"
 #include "core/settings.h"
+#include "render/renderer.h"
 
-namespace caustics::app {
+namespace caustics::cli {
 
 // Options common to render and bench.
 struct CommonOptions {
   std::string scene = "metaballs";  // built-in name or .json path
-  std::string backend = "auto";     // cpu | gl | auto
+  std::string backend = "auto";     // names::backends
   unsigned threads = 0;             // CPU threads, 0 = all cores
   bool photons_given = false;
   uint photons_x = 256, photons_y = 256;
@@ -29,7 +31,7 @@ struct RawOptions {
   uint seed = 0;
   bool store_direct = false, roulette = false, jitter = false;
   uint64_t max_voxels = 0;
-  std::string sort;     // GL: counting | radix | bitonic ("" = the gather's default)
+  std::string sort;     // names::sorts ("" = the gather's default)
   bool raster = false;  // GL: passes 1 and 4 as fragment shaders
 };
 
@@ -59,10 +61,10 @@ void add_pass_options(CLI::App& cmd, RawOptions& raw);
 // Who runs passes 2 and 3: the backend itself, or the OpenCL engine (src/cl), which with the GL
 // backend takes the map through a handover (src/interop).
 struct SortEngineOptions {
-  std::string engine = "native";       // native | opencl
+  std::string engine = "native";       // names::sort_engines
   std::string cl_platform, cl_device;  // index or part of the name ("" = first GPU, else first)
-  std::string handover = "auto";       // auto | gl_sharing | external_memory | staged
-  std::string handover_sync = "auto";  // auto | semaphores | finish (external_memory)
+  std::string handover = "auto";       // names::handovers
+  std::string handover_sync = "auto";  // names::handover_syncs (external_memory)
   bool opencl() const { return engine == "opencl"; }
 };
 // --sort-engine, --cl-platform, --cl-device, --handover, --handover-sync (render and bench).
@@ -70,5 +72,15 @@ void add_sort_engine_options(CLI::App& cmd, SortEngineOptions& engine);
 
 // Scene + settings from the raw options; throws InputError.
 void resolve(CommonOptions& common, const RawOptions& raw, Scene& scene, RenderSettings& s);
+// The pipeline the options choose (--sort, --raster, --sort-engine and its device, handover).
+PipelineOptions resolve_pipeline(const RawOptions& raw, const SortEngineOptions& engine);
+DeviceOptions resolve_device(const CommonOptions& common);
 
-}  // namespace caustics::app
+// The option a setting of the library's errors (SettingError::setting()) is given by:
+// "max_voxels" -> "--max-voxels"; the setting's own name where no option sets it.
+std::string flag_for(const std::string& setting);
+// An error as the command line says it: a SettingError's setting replaced by its flag
+// ("--max-voxels: voxel grid of ..."), on one line.
+std::string error_line(const std::exception& e);
+
+}  // namespace caustics::cli

@@ -1,0 +1,71 @@
+// open_device(): which backend runs, and the checks every backend shares.
+#include <memory>
+#include <string>
+
+#include "core/error.h"
+#include "render/backends.h"
+#include "render/renderer.h"
+
+namespace caustics {
+
+namespace detail {
+
+void check_sort_engine(const RenderSettings& settings, const PipelineOptions& pipeline) {
+  if (pipeline.sort_engine == SortEngine::opencl) {
+    if (settings.gather != GATHER_VOXEL)
+      throw SettingError("sort_engine", std::string("the OpenCL engine builds the voxel map: "
+                                                    "use the voxel gather (not ") +
+                                            names::gathers.name(settings.gather) + ")");
+    if (pipeline.raster)
+      throw SettingError("raster",
+                         "the rasterised passes are the paper's all-GLSL frame; they "
+                         "take no OpenCL engine");
+    return;
+  }
+  if (pipeline.handover != HandoverPath::automatic)
+    throw SettingError("handover",
+                       "chooses how the map passes to the OpenCL engine, which "
+                       "this pipeline does not use (sort engine native)");
+  if (pipeline.handover_sync != HandoverSync::automatic)
+    throw SettingError("handover_sync",
+                       "chooses how the map passes to the OpenCL engine, which "
+                       "this pipeline does not use (sort engine native)");
+}
+
+}  // namespace detail
+
+void check_pipeline(Backend backend, const RenderSettings& settings,
+                    const PipelineOptions& pipeline) {
+  if (backend == Backend::cpu) return detail::check_cpu_pipeline(settings, pipeline);
+#ifdef CAUSTICS_HAVE_GL
+  if (backend == Backend::gl) return detail::check_gl_pipeline(settings, pipeline);
+#endif
+  if (backend == Backend::gl) throw SettingError("backend", "this build has no GL backend");
+  detail::check_sort_engine(settings, pipeline);  // automatic: what every backend checks
+}
+
+std::unique_ptr<Device> open_device(const DeviceOptions& options, std::string* note) {
+  if (note) note->clear();
+  if (options.backend == Backend::cpu) return detail::make_cpu_device(options.threads);
+#ifdef CAUSTICS_HAVE_GL
+  std::string why;
+  std::unique_ptr<Device> gl =
+      detail::make_gl_device(options.use_current_context, options.gl_debug, &why);
+  if (options.backend == Backend::gl) {
+    if (!gl) throw RuntimeError("no OpenGL 4.5 context for the GL backend: " + why);
+    return gl;
+  }
+  if (gl && !gl->is_software()) {
+    if (note) *note = "backend: " + gl->description();
+    return gl;
+  }
+  if (note)
+    *note = "backend: cpu (" + (gl ? gl->device_name() + " is a software rasteriser" : why) + ")";
+#else
+  if (options.backend == Backend::gl) throw SettingError("backend", "this build has no GL backend");
+  if (note) *note = "backend: cpu (this build has no GL backend)";
+#endif
+  return detail::make_cpu_device(options.threads);
+}
+
+}  // namespace caustics
