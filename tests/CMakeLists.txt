@@ -15,7 +15,8 @@ if(NOT TARGET caustics_view)
   list(FILTER TEST_SOURCES EXCLUDE REGEX "/view_[^/]*_test\\.cpp$")
 endif()
 add_executable(caustics_tests ${TEST_SOURCES})
-target_link_libraries(caustics_tests PRIVATE caustics_cpu GTest::gtest GTest::gtest_main
+target_link_libraries(caustics_tests PRIVATE caustics_cpu caustics_render caustics_cli GTest::gtest
+                      GTest::gtest_main
                       caustics_warnings caustics_options)
 if(TARGET caustics_gl)
   target_link_libraries(caustics_tests PRIVATE caustics_gl)

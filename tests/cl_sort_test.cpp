@@ -262,8 +262,3 @@ INSTANTIATE_TEST_SUITE_P(AllSorts, ClSort,
                                            SortMethod::counting),
                          [](const auto& p) { return name_of(p.param); });
 
-TEST(ClSortKind, NamesRoundTripAndUnknownOnesAreInputErrors) {
-  for (SortMethod k : names::sorts.values())
-    EXPECT_EQ(names::sorts.parse(name_of(k)), k);
-  EXPECT_THROW(names::sorts.parse("quick"), InputError);
-}

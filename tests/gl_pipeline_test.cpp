@@ -138,19 +138,7 @@ TEST_F(GlPipelineTest, VoxelArrayMatchesTheCpuOnTheSamePhotons) {
   }
 }
 
-TEST_F(GlPipelineTest, ImageMatchesTheCpu) {
-  Scene scene = small_scene();
-  RenderSettings settings = small_settings(scene, GATHER_VOXEL);
-  Renderer renderer(scene, settings);
-  FrameResult gpu = renderer.render_frame();
-  FrameResult cpu = cpu::render_frame(scene, settings, 2);
-  ImageDiff d = compare(gpu.image, cpu.image, 0.01, 0.001);
-  EXPECT_LT(d.mean_abs, 0.002 * d.mean) << "max " << d.max_abs;
-  EXPECT_LT(d.outside_fraction, 0.01);
-  EXPECT_GT(d.mean, 0.0);
-  EXPECT_GT(gpu.total_ms, 0.0);
-  EXPECT_GE(gpu.total_ms, gpu.render_ms);
-}
+// The image against the CPU reference is tests/renderer_test.cpp's, on every backend.
 
 TEST_F(GlPipelineTest, GathersAndSortsAgree) {
   Scene scene = small_scene();

@@ -214,14 +214,5 @@ TEST(InteropNames, RunnableOptionsFollowTheProbe) {
   EXPECT_EQ(runnable_options(base, paths).size(), 1u);
 }
 
-TEST(InteropNames, ParseAndPrint) {
-  for (HandoverPath p : concrete_paths()) EXPECT_EQ(names::handovers.parse(name_of(p)), p);
-  EXPECT_EQ(names::handovers.parse("auto"), HandoverPath::automatic);
-  EXPECT_THROW(names::handovers.parse("pcie"), InputError);
-  for (HandoverSync s : {HandoverSync::automatic, HandoverSync::semaphores, HandoverSync::finish})
-    EXPECT_EQ(names::handover_syncs.parse(name_of(s)), s);
-  EXPECT_THROW(names::handover_syncs.parse("spin"), InputError);
-}
-
 }  // namespace
 }  // namespace caustics::interop

@@ -1,0 +1,310 @@
+// The Renderer interface (src/render) on every backend this build has, written once (TEST_P):
+// each backend's image is the CPU reference's, a renderer that update()s gives what a new one
+// gives, submitted frames report their times, and each backend refuses what it cannot run with
+// the setting named. Then the names table (core/names.h) and the CLI's mapping of settings to
+// flags (src/cli).
+//
+// Tolerances as tests/gl_pipeline_test.cpp's: against the CPU reference the mean absolute
+// difference under 0.2% of the mean and 99% of the channels within 1% (+0.001); frames of one
+// backend on the same photons (another gather, a moved and moved-back scene) 1e-4 relative, the
+// rounding of summing in another order.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <string>
+#include <thread>
+
+#include "cli/options.h"
+#include "core/error.h"
+#include "core/names.h"
+#include "cpu/pipeline.h"
+#include "render/renderer.h"
+#ifdef CAUSTICS_HAVE_OPENCL
+#include "cl/device.h"
+#endif
+
+namespace caustics {
+namespace {
+
+Scene small_scene(uint grid = 48) {
+  Scene scene = load_scene("metaballs");
+  set_photon_grid(scene, grid, grid);
+  return scene;
+}
+
+RenderSettings small_settings(const Scene& scene, uint gather = GATHER_VOXEL) {
+  RenderSettings s = default_settings(scene);
+  s.image_width = 40;
+  s.image_height = 24;
+  s.gather = gather;
+  return s;
+}
+
+struct Diff {
+  double mean_abs = 0, mean = 0, outside = 0, max_abs = 0;
+};
+
+Diff compare(const Image& a, const Image& b, double rel, double abs) {
+  Diff d;
+  size_t n = 0, outside = 0;
+  EXPECT_EQ(a.pixels.size(), b.pixels.size());
+  for (size_t i = 0; i < std::min(a.pixels.size(), b.pixels.size()); ++i) {
+    for (int c = 0; c < 3; ++c, ++n) {
+      const double e = std::abs(double(a.pixels[i][c]) - double(b.pixels[i][c]));
+      d.mean_abs += e;
+      d.mean += std::abs(double(b.pixels[i][c]));
+      d.max_abs = std::max(d.max_abs, e);
+      outside += e > rel * std::abs(double(b.pixels[i][c])) + abs;
+    }
+  }
+  d.mean_abs /= double(std::max<size_t>(n, 1));
+  d.mean /= double(std::max<size_t>(n, 1));
+  d.outside = double(outside) / double(std::max<size_t>(n, 1));
+  return d;
+}
+
+void expect_same_frame(const Image& a, const Image& b) {
+  const Diff d = compare(a, b, 1e-4, 1e-6);
+  EXPECT_EQ(d.outside, 0.0) << "max " << d.max_abs;
+}
+
+// The setting a SettingError names, or "" where `f` throws none.
+template <class F>
+std::string refused_setting(F&& f) {
+  try {
+    f();
+  } catch (const SettingError& e) {
+    return e.setting();
+  }
+  return "";
+}
+
+std::vector<Backend> built_backends() {
+  std::vector<Backend> b = {Backend::cpu};
+#ifdef CAUSTICS_HAVE_GL
+  b.push_back(Backend::gl);
+#endif
+  return b;
+}
+
+class RendererTest : public ::testing::TestWithParam<Backend> {
+ protected:
+  void SetUp() override {
+    try {
+      device = open_device({.backend = GetParam(), .threads = 2});
+    } catch (const RuntimeError& e) {  // no GL context here
+      if (std::getenv("CI") != nullptr || std::getenv("CAUSTICS_REQUIRE_GL") != nullptr)
+        FAIL() << e.what();
+      GTEST_SKIP() << e.what();
+    }
+  }
+  std::unique_ptr<Device> device;
+};
+
+TEST_P(RendererTest, TheImageIsTheCpuReferences) {
+  const Scene scene = small_scene();
+  const RenderSettings s = small_settings(scene);
+  std::unique_ptr<Renderer> renderer = device->make_renderer(scene, s, {});
+  const FrameResult r = renderer->render_frame();
+  const FrameResult reference = cpu::render_frame(scene, s, 2);
+  const Diff d = compare(r.image, reference.image, 0.01, 0.001);
+  EXPECT_LT(d.mean_abs, 0.002 * d.mean) << "max " << d.max_abs;
+  EXPECT_LT(d.outside, 0.01);
+  EXPECT_GT(d.mean, 0.0);
+  EXPECT_EQ(r.emitted, 48u * 48u);
+  EXPECT_NEAR(double(r.stored), double(reference.stored), 0.01 * reference.stored);
+  EXPECT_EQ(r.gathered, r.stored);  // every stored photon is inside the photons' grid
+  EXPECT_GT(r.total_ms, 0.0);
+  EXPECT_GE(r.total_ms, r.render_ms);
+  EXPECT_EQ(renderer->sort_description(), device->backend() == Backend::cpu ? "radix" : "counting");
+  EXPECT_GT(renderer->count_voxels_used(), 0u);
+  EXPECT_EQ(renderer->read_image().pixels.size(), r.image.pixels.size());
+  EXPECT_EQ(device->can_present(), renderer->gl_image_texture() != 0u);
+}
+
+TEST_P(RendererTest, GathersAgreeOnOneRenderer) {
+  const Scene scene = small_scene();
+  std::unique_ptr<Renderer> renderer =
+      device->make_renderer(scene, small_settings(scene, GATHER_NONE), {});
+  const Image direct = renderer->render_frame().image;
+  Image reference;
+  for (uint gather : {GATHER_VOXEL, GATHER_BRUTE, GATHER_LEXICOGRAPHIC, GATHER_VOXEL}) {
+    SCOPED_TRACE(names::gathers.name(gather));
+    renderer->update(scene, small_settings(scene, gather), {});
+    const Image image = renderer->render_frame().image;
+    if (reference.pixels.empty()) {
+      reference = image;
+      EXPECT_GT(compare(reference, direct, 0.0, 0.0).mean_abs, 1e-3) << "a caustic to agree on";
+      continue;
+    }
+    expect_same_frame(image, reference);
+  }
+}
+
+TEST_P(RendererTest, AnUpdatedRendererGivesWhatANewOneGives) {
+  const Scene scene = small_scene();
+  Scene moved = scene;
+  moved.blobs[0].center += vec3(0.3f, 0.1f, -0.2f);
+  moved.camera.position += vec3(0.5f, 0.0f, 0.0f);
+  RenderSettings wide = small_settings(scene);
+  wide.image_width = 56;
+  wide.max_depth = 4;
+  ASSERT_TRUE(device->make_renderer(scene, small_settings(scene), {})->accepts(moved, wide, {}));
+
+  std::unique_ptr<Renderer> renderer = device->make_renderer(scene, small_settings(scene), {});
+  const Image before = renderer->render_frame().image;
+  renderer->update(moved, wide, {});
+  const Image after = renderer->render_frame().image;
+  expect_same_frame(after, device->make_renderer(moved, wide, {})->render_frame().image);
+  EXPECT_GT(compare(after, device->make_renderer(scene, wide, {})->render_frame().image, 0, 0)
+                .mean_abs,
+            1e-4)
+      << "the move shows";
+  renderer->update(scene, small_settings(scene), {});
+  expect_same_frame(renderer->render_frame().image, before);
+}
+
+TEST_P(RendererTest, SubmittedFramesReportTheirTimes) {
+  const Scene scene = small_scene();
+  std::unique_ptr<Renderer> renderer = device->make_renderer(scene, small_settings(scene), {});
+  renderer->submit_frame();
+  EXPECT_EQ(renderer->read_image().pixels.size(), 40u * 24u);  // waits for the frame
+  std::optional<PassTimes> times;
+  for (int i = 0; i < 2000 && !times; ++i) {  // the GPU's queries arrive a little later
+    times = renderer->poll_times();
+    if (!times) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  ASSERT_TRUE(times.has_value());
+  EXPECT_GT(times->render_ms, 0.0);
+  EXPECT_GE(times->total_ms, times->render_ms);
+  EXPECT_FALSE(renderer->poll_times().has_value()) << "each frame's times once";
+}
+
+TEST_P(RendererTest, RefusesWhatTheBackendCannotRunNamingTheSetting) {
+  const Scene scene = small_scene();
+  const RenderSettings voxel = small_settings(scene);
+  const RenderSettings brute = small_settings(scene, GATHER_BRUTE);
+  PipelineOptions opencl;
+  opencl.sort_engine = SortEngine::opencl;
+  PipelineOptions handover;
+  handover.handover = HandoverPath::staged;
+  EXPECT_EQ(refused_setting([&] { device->check(brute, opencl); }), "sort_engine");
+  EXPECT_EQ(refused_setting([&] { device->check(voxel, handover); }), "handover");
+  PipelineOptions raster;
+  raster.raster = true;
+  PipelineOptions counting;
+  counting.sort = SortMethod::counting;
+  if (device->backend() == Backend::cpu) {
+    EXPECT_EQ(refused_setting([&] { device->check(voxel, raster); }), "raster");
+    EXPECT_EQ(refused_setting([&] { device->check(voxel, counting); }), "sort");
+  } else {
+    EXPECT_EQ(refused_setting([&] { device->check(voxel, raster); }), "");
+    EXPECT_EQ(refused_setting([&] {
+                device->check(small_settings(scene, GATHER_LEXICOGRAPHIC), counting);
+              }),
+              "sort");
+    opencl.raster = true;
+    EXPECT_EQ(refused_setting([&] { device->check(voxel, opencl); }), "raster");
+  }
+  // make_renderer and update check the same, before anything changes.
+  EXPECT_EQ(refused_setting([&] { device->make_renderer(scene, brute, handover); }), "handover");
+  std::unique_ptr<Renderer> renderer = device->make_renderer(scene, voxel, {});
+  EXPECT_EQ(refused_setting([&] { renderer->update(scene, voxel, handover); }), "handover");
+  EXPECT_EQ(renderer->render_frame().image.pixels.size(), 40u * 24u);
+}
+
+#ifdef CAUSTICS_HAVE_OPENCL
+// Passes 2-3 by the OpenCL engine: the CPU reference's map through the host, or GL's through the
+// staged handover (every machine has it); the same frame as the backend's own engine.
+TEST_P(RendererTest, TheOpenClEngineGivesTheNativeFrame) {
+  if (cl::list_devices().empty()) {
+    if (std::getenv("CI") != nullptr) FAIL() << "no OpenCL platform";
+    GTEST_SKIP() << "no OpenCL platform";
+  }
+  const Scene scene = small_scene();
+  const RenderSettings s = small_settings(scene);
+  std::unique_ptr<Renderer> renderer = device->make_renderer(scene, s, {});
+  const FrameResult native = renderer->render_frame();
+  PipelineOptions opencl;
+  opencl.sort_engine = SortEngine::opencl;
+  if (device->backend() == Backend::gl) opencl.handover = HandoverPath::staged;
+  for (SortMethod sort : names::sorts.values()) {
+    SCOPED_TRACE(name_of(sort));
+    opencl.sort = sort;
+    renderer->update(scene, s, opencl);
+    const FrameResult r = renderer->render_frame();
+    expect_same_frame(r.image, native.image);
+    EXPECT_EQ(renderer->count_voxels_used(), native.voxels_used);
+    EXPECT_NE(renderer->sort_description().find(std::string("opencl ") + name_of(sort)),
+              std::string::npos)
+        << renderer->sort_description();
+    ASSERT_TRUE(renderer->engine_report().has_value());
+    EXPECT_FALSE(renderer->engine_report()->device.empty());
+  }
+  std::vector<std::string> notes;
+  std::string why;
+  EXPECT_FALSE(device->engine_variants(opencl, notes, why).empty()) << why;
+}
+#endif
+
+INSTANTIATE_TEST_SUITE_P(Backends, RendererTest, ::testing::ValuesIn(built_backends()),
+                         [](const ::testing::TestParamInfo<Backend>& info) {
+                           return std::string(name_of(info.param));
+                         });
+
+TEST(RendererDevices, AutoSaysWhichBackendAndWhy) {
+  std::string note;
+  std::unique_ptr<Device> device = open_device({.backend = Backend::automatic}, &note);
+  EXPECT_EQ(note.rfind("backend: " + std::string(name_of(device->backend())), 0), 0u) << note;
+  if (device->backend() == Backend::cpu) EXPECT_NE(note.find("("), std::string::npos) << note;
+  EXPECT_NE(device->backend(), Backend::automatic);
+  std::string named_note = "stale";
+  open_device({.backend = Backend::cpu}, &named_note);
+  EXPECT_EQ(named_note, "") << "a backend named outright needs no note";
+}
+
+template <class T, size_t N>
+void expect_round_trip(const NameTable<T, N>& table) {
+  SCOPED_TRACE(table.what);
+  for (const NameEntry<T>& e : table.entries) {
+    EXPECT_EQ(table.parse(e.name), e.value);
+    EXPECT_STREQ(table.name(e.value), e.name);
+    EXPECT_TRUE(table.contains(e.name));
+  }
+  EXPECT_EQ(table.names().size(), N);
+  EXPECT_EQ(table.values().size(), N);
+  try {
+    table.parse("no-such-choice");
+    ADD_FAILURE() << "parsed an unknown name";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(table.what), std::string::npos) << what;
+    EXPECT_NE(what.find("'no-such-choice' (" + table.list() + ")"), std::string::npos) << what;
+  }
+}
+
+TEST(Names, EveryTableParsesWhatItPrintsAndListsItsChoices) {
+  expect_round_trip(names::kernels);
+  expect_round_trip(names::gathers);
+  expect_round_trip(names::grid_modes);
+  expect_round_trip(names::backends);
+  expect_round_trip(names::sorts);
+  expect_round_trip(names::sort_engines);
+  expect_round_trip(names::handovers);
+  expect_round_trip(names::handover_syncs);
+  EXPECT_EQ(names::sorts.list(), "counting, radix, bitonic");
+  EXPECT_EQ(default_sort(GATHER_VOXEL), SortMethod::counting);
+  EXPECT_EQ(default_sort(GATHER_LEXICOGRAPHIC), SortMethod::radix);
+}
+
+TEST(Names, TheCommandLineSaysWhichFlagGaveASetting) {
+  EXPECT_EQ(cli::error_line(SettingError("max_voxels", "too many cells")),
+            "--max-voxels: too many cells");
+  EXPECT_EQ(cli::error_line(SettingError("image_size", "too wide")), "--size: too wide");
+  EXPECT_EQ(cli::error_line(InputError("plain\nwords")), "plain\\nwords");
+  EXPECT_EQ(std::string(SettingError("raster", "no").what()), "raster: no");
+}
+
+}  // namespace
+}  // namespace caustics
