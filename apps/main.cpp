@@ -18,7 +18,6 @@
 #include "core/error.h"
 #include "core/image.h"
 #include "core/output_file.h"
-#include "cpu/parallel.h"
 #include "render/renderer.h"
 
 namespace caustics::app {
@@ -111,7 +110,7 @@ int run_render(RenderOptions& o) {
     nlohmann::json j = {
         {"scene", scene.name},
         {"backend", name_of(device->backend())},
-        {"threads", cpu::resolve_threads(o.common.threads)},
+        {"device", device->device_name()},
         {"sort", renderer->sort_description()},
         {"sort_engine", engine_stats},
         {"raster", pipeline.raster},
