@@ -79,7 +79,7 @@ std::vector<Method> selected_methods(const std::vector<std::string>& names, Back
   }
   for (const std::string& name : names) {
     auto m = std::find_if(all_methods().begin(), all_methods().end(),
-                          [&](const Method& m) { return name == m.name; });
+                          [&](const Method& known) { return name == known.name; });
     if (m == all_methods().end()) {
       std::string known;
       for (const Method& k : all_methods())
@@ -262,7 +262,7 @@ struct Bench {
 
 int bench(const BenchOptions& o, Device& device) {
   const bool cpu = device.backend() == Backend::cpu;
-  Bench b{o, device, load_scene(o.common.scene)};
+  Bench b{o, device, load_scene(o.common.scene), 0, 0, {}, 0.0};
   std::vector<unsigned> grids(o.photon_grids.begin(), o.photon_grids.end());
   if (grids.empty())
     grids = cpu ? std::vector<unsigned>{128, 256, 512, 1024}

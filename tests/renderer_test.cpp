@@ -249,15 +249,17 @@ TEST_P(RendererTest, TheOpenClEngineGivesTheNativeFrame) {
 #endif
 
 INSTANTIATE_TEST_SUITE_P(Backends, RendererTest, ::testing::ValuesIn(built_backends()),
-                         [](const ::testing::TestParamInfo<Backend>& info) {
-                           return std::string(name_of(info.param));
+                         [](const ::testing::TestParamInfo<Backend>& p) {
+                           return std::string(name_of(p.param));
                          });
 
 TEST(RendererDevices, AutoSaysWhichBackendAndWhy) {
   std::string note;
   std::unique_ptr<Device> device = open_device({.backend = Backend::automatic}, &note);
   EXPECT_EQ(note.rfind("backend: " + std::string(name_of(device->backend())), 0), 0u) << note;
-  if (device->backend() == Backend::cpu) EXPECT_NE(note.find("("), std::string::npos) << note;
+  if (device->backend() == Backend::cpu) {
+    EXPECT_NE(note.find("("), std::string::npos) << note;
+  }
   EXPECT_NE(device->backend(), Backend::automatic);
   std::string named_note = "stale";
   open_device({.backend = Backend::cpu}, &named_note);

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/names.h"
 #include "shared/voxel.h"
 
 namespace caustics {
@@ -275,6 +276,16 @@ void check_frame_memory(const Scene& scene, const RenderSettings& s, const Voxel
       << "), but " << format_bytes(available) << " are available; lower the image size or the photon count"
       << (cpu_passes && s.gather == GATHER_VOXEL ? ", or raise eps" : "");
   throw InputError(msg.str());
+}
+
+void check_external_passes(uint gather, bool raster) {
+  if (gather != GATHER_VOXEL)
+    throw SettingError("sort_engine", std::string("the OpenCL engine builds the voxel map: use "
+                                                  "the voxel gather (not ") +
+                                          names::gathers.name(gather) + ")");
+  if (raster)
+    throw SettingError("raster", "the rasterised passes are the paper's all-GLSL frame; they "
+                                 "take no OpenCL engine");
 }
 
 }  // namespace caustics

@@ -73,6 +73,11 @@ GridLoss photons_outside(const std::vector<Photon>& map, const VoxelGrid& grid);
 // photons' power was left out.
 std::string grid_warning(const VoxelGrid& grid, float eps, const GridLoss& loss);
 
+// SettingError where passes 2-3 by another engine (the OpenCL one) cannot take a frame: it
+// builds the voxel map only ("sort_engine"), and the rasterised passes are the paper's all-GLSL
+// frame ("raster"). Every backend and the GL renderer's external build check this one rule.
+void check_external_passes(uint gather, bool raster);
+
 // The shared per-frame block: camera, image size, counts, grid, flags. photon_count is set by
 // the backend once it knows how many photons its map holds.
 FrameParams make_frame_params(const Scene& scene, const RenderSettings& settings,

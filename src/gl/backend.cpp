@@ -35,16 +35,6 @@ Availability probe() {
   return a;
 }
 
-void check_external_build(uint32_t gather, bool raster) {
-  if (gather != GATHER_VOXEL)
-    throw SettingError("sort_engine", std::string("the OpenCL engine builds the voxel map: use "
-                                                  "the voxel gather (not ") +
-                                          names::gathers.name(gather) + ")");
-  if (raster)
-    throw SettingError("raster", "the rasterised passes are the paper's all-GLSL frame; they "
-                                 "take no OpenCL engine");
-}
-
 // ---- Limits ------------------------------------------------------------------------------------
 
 uint64_t Renderer::memory_bytes(uint32_t photons, uint64_t cells, uint32_t width, uint32_t height) {
@@ -315,7 +305,7 @@ void Renderer::submit_frame(const FrameOptions& options) {
   FrameParams frame = frame_;
   if (options.gather) frame.gather = *options.gather;
   ExternalBuilder* external = options.external;
-  if (external) check_external_build(frame.gather, options.raster);
+  if (external) check_external_passes(frame.gather, options.raster);
   if (!external) prepare_builder(frame.gather);
   last_gather_ = frame.gather;
   last_external_ = external;

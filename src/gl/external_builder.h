@@ -8,7 +8,8 @@
 //
 // build() is called in the renderer's command stream: whatever it does to hand the map over and
 // back (a fence, a semaphore, a copy through the host) happens between pass 1 and pass 4, so the
-// frame's timer queries count it in the sort and build times. Voxel gather only.
+// frame's timer queries count it in the sort and build times. Voxel gather only
+// (check_external_passes, core/settings.h).
 #pragma once
 
 #include <cstdint>
@@ -18,11 +19,6 @@
 #include "gl/objects.h"
 
 namespace caustics::gl {
-
-// InputError where an external build cannot take passes 2-3 of a frame: it makes the voxel map
-// only, and the rasterised mode is the paper's all-GLSL frame. The renderer checks each frame;
-// the CLI and the viewer check before any work.
-void check_external_build(uint32_t gather, bool raster);
 
 class ExternalBuilder {
  public:

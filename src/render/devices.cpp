@@ -11,17 +11,8 @@ namespace caustics {
 namespace detail {
 
 void check_sort_engine(const RenderSettings& settings, const PipelineOptions& pipeline) {
-  if (pipeline.sort_engine == SortEngine::opencl) {
-    if (settings.gather != GATHER_VOXEL)
-      throw SettingError("sort_engine", std::string("the OpenCL engine builds the voxel map: "
-                                                    "use the voxel gather (not ") +
-                                            names::gathers.name(settings.gather) + ")");
-    if (pipeline.raster)
-      throw SettingError("raster",
-                         "the rasterised passes are the paper's all-GLSL frame; they "
-                         "take no OpenCL engine");
-    return;
-  }
+  if (pipeline.sort_engine == SortEngine::opencl)
+    return check_external_passes(settings.gather, pipeline.raster);
   if (pipeline.handover != HandoverPath::automatic)
     throw SettingError("handover",
                        "chooses how the map passes to the OpenCL engine, which "
