@@ -31,6 +31,8 @@ struct Scene {
   std::string name;    // built-in name or file path
   std::string source;  // file the scene came from ("" for built-ins), for messages
 
+  // The arrays the GPU and the CPU reference read as they are: one vector per entry of
+  // shared/types.h's CAUSTICS_SCENE_ARRAYS, by the entry's member name.
   std::vector<Material> materials;
   std::vector<std::string> material_names;  // same order as materials
   std::vector<Shape> shapes;

@@ -62,10 +62,10 @@ std::vector<uint> radix_sort_order(const std::vector<uint>& keys, uint64_t key_l
 SceneBuffers scene_buffers(const Scene& scene, const FrameParams& frame) {
   SceneBuffers b;
   b.frame = frame;
-  b.shapes = scene.shapes.data();
-  b.materials = scene.materials.data();
-  b.blobs = scene.blobs.data();
-  b.lights = scene.lights.data();
+#define CAUSTICS_ARRAY_FROM_SCENE(type, member, Block, array, BINDING_NAME, binding, access) \
+  b.member = scene.member.data();
+  CAUSTICS_SCENE_ARRAYS(CAUSTICS_ARRAY_FROM_SCENE)
+#undef CAUSTICS_ARRAY_FROM_SCENE
   return b;
 }
 

@@ -16,7 +16,8 @@
 
 namespace caustics::cpu {
 
-// The scene's arrays, uploaded as-is (a view, like the GPU's storage blocks).
+// The scene's arrays (shared/types.h's CAUSTICS_SCENE_ARRAYS), uploaded as-is (a view, like
+// the GPU's storage blocks).
 SceneBuffers scene_buffers(const Scene& scene, const FrameParams& frame);
 
 // Pass 1: one entry per emitted photon (frame.emitted_photons), invalid where the photon left

@@ -4,12 +4,15 @@
 
 namespace caustics::gl {
 
+// Each array's buffer, filled from the scene (CAUSTICS_SCENE_ARRAYS: one initialiser each, in
+// the order Arrays declares them).
+#define CAUSTICS_ARRAY_FROM_SCENE(type, member, Block, array, BINDING_NAME, binding, access) \
+  Buffer::from_vector(scene.member),
+
 GpuScene::GpuScene(const Scene& scene)
-    : frame_(sizeof(FrameParams)),
-      shapes_(Buffer::from_vector(scene.shapes)),
-      materials_(Buffer::from_vector(scene.materials)),
-      blobs_(Buffer::from_vector(scene.blobs)),
-      lights_(Buffer::from_vector(scene.lights)) {}
+    : frame_(sizeof(FrameParams)), arrays_{CAUSTICS_SCENE_ARRAYS(CAUSTICS_ARRAY_FROM_SCENE)} {}
+
+#undef CAUSTICS_ARRAY_FROM_SCENE
 
 void GpuScene::set_frame(const FrameParams& frame) {
   frame_.upload(&frame, sizeof frame);
@@ -25,18 +28,18 @@ void upload_array(Buffer& buffer, const std::vector<T>& values) {
 }  // namespace
 
 void GpuScene::update(const Scene& scene) {
-  upload_array(shapes_, scene.shapes);
-  upload_array(materials_, scene.materials);
-  upload_array(blobs_, scene.blobs);
-  upload_array(lights_, scene.lights);
+#define CAUSTICS_ARRAY_UPLOAD(type, member, Block, array, BINDING_NAME, binding, access) \
+  upload_array(arrays_.member, scene.member);
+  CAUSTICS_SCENE_ARRAYS(CAUSTICS_ARRAY_UPLOAD)
+#undef CAUSTICS_ARRAY_UPLOAD
 }
 
 void GpuScene::bind() const {
   frame_.bind_uniform(BINDING_FRAME);
-  shapes_.bind_storage(BINDING_SHAPES);
-  materials_.bind_storage(BINDING_MATERIALS);
-  blobs_.bind_storage(BINDING_BLOBS);
-  lights_.bind_storage(BINDING_LIGHTS);
+#define CAUSTICS_ARRAY_BIND(type, member, Block, array, BINDING_NAME, binding, access) \
+  arrays_.member.bind_storage(BINDING_NAME);
+  CAUSTICS_SCENE_ARRAYS(CAUSTICS_ARRAY_BIND)
+#undef CAUSTICS_ARRAY_BIND
 }
 
 }  // namespace caustics::gl

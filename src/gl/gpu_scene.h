@@ -6,25 +6,30 @@
 
 namespace caustics::gl {
 
-// The scene's shapes, materials, blobs and lights (each array as is: the layouts are shared), and
+// The arrays of shared/types.h's CAUSTICS_SCENE_ARRAYS (each as is: the layouts are shared), and
 // the per-frame uniform block.
 class GpuScene {
  public:
   explicit GpuScene(const Scene& scene);
 
   void set_frame(const FrameParams& frame);  // glNamedBufferSubData: no synchronisation
-  // Re-uploads the four arrays of a scene with the same array lengths (moved blobs and lights).
+  // Re-uploads the arrays of a scene with the same array lengths (moved blobs and lights).
   void update(const Scene& scene);
-  // Binds the frame block and the four scene arrays (not the photon map or voxel array).
+  // Binds the frame block and the scene's arrays (not the photon map or voxel array).
   void bind() const;
   const Buffer& frame_buffer() const { return frame_; }
 
  private:
+  // A buffer per array, named as Scene's vector.
+  struct Arrays {
+#define CAUSTICS_ARRAY_BUFFER(type, member, Block, array, BINDING_NAME, binding, access) \
+  Buffer member;
+    CAUSTICS_SCENE_ARRAYS(CAUSTICS_ARRAY_BUFFER)
+#undef CAUSTICS_ARRAY_BUFFER
+  };
+
   Buffer frame_;
-  Buffer shapes_;
-  Buffer materials_;
-  Buffer blobs_;
-  Buffer lights_;
+  Arrays arrays_;
 };
 
 }  // namespace caustics::gl

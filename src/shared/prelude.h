@@ -24,10 +24,11 @@
 //     scalar, so all three
 //     languages lay the structs out alike (types.h checks the offsets in C++, and
 //     tests/cl_layout_test.cpp the OpenCL ones);
-//   - scene buffers are reached through the accessor macros below (SHAPE(i), PHOTON(i), ...),
-//     and a function that uses them takes SCENE_IN as its first parameter and is called with
-//     SCENE as its first argument. In C++ these expand to a `const SceneBuffers&` parameter; in
-//     GLSL to nothing, the macros naming shader storage blocks instead (src/gl/shaders/).
+//   - scene buffers are reached through the accessor macros of types.h (SHAPE(i), PHOTON(i),
+//     ...), and a function that uses them takes SCENE_IN as its first parameter and is called
+//     with SCENE as its first argument. In C++ these expand to a `const SceneBuffers&`
+//     parameter; in GLSL to nothing, the macros naming shader storage blocks instead
+//     (src/gl/shaders/bindings.glsl).
 #ifndef CAUSTICS_SHARED_PRELUDE_H
 #define CAUSTICS_SHARED_PRELUDE_H
 

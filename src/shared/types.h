@@ -189,14 +189,48 @@ struct Hit {
   uint pad2;
 };
 
-// Binding points of the shader storage blocks, used by the GL host code and the shaders alike.
+// ---- The scene's arrays ----------------------------------------------------------------------
+// Every array the shared code reaches through SCENE_IN, listed once. From these lists come the
+// BINDING_* constants below, SceneBuffers (C++), the storage blocks of gl/shaders/bindings.glsl,
+// gl/gpu_scene.cpp's buffers, uploads and binds, and cpu/pipeline.cpp's scene_buffers(). Each
+// entry is
+//   X(type, member, Block, array, BINDING_NAME, binding, access)
+// type: the element struct; member: the field of SceneBuffers, and of Scene (core/scene.h) for
+// the arrays a scene uploads; Block and array: the GLSL storage block and its array (names are
+// spelled out, not pasted, since ## is not portable across GLSL compilers); binding: the
+// binding point BINDING_NAME is defined as; access: the block's GLSL memory qualifier.
+//
+// The arrays a scene uploads (Scene's vectors of the same names). They are the scene's
+// geometry: a pass that never intersects it leaves them out (bindings.glsl's WITHOUT_GEOMETRY).
+#define CAUSTICS_SCENE_ARRAYS(X)                                                     \
+  X(Shape, shapes, ShapeBlock, shapes_, BINDING_SHAPES, 1u, readonly)                \
+  X(Material, materials, MaterialBlock, materials_, BINDING_MATERIALS, 2u, readonly) \
+  X(Blob, blobs, BlobBlock, blobs_, BINDING_BLOBS, 3u, readonly)                     \
+  X(Light, lights, LightBlock, lights_, BINDING_LIGHTS, 4u, readonly)
+// The arrays each frame makes, bound by the GL renderer and map builder, not uploaded from the
+// scene: the photon map, ordered as FrameParams.gather needs, and the voxel array (voxel gather
+// only). The passes that write them set their access before including bindings.glsl.
+#define CAUSTICS_FRAME_ARRAYS(X)                                                    \
+  X(Photon, photons, PhotonBlock, photons_, BINDING_PHOTONS, 5u, PHOTON_MAP_ACCESS) \
+  X(VoxelRange, voxels, VoxelBlock, voxels_, BINDING_VOXELS, 6u, VOXEL_ARRAY_ACCESS)
+
+// How the shared code reaches the arrays: SCENE_AT(member, array, i) is each backend's element
+// access (C++: below; GLSL: bindings.glsl). A new array adds its accessor here.
+#define SHAPE(i) SCENE_AT(shapes, shapes_, i)
+#define MATERIAL(i) SCENE_AT(materials, materials_, i)
+#define BLOB(i) SCENE_AT(blobs, blobs_, i)
+#define LIGHT(i) SCENE_AT(lights, lights_, i)
+#define PHOTON(i) SCENE_AT(photons, photons_, i)
+#define VOXEL(i) SCENE_AT(voxels, voxels_, i)
+
+// Binding points, used by the GL host code and the shaders alike: the frame's uniform block,
+// the arrays', and pass 4's image. gl/shaders/layout.h numbers the GL backend's own after these.
 CONST uint BINDING_FRAME = 0u;  // uniform block
-CONST uint BINDING_SHAPES = 1u;
-CONST uint BINDING_MATERIALS = 2u;
-CONST uint BINDING_BLOBS = 3u;
-CONST uint BINDING_LIGHTS = 4u;
-CONST uint BINDING_PHOTONS = 5u;
-CONST uint BINDING_VOXELS = 6u;
+#define CAUSTICS_ARRAY_BINDING(type, member, Block, array, BINDING_NAME, binding, access) \
+  CONST uint BINDING_NAME = binding;
+CAUSTICS_SCENE_ARRAYS(CAUSTICS_ARRAY_BINDING)
+CAUSTICS_FRAME_ARRAYS(CAUSTICS_ARRAY_BINDING)
+#undef CAUSTICS_ARRAY_BINDING
 CONST uint BINDING_IMAGE = 7u;
 
 CAUSTICS_END
@@ -217,27 +251,22 @@ static_assert(sizeof(FrameParams) == 176 && offsetof(FrameParams, cell) == 160);
 static_assert(sizeof(Photon) == 32 && offsetof(Photon, power) == 16);
 static_assert(sizeof(VoxelRange) == 8);
 
-// What a shader sees as its storage blocks, for the C++ build of the shared functions.
+// What a shader sees as its storage blocks, for the C++ build of the shared functions: a
+// pointer per array of the lists above.
 struct SceneBuffers {
   FrameParams frame{};
-  const Shape* shapes = nullptr;
-  const Material* materials = nullptr;
-  const Blob* blobs = nullptr;
-  const Light* lights = nullptr;
-  const Photon* photons = nullptr;    // the map, ordered as frame.gather needs
-  const VoxelRange* voxels = nullptr;  // voxel gather only
+#define CAUSTICS_ARRAY_POINTER(type, member, Block, array, BINDING_NAME, binding, access) \
+  const type* member = nullptr;
+  CAUSTICS_SCENE_ARRAYS(CAUSTICS_ARRAY_POINTER)
+  CAUSTICS_FRAME_ARRAYS(CAUSTICS_ARRAY_POINTER)
+#undef CAUSTICS_ARRAY_POINTER
 };
 }  // namespace caustics
 
 #define SCENE_IN const ::caustics::SceneBuffers &scene_,
 #define SCENE scene_,
 #define FRAME (scene_.frame)
-#define SHAPE(i) (scene_.shapes[i])
-#define MATERIAL(i) (scene_.materials[i])
-#define BLOB(i) (scene_.blobs[i])
-#define LIGHT(i) (scene_.lights[i])
-#define PHOTON(i) (scene_.photons[i])
-#define VOXEL(i) (scene_.voxels[i])
+#define SCENE_AT(member, array, i) (scene_.member[i])
 #endif
 
 #endif  // CAUSTICS_SHARED_TYPES_H
