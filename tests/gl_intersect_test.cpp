@@ -8,7 +8,7 @@
 #include "core/settings.h"
 #include "cpu/pipeline.h"
 #include "gl/gpu_scene.h"
-#include "gl/shader_loader.h"
+#include "gl/kernel.h"
 #include "gl_testing.h"
 #include "shared/intersect.h"
 #include "shared/sampling.h"
@@ -62,11 +62,10 @@ void check_scene(const std::string& name) {
   Buffer result_buffer(rays.size() * sizeof(RayResult));
   ray_buffer.bind_storage(8);
   result_buffer.bind_storage(9);
-  Program program = compile_compute("gl/shaders/test_intersect.comp");
-  glUseProgram(program.id());
-  glProgramUniform1ui(program.id(), glGetUniformLocation(program.id(), "ray_count"),
-                      GLuint(rays.size()));
-  glDispatchCompute(GLuint((rays.size() + 63) / 64), 1, 1);
+  ComputeKernel kernel("gl/shaders/test_intersect.comp");
+  DispatchParams params{};
+  params.count = uint32_t(rays.size());
+  kernel.dispatch(params, group_count(rays.size(), 64));
   glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
   std::vector<RayResult> results = result_buffer.read<RayResult>(rays.size());
   throw_gl_errors("test_intersect.comp");

@@ -102,6 +102,7 @@ struct Renderer::Gpu {
   Query stamps[Renderer::kTimedFrames][kStamps];
   // The rasterised mode (made on first use).
   Program raster_trace;
+  DispatchBlock raster_params;  // raster_trace's
   Program raster_render;
   VertexArray vertex_array;   // empty: the triangle's corners come from gl_VertexID
   Framebuffer photon_target;  // no attachments, PX x PY: the fragments write the map
@@ -358,8 +359,9 @@ void Renderer::submit_frame(const FrameOptions& options) {
     glBindVertexArray(gpu.vertex_array.id());
     glBindFramebuffer(GL_FRAMEBUFFER, gpu.photon_target.id());
     glViewport(0, 0, GLsizei(raster_width_), GLsizei(raster_height_));
-    glProgramUniform1ui(gpu.raster_trace.id(),
-                        glGetUniformLocation(gpu.raster_trace.id(), "raster_width"), raster_width_);
+    DispatchParams params{};
+    params.raster_width = raster_width_;
+    gpu.raster_params.write(params);
     glUseProgram(gpu.raster_trace.id());
     glDrawArrays(GL_TRIANGLES, 0, 3);
   } else {
@@ -368,10 +370,11 @@ void Renderer::submit_frame(const FrameOptions& options) {
   shader_write_barrier();
   if (photon_grid) {
     gpu.scene.frame_buffer().bind_storage(BINDING_FRAME_WRITE);
-    gpu.grid.set("bounds_lo", bounds_lo_.x, bounds_lo_.y, bounds_lo_.z)
-        .set("bounds_hi", bounds_hi_.x, bounds_hi_.y, bounds_hi_.z)
-        .set("max_cells", float(sizes_.cells))
-        .dispatch(1);
+    DispatchParams params{};
+    params.bounds_lo = bounds_lo_;
+    params.max_cells = float(sizes_.cells);
+    params.bounds_hi = bounds_hi_;
+    gpu.grid.dispatch(params, 1);
     shader_write_barrier();
   }
   stamp(2);

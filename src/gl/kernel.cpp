@@ -7,19 +7,10 @@ ComputeKernel::ComputeKernel(const std::string& path, const Defines& defines)
   for (const Define& d : defines) name_ += " " + d.name + "=" + d.value;
 }
 
-ComputeKernel& ComputeKernel::set(const char* name, uint32_t value) {
-  glProgramUniform1ui(program_.id(), glGetUniformLocation(program_.id(), name), value);
-  return *this;
-}
-
-ComputeKernel& ComputeKernel::set(const char* name, float value) {
-  glProgramUniform1f(program_.id(), glGetUniformLocation(program_.id(), name), value);
-  return *this;
-}
-
-ComputeKernel& ComputeKernel::set(const char* name, float x, float y, float z) {
-  glProgramUniform3f(program_.id(), glGetUniformLocation(program_.id(), name), x, y, z);
-  return *this;
+void DispatchBlock::write(const DispatchParams& params) {
+  if (!buffer_) buffer_ = Buffer(sizeof(DispatchParams));
+  buffer_.upload(&params, sizeof params);
+  buffer_.bind_uniform(BINDING_DISPATCH);
 }
 
 void ComputeKernel::dispatch(uint32_t groups_x, uint32_t groups_y) {
@@ -28,10 +19,22 @@ void ComputeKernel::dispatch(uint32_t groups_x, uint32_t groups_y) {
   glDispatchCompute(groups_x, groups_y, 1);
 }
 
+void ComputeKernel::dispatch(const DispatchParams& params, uint32_t groups_x, uint32_t groups_y) {
+  if (groups_x == 0 || groups_y == 0) return;
+  params_.write(params);
+  dispatch(groups_x, groups_y);
+}
+
 void ComputeKernel::dispatch_indirect(const Buffer& args, size_t offset) {
   glUseProgram(program_.id());
   glBindBuffer(GL_DISPATCH_INDIRECT_BUFFER, args.id());
   glDispatchComputeIndirect(GLintptr(offset));
+}
+
+void ComputeKernel::dispatch_indirect(const DispatchParams& params, const Buffer& args,
+                                      size_t offset) {
+  params_.write(params);
+  dispatch_indirect(args, offset);
 }
 
 void shader_write_barrier() {

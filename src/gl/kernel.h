@@ -5,8 +5,22 @@
 
 #include "gl/objects.h"
 #include "gl/shader_loader.h"
+#include "gl/shaders/layout.h"
 
 namespace caustics::gl {
+
+// A uniform buffer of one DispatchParams (gl/shaders/layout.h), through which a pass hands its
+// shaders what changes between its dispatches. GL orders a buffer update after the commands
+// issued before it, so each dispatch or draw reads the values written last before it was
+// issued: no barrier is needed, and one block can serve a whole sequence of dispatches.
+class DispatchBlock {
+ public:
+  // Uploads `params` and binds the block at BINDING_DISPATCH. Needs a current context.
+  void write(const DispatchParams& params);
+
+ private:
+  Buffer buffer_;  // made by the first write
+};
 
 class ComputeKernel {
  public:
@@ -14,13 +28,12 @@ class ComputeKernel {
   // Compiles `path` (under src/) with `defines`. Throws RuntimeError with the real file and line.
   explicit ComputeKernel(const std::string& path, const Defines& defines = {});
 
-  // Sets a uint uniform (ignored where the compiler removed it).
-  ComputeKernel& set(const char* name, uint32_t value);
-  ComputeKernel& set(const char* name, float value);
-  ComputeKernel& set(const char* name, float x, float y, float z);  // a vec3
   void dispatch(uint32_t groups_x, uint32_t groups_y = 1);
+  // The same, for a shader that reads `params` (gl/shaders/dispatch.glsl).
+  void dispatch(const DispatchParams& params, uint32_t groups_x, uint32_t groups_y = 1);
   // Group counts from `args` at `offset` (three uints written on the GPU).
   void dispatch_indirect(const Buffer& args, size_t offset = 0);
+  void dispatch_indirect(const DispatchParams& params, const Buffer& args, size_t offset = 0);
 
   const std::string& name() const { return name_; }
   explicit operator bool() const { return bool(program_); }
@@ -28,6 +41,7 @@ class ComputeKernel {
  private:
   Program program_;
   std::string name_;
+  DispatchBlock params_;
 };
 
 // Makes the writes of earlier dispatches visible to what follows: shader storage and uniform

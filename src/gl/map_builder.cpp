@@ -214,9 +214,10 @@ void MapBuilder::compute_keys() {
   if (order_ == MapOrder::lexicographic) defines.push_back({"LEXICOGRAPHIC"});
   const uint32_t pairs = sort_ == SortMethod::bitonic ? bitonic_capacity_ : photons_;
   const uint32_t invocations = sort_ == SortMethod::counting ? photons_ : pairs;
+  DispatchParams params{};
+  params.count = pairs;
   kernel("gl/shaders/photon_keys.comp", defines)
-      .set("pair_count", pairs)
-      .dispatch(group_count(invocations, PHOTON_GROUP_SIZE));
+      .dispatch(params, group_count(invocations, PHOTON_GROUP_SIZE));
   shader_write_barrier();
 }
 
@@ -225,10 +226,11 @@ void MapBuilder::sort() {
     case SortMethod::counting: {
       // Photons per touched bucket, their scan over all buckets (a few thousand words), then
       // the voxel ranges of each touched bucket.
+      DispatchParams grid_cells{};
+      grid_cells.count = uint32_t(cell_count_);
       bucket_sums_.bind_storage(BINDING_BUCKET_SUMS);
       kernel("gl/shaders/count_buckets.comp", {{"BUCKET_STAGE", "0"}})
-          .set("cell_count", uint32_t(cell_count_))
-          .dispatch_indirect(counters_, offsetof(BuildCounters, touched_buckets));
+          .dispatch_indirect(grid_cells, counters_, offsetof(BuildCounters, touched_buckets));
       shader_write_barrier();
       exclusive_scan(bucket_sums_, buckets_);
       copy_buffer(scan_blocks_, size_t(scan_block_count(buckets_)) * 4, counters_,
@@ -236,8 +238,7 @@ void MapBuilder::sort() {
       bind_all();
       bucket_sums_.bind_storage(BINDING_BUCKET_SUMS);
       kernel("gl/shaders/count_buckets.comp", {{"BUCKET_STAGE", "1"}})
-          .set("cell_count", uint32_t(cell_count_))
-          .dispatch_indirect(counters_, offsetof(BuildCounters, touched_buckets));
+          .dispatch_indirect(grid_cells, counters_, offsetof(BuildCounters, touched_buckets));
       shader_write_barrier();
       break;
     }
@@ -262,15 +263,18 @@ void MapBuilder::sort_radix() {
   const uint32_t table = tiles * RADIX_DIGITS;
   ComputeKernel& histogram = kernel("gl/shaders/radix_sort.comp", {{"RADIX_STAGE", "0"}});
   ComputeKernel& scatter = kernel("gl/shaders/radix_sort.comp", {{"RADIX_STAGE", "1"}});
+  DispatchParams digit{};
+  digit.count = photons_;
   for (uint32_t shift = 0; shift < radix_key_bits(); shift += RADIX_BITS) {
+    digit.shift = shift;
     bind_all();
     scan_table_.bind_storage(BINDING_SCAN_DATA);
-    histogram.set("count", photons_).set("shift", shift).dispatch(tiles);
+    histogram.dispatch(digit, tiles);
     shader_write_barrier();
     exclusive_scan(scan_table_, table);
     bind_all();
     scan_table_.bind_storage(BINDING_SCAN_DATA);
-    scatter.set("count", photons_).set("shift", shift).dispatch(tiles);
+    scatter.dispatch(digit, tiles);
     shader_write_barrier();
     pairs_swapped_ = !pairs_swapped_;
   }
@@ -284,12 +288,15 @@ void MapBuilder::sort_bitonic() {
   shader_write_barrier();
   ComputeKernel& global_step = kernel("gl/shaders/bitonic_sort.comp", {{"BITONIC_STAGE", "1"}});
   ComputeKernel& local_merge = kernel("gl/shaders/bitonic_sort.comp", {{"BITONIC_STAGE", "2"}});
+  DispatchParams step{};
   for (uint32_t k = 2 * BITONIC_TILE; k <= n; k <<= 1) {
+    step.k = k;
     for (uint32_t j = k / 2; j >= BITONIC_TILE; j >>= 1) {
-      global_step.set("k", k).set("j", j).dispatch(n / 2 / BITONIC_GROUP_SIZE);
+      step.j = j;
+      global_step.dispatch(step, n / 2 / BITONIC_GROUP_SIZE);
       shader_write_barrier();
     }
-    local_merge.set("k", k).dispatch(tiles);
+    local_merge.dispatch(step, tiles);
     shader_write_barrier();
   }
 }
@@ -330,15 +337,19 @@ BuildCounters MapBuilder::read_counters() const {
 
 void MapBuilder::exclusive_scan(const Buffer& data, uint32_t count) {
   const uint32_t blocks = scan_block_count(count);
+  DispatchParams elements{};
+  elements.count = count;
+  DispatchParams block_sums{};
+  block_sums.count = blocks;
   data.bind_storage(BINDING_SCAN_DATA);
   scan_blocks_.bind_storage(BINDING_SCAN_BLOCKS);
-  kernel("gl/shaders/scan.comp", {{"SCAN_STAGE", "0"}}).set("count", count).dispatch(blocks);
+  kernel("gl/shaders/scan.comp", {{"SCAN_STAGE", "0"}}).dispatch(elements, blocks);
   shader_write_barrier();
   scan_blocks_.bind_storage(BINDING_SCAN_DATA);  // stage 1 scans the block sums themselves
-  kernel("gl/shaders/scan.comp", {{"SCAN_STAGE", "1"}}).set("count", blocks).dispatch(1);
+  kernel("gl/shaders/scan.comp", {{"SCAN_STAGE", "1"}}).dispatch(block_sums, 1);
   shader_write_barrier();
   data.bind_storage(BINDING_SCAN_DATA);
-  kernel("gl/shaders/scan.comp", {{"SCAN_STAGE", "2"}}).set("count", count).dispatch(blocks);
+  kernel("gl/shaders/scan.comp", {{"SCAN_STAGE", "2"}}).dispatch(elements, blocks);
   shader_write_barrier();
 }
 

@@ -29,8 +29,9 @@ void Display::show(GLuint image, uvec2 size, float exposure, GLuint framebuffer)
   }
   glBindImageTexture(0, image, 0, GL_FALSE, 0, GL_READ_ONLY, GL_RGBA32F);
   glBindImageTexture(1, ldr_.id(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA8);
-  tonemap_.set("exposure", exposure)
-      .dispatch(gl::group_count(size.x, kTile), gl::group_count(size.y, kTile));
+  DispatchParams params{};
+  params.exposure = exposure;
+  tonemap_.dispatch(params, gl::group_count(size.x, kTile), gl::group_count(size.y, kTile));
   glMemoryBarrier(GL_FRAMEBUFFER_BARRIER_BIT | GL_TEXTURE_UPDATE_BARRIER_BIT);
   // Row 0 of the image is the top; a framebuffer's is the bottom: the blit flips.
   const GLint w = GLint(size.x), h = GLint(size.y);

@@ -9,11 +9,9 @@
 #define USE_PAIRS
 #include "bindings.glsl"
 #include "build.glsl"
+#include "dispatch.glsl"
 
 layout(local_size_x = BITONIC_GROUP_SIZE) in;
-
-uniform uint k;  // stages 1 and 2: size of the bitonic sequences being merged
-uniform uint j;  // stage 1: compare distance
 
 bool pair_greater(uvec2 a, uvec2 b) { return a.x > b.x || (a.x == b.x && a.y > b.y); }
 
@@ -23,11 +21,11 @@ uint lower_index(uint t, uint dist) { return 2u * dist * (t / dist) + t % dist; 
 #if BITONIC_STAGE == 1
 
 void main() {
-  uint lo = lower_index(gl_GlobalInvocationID.x, j);
-  uint hi = lo + j;
+  uint lo = lower_index(gl_GlobalInvocationID.x, dispatch.j);
+  uint hi = lo + dispatch.j;
   uvec2 a = pairs[lo];
   uvec2 b = pairs[hi];
-  bool ascending = (lo & k) == 0u;
+  bool ascending = (lo & dispatch.k) == 0u;
   if (pair_greater(a, b) == ascending) {
     pairs[lo] = b;
     pairs[hi] = a;
@@ -66,7 +64,9 @@ void main() {
     for (uint dist = size >> 1u; dist > 0u; dist >>= 1u) compare_exchange_local(size, dist);
   }
 #else
-  for (uint dist = BITONIC_TILE >> 1u; dist > 0u; dist >>= 1u) compare_exchange_local(k, dist);
+  for (uint dist = BITONIC_TILE >> 1u; dist > 0u; dist >>= 1u) {
+    compare_exchange_local(dispatch.k, dist);
+  }
 #endif
   pairs[base + t] = tile[t];
   pairs[base + t + BITONIC_GROUP_SIZE] = tile[t + BITONIC_GROUP_SIZE];

@@ -14,12 +14,11 @@
 #define VOXEL_ARRAY_ACCESS writeonly
 #include "bindings.glsl"
 #include "build.glsl"
+#include "dispatch.glsl"
 #define GROUP_SCAN_SIZE SCAN_GROUP_SIZE
 #include "group_scan.glsl"
 
 layout(local_size_x = SCAN_GROUP_SIZE) in;
-
-uniform uint cell_count;  // voxels in the grid (the last bucket may be partial)
 
 shared uint group_voxels_used;
 
@@ -29,7 +28,7 @@ void main() {
   uint counts[SCAN_ITEMS];
   uint sum = 0u;
   for (uint k = 0u; k < SCAN_ITEMS; ++k) {
-    counts[k] = first_cell + k < cell_count ? cell_counts[first_cell + k] : 0u;
+    counts[k] = first_cell + k < dispatch.count ? cell_counts[first_cell + k] : 0u;
     sum += counts[k];
   }
   uint total;

@@ -5,15 +5,12 @@
 #define USE_STATS
 #include "bindings.glsl"
 #include "build.glsl"
+#include "dispatch.glsl"
 #include "shared/grid.h"
 
 layout(local_size_x = 1) in;
 
 layout(std430, binding = BINDING_FRAME_WRITE) buffer FrameWriteBlock { FrameParams frame_write; };
-
-uniform vec3 bounds_lo;  // the scene's bounds, around which a box too large is cut down
-uniform vec3 bounds_hi;
-uniform float max_cells;  // the voxel arrays' capacity
 
 void main() {
   vec3 lo = vec3(float_from_order_key(stats.box_lo.x), float_from_order_key(stats.box_lo.y),
@@ -24,7 +21,8 @@ void main() {
     lo = vec3(1.0f);  // empty: fit_grid's one cell at the origin
     hi = vec3(0.0f);
   }
-  GridFit g = photon_grid(lo, hi, bounds_lo, bounds_hi, FRAME.eps, max_cells);
+  GridFit g = photon_grid(lo, hi, dispatch.bounds_lo, dispatch.bounds_hi, FRAME.eps,
+                          dispatch.max_cells);
   frame_write.grid_origin = g.origin;
   frame_write.cell = g.cell;
   frame_write.grid_dims = g.dims;

@@ -1,6 +1,7 @@
-// The GL backend's own buffers (sort keys and scratch, counters), their binding points and the
-// work-group sizes of its passes, shared by the host code (C++) and the shaders (GLSL) in the
-// common subset of shared/prelude.h. The scene, photon and voxel layouts are in shared/types.h.
+// The GL backend's own buffers (sort keys and scratch, counters, per-dispatch parameters), their
+// binding points and the work-group sizes of its passes, shared by the host code (C++) and the
+// shaders (GLSL) in the common subset of shared/prelude.h. The scene, photon and voxel layouts
+// are in shared/types.h.
 #ifndef CAUSTICS_GL_LAYOUT_H
 #define CAUSTICS_GL_LAYOUT_H
 
@@ -27,6 +28,7 @@ CONST uint BINDING_SCAN_BLOCKS = 19u;    // its per-block sums
 CONST uint BINDING_STATS = 20u;          // FrameStats
 CONST uint BINDING_FRAME_WRITE = 21u;    // the frame block as a storage block: grid.comp lays
                                          // the frame's grid in it
+CONST uint BINDING_DISPATCH = 22u;       // uniform block: DispatchParams
 
 // Work-group sizes. All fit llvmpipe's limits (1024 invocations, 32 KiB of shared memory).
 CONST uint PHOTON_GROUP_SIZE = 256u;  // one invocation per photon: pass 1 and the build
@@ -74,11 +76,38 @@ struct FrameStats {
   uint grid_fit;        // GRID_FIT_* of the frame's grid (GRID_PHOTONS frames)
 };
 
+// What changes from one dispatch (or draw) of a pass to the next, where the frame block stays:
+// the host writes the whole struct before each dispatch (gl/kernel.h's DispatchBlock), and each
+// shader reads the fields noted for it below (gl/shaders/dispatch.glsl). A uniform block: every
+// invocation reads the same values. Its std140 layout is std430's, since each vec3 is followed
+// by a scalar and the size is a multiple of 16.
+struct DispatchParams {
+  uint count;         // the items the dispatch covers (invocations past them do nothing): the
+                      // elements to scan (scan.comp), the pairs to sort (radix_sort.comp) or
+                      // to write (photon_keys.comp: the bitonic sort's padded power of two),
+                      // the voxels of the grid (count_buckets.comp: the last bucket may be
+                      // partial), the rays (test_intersect.comp)
+  uint shift;         // radix_sort.comp: lowest bit of this pass's digit
+  uint k;             // bitonic_sort.comp, stages 1 and 2: size of the sequences being merged
+  uint j;             // bitonic_sort.comp, stage 1: compare distance
+  VEC3(bounds_lo);    // grid.comp: the scene's bounds, around which a box too large is cut down
+  float max_cells;    // grid.comp: the voxel arrays' capacity
+  VEC3(bounds_hi);
+  float exposure;     // tonemap.comp: factor on the linear image before the sRGB curve
+  uint raster_width;  // trace.frag: fragments per row of the photon rectangle
+  uint pad0;
+  uint pad1;
+  uint pad2;
+};
+
 CAUSTICS_END
 
 #ifndef GLSL
 namespace caustics {
 static_assert(sizeof(BuildCounters) == 32 && sizeof(FrameStats) == 32);
+static_assert(sizeof(DispatchParams) == 64 && offsetof(DispatchParams, bounds_lo) == 16 &&
+              offsetof(DispatchParams, bounds_hi) == 32 &&
+              offsetof(DispatchParams, raster_width) == 48);
 static_assert(BUCKET_CELLS == SCAN_BLOCK && RADIX_DIGITS == (1u << RADIX_BITS));
 }  // namespace caustics
 #endif

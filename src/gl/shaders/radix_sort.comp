@@ -1,5 +1,5 @@
-// One digit (RADIX_BITS bits from `shift`) of the LSD radix sort of (key, index) pairs, in two
-// dispatches over tiles of RADIX_TILE pairs (Satish, Harris and Garland 2009):
+// One digit (RADIX_BITS bits from `dispatch.shift`) of the LSD radix sort of (key, index)
+// pairs, in two dispatches over tiles of RADIX_TILE pairs (Satish, Harris and Garland 2009):
 //   RADIX_STAGE 0: each tile's digit histogram, digit-major into scan_data[digit * tiles + tile],
 //                  so that its exclusive scan (scan.comp) is each (digit, tile)'s first slot;
 //   RADIX_STAGE 1: each tile sorts itself by the digit in shared memory, stably (one 1-bit split
@@ -11,15 +11,13 @@
 #define USE_SCAN
 #include "bindings.glsl"
 #include "build.glsl"
+#include "dispatch.glsl"
 #define GROUP_SCAN_SIZE RADIX_GROUP_SIZE
 #include "group_scan.glsl"
 
 layout(local_size_x = RADIX_GROUP_SIZE) in;
 
-uniform uint count;  // pairs to sort
-uniform uint shift;  // lowest bit of this pass's digit
-
-uint digit_of(uint key) { return (key >> shift) & (RADIX_DIGITS - 1u); }
+uint digit_of(uint key) { return (key >> dispatch.shift) & (RADIX_DIGITS - 1u); }
 
 #if RADIX_STAGE == 0
 
@@ -32,7 +30,7 @@ void main() {
   uint base = gl_WorkGroupID.x * RADIX_TILE;
   for (uint k = 0u; k < RADIX_ITEMS; ++k) {
     uint i = base + k * RADIX_GROUP_SIZE + t;
-    if (i < count) atomicAdd(histogram[digit_of(pairs[i].x)], 1u);
+    if (i < dispatch.count) atomicAdd(histogram[digit_of(pairs[i].x)], 1u);
   }
   group_sync();
   if (t < RADIX_DIGITS) scan_data[t * gl_NumWorkGroups.x + gl_WorkGroupID.x] = histogram[t];
@@ -46,7 +44,7 @@ shared uint digit_start[RADIX_DIGITS];
 void main() {
   uint t = gl_LocalInvocationID.x;
   uint base = gl_WorkGroupID.x * RADIX_TILE;
-  uint tile_count = min(RADIX_TILE, count - base);
+  uint tile_count = min(RADIX_TILE, dispatch.count - base);
   // Invocation t holds the tile's pairs t * RADIX_ITEMS + k: consecutive, so that the order in
   // the tile is the input order. Past the end, pairs of all-ones keys, which sort last.
   uvec2 items[RADIX_ITEMS];
@@ -55,7 +53,7 @@ void main() {
     items[k] = i < tile_count ? pairs[base + i] : uvec2(0xffffffffu);
   }
   for (uint bit = 0u; bit < RADIX_BITS; ++bit) {
-    uint b = shift + bit;
+    uint b = dispatch.shift + bit;
     uint zeros = 0u;
     for (uint k = 0u; k < RADIX_ITEMS; ++k) zeros += 1u - ((items[k].x >> b) & 1u);
     uint total_zeros;

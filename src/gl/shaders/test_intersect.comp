@@ -1,5 +1,6 @@
 // Test kernel (tests/gl_intersect_test.cpp): the shared intersect_scene() on a list of rays.
 #include "bindings.glsl"
+#include "dispatch.glsl"
 #include "shared/intersect.h"
 
 layout(local_size_x = 64) in;
@@ -15,11 +16,9 @@ struct RayResult {
 layout(std430, binding = 8) readonly buffer RayBlock { Ray rays[]; };
 layout(std430, binding = 9) writeonly buffer ResultBlock { RayResult results[]; };
 
-uniform uint ray_count;
-
 void main() {
   uint i = gl_GlobalInvocationID.x;
-  if (i >= ray_count) return;
+  if (i >= dispatch.count) return;
   Hit hit;
   bool found = intersect_scene(SCENE rays[i], hit);
   results[i].hit = hit;
