@@ -198,6 +198,10 @@ TEST(ViewApp, BadInputIsOneLineAndExitCode2) {
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ": " << r.err;
     EXPECT_EQ(r.err.rfind("caustics view: error: ", 0), 0u) << r.err;
   }
+  // The viewer runs a backend that can present; the CPU reference cannot, and it says why.
+  const Outcome cpu = shell(caustics("view --backend cpu --headless --frames 1"));
+  EXPECT_EQ(cpu.code, 2) << cpu.err;
+  EXPECT_NE(cpu.err.find("--backend: cpu cannot present"), std::string::npos) << cpu.err;
 }
 
 TEST(ViewApp, HelpListsTheRenderOptionsAndTheViewersOwn) {
