@@ -9,6 +9,7 @@
 // GL's time from the end of pass 1 to the start of pass 4: the handover included.
 #include <algorithm>
 #include <cstdio>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -89,6 +90,13 @@ std::vector<Method> selected_methods(const std::vector<std::string>& names, Back
     out.push_back(*m);
   }
   return out;
+}
+
+// The gather of a row's method ("opencl/counting@staged": the voxel gather).
+uint gather_of(const std::string& method) {
+  for (const Method& m : all_methods())
+    if (method == m.name) return m.gather;
+  return GATHER_VOXEL;  // the opencl variants' names carry their handover
 }
 
 // The method name's suffix for an OpenCL variant: "staged", "gl_sharing",
@@ -255,6 +263,26 @@ struct Bench {
             rows.back().render_ms / (double(row.photons) * s.image_width * s.image_height);
     }
     compare_with_native(rows, first_of_grid);
+    if (o.work) add_work(first_of_grid);
+  }
+
+  // bench --work: each timed row's pass-4 work beside its pass-4 time, counted once per gather
+  // (the sorts and engines give the same map, so the same work).
+  void add_work(size_t first_of_grid) {
+    std::map<uint, Pass4Work> by_gather;
+    for (size_t i = first_of_grid; i < rows.size(); ++i) {
+      BenchRow& r = rows[i];
+      if (r.skipped) continue;
+      const uint gather = gather_of(r.method);
+      if (!by_gather.count(gather)) {
+        RenderSettings s = o.settings;
+        s.gather = gather;
+        by_gather[gather] = count_pass4_work(scene, s, o.common.threads);
+      }
+      r.work = by_gather[gather];
+      r.note +=
+          std::string(r.note.empty() ? "" : "; ") + "pass 4: " + work_summary(*r.work, r.render_ms);
+    }
   }
 };
 

@@ -5,8 +5,8 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
-#include <utility>
 #include <nlohmann/json.hpp>
+#include <utility>
 
 #include "core/error.h"
 #include "core/names.h"
@@ -22,11 +22,11 @@ struct PaperPoint {
   double fps;
 };
 const PaperPoint kPaper[] = {
-    {"paper lexicographic, HD 5870", 16384, 20},   {"paper lexicographic, HD 5870", 65536, 8},
-    {"paper lexicographic, HD 5870", 262144, 3},   {"paper voxel, HD 5870", 16384, 49.5},
-    {"paper voxel, HD 5870", 65536, 35.8},         {"paper voxel, HD 5870", 262144, 18.2},
-    {"paper voxel, HD 5870", 1048576, 5.2},        {"paper voxel, FX 5600", 16384, 19.5},
-    {"paper voxel, FX 5600", 65536, 14.5},         {"paper voxel, FX 5600", 262144, 6.5},
+    {"paper lexicographic, HD 5870", 16384, 20}, {"paper lexicographic, HD 5870", 65536, 8},
+    {"paper lexicographic, HD 5870", 262144, 3}, {"paper voxel, HD 5870", 16384, 49.5},
+    {"paper voxel, HD 5870", 65536, 35.8},       {"paper voxel, HD 5870", 262144, 18.2},
+    {"paper voxel, HD 5870", 1048576, 5.2},      {"paper voxel, FX 5600", 16384, 19.5},
+    {"paper voxel, FX 5600", 65536, 14.5},       {"paper voxel, FX 5600", 262144, 6.5},
     {"paper voxel, FX 5600", 1048576, 1.8},
 };
 
@@ -41,10 +41,14 @@ double median(std::vector<double> v) {
 
 BenchHeader make_bench_header(std::string backend, const std::string& scene,
                               const RenderSettings& settings, unsigned warmup, unsigned frames) {
-  return BenchHeader{std::move(backend),     scene,
-                     settings.image_width,   settings.image_height,
-                     settings.eps,           settings.max_depth,
-                     warmup,                 frames,
+  return BenchHeader{std::move(backend),
+                     scene,
+                     settings.image_width,
+                     settings.image_height,
+                     settings.eps,
+                     settings.max_depth,
+                     warmup,
+                     frames,
                      names::grid_modes.name(settings.grid)};
 }
 
@@ -56,10 +60,11 @@ void report_bench(const BenchHeader& header, const std::vector<BenchRow>& rows,
 }
 
 void print_bench_table(const BenchHeader& h, const std::vector<BenchRow>& rows) {
-  std::printf("caustics bench: backend %s, scene %s, %ux%u, eps %g, depth %u, voxel grid over the "
-              "%s, median of %u frames after %u warm-up\n",
-              h.backend.c_str(), h.scene.c_str(), h.width, h.height, double(h.eps), h.depth,
-              h.voxel_grid.c_str(), h.frames, h.warmup);
+  std::printf(
+      "caustics bench: backend %s, scene %s, %ux%u, eps %g, depth %u, voxel grid over the "
+      "%s, median of %u frames after %u warm-up\n",
+      h.backend.c_str(), h.scene.c_str(), h.width, h.height, double(h.eps), h.depth,
+      h.voxel_grid.c_str(), h.frames, h.warmup);
   std::printf("%-9s %-9s %-30s %10s %10s %10s %10s %10s %9s\n", "photons", "stored", "method",
               "trace ms", "sort ms", "build ms", "render ms", "frame ms", "fps");
   for (const BenchRow& r : rows) {
@@ -86,15 +91,59 @@ void write_bench_json(const std::string& path, const BenchHeader& h,
   j["frames"] = h.frames;
   j["voxel_grid"] = h.voxel_grid;
   for (const BenchRow& r : rows) {
-    nlohmann::json row = {{"grid", r.grid},       {"photons", r.photons}, {"stored", r.stored},
-                          {"method", r.method},   {"skipped", r.skipped}, {"note", r.note}};
-    if (!r.skipped)
-      row["ms"] = {{"trace", r.trace_ms}, {"sort", r.sort_ms},   {"build", r.build_ms},
-                   {"render", r.render_ms}, {"frame", r.frame_ms}},
+    nlohmann::json row = {{"grid", r.grid},     {"photons", r.photons}, {"stored", r.stored},
+                          {"method", r.method}, {"skipped", r.skipped}, {"note", r.note}};
+    if (!r.skipped) {
+      row["ms"] = {{"trace", r.trace_ms},
+                   {"sort", r.sort_ms},
+                   {"build", r.build_ms},
+                   {"render", r.render_ms},
+                   {"frame", r.frame_ms}};
       row["fps"] = r.fps;
+      if (r.work) row["pass4_work"] = work_json(*r.work, r.render_ms);
+    }
     j["rows"].push_back(row);
   }
   write_file(path, j.dump(2) + "\n");
+}
+
+nlohmann::json work_json(const Pass4Work& w, double render_ms) {
+  auto per = [](uint64_t a, uint64_t b) { return b > 0 ? double(a) / double(b) : 0.0; };
+  const double seconds = render_ms * 1e-3;
+  nlohmann::json j = {{"pixels", w.pixels},
+                      {"rays", w.rays},
+                      {"shadow_rays", w.shadow_rays},
+                      {"gathers", w.gathers},
+                      {"photons_visited", w.visited},
+                      {"photons_within_eps", w.within},
+                      {"voxel_reads", w.voxel_reads},
+                      {"search_reads", w.search_reads},
+                      {"gather_bytes", w.gather_bytes()},
+                      {"rays_per_pixel", per(w.rays, w.pixels)},
+                      {"gathers_per_pixel", per(w.gathers, w.pixels)},
+                      {"visited_per_gather",
+                       {{"mean", per(w.visited, w.gathers)},
+                        {"p50", w.visited_p50},
+                        {"p99", w.visited_p99},
+                        {"max", w.visited_max}}},
+                      {"within_fraction", per(w.within, w.visited)}};
+  if (seconds > 0) {
+    j["gather_gb_per_s"] = double(w.gather_bytes()) / seconds * 1e-9;
+    j["visits_per_s"] = double(w.visited) / seconds;
+  }
+  return j;
+}
+
+std::string work_summary(const Pass4Work& w, double render_ms) {
+  auto per = [](uint64_t a, uint64_t b) { return b > 0 ? double(a) / double(b) : 0.0; };
+  char text[200];
+  std::snprintf(text, sizeof text,
+                "%.2f rays/px, %.1f visits/gather (p99 %.0f), %.1f%% within eps, %.3f GB at "
+                "%.0f GB/s",
+                per(w.rays, w.pixels), per(w.visited, w.gathers), w.visited_p99,
+                100.0 * per(w.within, w.visited), double(w.gather_bytes()) * 1e-9,
+                render_ms > 0 ? double(w.gather_bytes()) / (render_ms * 1e-3) * 1e-9 : 0.0);
+  return text;
 }
 
 bool skip_over_budget(BenchRow& row, double estimate_ms, double budget_s, unsigned frames) {
@@ -165,10 +214,14 @@ void write_bench_chart(const std::string& path, const BenchHeader& h,
   ymin = std::pow(10.0, std::floor(std::log10(ymin)));
   ymax = std::pow(10.0, std::ceil(std::log10(ymax)));
   const double W = 900, H = 560, L = 70, R = 260, T = 50, B = 60;
-  auto px = [&](double x) { return L + (std::log10(x) - std::log10(xmin)) /
-                                           (std::log10(xmax) - std::log10(xmin)) * (W - L - R); };
-  auto py = [&](double y) { return H - B - (std::log10(y) - std::log10(ymin)) /
-                                               (std::log10(ymax) - std::log10(ymin)) * (H - T - B); };
+  auto px = [&](double x) {
+    return L +
+           (std::log10(x) - std::log10(xmin)) / (std::log10(xmax) - std::log10(xmin)) * (W - L - R);
+  };
+  auto py = [&](double y) {
+    return H - B -
+           (std::log10(y) - std::log10(ymin)) / (std::log10(ymax) - std::log10(ymin)) * (H - T - B);
+  };
   const char* colours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e",
                            "#17becf", "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22"};
   std::string svg;
@@ -211,11 +264,12 @@ void write_bench_chart(const std::string& path, const BenchHeader& h,
       d += buf;
     }
     std::snprintf(buf, sizeof buf,
-                  "<polyline points='%s' fill='none' stroke='%s' stroke-width='2'%s/>\n",
-                  d.c_str(), c, dashed ? " stroke-dasharray='6 4'" : "");
+                  "<polyline points='%s' fill='none' stroke='%s' stroke-width='2'%s/>\n", d.c_str(),
+                  c, dashed ? " stroke-dasharray='6 4'" : "");
     svg += buf;
     for (auto& [x, y] : pts) {
-      std::snprintf(buf, sizeof buf, "<circle cx='%g' cy='%g' r='3' fill='%s'/>\n", px(x), py(y), c);
+      std::snprintf(buf, sizeof buf, "<circle cx='%g' cy='%g' r='3' fill='%s'/>\n", px(x), py(y),
+                    c);
       svg += buf;
     }
     std::snprintf(buf, sizeof buf,

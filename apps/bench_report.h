@@ -1,6 +1,8 @@
 // Benchmark rows and their reports (table, JSON, SVG chart), shared by every backend's bench.
 #pragma once
 
+#include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,7 +20,16 @@ struct BenchRow {
   double fps = 0;
   bool skipped = false;
   std::string note;          // why skipped, or anything the reader should know
+  std::optional<Pass4Work> work;  // bench --work: pass 4's work, counted by the CPU reference
 };
+
+// Pass 4's work as JSON, with the rates it implies at `render_ms` a pass: per pixel and per
+// gather, and the gathers' bytes and photon visits per second (render --stats --work and the
+// bench's JSON).
+nlohmann::json work_json(const Pass4Work& work, double render_ms);
+// The same in a few words, for the bench's table: "2.1 rays/px, 37 visits/gather (p99 210),
+// 31% within eps, 1.2 GB at 110 GB/s".
+std::string work_summary(const Pass4Work& work, double render_ms);
 
 struct BenchHeader {
   std::string backend;  // "cpu (2 threads)", "gl (NVIDIA H100 ...)"

@@ -22,6 +22,7 @@ struct BenchOptions {
   std::string json_path;              // write results as JSON ("" = no)
   std::string chart_path;             // write an SVG chart ("" = no)
   double brute_budget_s = 60.0;       // skip brute force where its estimate exceeds this
+  bool work = false;                  // count pass 4's work per row (the CPU reference's frame)
   // GL: the OpenCL rows' device and handover paths (--handover auto: every path that runs).
   cli::SortEngineOptions engine;
 };

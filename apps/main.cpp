@@ -9,8 +9,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
-#include <optional>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "apps/bench_report.h"
 #include "apps/commands.h"
@@ -46,6 +46,7 @@ struct RenderOptions {
   std::string output = "caustics.png";
   std::string hdr_output;
   bool stats = false;
+  bool work = false;  // with stats: pass 4's work
   bool quiet = false;
   bool progress = false;
   // Passes 2-3 by the OpenCL engine (src/cl): on the CPU reference's photon map, or between the
@@ -54,6 +55,7 @@ struct RenderOptions {
 };
 
 int run_render(RenderOptions& o) {
+  if (o.work && !o.stats) throw InputError("--work adds to --stats' JSON line: give --stats too");
   Scene scene;
   RenderSettings s;
   cli::resolve(o.common, o.raw, scene, s);
@@ -107,42 +109,42 @@ int run_render(RenderOptions& o) {
       for (const auto& [stage, ms] : e->times_ms) times[stage] = ms;
       engine_stats["opencl_ms"] = times;
     }
-    nlohmann::json j = {
-        {"scene", scene.name},
-        {"backend", name_of(device->backend())},
-        {"device", device->device_name()},
-        {"sort", renderer->sort_description()},
-        {"sort_engine", engine_stats},
-        {"raster", pipeline.raster},
-        {"image", {s.image_width, s.image_height}},
-        {"eps", s.eps},
-        {"depth", s.max_depth},
-        {"kernel", names::kernels.name(s.kernel)},
-        {"gather", names::gathers.name(s.gather)},
-        {"photons_emitted", r.emitted},
-        {"photons_stored", r.stored},
-        {"voxels_used", renderer->count_voxels_used()},
-        {"grid",
-         {{"mode", names::grid_modes.name(s.grid)},
-          {"origin", {r.grid.origin.x, r.grid.origin.y, r.grid.origin.z}},
-          {"cell", r.grid.cell},
-          {"dims", {r.grid.dims.x, r.grid.dims.y, r.grid.dims.z}},
-          {"grew", r.grid.grew()},
-          {"clipped", r.grid.clipped()},
-          {"photons_outside", r.outside.photons},
-          {"power_outside", r.outside.power_share}}},
-        {"times_ms",
-         {{"trace", r.trace_ms},
-          {"sort", r.sort_ms},
-          {"build", r.build_ms},
-          {"render", r.render_ms},
-          {"total", r.total_ms}}},
-        {"output", o.output}};
+    nlohmann::json j = {{"scene", scene.name},
+                        {"backend", name_of(device->backend())},
+                        {"device", device->device_name()},
+                        {"sort", renderer->sort_description()},
+                        {"sort_engine", engine_stats},
+                        {"raster", pipeline.raster},
+                        {"image", {s.image_width, s.image_height}},
+                        {"eps", s.eps},
+                        {"depth", s.max_depth},
+                        {"kernel", names::kernels.name(s.kernel)},
+                        {"gather", names::gathers.name(s.gather)},
+                        {"photons_emitted", r.emitted},
+                        {"photons_stored", r.stored},
+                        {"voxels_used", renderer->count_voxels_used()},
+                        {"grid",
+                         {{"mode", names::grid_modes.name(s.grid)},
+                          {"origin", {r.grid.origin.x, r.grid.origin.y, r.grid.origin.z}},
+                          {"cell", r.grid.cell},
+                          {"dims", {r.grid.dims.x, r.grid.dims.y, r.grid.dims.z}},
+                          {"grew", r.grid.grew()},
+                          {"clipped", r.grid.clipped()},
+                          {"photons_outside", r.outside.photons},
+                          {"power_outside", r.outside.power_share}}},
+                        {"times_ms",
+                         {{"trace", r.trace_ms},
+                          {"sort", r.sort_ms},
+                          {"build", r.build_ms},
+                          {"render", r.render_ms},
+                          {"total", r.total_ms}}},
+                        {"output", o.output}};
+    if (o.work)
+      j["pass4_work"] = work_json(count_pass4_work(scene, s, o.common.threads), r.render_ms);
     std::cout << j.dump() << std::endl;
   } else if (!o.quiet) {
-    std::fprintf(stderr, "wrote %s (%u x %u, %u of %u photons stored, %.0f ms)\n",
-                 o.output.c_str(), s.image_width, s.image_height, r.stored, r.emitted,
-                 r.total_ms);
+    std::fprintf(stderr, "wrote %s (%u x %u, %u of %u photons stored, %.0f ms)\n", o.output.c_str(),
+                 s.image_width, s.image_height, r.stored, r.emitted, r.total_ms);
   }
   return 0;
 }
@@ -162,6 +164,9 @@ int run(int argc, char** argv) {
   cli::add_pass_options(*render, ro.raw);
   cli::add_sort_engine_options(*render, ro.engine);
   render->add_flag("--stats", ro.stats, "print a JSON line: photons, voxels, each pass's time");
+  render->add_flag("--work", ro.work,
+                   "with --stats: count pass 4's work (rays, photons visited, bytes read; on the "
+                   "CPU reference's frame) and the bandwidth its time implies");
   render->add_flag("--quiet,-q", ro.quiet, "no progress bar or summary");
   render->add_flag("--progress", ro.progress, "progress bar even when stderr is not a terminal");
 
@@ -183,13 +188,18 @@ int run(int argc, char** argv) {
                     "GL: the OpenCL rows' platform (index or part of the name)");
   bench->add_option("--cl-device", bo.engine.cl_device,
                     "GL: the OpenCL rows' device (index or part of the name)");
-  bench->add_option("--handover", bo.engine.handover,
-                    "GL: the OpenCL rows' handover: auto (every path that runs here), "
-                    "gl_sharing, external_memory, staged")
+  bench
+      ->add_option("--handover", bo.engine.handover,
+                   "GL: the OpenCL rows' handover: auto (every path that runs here), "
+                   "gl_sharing, external_memory, staged")
       ->check(CLI::IsMember({"auto", "gl_sharing", "external_memory", "staged"}))
       ->capture_default_str();
-  bench->add_option("--brute-budget", bo.brute_budget_s,
-                    "skip brute force where its estimated frame time exceeds this (s)")
+  bench->add_flag("--work", bo.work,
+                  "count pass 4's work per row (rays, photons visited, bytes read; on the CPU "
+                  "reference's frame) and the bandwidth its time implies");
+  bench
+      ->add_option("--brute-budget", bo.brute_budget_s,
+                   "skip brute force where its estimated frame time exceeds this (s)")
       ->check(cli::number_validator(non_negative_complaint))
       ->capture_default_str();
 
@@ -242,8 +252,9 @@ int run(int argc, char** argv) {
     std::unique_ptr<Device> device = open_device(cli::resolve_device(bo.common), &note);
     if (!note.empty()) std::fprintf(stderr, "%s\n", note.c_str());
     if (device->backend() == Backend::cpu && bo.engine.handover != "auto")
-      throw InputError("--handover chooses how the GL backend hands its map to the OpenCL rows; "
-                       "the CPU reference's goes through the host (use --backend gl)");
+      throw InputError(
+          "--handover chooses how the GL backend hands its map to the OpenCL rows; "
+          "the CPU reference's goes through the host (use --backend gl)");
     return caustics::app::bench(bo, *device);
   } catch (const InputError& e) {
     std::fprintf(stderr, "caustics: error: %s\n", cli::error_line(e).c_str());
@@ -257,4 +268,6 @@ int run(int argc, char** argv) {
 }  // namespace
 }  // namespace caustics::app
 
-int main(int argc, char** argv) { return caustics::app::run(argc, argv); }
+int main(int argc, char** argv) {
+  return caustics::app::run(argc, argv);
+}

@@ -260,3 +260,40 @@ TEST(Photons, RouletteAndWeightingCarryTheSamePowerOnAverage) {
   EXPECT_NEAR(total(FRAME_PHOTON_ROULETTE, true) / weighted, 1.0, 0.02);
   EXPECT_GT(total(FRAME_PHOTON_ROULETTE, false) / weighted, 1.02);  // the inner reflections
 }
+
+// Pass 4's work counters against what the three gathers must share: each finds exactly the
+// photons within eps (the same count); brute force reads every photon per gather; the voxel
+// gather reads at most 27 voxel entries per gather, and fewer photons than the x-slab.
+TEST(Pass4Work, TheGathersFindTheSamePhotonsWithinEps) {
+  Scene scene = load_scene("metaballs");
+  set_photon_grid(scene, 64, 64);
+  auto work = [&](uint gather, uint* photon_count = nullptr) {
+    const cpu::PreparedFrame f = cpu::prepare_frame(scene, small_settings(gather), 2);
+    if (photon_count) *photon_count = f.buffers.frame.photon_count;
+    return cpu::count_pass4_work(f.buffers, 2);
+  };
+  uint brute_count = 0;
+  const Pass4Work brute = work(GATHER_BRUTE, &brute_count);
+  const Pass4Work lex = work(GATHER_LEXICOGRAPHIC);
+  const Pass4Work voxel = work(GATHER_VOXEL);
+  const Pass4Work none = work(GATHER_NONE);
+  EXPECT_GT(brute.within, 50u);
+  EXPECT_EQ(lex.within, brute.within);
+  EXPECT_EQ(voxel.within, brute.within);
+  EXPECT_EQ(brute.visited, brute.gathers * brute_count);
+  EXPECT_EQ(brute.visited_max, brute_count);
+  EXPECT_LT(voxel.visited, lex.visited);
+  EXPECT_GT(lex.search_reads, 0u);
+  EXPECT_LE(voxel.voxel_reads, 27u * voxel.gathers);
+  EXPECT_GT(voxel.voxel_reads, 0u);
+  EXPECT_LE(voxel.visited_p50, voxel.visited_p99);
+  EXPECT_LE(voxel.visited_p99, double(voxel.visited_max));
+  // The camera paths do not depend on the gather; no gather reads nothing.
+  EXPECT_EQ(voxel.rays, brute.rays);
+  EXPECT_EQ(voxel.pixels, 64u * 36u);
+  EXPECT_GE(voxel.rays, voxel.pixels);
+  EXPECT_EQ(none.gathers, 0u);
+  EXPECT_EQ(none.visited, 0u);
+  EXPECT_EQ(none.rays, voxel.rays);
+  EXPECT_EQ(voxel.gather_bytes(), voxel.visited * 32u + voxel.voxel_reads * 8u);
+}

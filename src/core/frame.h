@@ -28,4 +28,28 @@ struct FrameResult : PassTimes {
   GridLoss outside;          // the stored photons that grid left out
 };
 
+// The work of pass 4, counted by the CPU reference on its own frame of the same scene and
+// settings (cpu::count_pass4_work): what the algorithm asks of any backend, to set beside a
+// backend's pass-4 time (bytes per second against the memory's bandwidth, photons visited per
+// second). The GPU's photon map differs from the CPU's by a few grazing photons only.
+struct Pass4Work {
+  uint64_t pixels = 0;
+  uint64_t rays = 0;          // camera-path segments traced: the nodes of the pixels' ray trees
+  uint64_t shadow_rays = 0;   // towards the lights, from the diffuse hits
+  uint64_t gathers = 0;       // diffuse hits whose caustic was gathered
+  uint64_t visited = 0;       // photons the gathers read (brute: all; voxel: the 9 runs)
+  uint64_t within = 0;        // of those, within eps: the ones that add to the sum
+  uint64_t voxel_reads = 0;   // VoxelRange entries read (voxel gather)
+  uint64_t search_reads = 0;  // photons read by the binary searches (lexicographic gather)
+  // Photons visited per gather: the median, the 99th percentile and the most.
+  double visited_p50 = 0, visited_p99 = 0;
+  uint64_t visited_max = 0;
+
+  // Bytes the gathers read, as laid out (32-byte Photon, 8-byte VoxelRange): the traffic a
+  // perfect cache would leave, not what a GPU's caches actually move.
+  uint64_t gather_bytes() const {
+    return (visited + search_reads) * sizeof(Photon) + voxel_reads * sizeof(VoxelRange);
+  }
+};
+
 }  // namespace caustics

@@ -177,16 +177,18 @@ Image render(const SceneBuffers& scene, unsigned threads,
   return image;
 }
 
-FrameResult render_frame(const Scene& scene, const RenderSettings& settings, unsigned threads,
-                         const std::function<void(double)>& progress, const VoxelBuilder& builder) {
-  FrameResult r;
-  auto t_frame = Clock::now();
+PreparedFrame prepare_frame(const Scene& scene, const RenderSettings& settings, unsigned threads,
+                            const VoxelBuilder& builder) {
+  PreparedFrame f;
+  FrameResult& r = f.result;
   VoxelGrid grid = initial_grid(scene, settings);  // GRID_BOUNDS: refused over the limit here
   FrameParams frame = make_frame_params(scene, settings, grid);
-  SceneBuffers buffers = scene_buffers(scene, frame);
+  SceneBuffers& buffers = f.buffers;
+  buffers = scene_buffers(scene, frame);
 
   auto t0 = Clock::now();
-  std::vector<Photon> map = trace_photons(buffers, threads);
+  f.map = trace_photons(buffers, threads);
+  const std::vector<Photon>& map = f.map;
   if (settings.grid == GRID_PHOTONS && settings.gather == GATHER_VOXEL) {
     vec3 lo, hi;
     stored_photon_box(map, lo, hi);
@@ -199,11 +201,9 @@ FrameResult render_frame(const Scene& scene, const RenderSettings& settings, uns
   r.emitted = uint(map.size());
   if (settings.gather == GATHER_VOXEL) r.grid = grid;
 
-  SortedMap sorted;
-  VoxelArray voxels(0);
   t0 = Clock::now();
-  VoxelBuild external;
   if (settings.gather == GATHER_VOXEL && builder) {
+    VoxelBuild& external = f.external;
     external = builder(map, grid);
     r.sort_ms = external.sort_ms;
     r.build_ms = external.build_ms;
@@ -213,21 +213,21 @@ FrameResult render_frame(const Scene& scene, const RenderSettings& settings, uns
     buffers.voxels = external.voxels.data();
     buffers.frame.photon_count = external.valid_count;
   } else if (settings.gather == GATHER_VOXEL) {
-    sorted = sort_by_voxel(map, grid, threads);
+    f.sorted = sort_by_voxel(map, grid, threads);
     r.sort_ms = ms_since(t0);
     t0 = Clock::now();
-    voxels = build_voxel_array(sorted.keys, grid.cell_count(), threads);
+    f.voxels = build_voxel_array(f.sorted.keys, grid.cell_count(), threads);
     r.build_ms = ms_since(t0);
-    for (uint i = 0; i < sorted.valid_count; ++i)
-      r.voxels_used += voxel_run_first(i, sorted.keys[i], i > 0 ? sorted.keys[i - 1] : 0u);
-    buffers.photons = sorted.photons.data();
-    buffers.voxels = voxels.data();
-    buffers.frame.photon_count = sorted.valid_count;
+    for (uint i = 0; i < f.sorted.valid_count; ++i)
+      r.voxels_used += voxel_run_first(i, f.sorted.keys[i], i > 0 ? f.sorted.keys[i - 1] : 0u);
+    buffers.photons = f.sorted.photons.data();
+    buffers.voxels = f.voxels.data();
+    buffers.frame.photon_count = f.sorted.valid_count;
   } else if (settings.gather == GATHER_LEXICOGRAPHIC) {
-    sorted = sort_lexicographic(map, threads);
+    f.sorted = sort_lexicographic(map, threads);
     r.sort_ms = ms_since(t0);
-    buffers.photons = sorted.photons.data();
-    buffers.frame.photon_count = sorted.valid_count;
+    buffers.photons = f.sorted.photons.data();
+    buffers.frame.photon_count = f.sorted.valid_count;
   } else {
     buffers.photons = map.data();
     buffers.frame.photon_count = uint(map.size());
@@ -239,9 +239,16 @@ FrameResult render_frame(const Scene& scene, const RenderSettings& settings, uns
   // does the map need another pass, for the power they carry (as the GL renderer does).
   if (settings.gather == GATHER_VOXEL && buffers.frame.photon_count < r.stored)
     r.outside = photons_outside(map, grid);
+  return f;
+}
 
-  t0 = Clock::now();
-  r.image = render(buffers, threads, progress);
+FrameResult render_frame(const Scene& scene, const RenderSettings& settings, unsigned threads,
+                         const std::function<void(double)>& progress, const VoxelBuilder& builder) {
+  auto t_frame = Clock::now();
+  PreparedFrame f = prepare_frame(scene, settings, threads, builder);
+  FrameResult r = std::move(f.result);
+  auto t0 = Clock::now();
+  r.image = render(f.buffers, threads, progress);
   r.render_ms = ms_since(t0);
   r.total_ms = ms_since(t_frame);
   return r;

@@ -89,6 +89,24 @@ using VoxelBuilder = std::function<VoxelBuild(const std::vector<Photon>& map, co
 // lays its grid.
 void stored_photon_box(const std::vector<Photon>& map, vec3& lo, vec3& hi);
 
+// Passes 1-3 of a frame: the map in gather order and its voxel array, the SceneBuffers that
+// pass 4 reads (pointing into these members and into the scene, which must outlive it), and
+// the result's counts and pass 1-3 times. Movable: the views stay valid.
+struct PreparedFrame {
+  SceneBuffers buffers;
+  std::vector<Photon> map;  // pass 1's, in emission order
+  SortedMap sorted;
+  VoxelArray voxels{0};
+  VoxelBuild external;  // passes 2-3 by the builder
+  FrameResult result;
+};
+PreparedFrame prepare_frame(const Scene& scene, const RenderSettings& settings, unsigned threads,
+                            const VoxelBuilder& builder = {});
+
+// Pass 4's work on a prepared frame (src/cpu/pass4_work.cpp): pass 4 again, counting what it
+// reads instead of shading. Slower than pass 4 itself.
+Pass4Work count_pass4_work(const SceneBuffers& scene, unsigned threads);
+
 // The whole frame (core/frame.h) with the wall-clock times of each pass. `builder`, where
 // given, does passes 2 and 3 of a voxel-gather frame instead of the CPU.
 FrameResult render_frame(const Scene& scene, const RenderSettings& settings, unsigned threads,

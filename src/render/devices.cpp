@@ -3,6 +3,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "cpu/pipeline.h"
 #include "render/backends.h"
 #include "render/renderer.h"
 
@@ -24,6 +25,11 @@ void check_sort_engine(const RenderSettings& settings, const PipelineOptions& pi
 }
 
 }  // namespace detail
+
+Pass4Work count_pass4_work(const Scene& scene, const RenderSettings& settings, unsigned threads) {
+  const cpu::PreparedFrame frame = cpu::prepare_frame(scene, settings, threads);
+  return cpu::count_pass4_work(frame.buffers, threads);
+}
 
 void check_pipeline(Backend backend, const RenderSettings& settings,
                     const PipelineOptions& pipeline) {

@@ -134,6 +134,11 @@ class Device {
                                                   const PipelineOptions& pipeline) = 0;
 };
 
+// Pass 4's work for this scene and these settings (core/frame.h), counted by the CPU reference on
+// its own frame with `threads` threads (0 = all cores): what any backend's pass 4 has to read.
+// Takes about two CPU frames.
+Pass4Work count_pass4_work(const Scene& scene, const RenderSettings& settings, unsigned threads);
+
 // Device::check() of `backend` without a device (before a window or context exists).
 void check_pipeline(Backend backend, const RenderSettings& settings,
                     const PipelineOptions& pipeline);

@@ -128,4 +128,13 @@ typedef uint4 uvec4;
 
 #endif
 
-#endif  // CAUSTICS_SHARED_PRELUDE_H
+#endif
+
+// Pass 4's work counters (src/cpu/pass4_work.cpp): PASS4_COUNT(counter, n) marks where pass 4
+// traces a ray, reads a voxel or visits a photon. It is nothing in every build of the passes
+// themselves, so the hooks cost nothing; the one unit that counts defines it before it
+// includes the shared code.
+#ifndef PASS4_COUNT
+#define PASS4_COUNT(counter, n)
+#endif
+  // CAUSTICS_SHARED_PRELUDE_H

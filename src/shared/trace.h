@@ -138,6 +138,7 @@ INLINE uint lower_bound_x(SCENE_IN uint count, float x) {
   uint hi = count;
   while (lo < hi) {
     uint mid = (lo + hi) / 2u;
+    PASS4_COUNT(search_reads, 1u);
     if (PHOTON(mid).position.x < x) {
       lo = mid + 1u;
     } else {
@@ -151,12 +152,14 @@ INLINE vec3 photon_contribution(Photon photon, vec3 p, uint kernel, float eps) {
   vec3 d = p - photon.position;
   float r2 = dot(d, d);
   if (r2 >= eps * eps) return vec3(0.0f);
+  PASS4_COUNT(within, 1u);
   return photon.power * kernel_profile(kernel, sqrt(r2), eps);
 }
 
 // Sum of power * profile over the photons [begin, end) of the map.
 INLINE vec3 gather_run(SCENE_IN uint begin, uint end, vec3 p) {
   vec3 sum = vec3(0.0f);
+  PASS4_COUNT(visited, end - begin);
   for (uint i = begin; i < end; ++i)
     sum += photon_contribution(PHOTON(i), p, FRAME.gather_kernel, FRAME.eps);
   return sum;
@@ -169,7 +172,9 @@ INLINE vec3 caustic_irradiance(SCENE_IN vec3 p) {
   uint count = FRAME.photon_count;
   vec3 sum = vec3(0.0f);
   if (count == 0u || FRAME.gather == GATHER_NONE) return sum;
+  PASS4_COUNT(gathers, 1u);
   if (FRAME.gather == GATHER_BRUTE) {
+    PASS4_COUNT(visited, count);
     for (uint i = 0u; i < count; ++i) {
       Photon photon = PHOTON(i);
       if ((photon.flags & PHOTON_VALID) != 0u)
@@ -198,6 +203,7 @@ INLINE vec3 caustic_irradiance(SCENE_IN vec3 p) {
         uint begin = 0u;
         uint end = 0u;
         for (uint k = 0u; k <= uint(z1 - z0); ++k) {
+          PASS4_COUNT(voxel_reads, 1u);
           VoxelRange range = VOXEL(base + k);
           if (range.begin == range.end) continue;
           if (begin == end) begin = range.begin;
@@ -237,6 +243,7 @@ INLINE vec3 direct_irradiance(SCENE_IN vec3 p, vec3 n) {
           float cos_surface = dot(n, dir);
           float cos_light = -dot(ln, dir);
           if (cos_surface <= 0.0f || cos_light <= 0.0f) continue;
+          PASS4_COUNT(shadow_rays, 1u);
           if (occluded(SCENE shadow_ray(p, n, target, FRAME.scene_scale))) continue;
           // Radiance power / (pi A) times the sample's solid angle A cos_light / (s^2 dist2).
           irradiance += light.power * (cos_surface * cos_light / (PI * float(s * s) * dist2));
@@ -248,6 +255,7 @@ INLINE vec3 direct_irradiance(SCENE_IN vec3 p, vec3 n) {
       vec3 dir = to * inversesqrt(dist2);
       float cos_surface = dot(n, dir);
       if (cos_surface <= 0.0f) continue;
+      PASS4_COUNT(shadow_rays, 1u);
       if (occluded(SCENE shadow_ray(p, n, light.position, FRAME.scene_scale))) continue;
       irradiance += light.power * (cos_surface / (4.0f * PI * dist2));
     }
@@ -299,6 +307,7 @@ INLINE vec3 trace_radiance(SCENE_IN Ray primary) {
     --top;
     PathVertex vertex = stack[top];
     Hit hit;
+    PASS4_COUNT(rays, 1u);
     if (!intersect_scene(SCENE vertex.ray, hit)) {
       radiance += vertex.weight * FRAME.background;
       continue;
