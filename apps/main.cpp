@@ -190,9 +190,9 @@ int run(int argc, char** argv) {
                     "GL: the OpenCL rows' device (index or part of the name)");
   bench
       ->add_option("--handover", bo.engine.handover,
-                   "GL: the OpenCL rows' handover: auto (every path that runs here), "
-                   "gl_sharing, external_memory, staged")
-      ->check(CLI::IsMember({"auto", "gl_sharing", "external_memory", "staged"}))
+                   "GL: the OpenCL rows' handover: " + names::handovers.list() +
+                       " (auto: every path that runs here)")
+      ->check(CLI::IsMember(names::handovers.names()))
       ->capture_default_str();
   bench->add_flag("--work", bo.work,
                   "count pass 4's work per row (rays, photons visited, bytes read; on the CPU "
