@@ -174,9 +174,6 @@ class CpuDevice : public Device {
   std::string device_name() const override { return std::to_string(threads_) + " threads"; }
   bool can_present() const override { return false; }
 
-  void check(const RenderSettings& settings, const PipelineOptions& pipeline) const override {
-    check_cpu_pipeline(settings, pipeline);
-  }
   void check_memory(const Scene& scene, const RenderSettings& settings) const override {
     check_frame_memory(scene, settings, initial_grid(scene, settings), true);
   }

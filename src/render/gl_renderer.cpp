@@ -40,8 +40,7 @@ class GlRenderer : public Renderer {
  public:
   GlRenderer(const Scene& scene, const RenderSettings& settings, const PipelineOptions& pipeline)
       : renderer_(scene, settings), settings_(settings), pipeline_(pipeline) {
-    check_gl_pipeline(settings, pipeline);
-    builder_ = make_builder(pipeline);
+    builder_ = make_builder(pipeline);  // GlDevice::make_renderer checked the pipeline
   }
 
   FrameResult render_frame(bool read_image, const std::function<void(double)>&) override {
@@ -143,9 +142,6 @@ class GlDevice : public Device {
   std::string device_name() const override { return info_.summary(); }
   bool is_software() const override { return info_.software; }
   bool can_present() const override { return true; }
-  void check(const RenderSettings& settings, const PipelineOptions& pipeline) const override {
-    check_gl_pipeline(settings, pipeline);
-  }
   void check_memory(const Scene& scene, const RenderSettings& settings) const override {
     check_frame_memory(scene, settings, initial_grid(scene, settings), false);
   }

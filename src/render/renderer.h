@@ -98,6 +98,11 @@ class Renderer {
   virtual uint32_t gl_image_texture() const { return 0; }
 };
 
+// What Device::check() checks, for `backend`, without a device (before a window or context
+// exists).
+void check_pipeline(Backend backend, const RenderSettings& settings,
+                    const PipelineOptions& pipeline);
+
 class Device {
  public:
   virtual ~Device() = default;
@@ -115,8 +120,11 @@ class Device {
   virtual bool can_present() const = 0;
   // SettingError (naming the setting) where this backend cannot run `pipeline` with
   // `settings`: a sort the gather cannot use, the rasterised mode on the CPU, an OpenCL engine
-  // with another gather than the voxel one, handover choices without the OpenCL engine.
-  virtual void check(const RenderSettings& settings, const PipelineOptions& pipeline) const = 0;
+  // with another gather than the voxel one, handover choices without the OpenCL engine. The
+  // backend's rule, check_pipeline(), which needs no device.
+  void check(const RenderSettings& settings, const PipelineOptions& pipeline) const {
+    check_pipeline(backend(), settings, pipeline);
+  }
   // The bytes of host memory a frame takes: check_frame_memory's rule for this backend.
   virtual void check_memory(const Scene& scene, const RenderSettings& settings) const = 0;
   // Every way passes 2-3 by the OpenCL engine can run here with `base`'s device and sort: for
@@ -138,10 +146,6 @@ class Device {
 // its own frame with `threads` threads (0 = all cores): what any backend's pass 4 has to read.
 // Takes about two CPU frames.
 Pass4Work count_pass4_work(const Scene& scene, const RenderSettings& settings, unsigned threads);
-
-// Device::check() of `backend` without a device (before a window or context exists).
-void check_pipeline(Backend backend, const RenderSettings& settings,
-                    const PipelineOptions& pipeline);
 
 struct DeviceOptions {
   Backend backend = Backend::automatic;
