@@ -155,12 +155,8 @@ struct Bench {
       if (f < warmup) continue;
       samples.add(r);
       row.stored = r.stored;
-      if (std::optional<EngineReport> e = note.empty() ? std::nullopt : renderer.engine_report()) {
-        double sum = 0;
-        for (const auto& [stage, ms] : e->times_ms)
-          if (stage != "upload" && stage != "download") sum += ms;
-        engine_ms.push_back(sum);
-      }
+      if (std::optional<EngineReport> e = note.empty() ? std::nullopt : renderer.engine_report())
+        engine_ms.push_back(e->passes_ms);
     }
     samples.fill(row);
     if (!note.empty()) {

@@ -8,9 +8,6 @@
 #include "cpu/parallel.h"
 #include "cpu/pipeline.h"
 #include "render/backends.h"
-#ifdef CAUSTICS_HAVE_OPENCL
-#include "cl/engine.h"
-#endif
 
 namespace caustics::detail {
 
@@ -35,65 +32,41 @@ void check_cpu_pipeline(const RenderSettings& settings, const PipelineOptions& p
 
 namespace {
 
-// The OpenCL engine as the CPU pipeline's voxel builder: the map goes up, the sorted map and
-// the voxel array come back.
-class OpenClVoxelBuilder {
- public:
-  explicit OpenClVoxelBuilder(const PipelineOptions& pipeline)
-      : sort_(pipeline.sort.value_or(SortMethod::counting)) {
-#ifdef CAUSTICS_HAVE_OPENCL
-    cl::EngineOptions options;
-    options.device = {pipeline.opencl_platform, pipeline.opencl_device};
-    engine_ = std::make_shared<cl::Engine>(options);
-#else
-    throw SettingError("sort_engine", "this build has no OpenCL engine");
-#endif
-  }
-
-  cpu::VoxelBuilder builder() {
-#ifdef CAUSTICS_HAVE_OPENCL
-    return [engine = engine_, sort = sort_, times = times_](const std::vector<Photon>& map,
-                                                            const VoxelGrid& grid) {
-      cl::SortResult r = engine->sort_and_build(map, grid, sort);
-      cpu::VoxelBuild b;
-      b.photons = std::move(r.photons);
-      b.keys = std::move(r.keys);
-      b.voxels = std::move(r.voxels);
-      b.valid_count = r.valid_count;
-      b.sort_ms = r.times.upload_ms + r.times.keys_ms + r.times.sort_ms + r.times.gather_ms;
-      b.build_ms = r.times.voxels_ms + r.times.download_ms;
-      *times = {{"upload", r.times.upload_ms}, {"keys", r.times.keys_ms},
-                {"sort", r.times.sort_ms},     {"gather", r.times.gather_ms},
-                {"voxels", r.times.voxels_ms}, {"download", r.times.download_ms}};
-      return b;
-    };
-#else
-    return {};
-#endif
-  }
-
-  std::string device() const {
-#ifdef CAUSTICS_HAVE_OPENCL
-    return engine_->device().summary();
-#else
-    return "";
-#endif
-  }
-  SortMethod sort() const {
-    return sort_;
-  }
-  const std::vector<std::pair<std::string, double>>& times() const {
-    return *times_;
-  }
-
- private:
-  SortMethod sort_;
-#ifdef CAUSTICS_HAVE_OPENCL
-  std::shared_ptr<cl::Engine> engine_;
-#endif
-  std::shared_ptr<std::vector<std::pair<std::string, double>>> times_ =
-      std::make_shared<std::vector<std::pair<std::string, double>>>();
+// Passes 2-3 of the CPU pipeline by the OpenCL engine: the map goes up, the sorted map and the
+// voxel array come back. `last` is what the last build reports.
+struct CpuEngine {
+  cpu::VoxelBuilder build;
+  SortMethod sort = SortMethod::counting;
+  std::shared_ptr<EngineReport> last = std::make_shared<EngineReport>();
 };
+
+std::unique_ptr<CpuEngine> make_cpu_engine(const PipelineOptions& pipeline) {
+#ifdef CAUSTICS_HAVE_OPENCL
+  auto e = std::make_unique<CpuEngine>();
+  e->sort = pipeline.sort.value_or(SortMethod::counting);
+  cl::EngineOptions options;
+  options.device = {pipeline.opencl_platform, pipeline.opencl_device};
+  auto engine = std::make_shared<cl::Engine>(options);
+  e->last->device = engine->device().summary();
+  e->build = [engine, sort = e->sort, last = e->last](const std::vector<Photon>& map,
+                                                      const VoxelGrid& grid) {
+    cl::SortResult r = engine->sort_and_build(map, grid, sort);
+    cpu::VoxelBuild b;
+    b.photons = std::move(r.photons);
+    b.keys = std::move(r.keys);
+    b.voxels = std::move(r.voxels);
+    b.valid_count = r.valid_count;
+    b.sort_ms = r.times.upload_ms + r.times.keys_ms + r.times.sort_ms + r.times.gather_ms;
+    b.build_ms = r.times.voxels_ms + r.times.download_ms;
+    report_stage_times(r.times, *last);
+    return b;
+  };
+  return e;
+#else
+  (void)pipeline;
+  throw SettingError("sort_engine", "this build has no OpenCL engine");
+#endif
+}
 
 class CpuRenderer : public Renderer {
  public:
@@ -128,8 +101,8 @@ class CpuRenderer : public Renderer {
       engine_.reset();
     } else if (!engine_ || pipeline.opencl_platform != pipeline_.opencl_platform ||
                pipeline.opencl_device != pipeline_.opencl_device ||
-               pipeline.sort.value_or(SortMethod::counting) != engine_->sort()) {
-      engine_ = std::make_unique<OpenClVoxelBuilder>(pipeline);
+               pipeline.sort.value_or(SortMethod::counting) != engine_->sort) {
+      engine_ = make_cpu_engine(pipeline);
     }
     scene_ = scene;
     settings_ = settings;
@@ -138,31 +111,28 @@ class CpuRenderer : public Renderer {
 
   std::string sort_description() const override {
     if (settings_.gather == GATHER_VOXEL && engine_)
-      return std::string("opencl ") + name_of(engine_->sort()) + " on " + engine_->device();
+      return std::string("opencl ") + name_of(engine_->sort) + " on " + engine_->last->device;
     if (settings_.gather == GATHER_VOXEL) return "radix";
     if (settings_.gather == GATHER_LEXICOGRAPHIC) return "comparison";
     return "none";
   }
   std::optional<EngineReport> engine_report() override {
     if (!engine_) return std::nullopt;
-    EngineReport r;
-    r.device = engine_->device();
-    r.times_ms = engine_->times();
-    return r;
+    return *engine_->last;
   }
   uint64_t count_voxels_used() override { return last_.voxels_used; }
 
  private:
   void run(const std::function<void(double)>& progress) {
     last_ = cpu::render_frame(scene_, settings_, threads_, progress,
-                              engine_ ? engine_->builder() : cpu::VoxelBuilder{});
+                              engine_ ? engine_->build : cpu::VoxelBuilder{});
   }
 
   unsigned threads_;
   Scene scene_;
   RenderSettings settings_;
   PipelineOptions pipeline_;
-  std::unique_ptr<OpenClVoxelBuilder> engine_;
+  std::unique_ptr<CpuEngine> engine_;  // passes 2-3 by OpenCL, where the pipeline says so
   FrameResult last_;
   std::optional<PassTimes> unpolled_;
 };
@@ -181,10 +151,7 @@ class CpuDevice : public Device {
                                                std::vector<std::string>&,
                                                std::string& why) const override {
 #ifdef CAUSTICS_HAVE_OPENCL
-    if (cl::list_devices().empty()) {
-      why = "no OpenCL platform installed";
-      return {};
-    }
+    if (!opencl_installed(why)) return {};
     PipelineOptions p = base;
     p.sort_engine = SortEngine::opencl;
     return {p};

@@ -24,6 +24,20 @@ void check_sort_engine(const RenderSettings& settings, const PipelineOptions& pi
                        "this pipeline does not use (sort engine native)");
 }
 
+#ifdef CAUSTICS_HAVE_OPENCL
+void report_stage_times(const cl::StageTimes& t, EngineReport& r) {
+  r.times_ms = {{"upload", t.upload_ms}, {"keys", t.keys_ms},     {"sort", t.sort_ms},
+                {"gather", t.gather_ms}, {"voxels", t.voxels_ms}, {"download", t.download_ms}};
+  r.passes_ms = t.build_ms();
+}
+
+bool opencl_installed(std::string& why) {
+  if (!cl::list_devices().empty()) return true;
+  why = "no OpenCL platform installed";
+  return false;
+}
+#endif
+
 }  // namespace detail
 
 Pass4Work count_pass4_work(const Scene& scene, const RenderSettings& settings, unsigned threads) {

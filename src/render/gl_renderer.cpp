@@ -84,8 +84,7 @@ class GlRenderer : public Renderer {
     r.device = b.device().summary();
     r.handover = name_of(b.path());
     r.handover_sync = name_of(b.sync());
-    r.times_ms = {{"upload", t.upload_ms}, {"keys", t.keys_ms},     {"sort", t.sort_ms},
-                  {"gather", t.gather_ms}, {"voxels", t.voxels_ms}, { "download", t.download_ms }};
+    report_stage_times(t, r);
     return r;
 #else
     return std::nullopt;
@@ -149,10 +148,7 @@ class GlDevice : public Device {
                                                std::vector<std::string>& notes,
                                                std::string& why) const override {
 #ifdef CAUSTICS_HAVE_INTEROP
-    if (cl::list_devices().empty()) {
-      why = "no OpenCL platform installed";
-      return {};
-    }
+    if (!opencl_installed(why)) return {};
     interop::BuilderOptions o;
     o.device = {base.opencl_platform, base.opencl_device};
     o.sort = base.sort.value_or(SortMethod::counting);

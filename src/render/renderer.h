@@ -54,6 +54,7 @@ struct EngineReport {
   std::string device;
   std::string handover, handover_sync;                   // GL backend only
   std::vector<std::pair<std::string, double>> times_ms;  // "upload", "keys", "sort", ...
+  double passes_ms = 0;  // the device's time for passes 2-3 (keys, sort, gather, voxels)
 };
 
 class Renderer {
