@@ -78,8 +78,8 @@ class CpuRenderer : public Renderer {
 
   FrameResult render_frame(bool read_image, const std::function<void(double)>& progress) override {
     run(progress);
-    FrameResult r = last_;
-    if (!read_image) r.image = Image();
+    FrameResult r = last_;  // without the image: a bench frame copies none
+    if (read_image) r.image = image_;
     return r;
   }
   void submit_frame() override {
@@ -87,7 +87,7 @@ class CpuRenderer : public Renderer {
     unpolled_ = static_cast<const PassTimes&>(last_);
   }
   std::optional<PassTimes> poll_times() override { return std::exchange(unpolled_, std::nullopt); }
-  Image read_image() const override { return last_.image; }
+  Image read_image() const override { return image_; }
 
   bool accepts(const Scene&, const RenderSettings&, const PipelineOptions&) const override {
     return true;  // every frame allocates what it needs
@@ -126,6 +126,7 @@ class CpuRenderer : public Renderer {
   void run(const std::function<void(double)>& progress) {
     last_ = cpu::render_frame(scene_, settings_, threads_, progress,
                               engine_ ? engine_->build : cpu::VoxelBuilder{});
+    image_ = std::move(last_.image);
   }
 
   unsigned threads_;
@@ -133,7 +134,8 @@ class CpuRenderer : public Renderer {
   RenderSettings settings_;
   PipelineOptions pipeline_;
   std::unique_ptr<CpuEngine> engine_;  // passes 2-3 by OpenCL, where the pipeline says so
-  FrameResult last_;
+  FrameResult last_;  // its image moved to image_
+  Image image_;
   std::optional<PassTimes> unpolled_;
 };
 
