@@ -92,13 +92,6 @@ std::vector<Method> selected_methods(const std::vector<std::string>& names, Back
   return out;
 }
 
-// The gather of a row's method ("opencl/counting@staged": the voxel gather).
-uint gather_of(const std::string& method) {
-  for (const Method& m : all_methods())
-    if (method == m.name) return m.gather;
-  return GATHER_VOXEL;  // the opencl variants' names carry their handover
-}
-
 // The method name's suffix for an OpenCL variant: "staged", "gl_sharing",
 // "external/semaphores", "external/finish"; "" on the CPU reference (one way: the host).
 std::string variant_label(const PipelineOptions& p, Backend backend) {
@@ -146,8 +139,10 @@ struct Bench {
     return row;
   }
 
-  // Times `frames` frames after `warmup` of the renderer as it stands; the row's medians.
-  void time_frames(Renderer& renderer, BenchRow& row, const std::string& note = "") {
+  // Times `frames` frames after `warmup` of the renderer as it stands (with `s`); the row's
+  // medians, and with --work pass 4's work beside them.
+  void time_frames(Renderer& renderer, const RenderSettings& s, BenchRow& row,
+                   const std::string& note = "") {
     FrameSamples samples;
     std::vector<double> engine_ms;
     for (unsigned f = 0; f < warmup + frames; ++f) {
@@ -163,6 +158,11 @@ struct Bench {
       char text[96];
       std::snprintf(text, sizeof text, "; OpenCL device %.3f ms", median(engine_ms));
       row.note = note + text;
+    }
+    if (o.work) {
+      row.work = work_of(s);
+      row.note += std::string(row.note.empty() ? "" : "; ") + "pass 4: " +
+                  work_summary(*row.work, row.render_ms);
     }
     rows.push_back(row);
     std::fprintf(stderr, "  %u photons, %s: %.3f ms\n", row.photons, row.method.c_str(),
@@ -206,6 +206,7 @@ struct Bench {
                 const std::vector<PipelineOptions>& variants, const std::string& no_cl_why) {
     const size_t first_of_grid = rows.size();
     set_photon_grid(scene, grid, grid);
+    work_by_gather.clear();
     // One renderer per grid serves every method (update() changes the gather and pipeline), so
     // that the GL shaders compile once per grid. A grid the backend cannot hold is a row saying
     // why.
@@ -243,7 +244,7 @@ struct Bench {
             rows.push_back(row);
             continue;
           }
-          time_frames(*renderer, row, renderer->sort_description());
+          time_frames(*renderer, s, row, renderer->sort_description());
         }
         continue;
       }
@@ -253,32 +254,22 @@ struct Bench {
         rows.push_back(row);
         continue;
       }
-      time_frames(*renderer, row);
+      time_frames(*renderer, s, row);
       if (method.gather == GATHER_BRUTE)
         brute_ms_per_visit =
             rows.back().render_ms / (double(row.photons) * s.image_width * s.image_height);
     }
     compare_with_native(rows, first_of_grid);
-    if (o.work) add_work(first_of_grid);
   }
 
-  // bench --work: each timed row's pass-4 work beside its pass-4 time, counted once per gather
-  // (the sorts and engines give the same map, so the same work).
-  void add_work(size_t first_of_grid) {
-    std::map<uint, Pass4Work> by_gather;
-    for (size_t i = first_of_grid; i < rows.size(); ++i) {
-      BenchRow& r = rows[i];
-      if (r.skipped) continue;
-      const uint gather = gather_of(r.method);
-      if (!by_gather.count(gather)) {
-        RenderSettings s = o.settings;
-        s.gather = gather;
-        by_gather[gather] = count_pass4_work(scene, s, o.common.threads);
-      }
-      r.work = by_gather[gather];
-      r.note +=
-          std::string(r.note.empty() ? "" : "; ") + "pass 4: " + work_summary(*r.work, r.render_ms);
-    }
+  // Pass 4's work for `s` on this grid, counted once per gather: the sorts and engines give the
+  // same map, so the same work.
+  std::map<uint, Pass4Work> work_by_gather;  // this grid's
+  const Pass4Work& work_of(const RenderSettings& s) {
+    auto it = work_by_gather.find(s.gather);
+    if (it == work_by_gather.end())
+      it = work_by_gather.emplace(s.gather, count_pass4_work(scene, s, o.common.threads)).first;
+    return it->second;
   }
 };
 
@@ -286,7 +277,7 @@ struct Bench {
 
 int bench(const BenchOptions& o, Device& device) {
   const bool cpu = device.backend() == Backend::cpu;
-  Bench b{o, device, load_scene(o.common.scene), 0, 0, {}, 0.0};
+  Bench b{o, device, load_scene(o.common.scene), 0, 0, {}, 0.0, {}};
   std::vector<unsigned> grids(o.photon_grids.begin(), o.photon_grids.end());
   if (grids.empty())
     grids = cpu ? std::vector<unsigned>{128, 256, 512, 1024}
