@@ -111,10 +111,7 @@ int run(Options& o) {
   // The viewer draws the image where it was rendered, as a GL texture: a backend that cannot
   // present is refused before a window opens (auto is the GL backend here, even in software).
   DeviceOptions device_options = cli::resolve_device(o.common);
-  if (device_options.backend == Backend::cpu)
-    throw SettingError("backend", "cpu cannot present: the viewer draws each frame's image as a "
-                                  "GL texture where it was rendered, and the CPU reference "
-                                  "renders into host memory; use --backend gl (or auto)");
+  if (device_options.backend == Backend::cpu) check_presents(*open_device(device_options));
   device_options.backend = Backend::gl;
   check_pipeline(Backend::gl, settings.render, settings.pipeline);
   settings.paused = o.paused;

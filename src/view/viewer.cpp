@@ -10,7 +10,7 @@ void check_presents(const Device& device) {
     throw SettingError("backend", std::string(name_of(device.backend())) +
                                       " cannot present: the viewer draws each frame's image as "
                                       "a GL texture where it was rendered, and this backend "
-                                      "renders into host memory; use the GL backend");
+                                      "renders into host memory; use the GL backend (or auto)");
 }
 
 std::string Viewer::engine_description() const {
