@@ -24,12 +24,13 @@ namespace {
 
 // A bench method: a gather and the pipeline that builds its map. The names are what --methods
 // takes; `reference` marks the CPU reference's default set (its own sorts: the others need the
-// GL backend or name the OpenCL engine).
+// GL backend or name the OpenCL engine); `named_only` keeps a method out of every default set.
 struct Method {
   const char* name;
   uint gather;
   PipelineOptions pipeline;
   bool reference = false;
+  bool named_only = false;
 };
 
 PipelineOptions sorted_by(SortMethod sort, bool fused = true) {
@@ -52,6 +53,8 @@ PipelineOptions by_opencl(SortMethod sort) {
 const std::vector<Method>& all_methods() {
   static const std::vector<Method> methods = {
       {"brute", GATHER_BRUTE, {}, true},
+      // Pass 4 without its gather: what the ray tracing alone costs (no map is built).
+      {"none", GATHER_NONE, {}, true, true},
       {"lexicographic", GATHER_LEXICOGRAPHIC, {}, true},
       {"lexicographic/bitonic", GATHER_LEXICOGRAPHIC, sorted_by(SortMethod::bitonic)},
       {"voxel", GATHER_VOXEL, {}, true},
@@ -75,7 +78,7 @@ std::vector<Method> selected_methods(const std::vector<std::string>& names, Back
   std::vector<Method> out;
   if (names.empty()) {
     for (const Method& m : all_methods())
-      if (backend != Backend::cpu || m.reference) out.push_back(m);
+      if (!m.named_only && (backend != Backend::cpu || m.reference)) out.push_back(m);
     return out;
   }
   for (const std::string& name : names) {

@@ -5,6 +5,9 @@
 //   ball-lens   the analytic check: a glass sphere focusing nearly parallel light on the floor
 //   mirror      mirror caustics under an omnidirectional point light
 //   rect-light  glass metaballs under a rectangular ceiling light
+//   glass-sphere  the paper's room with one glass sphere: a tightly focused caustic (pass 4's
+//                 worst case, issue 12)
+//   empty-room  the paper's room with no objects: pass 4's fixed cost (issue 12)
 #include <string>
 #include <string_view>
 #include <utility>
@@ -22,7 +25,8 @@ extern const unsigned embedded_scenes_count;
 namespace {
 
 // In the order builtin_scene_names() lists them; the first is the default.
-const char* const kBuiltins[] = {"metaballs", "ball-lens", "mirror", "rect-light"};
+const char* const kBuiltins[] = {"metaballs",    "ball-lens",  "mirror",
+                                "rect-light",   "glass-sphere", "empty-room"};
 
 std::string_view embedded_scene(const std::string& name) {
   std::string key = name + ".json";
