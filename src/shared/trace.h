@@ -1,16 +1,15 @@
-// Pass 1 (photon emission and tracing) and pass 4 (ray tracing with the photon gather), written
-// once for the CPU reference and the GPU shaders. Both passes share the scene intersection and
+// Pass 1 (photon emission and tracing) and pass 4 (ray tracing with the photon gather of
+// gather.h), written once for the CPU reference and the GPU shaders. Both passes share the scene intersection and
 // the optics; neither recurses (GLSL cannot): photons follow one path, camera rays keep an
 // explicit stack of pending branches.
 #ifndef CAUSTICS_SHARED_TRACE_H
 #define CAUSTICS_SHARED_TRACE_H
 
+#include "gather.h"
 #include "intersect.h"
-#include "kernels.h"
 #include "optics.h"
 #include "sampling.h"
 #include "types.h"
-#include "voxel.h"
 
 CAUSTICS_BEGIN
 
@@ -130,92 +129,6 @@ INLINE Photon trace_photon(SCENE_IN uint index) {
   return photon;
 }
 
-// ---- Pass 4: gather --------------------------------------------------------------------------
-
-// First index in [0, count) whose photon has position.x >= x (the map is sorted by x first).
-INLINE uint lower_bound_x(SCENE_IN uint count, float x) {
-  uint lo = 0u;
-  uint hi = count;
-  while (lo < hi) {
-    uint mid = (lo + hi) / 2u;
-    PASS4_COUNT(search_reads, 1u);
-    if (PHOTON(mid).position.x < x) {
-      lo = mid + 1u;
-    } else {
-      hi = mid;
-    }
-  }
-  return lo;
-}
-
-INLINE vec3 photon_contribution(Photon photon, vec3 p, uint kernel, float eps) {
-  vec3 d = p - photon.position;
-  float r2 = dot(d, d);
-  if (r2 >= eps * eps) return vec3(0.0f);
-  PASS4_COUNT(within, 1u);
-  return photon.power * kernel_profile(kernel, sqrt(r2), eps);
-}
-
-// Sum of power * profile over the photons [begin, end) of the map.
-INLINE vec3 gather_run(SCENE_IN uint begin, uint end, vec3 p) {
-  vec3 sum = vec3(0.0f);
-  PASS4_COUNT(visited, end - begin);
-  for (uint i = begin; i < end; ++i)
-    sum += photon_contribution(PHOTON(i), p, FRAME.gather_kernel, FRAME.eps);
-  return sum;
-}
-
-// Caustic irradiance at p: sum_i power_i K(|p - p_i|) over the photons within eps, found by
-// FRAME.gather (the three methods give the same sum up to float rounding).
-INLINE vec3 caustic_irradiance(SCENE_IN vec3 p) {
-  float eps = FRAME.eps;
-  uint count = FRAME.photon_count;
-  vec3 sum = vec3(0.0f);
-  if (count == 0u || FRAME.gather == GATHER_NONE) return sum;
-  PASS4_COUNT(gathers, 1u);
-  if (FRAME.gather == GATHER_BRUTE) {
-    PASS4_COUNT(visited, count);
-    for (uint i = 0u; i < count; ++i) {
-      Photon photon = PHOTON(i);
-      if ((photon.flags & PHOTON_VALID) != 0u)
-        sum += photon_contribution(photon, p, FRAME.gather_kernel, eps);
-    }
-  } else if (FRAME.gather == GATHER_LEXICOGRAPHIC) {
-    // Formula (3): the contiguous run of photons with x in [p.x - eps, p.x + eps].
-    uint begin = lower_bound_x(SCENE count, p.x - eps);
-    uint end = lower_bound_x(SCENE count, p.x + eps);
-    sum = gather_run(SCENE begin, end, p);
-  } else {
-    // Formula (5): the 27 voxels around p's voxel (voxels of side >= eps). The three voxels
-    // (x, y, z-1..z+1) have consecutive keys, so their photons form one run: 9 runs in all.
-    ivec3 v = voxel_coords(p, FRAME.grid_origin, FRAME.cell);
-    ivec3 dims = ivec3(FRAME.grid_dims);
-    int z0 = max(v.z - 1, 0);
-    int z1 = min(v.z + 1, dims.z - 1);
-    if (z0 > z1) return sum;
-    for (int dx = -1; dx <= 1; ++dx) {
-      int x = v.x + dx;
-      if (x < 0 || x >= dims.x) continue;
-      for (int dy = -1; dy <= 1; ++dy) {
-        int y = v.y + dy;
-        if (y < 0 || y >= dims.y) continue;
-        uint base = voxel_index(uvec3(uint(x), uint(y), uint(z0)), FRAME.grid_dims);
-        uint begin = 0u;
-        uint end = 0u;
-        for (uint k = 0u; k <= uint(z1 - z0); ++k) {
-          PASS4_COUNT(voxel_reads, 1u);
-          VoxelRange range = VOXEL(base + k);
-          if (range.begin == range.end) continue;
-          if (begin == end) begin = range.begin;
-          end = range.end;
-        }
-        sum += gather_run(SCENE begin, end, p);
-      }
-    }
-  }
-  return sum * kernel_normalization(FRAME.gather_kernel, eps);
-}
-
 // ---- Pass 4: direct light ------------------------------------------------------------------
 
 // Irradiance at p (unit normal n facing the viewer) from the lights, with shadow rays. Glass
@@ -264,12 +177,21 @@ INLINE vec3 direct_irradiance(SCENE_IN vec3 p, vec3 n) {
 }
 
 // Outgoing radiance of a diffuse hit towards `wo`: albedo / pi times the direct and caustic
-// irradiance, plus the scene's ambient term.
-INLINE vec3 diffuse_radiance(SCENE_IN Hit hit, Material m, vec3 wo) {
+// irradiance, plus the scene's ambient term; without the caustic where `caustic_deferred`.
+INLINE vec3 diffuse_radiance(SCENE_IN Hit hit, Material m, vec3 wo, bool caustic_deferred) {
   vec3 n = dot(hit.normal, wo) < 0.0f ? -hit.normal : hit.normal;
-  vec3 irradiance = direct_irradiance(SCENE hit.position, n) + caustic_irradiance(SCENE hit.position);
+  vec3 irradiance = direct_irradiance(SCENE hit.position, n);
+  if (!caustic_deferred) irradiance += caustic_irradiance(SCENE hit.position);
   return m.color * (irradiance / PI + FRAME.ambient);
 }
+
+// DEFER_GATHER(p, weight): a pass 4 that gathers in a pass of its own (the GL backend's
+// deferred gather, gl/shaders/render.comp) records the diffuse point p, whose caustic
+// irradiance adds to the pixel times `weight`, and is true where it did; the ray tree then
+// leaves that caustic out. Elsewhere it is false: each gather is made where its point is met.
+#ifndef DEFER_GATHER
+#define DEFER_GATHER(p, weight) false
+#endif
 
 // ---- Pass 4: the ray tree ------------------------------------------------------------------
 
@@ -314,7 +236,8 @@ INLINE vec3 trace_radiance(SCENE_IN Ray primary) {
     }
     Material m = MATERIAL(hit.material);
     if (m.type == MATERIAL_DIFFUSE) {
-      radiance += vertex.weight * diffuse_radiance(SCENE hit, m, -vertex.ray.dir);
+      bool deferred = DEFER_GATHER(hit.position, vertex.weight * m.color * (1.0f / PI));
+      radiance += vertex.weight * diffuse_radiance(SCENE hit, m, -vertex.ray.dir, deferred);
       continue;
     }
     uint depth = vertex.depth + 1u;
