@@ -39,6 +39,11 @@ PipelineOptions sorted_by(SortMethod sort, bool fused = true) {
   p.fuse_histogram = fused;
   return p;
 }
+PipelineOptions gathered_inline() {
+  PipelineOptions p;
+  p.deferred_gather = false;
+  return p;
+}
 PipelineOptions rasterised() {
   PipelineOptions p = sorted_by(SortMethod::bitonic);
   p.raster = true;
@@ -62,6 +67,8 @@ const std::vector<Method>& all_methods() {
       {"voxel/bitonic", GATHER_VOXEL, sorted_by(SortMethod::bitonic)},
       // The counting sort with pass 1 left alone: passes 2-3 as the OpenCL rows divide the frame.
       {"voxel/unfused", GATHER_VOXEL, sorted_by(SortMethod::counting, false)},
+      // Pass 4's gathers made inside its ray trees, as before the deferred gather (GL).
+      {"voxel/inline", GATHER_VOXEL, gathered_inline(), false, true},
       // The paper's structure: passes 1 and 4 as fragment shaders, its bitonic sort.
       {"raster", GATHER_VOXEL, rasterised()},
       // The paper's division: passes 2-3 in OpenCL.

@@ -98,6 +98,7 @@ void write_bench_json(const std::string& path, const BenchHeader& h,
                    {"sort", r.sort_ms},
                    {"build", r.build_ms},
                    {"render", r.render_ms},
+                   {"gather", r.gather_ms},
                    {"frame", r.frame_ms}};
       row["fps"] = r.fps;
       if (r.work) row["pass4_work"] = work_json(*r.work, r.render_ms);
@@ -185,6 +186,7 @@ void read_bench_json(const std::string& path, BenchHeader& h, std::vector<BenchR
         row.sort_ms = ms.at("sort").get<double>();
         row.build_ms = ms.at("build").get<double>();
         row.render_ms = ms.at("render").get<double>();
+        row.gather_ms = ms.value("gather", 0.0);
         row.frame_ms = ms.at("frame").get<double>();
         row.fps = r.at("fps").get<double>();
       }

@@ -17,6 +17,7 @@ struct BenchRow {
   unsigned stored = 0;       // photons in the map
   std::string method;        // e.g. "brute", "lexicographic", "voxel", "voxel/radix", "raster"
   double trace_ms = 0, sort_ms = 0, build_ms = 0, render_ms = 0, frame_ms = 0;
+  double gather_ms = 0;      // of render_ms: the deferred gather's passes (GL), else 0
   double fps = 0;
   bool skipped = false;
   std::string note;          // why skipped, or anything the reader should know
@@ -72,12 +73,13 @@ double median(std::vector<double> samples);
 // The per-pass times of a row's timed frames; fill() writes their medians (and the fps of the
 // median frame) into the row.
 struct FrameSamples {
-  std::vector<double> trace, sort, build, render, frame;
+  std::vector<double> trace, sort, build, render, gather, frame;
   void add(const PassTimes& r) {
     trace.push_back(r.trace_ms);
     sort.push_back(r.sort_ms);
     build.push_back(r.build_ms);
     render.push_back(r.render_ms);
+    gather.push_back(r.gather_ms);
     frame.push_back(r.total_ms);
   }
   void fill(BenchRow& row) const {
@@ -85,6 +87,7 @@ struct FrameSamples {
     row.sort_ms = median(sort);
     row.build_ms = median(build);
     row.render_ms = median(render);
+    row.gather_ms = median(gather);
     row.frame_ms = median(frame);
     row.fps = row.frame_ms > 0 ? 1000.0 / row.frame_ms : 0.0;
   }

@@ -137,6 +137,7 @@ int run_render(RenderOptions& o) {
                           {"sort", r.sort_ms},
                           {"build", r.build_ms},
                           {"render", r.render_ms},
+                          {"gather", r.gather_ms},
                           {"total", r.total_ms}}},
                         {"output", o.output}};
     if (o.work)

@@ -253,6 +253,49 @@ INSTANTIATE_TEST_SUITE_P(Backends, RendererTest, ::testing::ValuesIn(built_backe
                            return std::string(name_of(p.param));
                          });
 
+#ifdef CAUSTICS_HAVE_GL
+// The GL backend's deferred gather (gl/shaders/gather.comp, gather_shared.comp) gives the frame of
+// the gather made inside the ray trees, whichever gathers a work group shares: none, all of
+// them, or those over a few photons. In the paper's scene and in the focused caustic of the
+// glass sphere, where one gather visits most of the map, with each gather.
+TEST(GlDeferredGather, GivesTheInlineFrameWhicheverGathersAreShared) {
+  std::unique_ptr<Device> device;
+  try {
+    device = open_device({.backend = Backend::gl});
+  } catch (const RuntimeError& e) {
+    if (std::getenv("CI") != nullptr || std::getenv("CAUSTICS_REQUIRE_GL") != nullptr)
+      FAIL() << e.what();
+    GTEST_SKIP() << e.what();
+  }
+  for (const char* name : {"metaballs", "glass-sphere"}) {
+    Scene scene = load_scene(name);
+    set_photon_grid(scene, 64, 64);
+    for (uint gather : {GATHER_VOXEL, GATHER_LEXICOGRAPHIC, GATHER_BRUTE}) {
+      SCOPED_TRACE(std::string(name) + ", " + names::gathers.name(gather));
+      RenderSettings s = small_settings(scene, gather);
+      s.image_width = 64;
+      s.image_height = 36;
+      PipelineOptions inline_gather;
+      inline_gather.deferred_gather = false;
+      std::unique_ptr<Renderer> renderer = device->make_renderer(scene, s, inline_gather);
+      const Image reference = renderer->render_frame().image;
+      RenderSettings direct = s;
+      direct.gather = GATHER_NONE;
+      EXPECT_GT(compare(reference, cpu::render_frame(scene, direct, 2).image, 0.0, 0.0).mean_abs,
+                1e-4)
+          << "a caustic to agree on";
+      for (uint32_t shared : {UINT32_MAX, 0u, 16u}) {
+        SCOPED_TRACE("shared above " + std::to_string(shared) + " photons");
+        PipelineOptions deferred;
+        deferred.shared_gather_visits = shared;
+        renderer->update(scene, s, deferred);
+        expect_same_frame(renderer->render_frame().image, reference);
+      }
+    }
+  }
+}
+#endif
+
 TEST(RendererDevices, AutoSaysWhichBackendAndWhy) {
   std::string note;
   std::unique_ptr<Device> device = open_device({.backend = Backend::automatic}, &note);

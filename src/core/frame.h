@@ -15,6 +15,8 @@ struct PassTimes {
   double sort_ms = 0;    // pass 2: keys and sort (counting: bucket sums, scan, ranges)
   double build_ms = 0;   // pass 3: the voxel array (counting: the scatter)
   double render_ms = 0;  // pass 4
+  double gather_ms = 0;  // of pass 4, its gathers where they run as passes of their own (the
+                         // GL backend's deferred gather); 0 where they run in the ray trees
   double total_ms = 0;   // first pass start to last pass end
 };
 

@@ -17,7 +17,7 @@ std::string mib(uint64_t bytes) {
 
 // The pass boundaries a frame stamps (GL_TIMESTAMP): begin, prepared, traced, sorted, built,
 // rendered.
-constexpr int kStamps = 6;
+constexpr int kStamps = 7;
 
 }  // namespace
 
@@ -38,7 +38,9 @@ Availability probe() {
 // ---- Limits ------------------------------------------------------------------------------------
 
 uint64_t Renderer::memory_bytes(uint32_t photons, uint64_t cells, uint32_t width, uint32_t height) {
-  return uint64_t(photons) * sizeof(Photon) + uint64_t(width) * height * 16 +
+  // The image (rgba32f) and the deferred gather's points, counts and list of shared gathers.
+  const uint64_t per_pixel = 16 + GATHER_SLOTS * sizeof(GatherPoint) + 2 * sizeof(uint32_t);
+  return uint64_t(photons) * sizeof(Photon) + uint64_t(width) * height * per_pixel +
          MapBuilder::memory_bytes(photons, cells);
 }
 
@@ -84,6 +86,12 @@ struct Renderer::Gpu {
   ComputeKernel trace_counting;  // with the histogram fused (compiled on first use)
   ComputeKernel grid;            // lays a GRID_PHOTONS frame's grid (compiled on first use)
   ComputeKernel render;
+  // The deferred gather (made on first use): the ray trees that record their diffuse points,
+  // the gathers one pixel per invocation, those a work group shares; and their buffers.
+  ComputeKernel render_deferred, gather, gather_shared;
+  Buffer gather_points;   // GatherPoint, GATHER_SLOTS x W x H
+  Buffer gather_counts;   // uint per pixel
+  Buffer shared_gathers;  // SharedGathersHeader, then a pixel index per pixel at most
   // Pass-boundary stamps of the last kTimedFrames frames, a ring indexed by frame number, so
   // that a frame's times can be read once the GPU is done with it, without waiting.
   Query stamps[Renderer::kTimedFrames][kStamps];
@@ -236,6 +244,22 @@ void Renderer::prepare_raster() {
   throw_gl_errors("preparing the rasterised mode");
 }
 
+void Renderer::prepare_deferred_gather() {
+  Gpu& gpu = *gpu_;
+  if (!gpu.render_deferred) {
+    gpu.render_deferred = ComputeKernel("gl/shaders/render.comp", {{"DEFERRED_GATHER"}});
+    gpu.gather = ComputeKernel("gl/shaders/gather.comp");
+    gpu.gather_shared = ComputeKernel("gl/shaders/gather_shared.comp");
+  }
+  const size_t pixels = size_t(frame_.image_size.x) * frame_.image_size.y;
+  if (gpu.gather_counts.size() < pixels * sizeof(uint32_t)) {
+    gpu.gather_points = Buffer(GATHER_SLOTS * pixels * sizeof(GatherPoint));
+    gpu.gather_counts = Buffer(pixels * sizeof(uint32_t));
+    gpu.shared_gathers = Buffer(sizeof(SharedGathersHeader) + pixels * sizeof(uint32_t));
+  }
+  throw_gl_errors("preparing the deferred gather");
+}
+
 Renderer::~Renderer() = default;
 
 FrameResult Renderer::render_frame(const FrameOptions& options) {
@@ -281,8 +305,9 @@ PassTimes Renderer::read_times(int slot, bool wait) const {
   r.trace_ms = ms(1, 2);
   r.sort_ms = ms(0, 1) + ms(2, 3);  // the reset of the last frame's voxels belongs to the build
   r.build_ms = ms(3, 4);
-  r.render_ms = ms(4, 5);
-  r.total_ms = ms(0, 5);
+  r.render_ms = ms(4, 6);
+  r.gather_ms = ms(5, 6);  // 0 but for the deferred gather: stamps 5 and 6 are then one apart
+  r.total_ms = ms(0, 6);
   return r;
 }
 
@@ -320,6 +345,14 @@ void Renderer::submit_frame(const FrameOptions& options) {
   if (photon_grid && !gpu.grid) gpu.grid = ComputeKernel("gl/shaders/grid.comp");
   // Everything this frame runs is compiled before its first time stamp.
   if (options.raster) prepare_raster();
+  // The deferred gather's points in one storage block: a device whose blocks cannot hold them
+  // all (llvmpipe's 128 MiB, beyond 1080p) gathers inside the ray trees.
+  const uint64_t point_bytes =
+      uint64_t(GATHER_SLOTS) * frame.image_size.x * frame.image_size.y * sizeof(GatherPoint);
+  const bool deferred = !options.raster && options.deferred_gather &&
+                        frame.gather != GATHER_NONE &&
+                        point_bytes <= uint64_t(device_.max_storage_block_size);
+  if (deferred) prepare_deferred_gather();
   if (fused && !gpu.trace_counting) {
     gpu.trace_counting = ComputeKernel("gl/shaders/trace.comp", {{"COUNT_PHOTONS"}});
   }
@@ -395,12 +428,30 @@ void Renderer::submit_frame(const FrameOptions& options) {
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     glBindVertexArray(0);
   } else {
-    glBindImageTexture(BINDING_IMAGE, gpu.image.id(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA32F);
-    gpu.render.dispatch(group_count(frame.image_size.x, RENDER_TILE),
-                        group_count(frame.image_size.y, RENDER_TILE));
+    const uint32_t tiles_x = group_count(frame.image_size.x, RENDER_TILE);
+    const uint32_t tiles_y = group_count(frame.image_size.y, RENDER_TILE);
+    glBindImageTexture(BINDING_IMAGE, gpu.image.id(), 0, GL_FALSE, 0,
+                       deferred ? GL_READ_WRITE : GL_WRITE_ONLY, GL_RGBA32F);
+    if (deferred) {
+      gpu.gather_points.bind_storage(BINDING_GATHER_POINTS);
+      gpu.gather_counts.bind_storage(BINDING_GATHER_COUNTS);
+      gpu.shared_gathers.bind_storage(BINDING_SHARED_GATHERS);
+      gpu.shared_gathers.fill_u32(0u, 0, sizeof(SharedGathersHeader));
+      gpu.render_deferred.dispatch(tiles_x, tiles_y);
+      shader_write_barrier();
+      stamp(5);
+      DispatchParams params{};
+      params.shared_visits = options.shared_gather_visits;
+      gpu.gather.dispatch(params, tiles_x, tiles_y);
+      shader_write_barrier();
+      gpu.gather_shared.dispatch(SHARED_GATHER_GROUPS);
+    } else {
+      gpu.render.dispatch(tiles_x, tiles_y);
+    }
   }
   shader_write_barrier();
-  stamp(5);
+  if (!deferred) stamp(5);
+  stamp(6);
   ++submitted_;
 }
 

@@ -48,6 +48,12 @@ struct FrameOptions {
   // unused): the OpenCL engine, through src/interop. Voxel gather only; sized for this
   // renderer's photons and grid(). Not owned.
   ExternalBuilder* external = nullptr;
+  // Compute pass 4: the gathers in passes of their own after the ray trees (render.comp's
+  // DEFERRED_GATHER), where a gather visiting more than `shared_gather_visits` photons is
+  // shared by a work group (0: every gather is; UINT32_MAX: none). False: each gather is made
+  // where its ray tree meets the diffuse surface, in the ray-tree pass.
+  bool deferred_gather = true;
+  uint32_t shared_gather_visits = 1024;
 };
 
 // FrameResult (core/frame.h): its image is empty unless FrameOptions::read_image, and with an
@@ -129,6 +135,7 @@ class Renderer {
   static Sizes sizes_of(const Scene& scene, const RenderSettings& settings);
   void prepare_builder(uint32_t gather);
   void prepare_raster();
+  void prepare_deferred_gather();
   void allocate_image(uint32_t width, uint32_t height);
   PassTimes read_times(int slot, bool wait) const;  // of timed frame `slot`
   DeviceInfo device_;

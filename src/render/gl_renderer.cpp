@@ -109,6 +109,8 @@ class GlRenderer : public Renderer {
     o.sort = sort();
     o.fuse_histogram = pipeline_.fuse_histogram;
     o.raster = pipeline_.raster;
+    o.deferred_gather = pipeline_.deferred_gather;
+    o.shared_gather_visits = pipeline_.shared_gather_visits;
     o.external = builder_.get();
     return o;
   }

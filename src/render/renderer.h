@@ -39,6 +39,11 @@ struct PipelineOptions {
   std::optional<SortMethod> sort;
   bool raster = false;         // GL: passes 1 and 4 as fragment shaders, the paper's structure
   bool fuse_histogram = true;  // GL counting sort: pass 1 builds the histogram as it traces
+  // GL compute pass 4: the gathers in passes of their own after the ray trees, a gather that
+  // visits more than `shared_gather_visits` photons shared by a work group; false: each made
+  // where its ray tree meets the diffuse surface (the CPU reference's way; it takes neither).
+  bool deferred_gather = true;
+  uint32_t shared_gather_visits = 1024;
   SortEngine sort_engine = SortEngine::native;  // who runs passes 2 and 3
   // The OpenCL engine's device (index or part of the name; "": the first GPU, else the first
   // device), and with the GL backend how the map passes between the two APIs.

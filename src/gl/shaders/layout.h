@@ -29,6 +29,11 @@ CONST uint BINDING_STATS = 20u;          // FrameStats
 CONST uint BINDING_FRAME_WRITE = 21u;    // the frame block as a storage block: grid.comp lays
                                          // the frame's grid in it
 CONST uint BINDING_DISPATCH = 22u;       // uniform block: DispatchParams
+CONST uint BINDING_GATHER_POINTS = 23u;  // deferred gather: the diffuse points pass 4's ray
+                                         // trees met, GATHER_SLOTS planes of one per pixel
+CONST uint BINDING_GATHER_COUNTS = 24u;  // deferred gather: points recorded per pixel
+CONST uint BINDING_SHARED_GATHERS = 25u; // deferred gather: SharedGathers, the pixels whose
+                                         // gathers a whole work group makes
 
 // Work-group sizes. All fit llvmpipe's limits (1024 invocations, 32 KiB of shared memory).
 CONST uint PHOTON_GROUP_SIZE = 256u;  // one invocation per photon: pass 1 and the build
@@ -37,6 +42,15 @@ CONST uint RENDER_TILE = 8u;          // pass 4: 8 x 8 pixels per group (neighbo
 CONST uint SCAN_GROUP_SIZE = 256u;    // exclusive scan: SCAN_ITEMS consecutive items each
 CONST uint SCAN_ITEMS = 4u;
 CONST uint SCAN_BLOCK = SCAN_GROUP_SIZE * SCAN_ITEMS;  // elements one group scans
+
+// Pass 4's deferred gather (render.comp, gather.comp, gather_shared.comp): the ray trees record
+// up to GATHER_SLOTS diffuse points per pixel (more are gathered where they are met); one
+// invocation per pixel gathers them, unless one of them visits more photons than the
+// threshold: then SHARED_GATHER_GROUPS groups of SHARED_GATHER_SIZE invocations, fetching such
+// pixels one at a time, share each of its gathers.
+CONST uint GATHER_SLOTS = 2u;
+CONST uint SHARED_GATHER_SIZE = 256u;
+CONST uint SHARED_GATHER_GROUPS = 1024u;
 
 // Counting sort: the voxels are grouped in buckets of BUCKET_CELLS consecutive keys. Only the
 // buckets that photons fall in are scanned, so that the cost follows the photons, not the grid.
@@ -68,6 +82,24 @@ struct BuildCounters {
   uint pad0;
 };
 
+// A diffuse point of pass 4's ray tree whose gather is deferred: the caustic irradiance at
+// `position` adds to its pixel times `weight` (the path's weight times albedo / pi).
+struct GatherPoint {
+  VEC3(position);
+  uint pad0;
+  VEC3(weight);
+  uint pad1;
+};
+
+// The pixels whose gathers are shared by a work group: gather.comp appends them, and each group
+// of gather_shared.comp takes the next one through `next`.
+struct SharedGathersHeader {
+  uint count;
+  uint next;
+  uint pad0;
+  uint pad1;
+};
+
 // What pass 1 counts as it traces, and how the frame's grid was laid (grid.comp).
 struct FrameStats {
   uvec3 box_lo;         // the stored photons' bounding box, as shared/grid.h's float_order_key
@@ -95,7 +127,8 @@ struct DispatchParams {
   VEC3(bounds_hi);
   float exposure;     // tonemap.comp: factor on the linear image before the sRGB curve
   uint raster_width;  // trace.frag: fragments per row of the photon rectangle
-  uint pad0;
+  uint shared_visits; // gather.comp: a pixel one of whose gathers visits more photons than
+                      // this goes to gather_shared.comp
   uint pad1;
   uint pad2;
 };
@@ -105,6 +138,8 @@ CAUSTICS_END
 #ifndef GLSL
 namespace caustics {
 static_assert(sizeof(BuildCounters) == 32 && sizeof(FrameStats) == 32);
+static_assert(sizeof(GatherPoint) == 32 && offsetof(GatherPoint, weight) == 16);
+static_assert(sizeof(SharedGathersHeader) == 16);
 static_assert(sizeof(DispatchParams) == 64 && offsetof(DispatchParams, bounds_lo) == 16 &&
               offsetof(DispatchParams, bounds_hi) == 32 &&
               offsetof(DispatchParams, raster_width) == 48);

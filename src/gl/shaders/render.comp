@@ -1,7 +1,35 @@
 // Pass 4: ray tracing with the photon gather (shared/trace.h's shade_pixel), one invocation per
 // pixel, into an rgba32f image; y = 0 is the top row, as in the CPU's Image.
+//
+// DEFERRED_GATHER: the ray trees record their first GATHER_SLOTS diffuse points per pixel
+// instead of gathering there, and gather.comp makes those gathers after this pass, each
+// invocation one pixel's: the gathers then run side by side, not wherever a ray tree happens to
+// meet a diffuse surface, and the heaviest can be shared by a work group.
 #include "bindings.glsl"
 #include "layout.h"
+
+#ifdef DEFERRED_GATHER
+layout(std430, binding = BINDING_GATHER_POINTS) writeonly buffer GatherPointBlock {
+  GatherPoint gather_points[];
+};
+layout(std430, binding = BINDING_GATHER_COUNTS) writeonly buffer GatherCountBlock {
+  uint gather_counts[];
+};
+
+uint deferred_pixel = 0u;   // this invocation's pixel, y * width + x
+uint deferred_points = 0u;  // points it recorded so far
+
+bool defer_gather(vec3 p, vec3 weight) {
+  if (deferred_points >= GATHER_SLOTS) return false;  // gathered where it is met
+  uint slot = deferred_points * FRAME.image_size.x * FRAME.image_size.y + deferred_pixel;
+  gather_points[slot].position = p;
+  gather_points[slot].weight = weight;
+  deferred_points++;
+  return true;
+}
+#define DEFER_GATHER(p, weight) defer_gather(p, weight)
+#endif
+
 #include "shared/trace.h"
 
 layout(local_size_x = RENDER_TILE, local_size_y = RENDER_TILE) in;
@@ -10,5 +38,11 @@ layout(rgba32f, binding = BINDING_IMAGE) uniform writeonly image2D image;
 void main() {
   uvec2 pixel = gl_GlobalInvocationID.xy;
   if (pixel.x >= FRAME.image_size.x || pixel.y >= FRAME.image_size.y) return;
+#ifdef DEFERRED_GATHER
+  deferred_pixel = pixel.y * FRAME.image_size.x + pixel.x;
+#endif
   imageStore(image, ivec2(pixel), vec4(shade_pixel(SCENE pixel), 1.0f));
+#ifdef DEFERRED_GATHER
+  gather_counts[deferred_pixel] = deferred_points;
+#endif
 }

@@ -1,0 +1,44 @@
+// Pass 4's deferred gather (render.comp's DEFERRED_GATHER): one invocation per pixel adds the
+// caustic of the diffuse points its ray tree recorded to the image. A pixel one of whose gathers
+// would visit more than dispatch.shared_visits photons is left to gather_shared.comp, where a
+// work group shares each gather: one invocation walking 100,000 photons (a focused caustic)
+// would hold its whole tile, and the pass, for as long.
+#define WITHOUT_GEOMETRY
+#include "bindings.glsl"
+#include "dispatch.glsl"
+#include "layout.h"
+#include "shared/gather.h"
+
+layout(local_size_x = RENDER_TILE, local_size_y = RENDER_TILE) in;
+layout(rgba32f, binding = BINDING_IMAGE) uniform image2D image;
+layout(std430, binding = BINDING_GATHER_POINTS) readonly buffer GatherPointBlock {
+  GatherPoint gather_points[];
+};
+layout(std430, binding = BINDING_GATHER_COUNTS) readonly buffer GatherCountBlock {
+  uint gather_counts[];
+};
+layout(std430, binding = BINDING_SHARED_GATHERS) buffer SharedGatherBlock {
+  SharedGathersHeader shared_header;
+  uint shared_pixels[];
+};
+
+void main() {
+  uvec2 pixel = gl_GlobalInvocationID.xy;
+  if (pixel.x >= FRAME.image_size.x || pixel.y >= FRAME.image_size.y) return;
+  uint pixels = FRAME.image_size.x * FRAME.image_size.y;
+  uint index = pixel.y * FRAME.image_size.x + pixel.x;
+  uint n = gather_counts[index];
+  if (n == 0u) return;
+  vec3 sum = vec3(0.0f);
+  for (uint j = 0u; j < n; ++j) {
+    GatherPoint point = gather_points[j * pixels + index];
+    GatherRuns runs = gather_runs(point.position);
+    if (gather_visits(runs) > dispatch.shared_visits) {
+      shared_pixels[atomicAdd(shared_header.count, 1u)] = index;
+      return;  // all of this pixel's gathers are made there
+    }
+    sum += point.weight * caustic_irradiance_of(runs, point.position);
+  }
+  ivec2 at = ivec2(pixel);
+  imageStore(image, at, imageLoad(image, at) + vec4(sum, 0.0f));
+}

@@ -1,0 +1,66 @@
+// Pass 4's deferred gather, the heavy part: the pixels gather.comp left here, one at a time per
+// work group, each of their gathers shared by the group's SHARED_GATHER_SIZE invocations
+// (invocation i takes photons i, i + SIZE, ... of each run) and summed in shared memory. The
+// groups stay resident and fetch the next pixel until none is left, so that one group held by
+// a 100,000-photon gather does not hold the others.
+#define WITHOUT_GEOMETRY
+#include "bindings.glsl"
+#include "layout.h"
+#include "shared/gather.h"
+
+layout(local_size_x = SHARED_GATHER_SIZE) in;
+layout(rgba32f, binding = BINDING_IMAGE) uniform image2D image;
+layout(std430, binding = BINDING_GATHER_POINTS) readonly buffer GatherPointBlock {
+  GatherPoint gather_points[];
+};
+layout(std430, binding = BINDING_GATHER_COUNTS) readonly buffer GatherCountBlock {
+  uint gather_counts[];
+};
+layout(std430, binding = BINDING_SHARED_GATHERS) buffer SharedGatherBlock {
+  SharedGathersHeader shared_header;
+  uint shared_pixels[];
+};
+
+shared uint entry;
+shared vec3 partial[SHARED_GATHER_SIZE];
+
+void main() {
+  uint lane = gl_LocalInvocationID.x;
+  uint pixels = FRAME.image_size.x * FRAME.image_size.y;
+  bool brute = FRAME.gather == GATHER_BRUTE;
+  float normalization = kernel_normalization(FRAME.gather_kernel, FRAME.eps);
+  for (;;) {
+    if (lane == 0u) entry = atomicAdd(shared_header.next, 1u);
+    barrier();
+    uint e = entry;
+    barrier();  // every invocation has read it before the next fetch overwrites it
+    if (e >= shared_header.count) break;
+    uint index = shared_pixels[e];
+    uint n = gather_counts[index];
+    vec3 total = vec3(0.0f);
+    for (uint j = 0u; j < n; ++j) {
+      GatherPoint point = gather_points[j * pixels + index];
+      GatherRuns runs = gather_runs(point.position);
+      vec3 sum = vec3(0.0f);
+      for (uint r = 0u; r < GATHER_RUNS; ++r) {
+        for (uint i = runs.begin[r] + lane; i < runs.end[r]; i += SHARED_GATHER_SIZE) {
+          Photon photon = PHOTON(i);
+          if (!brute || (photon.flags & PHOTON_VALID) != 0u)
+            sum += photon_contribution(photon, point.position, FRAME.gather_kernel, FRAME.eps);
+        }
+      }
+      partial[lane] = sum;
+      barrier();
+      for (uint half_size = SHARED_GATHER_SIZE / 2u; half_size > 0u; half_size /= 2u) {
+        if (lane < half_size) partial[lane] += partial[lane + half_size];
+        barrier();
+      }
+      if (lane == 0u) total += point.weight * (partial[0] * normalization);
+      barrier();  // partial[0] is read before the next gather writes it
+    }
+    if (lane == 0u) {
+      ivec2 at = ivec2(int(index % FRAME.image_size.x), int(index / FRAME.image_size.x));
+      imageStore(image, at, imageLoad(image, at) + vec4(total, 0.0f));
+    }
+  }
+}
