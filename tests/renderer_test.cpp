@@ -294,6 +294,35 @@ TEST(GlDeferredGather, GivesTheInlineFrameWhicheverGathersAreShared) {
     }
   }
 }
+
+// The GL backend compiles its tracing passes for the scene's shape and material types
+// (shared/types.h's SCENE_SHAPE_TYPES): each built-in scene, and the box scene, still renders the
+// CPU reference's image, whatever its types (planes alone, spheres, boxes, metaballs; diffuse
+// alone, mirrors, glass).
+TEST(GlSceneTypes, EachSceneRendersTheCpuReferenceWithItsTypesCompiledIn) {
+  std::unique_ptr<Device> device;
+  try {
+    device = open_device({.backend = Backend::gl});
+  } catch (const RuntimeError& e) {
+    if (std::getenv("CI") != nullptr || std::getenv("CAUSTICS_REQUIRE_GL") != nullptr)
+      FAIL() << e.what();
+    GTEST_SKIP() << e.what();
+  }
+  std::vector<std::string> names = builtin_scene_names();
+  names.push_back(CAUSTICS_SOURCE_DIR "/scenes/box.json");
+  for (const std::string& name : names) {
+    SCOPED_TRACE(name);
+    Scene scene = load_scene(name);
+    set_photon_grid(scene, 48, 48);
+    const RenderSettings s = small_settings(scene);
+    const Image image = device->make_renderer(scene, s, {})->render_frame().image;
+    const Image reference = cpu::render_frame(scene, s, 2).image;
+    const Diff d = compare(image, reference, 0.01, 0.001);
+    EXPECT_LT(d.mean_abs, 0.002 * d.mean) << "max " << d.max_abs;
+    EXPECT_LT(d.outside, 0.01);
+    EXPECT_GT(d.mean, 0.0);
+  }
+}
 #endif
 
 TEST(RendererDevices, AutoSaysWhichBackendAndWhy) {

@@ -115,6 +115,8 @@ Renderer::Sizes Renderer::sizes_of(const Scene& scene, const RenderSettings& set
   s.shapes = scene.shapes.size();
   s.materials = scene.materials.size();
   s.blobs = scene.blobs.size();
+  for (const Shape& shape : scene.shapes) s.shape_types |= 1u << shape.type;
+  for (const Material& material : scene.materials) s.material_types |= 1u << material.type;
   s.lights = scene.lights.size();
   s.grid_mode = settings.grid;
   s.cells = caustics::voxel_capacity(scene, settings);
@@ -153,9 +155,15 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings)
       q = Query(id);
     }
   }
-  gpu_->trace = ComputeKernel("gl/shaders/trace.comp");
-  gpu_->render = ComputeKernel("gl/shaders/render.comp");
+  gpu_->trace = ComputeKernel("gl/shaders/trace.comp", scene_defines());
+  gpu_->render = ComputeKernel("gl/shaders/render.comp", scene_defines());
   throw_gl_errors("creating the GL renderer");
+}
+
+Defines Renderer::scene_defines(Defines defines) const {
+  defines.push_back({"SCENE_SHAPE_TYPES", std::to_string(sizes_.shape_types) + "u"});
+  defines.push_back({"SCENE_MATERIAL_TYPES", std::to_string(sizes_.material_types) + "u"});
+  return defines;
 }
 
 void Renderer::allocate_image(uint32_t width, uint32_t height) {
@@ -226,8 +234,10 @@ void Renderer::prepare_raster() {
                      "GL_MAX_VIEWPORT_DIMS (" +
                      std::to_string(device_.max_framebuffer_size) + ") of " + device_.renderer);
   }
-  gpu.raster_trace = compile_graphics("gl/shaders/fullscreen.vert", "gl/shaders/trace.frag");
-  gpu.raster_render = compile_graphics("gl/shaders/fullscreen.vert", "gl/shaders/render.frag");
+  gpu.raster_trace =
+      compile_graphics("gl/shaders/fullscreen.vert", "gl/shaders/trace.frag", scene_defines());
+  gpu.raster_render =
+      compile_graphics("gl/shaders/fullscreen.vert", "gl/shaders/render.frag", scene_defines());
   GLuint id = 0;
   glCreateVertexArrays(1, &id);
   gpu.vertex_array = VertexArray(id);
@@ -247,7 +257,7 @@ void Renderer::prepare_raster() {
 void Renderer::prepare_deferred_gather() {
   Gpu& gpu = *gpu_;
   if (!gpu.render_deferred) {
-    gpu.render_deferred = ComputeKernel("gl/shaders/render.comp", {{"DEFERRED_GATHER"}});
+    gpu.render_deferred = ComputeKernel("gl/shaders/render.comp", scene_defines({{"DEFERRED_GATHER"}}));
     gpu.gather = ComputeKernel("gl/shaders/gather.comp");
     gpu.gather_shared = ComputeKernel("gl/shaders/gather_shared.comp");
   }
@@ -354,7 +364,7 @@ void Renderer::submit_frame(const FrameOptions& options) {
                         point_bytes <= uint64_t(device_.max_storage_block_size);
   if (deferred) prepare_deferred_gather();
   if (fused && !gpu.trace_counting) {
-    gpu.trace_counting = ComputeKernel("gl/shaders/trace.comp", {{"COUNT_PHOTONS"}});
+    gpu.trace_counting = ComputeKernel("gl/shaders/trace.comp", scene_defines({{"COUNT_PHOTONS"}}));
   }
   if (builds) {
     gpu.builder->compile(voxel ? MapOrder::voxel : MapOrder::lexicographic, options.sort);

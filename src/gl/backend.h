@@ -125,6 +125,9 @@ class Renderer {
     uint32_t photons = 0;
     uint32_t raster_width = 0;  // rasterised pass 1: the photon rectangle's width (PX)
     size_t shapes = 0, materials = 0, blobs = 0, lights = 0;
+    // The scene's shape and material types (shared/types.h's SCENE_SHAPE_TYPES and
+    // SCENE_MATERIAL_TYPES): the passes that trace are compiled for them.
+    uint32_t shape_types = 0, material_types = 0;
     uint32_t grid_mode = GRID_PHOTONS;
     uint64_t cells = 0;  // voxel capacity
     vec3 grid_origin{0.0f};  // GRID_BOUNDS only: its fixed grid
@@ -135,6 +138,7 @@ class Renderer {
   static Sizes sizes_of(const Scene& scene, const RenderSettings& settings);
   void prepare_builder(uint32_t gather);
   void prepare_raster();
+  Defines scene_defines(Defines defines = {}) const;  // `defines` and the scene's types
   void prepare_deferred_gather();
   void allocate_image(uint32_t width, uint32_t height);
   PassTimes read_times(int slot, bool wait) const;  // of timed frame `slot`

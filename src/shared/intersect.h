@@ -377,11 +377,15 @@ OUT_OF_LINE bool intersect_metaballs(SCENE_IN Shape shape, Ray ray, OUT(float) t
 // ---- The scene -------------------------------------------------------------------------------------
 
 INLINE bool intersect_shape(SCENE_IN Shape shape, Ray ray, OUT(float) t, OUT(vec3) normal) {
-  if (shape.type == SHAPE_PLANE) return intersect_plane(shape.p0, ray, t, normal);
-  if (shape.type == SHAPE_BOX) return intersect_box(vec3(shape.p0), vec3(shape.p1), ray, t, normal);
-  if (shape.type == SHAPE_SPHERE) return intersect_sphere(shape.p0, ray, t, normal);
+  if (HAS_SHAPE_TYPE(SHAPE_PLANE) && shape.type == SHAPE_PLANE)
+    return intersect_plane(shape.p0, ray, t, normal);
+  if (HAS_SHAPE_TYPE(SHAPE_BOX) && shape.type == SHAPE_BOX)
+    return intersect_box(vec3(shape.p0), vec3(shape.p1), ray, t, normal);
+  if (HAS_SHAPE_TYPE(SHAPE_SPHERE) && shape.type == SHAPE_SPHERE)
+    return intersect_sphere(shape.p0, ray, t, normal);
   normal = vec3(0.0f);  // metaballs: see intersect_metaballs
-  if (shape.type == SHAPE_METABALLS) return intersect_metaballs(SCENE shape, ray, t);
+  if (HAS_SHAPE_TYPE(SHAPE_METABALLS) && shape.type == SHAPE_METABALLS)
+    return intersect_metaballs(SCENE shape, ray, t);
   t = 0.0f;
   return false;
 }
@@ -394,18 +398,18 @@ INLINE bool intersect_shape(SCENE_IN Shape shape, Ray ray, OUT(float) t, OUT(vec
 // max norms; a float sum errs by 2^-23 of its magnitude, the offset is 256 ulps of |p|).
 INLINE void project_onto_surface(SCENE_IN Shape shape, Ray ray, float t, INOUT(vec3) p,
                                  INOUT(vec3) normal) {
-  if (shape.type == SHAPE_PLANE) {
+  if (HAS_SHAPE_TYPE(SHAPE_PLANE) && shape.type == SHAPE_PLANE) {
     vec3 n = vec3(shape.p0);
     p -= (dot(n, p) - shape.p0.w) * n;
-  } else if (shape.type == SHAPE_BOX) {
+  } else if (HAS_SHAPE_TYPE(SHAPE_BOX) && shape.type == SHAPE_BOX) {
     if (normal.x != 0.0f) p.x = normal.x > 0.0f ? shape.p1.x : shape.p0.x;
     if (normal.y != 0.0f) p.y = normal.y > 0.0f ? shape.p1.y : shape.p0.y;
     if (normal.z != 0.0f) p.z = normal.z > 0.0f ? shape.p1.z : shape.p0.z;
-  } else if (shape.type == SHAPE_SPHERE) {
+  } else if (HAS_SHAPE_TYPE(SHAPE_SPHERE) && shape.type == SHAPE_SPHERE) {
     vec3 c = vec3(shape.p0);
     normal = normalize(p - c);
     p = c + shape.p0.w * normal;
-  } else if (shape.type == SHAPE_METABALLS) {
+  } else if (HAS_SHAPE_TYPE(SHAPE_METABALLS) && shape.type == SHAPE_METABALLS) {
     vec3 ao = abs(ray.origin);
     vec3 ap = abs(p);
     vec3 gradient;

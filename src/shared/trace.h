@@ -235,14 +235,15 @@ INLINE vec3 trace_radiance(SCENE_IN Ray primary) {
       continue;
     }
     Material m = MATERIAL(hit.material);
-    if (m.type == MATERIAL_DIFFUSE) {
+    if (m.type == MATERIAL_DIFFUSE ||
+        !(HAS_MATERIAL_TYPE(MATERIAL_MIRROR) || HAS_MATERIAL_TYPE(MATERIAL_GLASS))) {
       bool deferred = DEFER_GATHER(hit.position, vertex.weight * m.color * (1.0f / PI));
       radiance += vertex.weight * diffuse_radiance(SCENE hit, m, -vertex.ray.dir, deferred);
       continue;
     }
     uint depth = vertex.depth + 1u;
     if (depth >= FRAME.max_depth || top + 2 > TRACE_STACK_SIZE) continue;
-    if (m.type == MATERIAL_MIRROR) {
+    if (HAS_MATERIAL_TYPE(MATERIAL_MIRROR) && m.type == MATERIAL_MIRROR) {
       vec3 w = vertex.weight * m.color;
       if (path_weight_matters(w)) {
         stack[top].ray = spawn_ray(hit.position, hit.normal,
@@ -253,6 +254,7 @@ INLINE vec3 trace_radiance(SCENE_IN Ray primary) {
       }
       continue;
     }
+    if (!HAS_MATERIAL_TYPE(MATERIAL_GLASS)) continue;
     Interface side = glass_interface(vertex.ray.dir, hit.normal, m.ior);
     vec3 w = vertex.weight;
     if (!side.entering) w *= beer_lambert(m.absorption, hit.t);

@@ -68,6 +68,19 @@ struct Blob {
 
 CONST uint MAX_BLOBS_PER_SHAPE = 32u;
 
+// The shape and material types a scene holds, one bit each (1 << SHAPE_*, 1 << MATERIAL_*). A
+// backend that compiles its passes for one scene (GL) defines them, and the code for the types
+// the scene lacks folds away: a room of planes traces no metaballs, and a scene without mirrors
+// or glass grows no ray tree. Every type where they are not defined.
+#ifndef SCENE_SHAPE_TYPES
+#define SCENE_SHAPE_TYPES 0xffffffffu
+#endif
+#ifndef SCENE_MATERIAL_TYPES
+#define SCENE_MATERIAL_TYPES 0xffffffffu
+#endif
+#define HAS_SHAPE_TYPE(type) ((SCENE_SHAPE_TYPES & (1u << (type))) != 0u)
+#define HAS_MATERIAL_TYPE(type) ((SCENE_MATERIAL_TYPES & (1u << (type))) != 0u)
+
 // ---- Lights ----------------------------------------------------------------------------------
 CONST uint LIGHT_POINT_AIMED = 0u;  // the paper's light: a point whose photons pass through the
                                     // nodes of a grid_x x grid_y grid on the aim rectangle
