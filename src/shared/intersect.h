@@ -322,23 +322,43 @@ OUT_OF_LINE bool intersect_metaballs(SCENE_IN Shape shape, Ray ray, OUT(float) t
   float t_cur = max(ray.tmin, box_near);
   float t_end = min(ray.tmax, box_far);
   float threshold = shape.p0.w;
+  // Each blob's support interval along the ray, once: the walk below visits it per segment.
+  // `live` marks the blobs whose interval reaches into [t_cur, t_end).
+  float blob_t0[MAX_BLOBS_PER_SHAPE];
+  float blob_t1[MAX_BLOBS_PER_SHAPE];
+  uint live = 0u;
+  for (uint i = 0u; i < shape.blob_count; ++i) {
+    float t0;
+    float t1;
+    blob_t0[i] = 0.0f;
+    blob_t1[i] = 0.0f;
+    if (!blob_interval(BLOB(shape.first_blob + i), ray, t0, t1)) continue;
+    if (t1 <= t_cur || t0 >= t_end) continue;
+    blob_t0[i] = t0;
+    blob_t1[i] = t1;
+    live |= 1u << i;
+  }
   // Walk the segments between consecutive support-interval ends.
-  for (uint segment = 0u; segment < 2u * MAX_BLOBS_PER_SHAPE + 1u && t_cur < t_end; ++segment) {
+  for (uint segment = 0u; segment < 2u * MAX_BLOBS_PER_SHAPE + 1u && t_cur < t_end && live != 0u;
+       ++segment) {
     float t_next = t_end;
     Poly6 field;  // in tau = t - t_cur: coefficients of tau^j
     for (int j = 0; j <= 6; ++j) field.c[j] = 0.0f;
     field.c[0] = -threshold;
     bool any_support = false;  // some blob contributes here ("active" is reserved in GLSL)
     for (uint i = 0u; i < shape.blob_count; ++i) {
-      Blob blob = BLOB(shape.first_blob + i);
-      float t0;
-      float t1;
-      if (!blob_interval(blob, ray, t0, t1)) continue;
+      if ((live & (1u << i)) == 0u) continue;
+      float t0 = blob_t0[i];
+      float t1 = blob_t1[i];
       if (t0 > t_cur) {
         t_next = min(t_next, t0);
         continue;
       }
-      if (t1 <= t_cur) continue;
+      if (t1 <= t_cur) {
+        live &= ~(1u << i);  // behind the walk from here on
+        continue;
+      }
+      Blob blob = BLOB(shape.first_blob + i);
       t_next = min(t_next, t1);
       any_support = true;
       // q(tau) = 1 - |m + tau d|^2 / R^2 = q0 + q1 tau + q2 tau^2, with m the offset at t_cur.
