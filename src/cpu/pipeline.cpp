@@ -162,9 +162,14 @@ Image render(const SceneBuffers& scene, unsigned threads,
   std::atomic<size_t> rows_done{0};
   std::mutex progress_mutex;
   auto last_report = Clock::now();
-  parallel_for(h, 4, threads, [&](size_t b, size_t e) {
-    for (size_t y = b; y < e; ++y)
-      for (uint x = 0; x < w; ++x) image.at(x, uint(y)) = shade_pixel(scene, uvec2(x, uint(y)));
+  // Bands of kBand rows, each walked in kBand x kBand tiles: neighbouring pixels gather from
+  // the same voxels, which then stay in the cache.
+  constexpr uint kBand = 8;
+  parallel_for(h, kBand, threads, [&](size_t b, size_t e) {
+    for (uint x0 = 0; x0 < w; x0 += kBand)
+      for (size_t y = b; y < e; ++y)
+        for (uint x = x0; x < std::min(w, x0 + kBand); ++x)
+          image.at(x, uint(y)) = shade_pixel(scene, uvec2(x, uint(y)));
     size_t done = rows_done.fetch_add(e - b) + (e - b);
     if (progress) {
       std::lock_guard<std::mutex> lock(progress_mutex);
