@@ -259,8 +259,10 @@ struct Bench {
         continue;
       }
       BenchRow row = row_of(grid, method.name);
-      renderer->update(scene, s, method.pipeline);
-      if (method.gather == GATHER_BRUTE && !brute_fits(*renderer, s, method.pipeline, row)) {
+      PipelineOptions pipeline = method.pipeline;
+      pipeline.shared_gather_visits = o.shared_gather_visits;
+      renderer->update(scene, s, pipeline);
+      if (method.gather == GATHER_BRUTE && !brute_fits(*renderer, s, pipeline, row)) {
         rows.push_back(row);
         continue;
       }

@@ -23,6 +23,7 @@ struct BenchOptions {
   std::string chart_path;             // write an SVG chart ("" = no)
   double brute_budget_s = 60.0;       // skip brute force where its estimate exceeds this
   bool work = false;                  // count pass 4's work per row (the CPU reference's frame)
+  uint32_t shared_gather_visits = 1024;  // GL: --shared-gather, for every method
   // GL: the OpenCL rows' device and handover paths (--handover auto: every path that runs).
   cli::SortEngineOptions engine;
 };

@@ -195,6 +195,7 @@ int run(int argc, char** argv) {
                        " (auto: every path that runs here)")
       ->check(CLI::IsMember(names::handovers.names()))
       ->capture_default_str();
+  cli::add_shared_gather_option(*bench, bo.shared_gather_visits);
   bench->add_flag("--work", bo.work,
                   "count pass 4's work per row (rays, photons visited, bytes read; on the CPU "
                   "reference's frame) and the bandwidth its time implies");

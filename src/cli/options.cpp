@@ -121,6 +121,17 @@ void add_pass_options(CLI::App& cmd, RawOptions& raw) {
       ->check(CLI::IsMember(names::sorts.names()));
   cmd.add_flag("--raster", raw.raster,
                "GL: passes 1 and 4 as fragment shaders over rectangles, as in the paper");
+  cmd.add_flag("--inline-gather", raw.inline_gather,
+               "GL: make each gather inside pass 4's ray trees, where the diffuse point is met, "
+               "instead of in passes of its own");
+  add_shared_gather_option(cmd, raw.shared_gather_visits);
+}
+
+void add_shared_gather_option(CLI::App& cmd, uint32_t& visits) {
+  cmd.add_option("--shared-gather", visits,
+                 "GL: a gather that visits more than this many photons is shared by a work "
+                 "group (0: every gather)")
+      ->capture_default_str();
 }
 
 void add_sort_engine_options(CLI::App& cmd, SortEngineOptions& engine) {
@@ -170,6 +181,8 @@ PipelineOptions resolve_pipeline(const RawOptions& raw, const SortEngineOptions&
   PipelineOptions p;
   if (!raw.sort.empty()) p.sort = names::sorts.parse(raw.sort);
   p.raster = raw.raster;
+  p.deferred_gather = !raw.inline_gather;
+  p.shared_gather_visits = raw.shared_gather_visits;
   p.sort_engine = names::sort_engines.parse(engine.engine);
   p.opencl_platform = engine.cl_platform;
   p.opencl_device = engine.cl_device;

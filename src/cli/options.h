@@ -33,6 +33,8 @@ struct RawOptions {
   uint64_t max_voxels = 0;
   std::string sort;     // names::sorts ("" = the gather's default)
   bool raster = false;  // GL: passes 1 and 4 as fragment shaders
+  bool inline_gather = false;           // GL: the gathers inside pass 4's ray trees
+  uint32_t shared_gather_visits = 1024;  // GL: a deferred gather over this many is shared
 };
 
 // "256x256" or "256" (square) into a grid; "1920x1080" into an image size. False when malformed.
@@ -55,8 +57,11 @@ void add_scene_option(CLI::App& cmd, CommonOptions& common);
 void add_settings_options(CLI::App& cmd, RawOptions& raw);
 // The positional SCENE, --photons, --size, --gather, --exposure (render and view).
 void add_frame_options(CLI::App& cmd, CommonOptions& common, RawOptions& raw);
-// --sort and --raster, the GL pipeline's choices (render and view).
+// --sort, --raster, --inline-gather and --shared-gather, the GL pipeline's choices (render and
+// view).
 void add_pass_options(CLI::App& cmd, RawOptions& raw);
+// --shared-gather alone (the bench, whose methods make the other choices).
+void add_shared_gather_option(CLI::App& cmd, uint32_t& visits);
 
 // Who runs passes 2 and 3: the backend itself, or the OpenCL engine (src/cl), which with the GL
 // backend takes the map through a handover (src/interop).
