@@ -5,6 +5,7 @@
 // a 100,000-photon gather does not hold the others.
 #define WITHOUT_GEOMETRY
 #include "bindings.glsl"
+#include "group_sync.glsl"
 #include "layout.h"
 #include "shared/gather.h"
 
@@ -31,9 +32,9 @@ void main() {
   float normalization = kernel_normalization(FRAME.gather_kernel, FRAME.eps);
   for (;;) {
     if (lane == 0u) entry = atomicAdd(shared_header.next, 1u);
-    barrier();
+    group_sync();
     uint e = entry;
-    barrier();  // every invocation has read it before the next fetch overwrites it
+    group_sync();  // every invocation has read it before the next fetch overwrites it
     if (e >= shared_header.count) break;
     uint index = shared_pixels[e];
     uint n = gather_counts[index];
@@ -50,13 +51,13 @@ void main() {
         }
       }
       partial[lane] = sum;
-      barrier();
+      group_sync();
       for (uint half_size = SHARED_GATHER_SIZE / 2u; half_size > 0u; half_size /= 2u) {
         if (lane < half_size) partial[lane] += partial[lane + half_size];
-        barrier();
+        group_sync();
       }
       if (lane == 0u) total += point.weight * (partial[0] * normalization);
-      barrier();  // partial[0] is read before the next gather writes it
+      group_sync();  // partial[0] is read before the next gather writes it
     }
     if (lane == 0u) {
       ivec2 at = ivec2(int(index % FRAME.image_size.x), int(index / FRAME.image_size.x));

@@ -3,17 +3,14 @@
 #ifndef CAUSTICS_GL_GROUP_SCAN_GLSL
 #define CAUSTICS_GL_GROUP_SCAN_GLSL
 
+#include "group_sync.glsl"
+
 #ifndef GROUP_SCAN_SIZE
 #define GROUP_SCAN_SIZE 256u  // the including shader's local_size_x
 #endif
 
 shared uint group_scan_shared[GROUP_SCAN_SIZE];
 
-// Shared-memory writes before it are visible to the whole group after it.
-void group_sync() {
-  memoryBarrierShared();
-  barrier();
-}
 
 // Sum of `value` over the invocations before this one; `total` = over all of them.
 uint group_exclusive_scan(uint value, out uint total) {
