@@ -260,6 +260,24 @@ TEST_F(GlPipelineTest, RasterisedModeGivesTheComputeResult) {
   EXPECT_EQ(d.outside_fraction, 0.0) << "max " << d.max_abs;
 }
 
+// The deferred gather lists its heavy pixels for gather_shared.comp up to the device's limit on
+// work groups (65,535 on llvmpipe); gather.comp makes the gathers of those beyond it. With a
+// list of 7 nearly every heavy pixel is beyond it, and the frame is still the inline one.
+TEST_F(GlPipelineTest, SharedGathersBeyondTheListAreMadeOneInvocationEach) {
+  Scene scene = small_scene();
+  Renderer renderer(scene, small_settings(scene, GATHER_VOXEL));
+  FrameOptions inline_gather;
+  inline_gather.deferred_gather = false;
+  const Image reference = renderer.render_frame(inline_gather).image;
+  FrameOptions short_list;
+  short_list.shared_gather_visits = 0;
+  short_list.shared_gather_list = 7;
+  const Image image = renderer.render_frame(short_list).image;
+  const ImageDiff d = compare(image, reference, 1e-4, 1e-6);
+  EXPECT_EQ(d.outside_fraction, 0.0) << "max " << d.max_abs;
+  EXPECT_GT(d.mean, 0.0);
+}
+
 TEST_F(GlPipelineTest, RefusesAPhotonMapBeyondTheLimitsBeforeAllocating) {
   Scene scene = small_scene(8192);  // 64M photons: 2 GiB of map
   RenderSettings settings = small_settings(scene, GATHER_VOXEL);

@@ -446,15 +446,21 @@ void Renderer::submit_frame(const FrameOptions& options) {
       gpu.gather_points.bind_storage(BINDING_GATHER_POINTS);
       gpu.gather_counts.bind_storage(BINDING_GATHER_COUNTS);
       gpu.shared_gathers.bind_storage(BINDING_SHARED_GATHERS);
-      gpu.shared_gathers.fill_u32(0u, 0, sizeof(SharedGathersHeader));
+      // An empty list: no group in x, one in y and z, no pixel wanted.
+      const SharedGathersHeader empty{0u, 1u, 1u, 0u};
+      gpu.shared_gathers.upload(&empty, sizeof empty);
       gpu.render_deferred.dispatch(tiles_x, tiles_y);
       shader_write_barrier();
       stamp(5);
       DispatchParams params{};
       params.shared_visits = options.shared_gather_visits;
+      params.count = uint32_t(std::min<uint64_t>(uint64_t(frame.image_size.x) * frame.image_size.y,
+                                                 uint64_t(device_.max_group_count[0])));
+      if (options.shared_gather_list > 0)
+        params.count = std::min(params.count, options.shared_gather_list);
       gpu.gather.dispatch(params, tiles_x, tiles_y);
       shader_write_barrier();
-      gpu.gather_shared.dispatch(SHARED_GATHER_GROUPS);
+      gpu.gather_shared.dispatch_indirect(gpu.shared_gathers, 0);
     } else {
       gpu.render.dispatch(tiles_x, tiles_y);
     }

@@ -54,6 +54,9 @@ struct FrameOptions {
   // where its ray tree meets the diffuse surface, in the ray-tree pass.
   bool deferred_gather = true;
   uint32_t shared_gather_visits = 1024;
+  // At most this many pixels listed for shared gathers, the rest gathered by one invocation
+  // each (0: the device's limit on work groups, which is what a frame needs). For tests.
+  uint32_t shared_gather_list = 0;
 };
 
 // FrameResult (core/frame.h): its image is empty unless FrameOptions::read_image, and with an

@@ -2,7 +2,8 @@
 // caustic of the diffuse points its ray tree recorded to the image. A pixel one of whose gathers
 // would visit more than dispatch.shared_visits photons is left to gather_shared.comp, where a
 // work group shares each gather: one invocation walking 100,000 photons (a focused caustic)
-// would hold its whole tile, and the pass, for as long.
+// would hold its whole tile, and the pass, for as long. (Where the list of such pixels is full,
+// at the device's limit on work groups, the pixel's gathers are made here after all.)
 #define WITHOUT_GEOMETRY
 #include "bindings.glsl"
 #include "dispatch.glsl"
@@ -22,6 +23,15 @@ layout(std430, binding = BINDING_SHARED_GATHERS) buffer SharedGatherBlock {
   uint shared_pixels[];
 };
 
+// Lists the pixel for gather_shared.comp; false where the list is full.
+bool list_shared(uint index) {
+  uint place = atomicAdd(shared_header.wanted, 1u);
+  if (place >= dispatch.count) return false;
+  shared_pixels[place] = index;
+  atomicMax(shared_header.groups_x, place + 1u);  // the places taken are 0 .. groups_x - 1
+  return true;
+}
+
 void main() {
   uvec2 pixel = gl_GlobalInvocationID.xy;
   if (pixel.x >= FRAME.image_size.x || pixel.y >= FRAME.image_size.y) return;
@@ -33,10 +43,8 @@ void main() {
   for (uint j = 0u; j < n; ++j) {
     GatherPoint point = gather_points[j * pixels + index];
     GatherRuns runs = gather_runs(point.position);
-    if (gather_visits(runs) > dispatch.shared_visits) {
-      shared_pixels[atomicAdd(shared_header.count, 1u)] = index;
+    if (gather_visits(runs) > dispatch.shared_visits && list_shared(index))
       return;  // all of this pixel's gathers are made there
-    }
     sum += point.weight * caustic_irradiance_of(runs, point.position);
   }
   ivec2 at = ivec2(pixel);

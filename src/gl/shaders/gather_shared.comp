@@ -1,8 +1,7 @@
-// Pass 4's deferred gather, the heavy part: the pixels gather.comp left here, one at a time per
-// work group, each of their gathers shared by the group's SHARED_GATHER_SIZE invocations
-// (invocation i takes photons i, i + SIZE, ... of each run) and summed in shared memory. The
-// groups stay resident and fetch the next pixel until none is left, so that one group held by
-// a 100,000-photon gather does not hold the others.
+// Pass 4's deferred gather, the heavy part: one work group for each pixel gather.comp listed,
+// each of its gathers shared by the group's SHARED_GATHER_SIZE invocations (invocation i takes
+// photons i, i + SIZE, ... of each run) and summed in shared memory. (Not persistent groups that
+// fetch pixel after pixel: llvmpipe ends any invocation's loops after 65,535 iterations in all.)
 #define WITHOUT_GEOMETRY
 #include "bindings.glsl"
 #include "group_sync.glsl"
@@ -22,7 +21,6 @@ layout(std430, binding = BINDING_SHARED_GATHERS) buffer SharedGatherBlock {
   uint shared_pixels[];
 };
 
-shared uint entry;
 shared vec3 partial[SHARED_GATHER_SIZE];
 
 void main() {
@@ -30,38 +28,31 @@ void main() {
   uint pixels = FRAME.image_size.x * FRAME.image_size.y;
   bool brute = FRAME.gather == GATHER_BRUTE;
   float normalization = kernel_normalization(FRAME.gather_kernel, FRAME.eps);
-  for (;;) {
-    if (lane == 0u) entry = atomicAdd(shared_header.next, 1u);
+  uint index = shared_pixels[gl_WorkGroupID.x];
+  uint n = gather_counts[index];
+  vec3 total = vec3(0.0f);
+  for (uint j = 0u; j < n; ++j) {
+    GatherPoint point = gather_points[j * pixels + index];
+    GatherRuns runs = gather_runs(point.position);
+    vec3 sum = vec3(0.0f);
+    for (uint r = 0u; r < GATHER_RUNS; ++r) {
+      for (uint i = runs.begin[r] + lane; i < runs.end[r]; i += SHARED_GATHER_SIZE) {
+        Photon photon = PHOTON(i);
+        if (!brute || (photon.flags & PHOTON_VALID) != 0u)
+          sum += photon_contribution(photon, point.position, FRAME.gather_kernel, FRAME.eps);
+      }
+    }
+    partial[lane] = sum;
     group_sync();
-    uint e = entry;
-    group_sync();  // every invocation has read it before the next fetch overwrites it
-    if (e >= shared_header.count) break;
-    uint index = shared_pixels[e];
-    uint n = gather_counts[index];
-    vec3 total = vec3(0.0f);
-    for (uint j = 0u; j < n; ++j) {
-      GatherPoint point = gather_points[j * pixels + index];
-      GatherRuns runs = gather_runs(point.position);
-      vec3 sum = vec3(0.0f);
-      for (uint r = 0u; r < GATHER_RUNS; ++r) {
-        for (uint i = runs.begin[r] + lane; i < runs.end[r]; i += SHARED_GATHER_SIZE) {
-          Photon photon = PHOTON(i);
-          if (!brute || (photon.flags & PHOTON_VALID) != 0u)
-            sum += photon_contribution(photon, point.position, FRAME.gather_kernel, FRAME.eps);
-        }
-      }
-      partial[lane] = sum;
+    for (uint half_size = SHARED_GATHER_SIZE / 2u; half_size > 0u; half_size /= 2u) {
+      if (lane < half_size) partial[lane] += partial[lane + half_size];
       group_sync();
-      for (uint half_size = SHARED_GATHER_SIZE / 2u; half_size > 0u; half_size /= 2u) {
-        if (lane < half_size) partial[lane] += partial[lane + half_size];
-        group_sync();
-      }
-      if (lane == 0u) total += point.weight * (partial[0] * normalization);
-      group_sync();  // partial[0] is read before the next gather writes it
     }
-    if (lane == 0u) {
-      ivec2 at = ivec2(int(index % FRAME.image_size.x), int(index / FRAME.image_size.x));
-      imageStore(image, at, imageLoad(image, at) + vec4(total, 0.0f));
-    }
+    if (lane == 0u) total += point.weight * (partial[0] * normalization);
+    group_sync();  // partial[0] is read before the next gather writes it
+  }
+  if (lane == 0u) {
+    ivec2 at = ivec2(int(index % FRAME.image_size.x), int(index / FRAME.image_size.x));
+    imageStore(image, at, imageLoad(image, at) + vec4(total, 0.0f));
   }
 }

@@ -46,11 +46,10 @@ CONST uint SCAN_BLOCK = SCAN_GROUP_SIZE * SCAN_ITEMS;  // elements one group sca
 // Pass 4's deferred gather (render.comp, gather.comp, gather_shared.comp): the ray trees record
 // up to GATHER_SLOTS diffuse points per pixel (more are gathered where they are met); one
 // invocation per pixel gathers them, unless one of them visits more photons than the
-// threshold: then SHARED_GATHER_GROUPS groups of SHARED_GATHER_SIZE invocations, fetching such
-// pixels one at a time, share each of its gathers.
+// threshold: then a group of SHARED_GATHER_SIZE invocations, one group per such pixel, shares
+// each of its gathers.
 CONST uint GATHER_SLOTS = 2u;
 CONST uint SHARED_GATHER_SIZE = 256u;
-CONST uint SHARED_GATHER_GROUPS = 1024u;
 
 // Counting sort: the voxels are grouped in buckets of BUCKET_CELLS consecutive keys. Only the
 // buckets that photons fall in are scanned, so that the cost follows the photons, not the grid.
@@ -91,13 +90,15 @@ struct GatherPoint {
   uint pad1;
 };
 
-// The pixels whose gathers are shared by a work group: gather.comp appends them, and each group
-// of gather_shared.comp takes the next one through `next`.
+// The pixels whose gathers are shared by a work group: gather.comp appends them, and
+// gather_shared.comp runs one group for each, an indirect dispatch of these first three words.
+// The list holds at most DispatchParams::count pixels (the device's limit on groups): gather.comp
+// makes the gathers of those beyond itself.
 struct SharedGathersHeader {
-  uint count;
-  uint next;
-  uint pad0;
-  uint pad1;
+  uint groups_x;  // pixels listed: min(wanted, the list's capacity)
+  uint groups_y;  // 1
+  uint groups_z;  // 1
+  uint wanted;    // pixels that asked for a place
 };
 
 // What pass 1 counts as it traces, and how the frame's grid was laid (grid.comp).
@@ -118,7 +119,8 @@ struct DispatchParams {
                       // elements to scan (scan.comp), the pairs to sort (radix_sort.comp) or
                       // to write (photon_keys.comp: the bitonic sort's padded power of two),
                       // the voxels of the grid (count_buckets.comp: the last bucket may be
-                      // partial), the rays (test_intersect.comp)
+                      // partial), the rays (test_intersect.comp); the places in the list of
+                      // shared gathers (gather.comp)
   uint shift;         // radix_sort.comp: lowest bit of this pass's digit
   uint k;             // bitonic_sort.comp, stages 1 and 2: size of the sequences being merged
   uint j;             // bitonic_sort.comp, stage 1: compare distance
