@@ -88,17 +88,28 @@ std::vector<Backend> built_backends() {
   return b;
 }
 
+// Opens `backend`, or (no GL context here) fails the test under CI and CAUSTICS_REQUIRE_GL and
+// skips it elsewhere. Called from SetUp(), whose test body then does not run.
+void open_or_skip(Backend backend, std::unique_ptr<Device>& device) {
+  try {
+    device = open_device({.backend = backend, .threads = 2});
+  } catch (const RuntimeError& e) {
+    if (std::getenv("CI") != nullptr || std::getenv("CAUSTICS_REQUIRE_GL") != nullptr)
+      FAIL() << e.what();
+    GTEST_SKIP() << e.what();
+  }
+}
+
 class RendererTest : public ::testing::TestWithParam<Backend> {
  protected:
-  void SetUp() override {
-    try {
-      device = open_device({.backend = GetParam(), .threads = 2});
-    } catch (const RuntimeError& e) {  // no GL context here
-      if (std::getenv("CI") != nullptr || std::getenv("CAUSTICS_REQUIRE_GL") != nullptr)
-        FAIL() << e.what();
-      GTEST_SKIP() << e.what();
-    }
-  }
+  void SetUp() override { open_or_skip(GetParam(), device); }
+  std::unique_ptr<Device> device;
+};
+
+// The GL backend's own choices.
+class GlRendererTest : public ::testing::Test {
+ protected:
+  void SetUp() override { open_or_skip(Backend::gl, device); }
   std::unique_ptr<Device> device;
 };
 
@@ -258,15 +269,7 @@ INSTANTIATE_TEST_SUITE_P(Backends, RendererTest, ::testing::ValuesIn(built_backe
 // the gather made inside the ray trees, whichever gathers a work group shares: none, all of
 // them, or those over a few photons. In the paper's scene and in the focused caustic of the
 // glass sphere, where one gather visits most of the map, with each gather.
-TEST(GlDeferredGather, GivesTheInlineFrameWhicheverGathersAreShared) {
-  std::unique_ptr<Device> device;
-  try {
-    device = open_device({.backend = Backend::gl});
-  } catch (const RuntimeError& e) {
-    if (std::getenv("CI") != nullptr || std::getenv("CAUSTICS_REQUIRE_GL") != nullptr)
-      FAIL() << e.what();
-    GTEST_SKIP() << e.what();
-  }
+TEST_F(GlRendererTest, TheDeferredGatherGivesTheInlineFrameWhicheverGathersAreShared) {
   for (const char* name : {"metaballs", "glass-sphere"}) {
     Scene scene = load_scene(name);
     set_photon_grid(scene, 64, 64);
@@ -299,15 +302,7 @@ TEST(GlDeferredGather, GivesTheInlineFrameWhicheverGathersAreShared) {
 // (shared/types.h's SCENE_SHAPE_TYPES): each built-in scene, and the box scene, still renders the
 // CPU reference's image, whatever its types (planes alone, spheres, boxes, metaballs; diffuse
 // alone, mirrors, glass).
-TEST(GlSceneTypes, EachSceneRendersTheCpuReferenceWithItsTypesCompiledIn) {
-  std::unique_ptr<Device> device;
-  try {
-    device = open_device({.backend = Backend::gl});
-  } catch (const RuntimeError& e) {
-    if (std::getenv("CI") != nullptr || std::getenv("CAUSTICS_REQUIRE_GL") != nullptr)
-      FAIL() << e.what();
-    GTEST_SKIP() << e.what();
-  }
+TEST_F(GlRendererTest, EachSceneRendersTheCpuReferenceWithItsTypesCompiledIn) {
   std::vector<std::string> names = builtin_scene_names();
   names.push_back(CAUSTICS_SOURCE_DIR "/scenes/box.json");
   for (const std::string& name : names) {
