@@ -31,7 +31,7 @@ namespace {
   M(FrameParams, light_count) M(FrameParams, photon_count) M(FrameParams, grid_origin)            \
   M(FrameParams, eps) M(FrameParams, grid_dims) M(FrameParams, flags) M(FrameParams, ambient)     \
   M(FrameParams, seed) M(FrameParams, background) M(FrameParams, emitted_photons)                 \
-  M(FrameParams, cell) M(FrameParams, scene_scale) M(FrameParams, pad0) M(FrameParams, pad1)      \
+  M(FrameParams, cell) M(FrameParams, scene_scale) M(FrameParams, pixel_offset_x) M(FrameParams, pixel_offset_y)      \
   S(Photon) M(Photon, position) M(Photon, flags) M(Photon, power) M(Photon, wavelength)           \
   S(VoxelRange) M(VoxelRange, begin) M(VoxelRange, end)                                           \
   S(Ray) M(Ray, origin) M(Ray, tmin) M(Ray, dir) M(Ray, tmax)                                     \

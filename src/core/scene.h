@@ -15,6 +15,7 @@ struct CameraDesc {
   vec3 target{0.0f, 2.0f, 0.0f};
   vec3 up{0.0f, 1.0f, 0.0f};
   float fov_y_degrees = 50.0f;  // vertical field of view
+  bool operator==(const CameraDesc&) const = default;
 };
 
 // Per-scene defaults of the render settings; the CLI overrides each.

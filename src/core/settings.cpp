@@ -148,6 +148,8 @@ FrameParams make_frame_params(const Scene& scene, const RenderSettings& s, const
   if (s.max_depth < 1 || s.max_depth > MAX_TRACE_DEPTH)
     throw InputError("depth must be between 1 and " + std::to_string(MAX_TRACE_DEPTH) +
                      " (got " + std::to_string(s.max_depth) + ")");
+  if (!(std::abs(s.pixel_offset.x) <= 0.5f && std::abs(s.pixel_offset.y) <= 0.5f))
+    throw InputError("the camera ray's offset in its pixel must be within half a pixel");
   FrameParams f{};
   f.camera = make_camera(scene.camera, s.image_width, s.image_height);
   f.image_size = uvec2(s.image_width, s.image_height);
@@ -168,6 +170,8 @@ FrameParams make_frame_params(const Scene& scene, const RenderSettings& s, const
   f.seed = s.seed;
   f.background = scene.background;
   f.emitted_photons = emitted_photon_count(scene);
+  f.pixel_offset_x = s.pixel_offset.x;
+  f.pixel_offset_y = s.pixel_offset.y;
   return f;
 }
 

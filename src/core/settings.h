@@ -19,10 +19,14 @@ struct RenderSettings {
   uint gather = GATHER_VOXEL;
   uint flags = 0u;  // FRAME_*
   uint seed = 0u;
+  // Where in its pixel the camera ray passes, from the centre, in pixels (each in [-0.5, 0.5)):
+  // progressive passes move it (render/progressive.h).
+  vec2 pixel_offset{0.0f};
   float exposure = 1.0f;
   uint grid = GRID_PHOTONS;  // GRID_*: where the voxel grid lies (shared/grid.h)
   // Largest voxel grid accepted (cells). The paper keeps it at 256^3.
   uint64_t max_voxels = 256ull * 256ull * 256ull;
+  bool operator==(const RenderSettings&) const = default;
 };
 
 // Settings from the scene's defaults (the CLI then overrides what the user gave).

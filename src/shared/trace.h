@@ -141,9 +141,10 @@ INLINE vec3 direct_irradiance(SCENE_IN vec3 p, vec3 n) {
       vec3 area_normal = cross(light.edge_u, light.edge_v);
       vec3 ln = normalize(area_normal);
       uint s = max(light.shadow_samples, 1u);
-      // Stratified samples, jittered by a hash of the point: noise instead of banding.
+      // Stratified samples, jittered by a hash of the point and the seed (a new pattern each
+      // progressive pass): noise instead of banding.
       uint h = hash_u32(floatBitsToUint(p.x) ^ hash_u32(floatBitsToUint(p.y) ^
-                                                        hash_u32(floatBitsToUint(p.z))));
+                                                        hash_u32(floatBitsToUint(p.z) ^ FRAME.seed)));
       for (uint a = 0u; a < s; ++a) {
         for (uint b = 0u; b < s; ++b) {
           h = hash_u32(h);
@@ -206,10 +207,12 @@ struct PathVertex {
   uint depth;   // segments traced before this ray
 };
 
-// Camera ray through the centre of pixel (x, y), y = 0 at the top of the image.
-INLINE Ray camera_ray(Camera camera, uvec2 pixel, uvec2 size) {
-  float sx = (2.0f * (float(pixel.x) + 0.5f) / float(size.x) - 1.0f) * camera.tan_half_fov * camera.aspect;
-  float sy = (1.0f - 2.0f * (float(pixel.y) + 0.5f) / float(size.y)) * camera.tan_half_fov;
+// Camera ray through pixel (x, y), y = 0 at the top of the image, `offset` pixels from its
+// centre (x to the right, y down).
+INLINE Ray camera_ray(Camera camera, uvec2 pixel, uvec2 size, vec2 offset) {
+  float sx = (2.0f * (float(pixel.x) + 0.5f + offset.x) / float(size.x) - 1.0f) *
+             camera.tan_half_fov * camera.aspect;
+  float sy = (1.0f - 2.0f * (float(pixel.y) + 0.5f + offset.y) / float(size.y)) * camera.tan_half_fov;
   return make_ray(camera.position, normalize(camera.forward + sx * camera.right + sy * camera.up), 0.0f,
                   T_INFINITY);
 }
@@ -281,7 +284,8 @@ INLINE vec3 trace_radiance(SCENE_IN Ray primary) {
 }
 
 INLINE vec3 shade_pixel(SCENE_IN uvec2 pixel) {
-  return trace_radiance(SCENE camera_ray(FRAME.camera, pixel, FRAME.image_size));
+  return trace_radiance(SCENE camera_ray(FRAME.camera, pixel, FRAME.image_size,
+                                         vec2(FRAME.pixel_offset_x, FRAME.pixel_offset_y)));
 }
 
 CAUSTICS_END

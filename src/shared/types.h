@@ -158,8 +158,9 @@ struct FrameParams {
   float cell;            // voxel side: eps, or more where the grid grew to fit the voxel limit
                          // (the 27 voxels around a point still hold every photon within eps)
   float scene_scale;     // longest side of the scene's bounds: the scale of ray offsets
-  uint pad0;
-  uint pad1;
+  float pixel_offset_x;  // where in its pixel the camera ray passes, from the pixel's centre in
+  float pixel_offset_y;  // pixels, each in [-0.5, 0.5): 0 = the centre (progressive passes
+                         // move it for anti-aliasing)
 };
 
 // ---- Photon map and voxel array ------------------------------------------------------------------
