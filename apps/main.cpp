@@ -18,6 +18,7 @@
 #include "core/error.h"
 #include "core/image.h"
 #include "core/output_file.h"
+#include "render/progressive.h"
 #include "render/renderer.h"
 
 namespace caustics::app {
@@ -40,6 +41,25 @@ class ProgressBar {
   bool enabled_;
 };
 
+// "error ~1.2%" (the accumulator's estimate), or "error unknown" before two passes.
+std::string error_words(const PassAccumulator& a) {
+  const double e = a.relative_error();
+  if (e < 0.0) return "error unknown";
+  char text[48];
+  std::snprintf(text, sizeof text, "error ~%.2g%%", e * 100.0);
+  return text;
+}
+
+// One line, rewritten after each pass: passes, time, the error estimate.
+void print_pass_progress(const ProgressiveRender& p, const ProgressiveLimits& limits) {
+  std::string of_passes = limits.passes == UINT32_MAX ? "" : "/" + std::to_string(limits.passes);
+  char of_time[32] = "";
+  if (limits.seconds > 0.0) std::snprintf(of_time, sizeof of_time, "/%.1f", limits.seconds);
+  std::fprintf(stderr, "\rpass %u%s  %.1f%s s  %s   ", p.passes(), of_passes.c_str(), p.seconds(),
+               of_time, error_words(p.accumulator()).c_str());
+  std::fflush(stderr);
+}
+
 struct RenderOptions {
   cli::CommonOptions common;
   cli::RawOptions raw;  // with the pipeline's choices, raw.sort and raw.raster
@@ -49,6 +69,12 @@ struct RenderOptions {
   bool work = false;  // with stats: pass 4's work
   bool quiet = false;
   bool progress = false;
+  // Progressive passes (render/progressive.h): until `passes` or `seconds`, whichever comes
+  // first; a single frame, the paper's, where neither is given.
+  uint32_t passes = 0;
+  double seconds = 0.0;
+  float alpha = DEFAULT_PPM_ALPHA;
+  bool progressive() const { return passes > 1 || seconds > 0.0; }
   // Passes 2-3 by the OpenCL engine (src/cl): on the CPU reference's photon map, or between the
   // GL passes through a handover (src/interop).
   cli::SortEngineOptions engine;
@@ -63,8 +89,9 @@ int run_render(RenderOptions& o) {
   // Check the outputs before spending the render time on them.
   check_image_path(o.output, "--output");
   if (!o.hdr_output.empty()) {
-    if (!is_pfm_path(o.hdr_output))
-      throw InputError("--hdr '" + o.hdr_output + "': the HDR copy is linear radiance: use .pfm");
+    if (!is_hdr_path(o.hdr_output))
+      throw InputError("--hdr '" + o.hdr_output +
+                       "': the HDR copy is linear radiance: use .pfm or .exr");
     std::error_code ec;
     if (std::filesystem::weakly_canonical(o.hdr_output, ec) ==
         std::filesystem::weakly_canonical(o.output, ec))
@@ -73,6 +100,7 @@ int run_render(RenderOptions& o) {
 
   // Every check before any message or work: a refused frame prints only its error.
   make_frame_params(scene, s, initial_grid(scene, s));
+  if (o.progressive()) check_progressive(s, o.alpha);
   std::string note;
   std::unique_ptr<Device> device = open_device(cli::resolve_device(o.common), &note);
   device->check(s, pipeline);
@@ -85,13 +113,28 @@ int run_render(RenderOptions& o) {
   if (!o.hdr_output.empty()) hdr_output.emplace(o.hdr_output);
   if (!o.quiet && !note.empty()) std::fprintf(stderr, "%s\n", note.c_str());
 
-  // The CPU reference reports its progress; a GPU frame is over before a bar could move.
-  ProgressBar bar(!o.quiet && device->backend() == Backend::cpu &&
-                  (o.progress || isatty(STDERR_FILENO)));
-  FrameResult r = renderer->render_frame(true, [&](double f) { bar(f); });
+  const bool terminal = !o.quiet && (o.progress || isatty(STDERR_FILENO));
+  FrameResult r;
+  std::optional<ProgressiveRender> passes;
+  if (o.progressive()) {
+    passes.emplace(*renderer, scene, s, pipeline, o.alpha);
+    const ProgressiveLimits limits{o.passes ? o.passes : UINT32_MAX, o.seconds};
+    passes->run(limits, [&] {
+      if (terminal) print_pass_progress(*passes, limits);
+    });
+    if (terminal) std::fprintf(stderr, "\n");
+    r = passes->last();
+    r.image = passes->image();
+    r.total_ms = passes->seconds() * 1e3;
+  } else {
+    // The CPU reference reports its progress; a GPU frame is over before a bar could move.
+    ProgressBar bar(terminal && device->backend() == Backend::cpu);
+    r = renderer->render_frame(true, [&](double f) { bar(f); });
+  }
   // Photons the voxel grid left out change the picture, grown cells the speed: say so.
+  const float last_eps = passes ? pass_radius(s.eps, passes->passes() - 1, o.alpha) : s.eps;
   const std::string warning =
-      s.gather == GATHER_VOXEL ? grid_warning(r.grid, s.eps, r.outside) : "";
+      s.gather == GATHER_VOXEL ? grid_warning(r.grid, last_eps, r.outside) : "";
   if (!warning.empty() && !o.quiet)
     std::fprintf(stderr, "caustics: warning: %s\n", warning.c_str());
   write_image(r.image, output, s.exposure);
@@ -140,9 +183,22 @@ int run_render(RenderOptions& o) {
                           {"gather", r.gather_ms},
                           {"total", r.total_ms}}},
                         {"output", o.output}};
+    if (passes) {
+      const double error = passes->accumulator().relative_error();
+      j["progressive"] = {{"passes", passes->passes()},
+                          {"seconds", passes->seconds()},
+                          {"alpha", o.alpha},
+                          {"eps_first", s.eps},
+                          {"eps_last", last_eps},
+                          {"error_estimate", error >= 0.0 ? nlohmann::json(error) : nullptr}};
+    }
     if (o.work)
       j["pass4_work"] = work_json(count_pass4_work(scene, s, o.common.threads), r.render_ms);
     std::cout << j.dump() << std::endl;
+  } else if (!o.quiet && passes) {
+    std::fprintf(stderr, "wrote %s (%u x %u, %u passes of %u photons in %.1f s, %s)\n",
+                 o.output.c_str(), s.image_width, s.image_height, passes->passes(), r.emitted,
+                 passes->seconds(), error_words(passes->accumulator()).c_str());
   } else if (!o.quiet) {
     std::fprintf(stderr, "wrote %s (%u x %u, %u of %u photons stored, %.0f ms)\n", o.output.c_str(),
                  s.image_width, s.image_height, r.stored, r.emitted, r.total_ms);
@@ -159,11 +215,24 @@ int run(int argc, char** argv) {
   CLI::App* render = app.add_subcommand("render", "render one frame to an image");
   cli::add_common_options(*render, ro.common, ro.raw);
   cli::add_frame_options(*render, ro.common, ro.raw);
-  render->add_option("--output,-o", ro.output, "output image (.png tone mapped, .pfm linear HDR)")
+  render->add_option("--output,-o", ro.output, "output image (.png tone mapped; .pfm or .exr linear HDR)")
       ->capture_default_str();
-  render->add_option("--hdr", ro.hdr_output, "also write the linear image here (.pfm)");
+  render->add_option("--hdr", ro.hdr_output, "also write the linear image here (.pfm or .exr)");
   cli::add_pass_options(*render, ro.raw);
   cli::add_sort_engine_options(*render, ro.engine);
+  render
+      ->add_option("--passes", ro.passes,
+                   "progressive passes: their mean is the image (a new photon set, sub-pixel "
+                   "camera offset and a smaller radius each pass); 1 = one frame, the paper's")
+      ->check(cli::integer_validator(1, UINT32_MAX));
+  render
+      ->add_option("--seconds", ro.seconds,
+                   "progressive passes until this many seconds (with --passes: whichever first)")
+      ->check(cli::number_validator(positive_complaint));
+  render
+      ->add_option("--alpha", ro.alpha,
+                   "progressive radius schedule: r^2 shrinks by (k + alpha) / (k + 1) each pass")
+      ->capture_default_str();
   render->add_flag("--stats", ro.stats, "print a JSON line: photons, voxels, each pass's time");
   render->add_flag("--work", ro.work,
                    "with --stats: count pass 4's work (rays, photons visited, bytes read; on the "

@@ -36,6 +36,8 @@ if(TARGET caustics_view)
   target_include_directories(caustics_tests PRIVATE ${STB_INCLUDE_DIR})
   add_dependencies(caustics_tests caustics-view)
 endif()
+# cli_test reads the OpenEXR output back with tinyexr (its implementation is in caustics_core).
+target_include_directories(caustics_tests SYSTEM PRIVATE ${TINYEXR_INCLUDE_DIR})
 # Tests compute references in double on purpose (source options come after the targets').
 set_source_files_properties(${TEST_SOURCES} PROPERTIES COMPILE_OPTIONS -Wno-double-promotion)
 target_compile_definitions(caustics_tests PRIVATE

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "process.h"
+#include "tinyexr.h"  // the implementation is the library's (core/image.cpp)
 
 namespace fs = std::filesystem;
 
@@ -85,6 +86,66 @@ TEST(Cli, RendersASmallPngAndPrintsStats) {
   EXPECT_GT(stats["voxels_used"].get<int>(), 0);
   for (const char* pass : {"trace", "sort", "build", "render", "total"})
     EXPECT_TRUE(stats["times_ms"].contains(pass)) << pass;
+}
+
+// A PFM's pixels (rows bottom to top), as written.
+std::vector<float> read_pfm(const fs::path& path, int& w, int& h) {
+  std::ifstream f(path, std::ios::binary);
+  std::string magic;
+  float scale = 0;
+  f >> magic >> w >> h >> scale;
+  f.get();
+  std::vector<float> rgb(size_t(w) * h * 3);
+  f.read(reinterpret_cast<char*>(rgb.data()), std::streamsize(rgb.size() * sizeof(float)));
+  return rgb;
+}
+
+TEST(CliProgressive, PassesWriteTheirMeanAsPngPfmAndOpenExr) {
+  fs::path png = temp_path("passes.png"), pfm = temp_path("passes.pfm"),
+           exr = temp_path("passes.exr");
+  const std::string common = "render metaballs --backend cpu --photons 32 --size 48x27 --passes 3 ";
+  Outcome r = run_cli(common + "--stats -q -o '" + png.string() + "' --hdr '" + exr.string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  nlohmann::json stats = nlohmann::json::parse(r.out);
+  EXPECT_EQ(stats["progressive"]["passes"], 3);
+  EXPECT_LT(stats["progressive"]["eps_last"].get<double>(),
+            stats["progressive"]["eps_first"].get<double>());
+  EXPECT_GT(stats["progressive"]["error_estimate"].get<double>(), 0.0);
+  ASSERT_EQ(run_cli(common + "-q -o '" + pfm.string() + "'").code, 0);
+  // The EXR holds the PFM's floats: the same passes, the same mean.
+  float* rgba = nullptr;
+  int w = 0, h = 0;
+  const char* err = nullptr;
+  ASSERT_EQ(LoadEXR(&rgba, &w, &h, exr.string().c_str(), &err), TINYEXR_SUCCESS)
+      << (err ? err : "");
+  int pw = 0, ph = 0;
+  const std::vector<float> expected = read_pfm(pfm, pw, ph);
+  ASSERT_EQ(w, 48);
+  ASSERT_EQ(h, 27);
+  ASSERT_EQ(pw, 48);
+  size_t differ = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      for (int c = 0; c < 3; ++c)
+        differ += rgba[(size_t(y) * w + x) * 4 + c] != expected[(size_t(h - 1 - y) * w + x) * 3 + c];
+  std::free(rgba);
+  EXPECT_EQ(differ, 0u);
+}
+
+TEST(CliProgressive, SecondsStopThePassesAndBadValuesAreRefused) {
+  fs::path out = temp_path("timed.png");
+  Outcome r = run_cli("render metaballs --backend cpu --photons 16 --size 16x9 --seconds 0.3 "
+                      "--stats -q -o '" + out.string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  nlohmann::json stats = nlohmann::json::parse(r.out);
+  EXPECT_GE(stats["progressive"]["passes"].get<int>(), 1);
+  EXPECT_LT(stats["progressive"]["seconds"].get<double>(), 5.0);
+  fs::path never = temp_path("never.png");
+  expect_input_error("render --passes 0", "--passes", never);
+  expect_input_error("render --seconds 0", "--seconds", never);
+  expect_input_error("render --passes 4 --alpha 1.5", "--alpha", never);
+  expect_input_error("render --passes 4 --grid bounds", "--grid", never);
+  expect_input_error("render --hdr x.png", "--hdr", never);
 }
 
 TEST(Cli, BadOptionsAreOneLineErrorsWithExitCodeTwo) {

@@ -19,6 +19,7 @@
 #include "core/error.h"
 #include "core/names.h"
 #include "cpu/pipeline.h"
+#include "render/progressive.h"
 #include "render/renderer.h"
 #ifdef CAUSTICS_HAVE_OPENCL
 #include "cl/device.h"
@@ -132,6 +133,29 @@ TEST_P(RendererTest, TheImageIsTheCpuReferences) {
   EXPECT_GT(renderer->count_voxels_used(), 0u);
   EXPECT_EQ(renderer->read_image().pixels.size(), r.image.pixels.size());
   EXPECT_EQ(device->can_present(), renderer->gl_image_texture() != 0u);
+}
+
+TEST_P(RendererTest, ProgressivePassesAreTheCpuReferencesPasses) {
+  // Four passes, each with its own photons, radius and camera offset: the backend's mean is the
+  // CPU reference's mean, within the single frame's tolerance.
+  const Scene scene = small_scene(32);
+  const RenderSettings s = small_settings(scene);
+  auto mean_of = [&](Device& d) {
+    std::unique_ptr<Renderer> renderer = d.make_renderer(scene, s, {});
+    ProgressiveRender passes(*renderer, scene, s, {});
+    passes.run({.passes = 4});
+    EXPECT_EQ(passes.passes(), 4u);
+    return passes.image();
+  };
+  const Image image = mean_of(*device);
+  std::unique_ptr<Device> cpu = open_device({.backend = Backend::cpu, .threads = 2});
+  const Image reference = mean_of(*cpu);
+  const Diff d = compare(image, reference, 0.01, 0.001);
+  EXPECT_LT(d.mean_abs, 0.002 * d.mean) << "max " << d.max_abs;
+  EXPECT_LT(d.outside, 0.01);
+  // And the passes are not one frame four times: the mean differs from the first pass.
+  std::unique_ptr<Renderer> single = cpu->make_renderer(scene, pass_settings(s, 0, DEFAULT_PPM_ALPHA), {});
+  EXPECT_GT(compare(single->render_frame().image, reference, 0.0, 0.0).mean_abs, 1e-3 * d.mean);
 }
 
 TEST_P(RendererTest, GathersAgreeOnOneRenderer) {

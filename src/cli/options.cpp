@@ -212,7 +212,8 @@ std::string flag_for(const std::string& setting) {
       {"raster", "--raster"},
       {"sort_engine", "--sort-engine"},
       {"handover", "--handover"},
-      {"handover_sync", "--handover-sync"}};
+      {"handover_sync", "--handover-sync"},
+      {"alpha", "--alpha"}};
   for (const auto& [name, flag] : kFlags)
     if (setting == name) return flag;
   return setting;

@@ -9,3 +9,9 @@ add_library(caustics_core STATIC ${CORE_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/emb
 target_include_directories(caustics_core PUBLIC ${PROJECT_SOURCE_DIR}/src PRIVATE ${STB_INCLUDE_DIR})
 target_link_libraries(caustics_core PUBLIC caustics_shared PRIVATE nlohmann_json::nlohmann_json
                       caustics_warnings caustics_options)
+# OpenEXR output (image.cpp): tinyexr's implementation over zlib, whose static archive keeps the
+# binary free of libz.so (the GPU machine's binary may need only glibc, libstdc++ and GL/CL).
+find_path(TINYEXR_INCLUDE_DIR tinyexr.h REQUIRED)
+find_library(ZLIB_STATIC_LIBRARY NAMES libz.a z REQUIRED)
+target_include_directories(caustics_core SYSTEM PRIVATE ${TINYEXR_INCLUDE_DIR})
+target_link_libraries(caustics_core PRIVATE ${ZLIB_STATIC_LIBRARY})

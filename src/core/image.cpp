@@ -18,6 +18,17 @@
 #pragma GCC diagnostic ignored "-Wshadow"
 #define STB_IMAGE_WRITE_IMPLEMENTATION
 #include <stb_image_write.h>
+#pragma GCC diagnostic ignored "-Wold-style-cast"
+#pragma GCC diagnostic ignored "-Wconversion"
+#pragma GCC diagnostic ignored "-Wsign-conversion"
+#pragma GCC diagnostic ignored "-Wuseless-cast"
+#pragma GCC diagnostic ignored "-Wunused-parameter"
+#pragma GCC diagnostic ignored "-Wimplicit-fallthrough"
+#define TINYEXR_IMPLEMENTATION
+#define TINYEXR_USE_MINIZ 0
+#define TINYEXR_USE_OPENMP 0
+#include <zlib.h>
+#include <tinyexr.h>
 #pragma GCC diagnostic pop
 
 namespace caustics {
@@ -50,6 +61,55 @@ void write_pfm(const Image& image, OutputFile& out) {
   for (uint y = image.height; y-- > 0;) out.write(&image.at(0, y), sizeof(vec3) * image.width);
 }
 
+// OpenEXR: linear 32-bit float RGB, as rendered (the PFM's numbers, which tests and references
+// compare), ZIP-compressed scanlines, by tinyexr.
+void write_exr(const Image& image, OutputFile& out) {
+  const size_t n = image.pixels.size();
+  std::vector<float> planes[3];
+  for (int c = 0; c < 3; ++c) {
+    planes[c].resize(n);
+    for (size_t i = 0; i < n; ++i) planes[c][i] = image.pixels[i][c];
+  }
+  EXRHeader header;
+  InitEXRHeader(&header);
+  EXRImage exr;
+  InitEXRImage(&exr);
+  // Channels in the alphabetical order readers expect: B, G, R.
+  float* channels[3] = {planes[2].data(), planes[1].data(), planes[0].data()};
+  exr.images = reinterpret_cast<unsigned char**>(channels);
+  exr.num_channels = 3;
+  exr.width = int(image.width);
+  exr.height = int(image.height);
+  EXRChannelInfo info[3] = {};
+  const char* names[3] = {"B", "G", "R"};
+  int pixel_types[3], requested[3];
+  for (int c = 0; c < 3; ++c) {
+    std::strncpy(info[c].name, names[c], sizeof(info[c].name) - 1);
+    pixel_types[c] = TINYEXR_PIXELTYPE_FLOAT;
+    requested[c] = TINYEXR_PIXELTYPE_FLOAT;
+  }
+  header.num_channels = 3;
+  header.channels = info;
+  header.pixel_types = pixel_types;
+  header.requested_pixel_types = requested;
+  header.compression_type = TINYEXR_COMPRESSIONTYPE_ZIP;
+  unsigned char* memory = nullptr;
+  const char* err = nullptr;
+  const size_t size = SaveEXRImageToMemory(&exr, &header, &memory, &err);
+  if (size == 0 || !memory) {
+    std::string why = err ? err : "unknown error";
+    if (err) FreeEXRErrorMessage(err);
+    throw RuntimeError("cannot encode '" + out.path() + "' as OpenEXR: " + one_line(why));
+  }
+  try {
+    out.write(memory, size);
+  } catch (...) {
+    std::free(memory);
+    throw;
+  }
+  std::free(memory);
+}
+
 }  // namespace
 
 unsigned char tonemap_srgb8(float linear, float exposure) {
@@ -57,20 +117,24 @@ unsigned char tonemap_srgb8(float linear, float exposure) {
 }
 
 bool is_supported_image_path(const std::string& path) {
-  return ends_with(path, ".png") || ends_with(path, ".pfm");
+  return ends_with(path, ".png") || is_hdr_path(path);
 }
 
 bool is_pfm_path(const std::string& path) { return ends_with(path, ".pfm"); }
+bool is_exr_path(const std::string& path) { return ends_with(path, ".exr"); }
+bool is_hdr_path(const std::string& path) { return is_pfm_path(path) || is_exr_path(path); }
 
 void check_image_path(const std::string& path, const std::string& what) {
   if (!is_supported_image_path(path))
-    throw InputError(what + " '" + path + "': unsupported image type (use .png or .pfm)");
+    throw InputError(what + " '" + path + "': unsupported image type (use .png, .pfm or .exr)");
 }
 
 void write_image(const Image& image, OutputFile& out, float exposure) {
   check_image_path(out.path(), "output");
   if (is_pfm_path(out.path())) {
     write_pfm(image, out);
+  } else if (is_exr_path(out.path())) {
+    write_exr(image, out);
   } else {
     write_png(image, out, exposure);
   }

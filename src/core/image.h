@@ -1,4 +1,5 @@
-// Linear RGB float images and their output: PNG (exposure, clamp, sRGB) and PFM (linear HDR).
+// Linear RGB float images and their output: PNG (exposure, clamp, sRGB), and PFM and OpenEXR
+// (linear HDR).
 #pragma once
 
 #include <string>
@@ -24,13 +25,15 @@ struct Image {
 unsigned char tonemap_srgb8(float linear, float exposure);
 
 // Encodes by extension into out (core/output_file.h: a temporary, checked, renamed by the
-// caller's commit): .png tone mapped by exposure, .pfm linear float. RuntimeError on failure.
+// caller's commit): .png tone mapped by exposure, .pfm linear float, .exr linear float (ZIP). RuntimeError on failure.
 void write_image(const Image& image, OutputFile& out, float exposure);
 // The same for one file: created, written and renamed into place, or not left at all.
 void write_image(const Image& image, const std::string& path, float exposure);
-bool is_supported_image_path(const std::string& path);  // .png or .pfm
+bool is_supported_image_path(const std::string& path);  // .png, .pfm or .exr
 bool is_pfm_path(const std::string& path);
-// InputError "<what> '<path>': unsupported image type" unless .png or .pfm.
+bool is_exr_path(const std::string& path);
+bool is_hdr_path(const std::string& path);  // .pfm or .exr: linear radiance
+// InputError "<what> '<path>': unsupported image type" unless .png, .pfm or .exr.
 void check_image_path(const std::string& path, const std::string& what);
 
 }  // namespace caustics

@@ -2,7 +2,7 @@
 # GL pipeline (src/gl), and passes 2-3 by the OpenCL engine (src/cl) on either, through the
 # handover for GL (src/interop). Everything above it, the CLI, the bench, the viewer and the
 # equivalence tests, renders through this library only.
-set(RENDER_SOURCES devices.cpp cpu_renderer.cpp)
+set(RENDER_SOURCES devices.cpp cpu_renderer.cpp progressive.cpp)
 if(TARGET caustics_gl)
   list(APPEND RENDER_SOURCES gl_renderer.cpp)
 endif()
