@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -147,8 +148,8 @@ TEST(ViewApp, HeadlessPausedFramesAreWhatRenderMakes) {
   // The radix sort is stable, so the gather sums each voxel's photons in one order: the same
   // bytes every run (the counting sort's atomics may order them otherwise from run to run).
   const std::string options = kSmall + " --kernel smoothstep --sort radix";
-  const Outcome v = shell(caustics("view --headless --paused --frames 3 --gl-debug " + options +
-                                   " --screenshot '" + shot.string() + "'"));
+  const Outcome v = shell(caustics("view --headless --paused --no-accumulate --frames 3 --gl-debug " +
+                                   options + " --screenshot '" + shot.string() + "'"));
   ASSERT_EQ(v.code, 0) << v.err;
   const Outcome r =
       shell(caustics("render --backend gl -q " + options + " -o '" + rendered.string() + "'"));
@@ -157,11 +158,44 @@ TEST(ViewApp, HeadlessPausedFramesAreWhatRenderMakes) {
       << "the paused viewer's frame differs from render's";
 }
 
+TEST(ViewApp, AStillViewAccumulatesWhatRenderPassesMake) {
+  // Frame 1 sees the view unchanged and starts the passes; frames 2-4 add passes 1-3: the
+  // screenshot is the mean of four passes, as `render --passes 4` makes it (the PFM: linear
+  // floats, compared within the float sums' rounding).
+  const fs::path shot = temp_dir() / "passes.pfm", rendered = temp_dir() / "render_passes.pfm";
+  const std::string options = kSmall + " --sort radix";
+  const Outcome v = shell(caustics("view --headless --paused --frames 5 " + options +
+                                   " --screenshot '" + shot.string() + "'"));
+  ASSERT_EQ(v.code, 0) << v.err;
+  const Outcome r = shell(caustics("render --backend gl -q --passes 4 " + options + " -o '" +
+                                   rendered.string() + "'"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string a = read_file(shot), b = read_file(rendered);
+  ASSERT_EQ(a.size(), b.size());
+  const size_t header = a.find("-1.0\n") + 5;
+  ASSERT_EQ(a.substr(0, header), b.substr(0, header));
+  size_t differ = 0, n = (a.size() - header) / 4;
+  double sum = 0.0;
+  for (size_t i = 0; i < n; ++i) {
+    float x, y;
+    std::memcpy(&x, a.data() + header + 4 * i, 4);
+    std::memcpy(&y, b.data() + header + 4 * i, 4);
+    differ += std::abs(x - y) > 1e-5f * std::abs(y) + 1e-7f;
+    sum += y;
+  }
+  EXPECT_EQ(differ, 0u);
+  EXPECT_GT(sum, 0.0);
+  // And the passes are not one frame again: the single frame differs.
+  const fs::path single = temp_dir() / "single.pfm";
+  ASSERT_EQ(shell(caustics("render --backend gl -q " + options + " -o '" + single.string() + "'")).code, 0);
+  EXPECT_NE(read_file(single), b);
+}
+
 // Passes 2-3 by the OpenCL engine (the staged handover on PoCL in CI): the frame the GL engine's
 // stable radix sort gives, byte for byte.
 TEST(ViewApp, HeadlessOpenClFramesAreWhatRenderMakes) {
   const fs::path shot = temp_dir() / "headless_cl.png", rendered = temp_dir() / "render_gl.png";
-  const Outcome v = shell(caustics("view --headless --paused --frames 3 " + kSmall +
+  const Outcome v = shell(caustics("view --headless --paused --no-accumulate --frames 3 " + kSmall +
                                    " --sort-engine opencl --sort radix --screenshot '" +
                                    shot.string() + "'"));
   if (v.code != 0 && std::getenv("CI") == nullptr && v.err.find("no OpenCL") != std::string::npos)

@@ -38,6 +38,8 @@ struct Options {
   unsigned bench_frames = 0;
   unsigned warmup = 10;
   bool paused = false;
+  bool no_accumulate = false;
+  unsigned temporal = 0;
   bool no_panel = false;
   float speed = 1.0f;
   bool headless = false;
@@ -116,6 +118,8 @@ int run(Options& o) {
   check_pipeline(Backend::gl, settings.render, settings.pipeline);
   settings.paused = o.paused;
   settings.speed = o.speed;
+  settings.accumulate = !o.no_accumulate;
+  settings.temporal_frames = o.temporal;
   uvec2 size(1280u, 720u);  // a window, not the scene's 1920 x 1080, unless --size says so
   if (!o.raw.size.empty()) cli::parse_pair(o.raw.size, size.x, size.y);
   const VoxelGrid grid = initial_grid(scene, settings.render);
@@ -220,7 +224,7 @@ int main(int argc, char** argv) {
   cli::add_pass_options(app, o.raw);
   cli::add_sort_engine_options(app, o.engine);
   app.add_option("--screenshot", o.screenshot,
-                 "render --frames frames (default 1), save the last (.png, .pfm), exit");
+                 "render --frames frames (default 1), save the image shown (.png, .pfm, .exr), exit");
   app.add_option("--frames", o.frames, "exit after this many frames");
   app.add_option("--bench-frames", o.bench_frames,
                  "time this many frames after --warmup, print a JSON line (mean frame time, GPU "
@@ -228,6 +232,14 @@ int main(int argc, char** argv) {
   app.add_option("--warmup", o.warmup, "frames before --bench-frames starts timing")
       ->capture_default_str();
   app.add_flag("--paused", o.paused, "start with the blobs' animation paused");
+  app.add_flag("--no-accumulate", o.no_accumulate,
+               "every frame on its own (default: while nothing moves, each frame is a further "
+               "progressive pass and the window shows their mean)");
+  app.add_option("--temporal", o.temporal,
+                 "while the view moves: new photons each frame, averaged over about this many "
+                 "frames (a steadier caustic that trails the motion; 0 = off)")
+      ->check(CLI::Range(0u, 1000u))
+      ->capture_default_str();
   app.add_flag("--no-panel", o.no_panel,
                "start with the panel hidden (H shows it), the overlay only");
   app.add_option("--speed", o.speed, "animation speed (animation seconds per second)")

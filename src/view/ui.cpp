@@ -140,6 +140,12 @@ void Ui::overlay(const Viewer& viewer, const FrameStats& stats) const {
   ImGui::Text("%u photons, eps %.3g, %s gather, %s", viewer.photons_emitted(), double(s.render.eps),
               names::gathers.name(s.render.gather), viewer.device().device_name().c_str());
   ImGui::Text("passes 2-3: %s", viewer.engine_description().c_str());
+  if (viewer.passes() > 0) {
+    ImGui::Text("progressive: pass %u", viewer.passes());
+  } else {
+    ImGui::TextUnformatted(s.accumulate ? "progressive: restarts when the view stands still"
+                                        : "progressive: off");
+  }
   if (!message_.empty() && message_age_ < kMessageSeconds) ImGui::TextUnformatted(message_.c_str());
   ImGui::End();
 }
@@ -247,6 +253,12 @@ void Ui::panel(Viewer& viewer) {
     ImGui::SameLine();
     if (ImGui::Button("restart")) viewer.set_time(0.0f);
     apply_now |= ImGui::SliderFloat("speed (+/-)", &e.speed, 0.0f, 4.0f, "%.2f");
+    apply_now |= ImGui::Checkbox("accumulate while still", &e.accumulate);
+    int temporal = int(e.temporal_frames);
+    if (ImGui::SliderInt("temporal average (frames)", &temporal, 0, 32)) {
+      e.temporal_frames = uint32_t(temporal);
+      apply_now = true;
+    }
     ImGui::Text("time %.2f s", double(viewer.time()));
     vec3 light = viewer.light_position();
     if (ImGui::DragFloat3("light", &light.x, 0.02f)) {

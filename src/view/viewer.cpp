@@ -2,6 +2,7 @@
 
 #include "core/error.h"
 #include "core/image.h"
+#include "render/progressive.h"
 
 namespace caustics::view {
 
@@ -102,20 +103,47 @@ void Viewer::apply(const ViewSettings& next) {
 void Viewer::frame(float dt, uvec2 size, GLuint framebuffer) {
   if (!settings_.paused) time_ += dt * settings_.speed;
   size_ = size;
-  renderer_->update(posed_scene(base_, animation_, time_, light_offset, camera_),
-                    sized(settings_.render, size), settings_.pipeline);
+  const RenderSettings s = sized(settings_.render, size);
+  const View view{settings_, time_, light_offset, camera_.desc(), size};
+  const bool still = last_view_ && *last_view_ == view;
+  last_view_ = view;
+  // A still view: pass k of the progressive schedule (the first after a move starts the sum
+  // again). The bounds grid cannot follow a shrinking radius: its passes keep theirs.
+  const float alpha = s.gather == GATHER_VOXEL && s.grid == GRID_BOUNDS ? 1.0f : DEFAULT_PPM_ALPHA;
+  RenderSettings pass = s;
+  float keep = 0.0f;
+  if (still && settings_.accumulate) {
+    pass = pass_settings(s, passes_, alpha);
+    keep = passes_ > 0 ? 1.0f : 0.0f;
+    ++passes_;
+    moving_frames_ = 0;
+  } else {
+    passes_ = 0;
+    if (settings_.temporal_frames > 1) {
+      // A new photon set each frame (the radius and the pixel's centre kept), averaged.
+      // The average starts with the first moving frame: what stood still is not carried on.
+      pass = pass_settings(s, ++moving_frames_, 1.0f);
+      pass.pixel_offset = vec2(0.0f);
+      if (moving_frames_ > 1) keep = 1.0f - 1.0f / float(settings_.temporal_frames);
+    }
+  }
+  renderer_->update(posed_scene(base_, animation_, time_, light_offset, camera_), pass,
+                    settings_.pipeline);
   renderer_->submit_frame();
   if (std::optional<PassTimes> times = renderer_->poll_times()) {
     pass_times_ = times;
     ++timed_frames_;
   }
-  display_.show(renderer_->gl_image_texture(), size, settings_.render.exposure, framebuffer);
+  accumulator_.add(renderer_->gl_image_texture(), size, keep);
+  display_.show(accumulator_.texture(), size,
+                float(double(settings_.render.exposure) / accumulator_.weight()), framebuffer);
 }
 
 void Viewer::screenshot(const std::string& path) const {
   if (!is_supported_image_path(path))
-    throw InputError("screenshot '" + path + "': unsupported image type (use .png or .pfm)");
-  write_image(renderer_->read_image(), path, settings_.render.exposure);
+    throw InputError("screenshot '" + path +
+                     "': unsupported image type (use .png, .pfm or .exr)");
+  write_image(accumulator_.read(), path, settings_.render.exposure);
 }
 
 }  // namespace caustics::view

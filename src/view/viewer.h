@@ -32,6 +32,13 @@ struct ViewSettings {
   PipelineOptions pipeline;            // sort, raster, the OpenCL engine and its handover
   bool paused = false;                 // the blobs' animation
   float speed = 1.0f;                  // animation seconds per second
+  // While nothing changes from one frame to the next, each frame is a progressive pass
+  // (render/progressive.h) and the window shows the passes' mean; any change starts again.
+  bool accumulate = true;
+  // While the view moves: each frame's photons jittered anew and the image a decaying average
+  // of about this many frames (a steadier caustic, trailing the motion); 0 or 1: off.
+  uint32_t temporal_frames = 0;
+  bool operator==(const ViewSettings&) const = default;
 };
 
 // SettingError ("backend") where `device` cannot present: the viewer draws each frame's image
@@ -56,8 +63,9 @@ class Viewer {
   // at `size`, a new size reallocating the image. Returns at once.
   void frame(float dt, uvec2 size, GLuint framebuffer);
 
-  // Writes the last frame's image as `caustics render` writes it (.png tone mapped with the
-  // exposure, .pfm linear). Waits for that frame. Throws InputError for another extension.
+  // Writes the image shown (the passes' mean, while accumulating) as `caustics render` writes it
+  // (.png tone mapped with the exposure, .pfm or .exr linear). Waits for that frame. Throws
+  // InputError for another extension.
   void screenshot(const std::string& path) const;
 
   OrbitCamera& camera() { return camera_; }
@@ -73,6 +81,8 @@ class Viewer {
   const std::optional<PassTimes>& pass_times() const { return pass_times_; }
   // Frames the GPU times have arrived for, since the start.
   uint64_t timed_frames() const { return timed_frames_; }
+  // Progressive passes in the image shown: 0 while the view moves.
+  uint32_t passes() const { return passes_; }
   uint32_t photons_emitted() const { return emitted_photon_count(base_); }
   const Device& device() const { return device_; }
   // Who runs passes 2-3: "GL engine", or the OpenCL engine's description (device, path).
@@ -93,6 +103,19 @@ class Viewer {
   float time_ = 0.0f;
   std::unique_ptr<Renderer> renderer_;
   Display display_;
+  FrameAccumulator accumulator_;
+  // What the last frame showed: the next frame is a further pass where it shows the same.
+  struct View {
+    ViewSettings settings;
+    float time;
+    vec3 light_offset;
+    CameraDesc camera;
+    uvec2 size;
+    bool operator==(const View&) const = default;
+  };
+  std::optional<View> last_view_;
+  uint32_t passes_ = 0;
+  uint32_t moving_frames_ = 0;
   std::optional<PassTimes> pass_times_;
   uint64_t timed_frames_ = 0;
 };

@@ -131,7 +131,7 @@ struct DispatchParams {
   uint raster_width;  // trace.frag: fragments per row of the photon rectangle
   uint shared_visits; // gather.comp: a pixel one of whose gathers visits more photons than
                       // this goes to gather_shared.comp
-  uint pad1;
+  float keep;         // accumulate.comp: factor on the running sum before the image is added
   uint pad2;
 };
 
