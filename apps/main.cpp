@@ -100,7 +100,12 @@ int run_render(RenderOptions& o) {
 
   // Every check before any message or work: a refused frame prints only its error.
   make_frame_params(scene, s, initial_grid(scene, s));
-  if (o.progressive()) check_progressive(s, o.alpha);
+  if (o.progressive()) {
+    // Passes shrink the radius: the hashed grid keeps cells of side eps in memory that follows
+    // the photons, where the photons grid would grow its cells past the voxel limit.
+    if (o.raw.grid.empty()) s.grid = GRID_HASHED;
+    check_progressive(s, o.alpha);
+  }
   std::string note;
   std::unique_ptr<Device> device = open_device(cli::resolve_device(o.common), &note);
   device->check(s, pipeline);

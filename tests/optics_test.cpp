@@ -115,17 +115,44 @@ TEST(Voxel, KeysFollowFormulaFour) {
   EXPECT_EQ(v, ivec3(0, 0, 19));
   v = voxel_coords(vec3(0.26f, 3.7f, -5.0f), origin, eps);
   EXPECT_EQ(v, ivec3(10, 7, 0));
-  EXPECT_EQ(photon_voxel_key(vec3(0.26f, 3.7f, -5.0f), PHOTON_VALID, origin, eps, dims),
+  EXPECT_EQ(photon_voxel_key(vec3(0.26f, 3.7f, -5.0f), PHOTON_VALID, origin, eps, dims, false),
             (10u * 20u + 7u) * 20u + 0u);
   // Outside the grid, or invalid: the sentinel that sorts last.
-  EXPECT_EQ(photon_voxel_key(vec3(5.1f, 1.0f, 0.0f), PHOTON_VALID, origin, eps, dims),
+  EXPECT_EQ(photon_voxel_key(vec3(5.1f, 1.0f, 0.0f), PHOTON_VALID, origin, eps, dims, false),
             VOXEL_KEY_INVALID);
-  EXPECT_EQ(photon_voxel_key(vec3(0.0f, -0.01f, 0.0f), PHOTON_VALID, origin, eps, dims),
+  EXPECT_EQ(photon_voxel_key(vec3(0.0f, -0.01f, 0.0f), PHOTON_VALID, origin, eps, dims, false),
             VOXEL_KEY_INVALID);
-  EXPECT_EQ(photon_voxel_key(vec3(0.0f, 1.0f, 0.0f), 0u, origin, eps, dims), VOXEL_KEY_INVALID);
+  EXPECT_EQ(photon_voxel_key(vec3(0.0f, 1.0f, 0.0f), 0u, origin, eps, dims, false), VOXEL_KEY_INVALID);
   // z varies fastest: neighbours along z have consecutive keys.
   uint a = voxel_index(uvec3(3u, 4u, 5u), dims), b = voxel_index(uvec3(3u, 4u, 6u), dims);
   EXPECT_EQ(b, a + 1u);
+}
+
+TEST(Voxel, HashedKeysKeepColumnsConsecutiveAndReachAnyDistance) {
+  const vec3 origin(-5.0f, 0.0f, -5.0f);
+  const float eps = 0.5f;
+  const uint table = 4096u;
+  const uvec3 dims(table, 1u, 1u);
+  // A photon a thousand units out (an open floor) has a slot like any other.
+  for (vec3 p : {vec3(0.26f, 3.7f, -5.0f), vec3(1000.0f, 0.0f, -2000.0f), vec3(-7.0f, -3.0f, 0.0f)}) {
+    const uint key = photon_voxel_key(p, PHOTON_VALID, origin, eps, dims, true);
+    EXPECT_LT(key, table);
+    EXPECT_EQ(key, hashed_voxel_key(hashed_voxel_coords(p, origin, eps), table));
+  }
+  // The cells (x, y, z..z+2) are three consecutive slots modulo the table, wherever the column
+  // starts: the gather's runs.
+  uint wrapped = 0;
+  for (int x = -40; x < 40; ++x) {
+    for (int y = -40; y < 40; ++y) {
+      const uint k0 = hashed_voxel_key(ivec3(x, y, 7), table);
+      EXPECT_EQ(hashed_voxel_key(ivec3(x, y, 8), table), (k0 + 1u) % table);
+      EXPECT_EQ(hashed_voxel_key(ivec3(x, y, 9), table), (k0 + 2u) % table);
+      wrapped += k0 + 2u >= table;
+    }
+  }
+  // 6400 columns spread over the table: a few start in its last two slots.
+  EXPECT_GT(wrapped, 0u);
+  EXPECT_EQ(photon_voxel_key(vec3(0.0f), 0u, origin, eps, dims, true), VOXEL_KEY_INVALID);
 }
 
 TEST(Voxel, RunBoundaries) {

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
+#include <tuple>
 
 #include "core/error.h"
 #include "core/names.h"
@@ -56,7 +58,7 @@ TEST(VoxelPasses, SortAndFillOnAHandMadeMap) {
   EXPECT_FLOAT_EQ(sorted.photons[1].position.x, -3.6f);
 
   cpu::VoxelArray voxels = cpu::build_voxel_array(sorted.keys, grid.cell_count(), 2);
-  auto key_of = [&](vec3 p) { return photon_voxel_key(p, PHOTON_VALID, grid.origin, grid.cell, grid.dims); };
+  auto key_of = [&](vec3 p) { return photon_voxel_key(p, PHOTON_VALID, grid.origin, grid.cell, grid.dims, grid.hashed()); };
   VoxelRange a = voxels[key_of(vec3(-3.5f, 0.5f, 0.5f))];
   VoxelRange b = voxels[key_of(vec3(0.5f, 0.5f, 0.5f))];
   VoxelRange c = voxels[key_of(vec3(0.5f, 0.5f, 1.5f))];
@@ -84,7 +86,7 @@ TEST(VoxelPasses, RadixSortMatchesStdStableSortOnManyKeys) {
   cpu::SortedMap sorted = cpu::sort_by_voxel(map, grid, 2);
   std::vector<std::pair<uint, uint>> want;
   for (uint i = 0; i < map.size(); ++i)
-    want.push_back({photon_voxel_key(map[i].position, map[i].flags, grid.origin, grid.cell, grid.dims), i});
+    want.push_back({photon_voxel_key(map[i].position, map[i].flags, grid.origin, grid.cell, grid.dims, grid.hashed()), i});
   std::stable_sort(want.begin(), want.end(),
                    [](auto& x, auto& y) { return x.first < y.first; });
   for (uint i = 0; i < map.size(); ++i) {
@@ -211,6 +213,43 @@ TEST(Gather, ThreeMethodsAgreeOnTheDefaultScene) {
     }
   }
   EXPECT_GT(caustic, 1.0);  // the caustic term is there to agree on
+}
+
+TEST(Gather, TheHashedGridGivesTheDenseGridsImageThroughItsCollisions) {
+  // 96^2 photons in a table of 16384 slots, cells of side eps: cells share slots (counted
+  // below), columns wrap past the table's end, and still every photon counts once.
+  Scene scene = load_scene("metaballs");
+  set_photon_grid(scene, 96, 96);
+  RenderSettings dense = small_settings(GATHER_VOXEL, 96, 54);
+  RenderSettings hashed = dense;
+  hashed.grid = GRID_HASHED;
+  const FrameResult a = cpu::render_frame(scene, dense, 2);
+  const FrameResult b = cpu::render_frame(scene, hashed, 2);
+  ASSERT_TRUE(b.grid.hashed());
+  EXPECT_EQ(b.grid.dims.x, 16384u);
+  EXPECT_EQ(b.grid.cell, dense.eps);
+  // And squeezed into 64 slots by the voxel limit: most columns of a gather share slots.
+  RenderSettings tiny = hashed;
+  tiny.max_voxels = 100;
+  const FrameResult t = cpu::render_frame(scene, tiny, 2);
+  EXPECT_EQ(t.grid.dims.x, 64u);
+  for (size_t i = 0; i < a.image.pixels.size(); ++i)
+    for (int c = 0; c < 3; ++c) {
+      const double tolerance = 1e-4 * std::max(1.0f, a.image.pixels[i][c]);
+      EXPECT_NEAR(b.image.pixels[i][c], a.image.pixels[i][c], tolerance) << i;
+      EXPECT_NEAR(t.image.pixels[i][c], a.image.pixels[i][c], tolerance) << i;
+    }
+  // Collisions happened: more occupied cells than occupied slots.
+  cpu::PreparedFrame f = cpu::prepare_frame(scene, hashed, 2);
+  std::set<std::tuple<int, int, int>> cells;
+  std::set<uint> slots;
+  for (const Photon& p : f.map) {
+    if ((p.flags & PHOTON_VALID) == 0u) continue;
+    const ivec3 v = hashed_voxel_coords(p.position, b.grid.origin, b.grid.cell);
+    cells.insert({v.x, v.y, v.z});
+    slots.insert(hashed_voxel_key(v, b.grid.dims.x));
+  }
+  EXPECT_GT(cells.size(), slots.size() + 10) << cells.size() << " cells in " << slots.size();
 }
 
 TEST(Photons, StoredOnlyAfterASpecularBounceUnlessAskedForDirect) {

@@ -158,6 +158,37 @@ TEST_P(RendererTest, ProgressivePassesAreTheCpuReferencesPasses) {
   EXPECT_GT(compare(single->render_frame().image, reference, 0.0, 0.0).mean_abs, 1e-3 * d.mean);
 }
 
+TEST_P(RendererTest, TheHashedGridGivesTheDenseGridsFrame) {
+  // The same photons through the hashed table (4096 slots for 48^2 photons: cells share
+  // slots) and through the dense grid over the photons: the same sums, up to their order.
+  const Scene scene = small_scene();
+  RenderSettings s = small_settings(scene);
+  const Image dense = device->make_renderer(scene, s, {})->render_frame().image;
+  s.grid = GRID_HASHED;
+  std::unique_ptr<Renderer> renderer = device->make_renderer(scene, s, {});
+  const FrameResult r = renderer->render_frame();
+  EXPECT_TRUE(r.grid.hashed());
+  expect_same_frame(r.image, dense);
+  // Squeezed into 64 slots by the voxel limit (most columns of a gather share slots), and on
+  // the GL backend with every gather shared by a work group (gather_shared.comp's loop).
+  RenderSettings tiny = s;
+  tiny.max_voxels = 100;
+  PipelineOptions shared;
+  if (device->backend() == Backend::gl) shared.shared_gather_visits = 0;
+  const FrameResult t = device->make_renderer(scene, tiny, shared)->render_frame();
+  EXPECT_EQ(t.grid.dims.x, 64u);
+  expect_same_frame(t.image, dense);
+  // And a smaller radius on the same renderer (progressive passes): the table stays.
+  RenderSettings narrow = s;
+  narrow.eps = 0.5f * s.eps;
+  ASSERT_TRUE(renderer->accepts(scene, narrow, {}));
+  renderer->update(scene, narrow, {});
+  RenderSettings narrow_dense = narrow;
+  narrow_dense.grid = GRID_PHOTONS;
+  expect_same_frame(renderer->render_frame().image,
+                    device->make_renderer(scene, narrow_dense, {})->render_frame().image);
+}
+
 TEST_P(RendererTest, GathersAgreeOnOneRenderer) {
   const Scene scene = small_scene();
   std::unique_ptr<Renderer> renderer =

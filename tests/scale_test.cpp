@@ -165,6 +165,23 @@ TEST(Grid, AnOpenFloorsCausticIsGatheredByAllThreeMethods) {
   // the picture); everything in it agrees to float rounding.
   EXPECT_LT(worst, 1e-4);
 
+  // The hashed grid has cells of side eps everywhere: it leaves out none, even hundreds of
+  // units away, and gives brute force's image.
+  s.grid = GRID_HASHED;
+  s.gather = GATHER_VOXEL;
+  FrameResult hashed = cpu::render_frame(scene, s, 2);
+  EXPECT_EQ(hashed.outside.photons, 0u);
+  EXPECT_TRUE(hashed.grid.hashed());
+  EXPECT_TRUE(grid_warning(hashed.grid, s.eps, hashed.outside).empty());
+  double hashed_worst = 0;
+  for (size_t i = 0; i < direct.pixels.size(); ++i)
+    for (int c = 0; c < 3; ++c) {
+      const double want = images[GATHER_BRUTE].pixels[i][c];
+      hashed_worst =
+          std::max(hashed_worst, std::abs(hashed.image.pixels[i][c] - want) / std::max(1.0, want));
+    }
+  EXPECT_LT(hashed_worst, 1e-4);
+
   s.grid = GRID_BOUNDS;
   FrameResult fixed = cpu::render_frame(scene, s, 2);
   EXPECT_GT(fixed.outside.power_share, 0.99);  // all of the caustic is beyond the ball's box

@@ -9,7 +9,8 @@ find_path(OPENCL_CLHPP_INCLUDE_DIR CL/opencl.hpp
 # ("cl/kernels/radix.cl", "shared/voxel.h"), so that the binary runs from anywhere.
 file(GLOB KERNEL_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/kernels/*.cl)
 set(KERNEL_SHARED_HEADERS ${PROJECT_SOURCE_DIR}/src/shared/prelude.h
-    ${PROJECT_SOURCE_DIR}/src/shared/types.h ${PROJECT_SOURCE_DIR}/src/shared/voxel.h)
+    ${PROJECT_SOURCE_DIR}/src/shared/types.h ${PROJECT_SOURCE_DIR}/src/shared/hash.h
+    ${PROJECT_SOURCE_DIR}/src/shared/voxel.h)
 caustics_embed_files(${CMAKE_CURRENT_BINARY_DIR}/embedded_kernels.cpp
   ROOT ${PROJECT_SOURCE_DIR}/src NAMESPACE caustics::cl::detail SYMBOL embedded_kernels
   FILES ${KERNEL_FILES} ${KERNEL_SHARED_HEADERS})

@@ -413,7 +413,7 @@ struct Engine::Impl {
     const uint clean = prepare_voxels(s, voxels_out, voxels_id);
     last = {};
     cl_float4 origin = {{grid.origin.x, grid.origin.y, grid.origin.z, 0.0f}};
-    cl_uint4 dims = {{grid.dims.x, grid.dims.y, grid.dims.z, 0u}};
+    cl_uint4 dims = {{grid.dims.x, grid.dims.y, grid.dims.z, grid.hashed() ? 1u : 0u}};
     launch_items(Stage::keys, "photon_keys", s.padded, in, s.n, s.padded, origin,
                  cl_float(grid.cell), dims, s.cells, keys.get(), order.get());
 

@@ -95,7 +95,9 @@ void add_settings_options(CLI::App& cmd, RawOptions& raw) {
   cmd.add_flag("--jitter", raw.jitter, "jitter photons inside their grid cells");
   cmd.add_option("--grid", raw.grid,
                  "where the voxel grid lies: photons (each frame over the stored photons, the "
-                 "default) or bounds (the scene's bounds, fixed: the paper's)")
+                 "default of one frame), bounds (the scene's bounds, fixed: the paper's) or hashed "
+                 "(cells of side eps everywhere, in a table sized to the photons: the default of "
+                 "progressive passes)")
       ->check(CLI::IsMember(names::grid_modes.names()));
   cmd.add_option("--max-voxels", raw.max_voxels, "largest voxel grid accepted (default 256^3)")
       ->check(integer_validator(1, int64_t(VOXEL_KEY_INVALID) - 1));

@@ -99,8 +99,8 @@ inline constexpr NameTable<uint, 4> gathers{"gather method",
                                               {GATHER_LEXICOGRAPHIC, "lexicographic"},
                                               {GATHER_VOXEL, "voxel"},
                                               {GATHER_NONE, "none"}}}};
-inline constexpr NameTable<uint, 2> grid_modes{
-    "grid", {{{GRID_PHOTONS, "photons"}, {GRID_BOUNDS, "bounds"}}}};
+inline constexpr NameTable<uint, 3> grid_modes{
+    "grid", {{{GRID_PHOTONS, "photons"}, {GRID_BOUNDS, "bounds"}, {GRID_HASHED, "hashed"}}}};
 inline constexpr NameTable<Backend, 3> backends{
     "backend", {{{Backend::automatic, "auto"}, {Backend::cpu, "cpu"}, {Backend::gl, "gl"}}}};
 inline constexpr NameTable<SortMethod, 3> sorts{"sort",

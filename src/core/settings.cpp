@@ -1,6 +1,7 @@
 #include "core/settings.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -91,8 +92,26 @@ VoxelGrid photon_voxel_grid(const Scene& scene, vec3 lo, vec3 hi, float eps,
                               max_cells_of(max_voxels)));
 }
 
+uint64_t hashed_table_size(uint64_t photons, uint64_t max_voxels) {
+  const uint64_t wanted = std::bit_ceil(std::clamp<uint64_t>(photons, 4096u, uint64_t(1) << 31));
+  const uint64_t cap = std::bit_floor(std::clamp<uint64_t>(max_voxels, 64u, uint64_t(1) << 31));
+  return std::min(wanted, cap);
+}
+
+VoxelGrid hashed_voxel_grid(const Scene& scene, float eps, uint64_t max_voxels) {
+  check_eps(eps);
+  VoxelGrid grid;
+  grid.origin = scene.bounds_min;
+  grid.cell = eps;
+  grid.dims = uvec3(uint(hashed_table_size(emitted_photon_count(scene), max_voxels)), 1u, 1u);
+  grid.fit = GRID_FIT_HASHED;
+  return grid;
+}
+
 VoxelGrid initial_grid(const Scene& scene, const RenderSettings& settings) {
   if (settings.grid == GRID_BOUNDS) return make_voxel_grid(scene, settings.eps, settings.max_voxels);
+  if (settings.grid == GRID_HASHED)
+    return hashed_voxel_grid(scene, settings.eps, settings.max_voxels);
   return photon_voxel_grid(scene, scene.bounds_min, scene.bounds_max, settings.eps,
                            settings.max_voxels);
 }
@@ -100,6 +119,8 @@ VoxelGrid initial_grid(const Scene& scene, const RenderSettings& settings) {
 uint64_t voxel_capacity(const Scene& scene, const RenderSettings& settings) {
   if (settings.grid == GRID_BOUNDS)
     return make_voxel_grid(scene, settings.eps, settings.max_voxels).cell_count();
+  if (settings.grid == GRID_HASHED)
+    return hashed_table_size(emitted_photon_count(scene), settings.max_voxels);
   return uint64_t(max_cells_of(settings.max_voxels));
 }
 
@@ -110,7 +131,7 @@ GridLoss photons_outside(const std::vector<Photon>& map, const VoxelGrid& grid) 
     if ((p.flags & PHOTON_VALID) == 0u) continue;
     const double power = double(p.power.x) + double(p.power.y) + double(p.power.z);
     total += power;
-    if (photon_voxel_key(p.position, p.flags, grid.origin, grid.cell, grid.dims) ==
+    if (photon_voxel_key(p.position, p.flags, grid.origin, grid.cell, grid.dims, grid.hashed()) ==
         VOXEL_KEY_INVALID) {
       loss.photons++;
       lost += power;
@@ -165,7 +186,7 @@ FrameParams make_frame_params(const Scene& scene, const RenderSettings& s, const
   f.grid_dims = grid.dims;
   vec3 size = scene.bounds_max - scene.bounds_min;
   f.scene_scale = std::max({size.x, size.y, size.z, 1e-30f});
-  f.flags = s.flags;
+  f.flags = s.flags | (grid.hashed() ? FRAME_HASHED_GRID : 0u);
   f.ambient = scene.ambient;
   f.seed = s.seed;
   f.background = scene.background;

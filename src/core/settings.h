@@ -42,6 +42,7 @@ struct VoxelGrid {
   uint64_t cell_count() const { return uint64_t(dims.x) * dims.y * dims.z; }
   bool grew() const { return (fit & GRID_FIT_COARSE) != 0u; }      // cells larger than eps
   bool clipped() const { return (fit & GRID_FIT_CLIPPED) != 0u; }  // photons' box cut down
+  bool hashed() const { return (fit & GRID_FIT_HASHED) != 0u; }    // slots of a hashed table
 };
 
 // The paper's grid (GRID_BOUNDS): cells of side eps over the scene's bounds, padded by a
@@ -54,6 +55,15 @@ VoxelGrid make_voxel_grid(const Scene& scene, float eps, uint64_t max_voxels);
 // down instead, and says which in `fit`.
 VoxelGrid photon_voxel_grid(const Scene& scene, vec3 lo, vec3 hi, float eps,
                             uint64_t max_voxels);
+
+// The hashed grid's table (GRID_HASHED): a power of two of at least `photons` slots (4096 at
+// least), so that the stored photons' cells fill at most about all of it; at most the voxel
+// limit (rounded down to a power of two, 64 at least), which caps its memory as it caps a
+// dense grid's (a fuller table is slower, never wrong: cells that share a slot are told apart).
+uint64_t hashed_table_size(uint64_t photons, uint64_t max_voxels);
+// A GRID_HASHED frame's grid: cells of side eps from the scene's bounds' min corner, in a table
+// of hashed_table_size(emitted photons, max_voxels) slots (dims = (table, 1, 1)).
+VoxelGrid hashed_voxel_grid(const Scene& scene, float eps, uint64_t max_voxels);
 
 // The grid a frame starts with, before pass 1: the bounds grid (GRID_BOUNDS: InputError over
 // the limit), or for GRID_PHOTONS the grid over the bounds as photon_voxel_grid lays it, which

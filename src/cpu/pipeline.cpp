@@ -84,7 +84,8 @@ SortedMap sort_by_voxel(const std::vector<Photon>& map, const VoxelGrid& grid, u
   std::vector<uint> keys(map.size());
   parallel_for(map.size(), 8192, threads, [&](size_t b, size_t e) {
     for (size_t i = b; i < e; ++i) {
-      uint k = photon_voxel_key(map[i].position, map[i].flags, grid.origin, grid.cell, grid.dims);
+      uint k = photon_voxel_key(map[i].position, map[i].flags, grid.origin, grid.cell, grid.dims,
+                                grid.hashed());
       keys[i] = k == VOXEL_KEY_INVALID ? uint(cells) : k;
     }
   });

@@ -188,7 +188,7 @@ void Renderer::update(const Scene& scene, const RenderSettings& settings) {
   if (!accepts(scene, settings)) {
     throw InputError("the photon grid, voxel grid or scene arrays changed: make a new renderer");
   }
-  if (sizes_.grid_mode == GRID_PHOTONS) grid_ = initial_grid(scene, settings);  // eps may change
+  if (sizes_.grid_mode != GRID_BOUNDS) grid_ = initial_grid(scene, settings);  // eps may change
   bounds_lo_ = scene.bounds_min;
   bounds_hi_ = scene.bounds_max;
   FrameParams frame = make_frame_params(scene, settings, grid_);  // checks depth and size
@@ -494,7 +494,7 @@ std::vector<VoxelRange> Renderer::read_voxels() const {
 }
 
 VoxelGrid Renderer::frame_grid() const {
-  if (sizes_.grid_mode == GRID_BOUNDS) return grid_;
+  if (sizes_.grid_mode != GRID_PHOTONS) return grid_;  // known before pass 1
   const FrameParams frame = gpu_->scene.frame_buffer().read<FrameParams>(1)[0];
   VoxelGrid grid;
   grid.origin = frame.grid_origin;

@@ -4,7 +4,7 @@
 #include <utility>
 
 #include "core/error.h"
-#include "shared/sampling.h"
+#include "shared/hash.h"
 
 namespace caustics {
 

@@ -62,6 +62,36 @@ INLINE GatherRuns gather_runs(SCENE_IN vec3 p) {
     // Formula (3): the contiguous run of photons with x in [p.x - eps, p.x + eps].
     runs.begin[0] = lower_bound_x(SCENE count, p.x - eps);
     runs.end[0] = lower_bound_x(SCENE count, p.x + eps);
+  } else if ((FRAME.flags & FRAME_HASHED_GRID) != 0u) {
+    // The hashed grid: the slots of (x, y, z-1..z+1) are consecutive modulo the table, so each
+    // column is one run of the map read as if it were written twice over, [0, 2 count): a
+    // column whose slots wrap past the table's end runs on into the second copy
+    // (run_photon_contribution folds it back).
+    ivec3 v = hashed_voxel_coords(p, FRAME.grid_origin, FRAME.cell);
+    uint table = FRAME.grid_dims.x;
+    for (int dx = -1; dx <= 1; ++dx) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        uint base = (hashed_row_slot(v.x + dx, v.y + dy, table) + uint(v.z - 1)) & (table - 1u);
+        uint begin = 0u;
+        uint end = 0u;
+        for (uint k = 0u; k < 3u; ++k) {
+          PASS4_COUNT(voxel_reads, 1u);
+          uint slot = base + k;
+          uint offset = 0u;
+          if (slot >= table) {
+            slot -= table;
+            offset = count;
+          }
+          VoxelRange range = VOXEL(slot);
+          if (range.begin == range.end) continue;
+          if (begin == end) begin = range.begin + offset;
+          end = range.end + offset;
+        }
+        uint r = uint((dx + 1) * 3 + dy + 1);
+        runs.begin[r] = begin;
+        runs.end[r] = end;
+      }
+    }
   } else {
     // Formula (5): the 27 voxels around p's voxel (voxels of side >= eps). The three voxels
     // (x, y, z-1..z+1) have consecutive keys, so their photons form one run: 9 runs in all.
@@ -102,17 +132,40 @@ INLINE uint gather_visits(GatherRuns runs) {
   return n;
 }
 
-// Sum of power * profile over the photons [begin, end) of the map. A brute-force map is in
-// emission order and holds the unstored photons too: those are skipped.
-INLINE vec3 gather_run(SCENE_IN uint begin, uint end, vec3 p) {
+// What a run's photons must share with the run to count in it: nothing, but in a hashed grid
+// the column (x, y) of run r, since cells of other columns may share its slots (and a photon
+// within eps of p would then count twice, once in its own column's run).
+struct RunColumn {
+  bool check;
+  ivec2 xy;
+};
+INLINE RunColumn run_column(SCENE_IN vec3 p, uint r) {
+  RunColumn c;
+  c.check = (FRAME.flags & FRAME_HASHED_GRID) != 0u && FRAME.gather == GATHER_VOXEL;
+  ivec3 v = hashed_voxel_coords(p, FRAME.grid_origin, FRAME.cell);
+  c.xy = ivec2(v.x + int(r / 3u) - 1, v.y + int(r % 3u) - 1);
+  return c;
+}
+
+// Power times the kernel's profile of photon i of a run at p, or 0 where it does not count: a
+// brute-force map (in emission order) holds the unstored photons too; a hashed grid's run may
+// hold other columns' photons, and indexes the map as if written twice over.
+INLINE vec3 run_photon_contribution(SCENE_IN uint i, RunColumn column, vec3 p) {
+  Photon photon = PHOTON(column.check && i >= FRAME.photon_count ? i - FRAME.photon_count : i);
+  if (FRAME.gather == GATHER_BRUTE && (photon.flags & PHOTON_VALID) == 0u) return vec3(0.0f);
+  if (column.check) {
+    ivec3 c = hashed_voxel_coords(photon.position, FRAME.grid_origin, FRAME.cell);
+    if (c.x != column.xy.x || c.y != column.xy.y) return vec3(0.0f);
+  }
+  return photon_contribution(photon, p, FRAME.gather_kernel, FRAME.eps);
+}
+
+// Sum of power * profile over the photons [begin, end) of run r at p.
+INLINE vec3 gather_run(SCENE_IN uint begin, uint end, uint r, vec3 p) {
   vec3 sum = vec3(0.0f);
   PASS4_COUNT(visited, end - begin);
-  bool check = FRAME.gather == GATHER_BRUTE;
-  for (uint i = begin; i < end; ++i) {
-    Photon photon = PHOTON(i);
-    if (!check || (photon.flags & PHOTON_VALID) != 0u)
-      sum += photon_contribution(photon, p, FRAME.gather_kernel, FRAME.eps);
-  }
+  RunColumn column = run_column(SCENE p, r);
+  for (uint i = begin; i < end; ++i) sum += run_photon_contribution(SCENE i, column, p);
   return sum;
 }
 
@@ -121,7 +174,7 @@ INLINE vec3 gather_run(SCENE_IN uint begin, uint end, vec3 p) {
 INLINE vec3 caustic_irradiance_of(SCENE_IN GatherRuns runs, vec3 p) {
   vec3 sum = vec3(0.0f);
   for (uint r = 0u; r < GATHER_RUNS; ++r) {
-    if (runs.begin[r] < runs.end[r]) sum += gather_run(SCENE runs.begin[r], runs.end[r], p);
+    if (runs.begin[r] < runs.end[r]) sum += gather_run(SCENE runs.begin[r], runs.end[r], r, p);
   }
   return sum * kernel_normalization(FRAME.gather_kernel, FRAME.eps);
 }

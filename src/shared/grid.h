@@ -17,8 +17,13 @@ CAUSTICS_BEGIN
 // widest margin that fits: the photons beyond are left out of the voxel gather, and reported.
 // GRID_BOUNDS is the paper's grid: the scene's bounds, fixed, known before pass 1; photons
 // outside it are left out, and reported.
+// GRID_HASHED (shared/voxel.h): cells of side eps over all space from the scene's bounds' min
+// corner, hashed into a table sized to the photon count. Known before pass 1, never grows its
+// cells and leaves no photon out, and its memory follows the photons, not 1/eps^3: the grid of
+// progressive passes, whose radius shrinks pass after pass.
 CONST uint GRID_PHOTONS = 0u;
 CONST uint GRID_BOUNDS = 1u;
+CONST uint GRID_HASHED = 2u;
 CONST float GRID_MAX_GROWTH = 4.0f;
 
 // How a grid was laid (GridFit::fit, VoxelGrid::fit).
@@ -26,6 +31,7 @@ CONST uint GRID_FIT_EXACT = 0u;    // cells of side eps
 CONST uint GRID_FIT_GREW = 1u;     // cells larger than eps, to fit the voxel limit
 CONST uint GRID_FIT_COARSE = 3u;   // no fit within the growth allowed: one cell over the box
 CONST uint GRID_FIT_CLIPPED = 4u;  // flag: the photons' box was cut down to fit (see above)
+CONST uint GRID_FIT_HASHED = 8u;   // a hashed grid: cells of side eps, dims = (table, 1, 1)
 
 // A float as an unsigned integer of the same order (negative floats have their bits flipped,
 // positive ones their sign bit set), so that integer atomics can take minima and maxima.

@@ -3,7 +3,7 @@
 //
 // Files in src/shared/ compile as C++ (the CPU reference, the host side of the GPU passes, the
 // tests) and as GLSL (pasted into compute and fragment shaders by the GL shader loader, which
-// defines GLSL before including them); types.h and voxel.h also as OpenCL C (pasted into the
+// defines GLSL before including them); types.h, hash.h and voxel.h also as OpenCL C (pasted into the
 // kernels of src/cl, where the compiler defines __OPENCL_VERSION__). The rules of the subset:
 //   - types: float, int, uint, bool, vec2/3/4, ivec*, uvec*, mat3; structs of those; fixed-size
 //     local arrays. No pointers, references, templates, recursion, `auto` or `unsigned`.

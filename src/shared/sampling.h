@@ -2,18 +2,10 @@
 #ifndef CAUSTICS_SHARED_SAMPLING_H
 #define CAUSTICS_SHARED_SAMPLING_H
 
+#include "hash.h"
 #include "optics.h"
 
 CAUSTICS_BEGIN
-
-// PCG-style integer hash (Jarzynski and Olano, "Hash Functions for GPU Rendering", 2020).
-INLINE uint hash_u32(uint v) {
-  uint state = v * 747796405u + 2891336453u;
-  uint word = ((state >> ((state >> 28u) + 4u)) ^ state) * 277803737u;
-  return (word >> 22u) ^ word;
-}
-
-INLINE uint hash2_u32(uint a, uint b) { return hash_u32(a ^ hash_u32(b)); }
 
 // Uniform float in [0, 1) from the top 24 bits.
 INLINE float u01(uint h) { return float(h >> 8u) * (1.0f / 16777216.0f); }

@@ -133,6 +133,8 @@ CONST uint FRAME_PHOTON_ROULETTE = 2u;  // at glass, choose reflection or refrac
                                         // with the Fresnel probability (else: always refract,
                                         // carrying the transmitted fraction)
 CONST uint FRAME_JITTER = 4u;           // jitter photons inside their grid cells (by seed)
+CONST uint FRAME_HASHED_GRID = 8u;      // the voxel grid is hashed (shared/voxel.h): voxel keys
+                                        // are slots of a table of grid_dims.x entries
 
 CONST uint MAX_TRACE_DEPTH = 16u;  // upper bound of FrameParams.max_depth (the ray stack's size)
 
@@ -149,7 +151,7 @@ struct FrameParams {
   VEC3(grid_origin);     // min corner of the voxel grid (shared/grid.h: over the stored
                          // photons or the scene bounds, slightly padded)
   float eps;             // gather radius
-  UVEC3(grid_dims);      // voxels per axis
+  UVEC3(grid_dims);      // voxels per axis; a hashed grid: (table entries, 1, 1)
   uint flags;            // FRAME_*
   VEC3(ambient);          // constant irradiance-like term, times albedo, for unlit regions
   uint seed;

@@ -3,6 +3,7 @@
 #ifndef CAUSTICS_SHARED_VOXEL_H
 #define CAUSTICS_SHARED_VOXEL_H
 
+#include "hash.h"
 #include "types.h"
 
 CAUSTICS_BEGIN
@@ -11,6 +12,25 @@ CAUSTICS_BEGIN
 INLINE ivec3 voxel_coords(vec3 p, vec3 origin, float cell) {
   // Clamped (beyond the grid either way) before the conversion, which has no value out of range.
   return ivec3(clamp(floor((p - origin) / cell), -1.0f, 2147483520.0f));
+}
+
+// The hashed grid (FRAME_HASHED_GRID, GRID_HASHED): cells of side eps over all space, from the
+// frame's origin, each a slot of a table whose size follows the photon count (a power of two),
+// so that its memory does not grow as the gather radius shrinks. A cell's slot is
+//   (hash(x, y) + z) mod table
+// so that the three cells (x, y, z-1..z+1) are three consecutive slots, as in the dense grid,
+// and a gather still reads 9 runs. Cells that share a slot are told apart by the gather
+// (gather.h: each photon counts only in the run of its own (x, y)). The table has at least 64
+// slots (a column's three never wrap twice). Coordinates beyond +-2^30
+// cells are clamped: such a far photon still sorts, its neighbourhood is never asked for.
+INLINE ivec3 hashed_voxel_coords(vec3 p, vec3 origin, float cell) {
+  return ivec3(clamp(floor((p - origin) / cell), -1073741824.0f, 1073741824.0f));
+}
+INLINE uint hashed_row_slot(int x, int y, uint table) {
+  return hash2_u32(uint(x), uint(y)) & (table - 1u);
+}
+INLINE uint hashed_voxel_key(ivec3 v, uint table) {
+  return (hashed_row_slot(v.x, v.y, table) + uint(v.z)) & (table - 1u);
 }
 
 INLINE bool voxel_in_grid(ivec3 v, uvec3 dims) {
@@ -22,10 +42,12 @@ INLINE bool voxel_in_grid(ivec3 v, uvec3 dims) {
 // three voxels (x, y, z-1..z+1) are consecutive keys and their photons one contiguous run.
 INLINE uint voxel_index(uvec3 v, uvec3 dims) { return (v.x * dims.y + v.y) * dims.z + v.z; }
 
-// Sort key of a photon: its voxel's index, or VOXEL_KEY_INVALID for an invalid photon or one
-// outside the grid (those sort to the end of the map).
-INLINE uint photon_voxel_key(vec3 position, uint flags, vec3 origin, float cell, uvec3 dims) {
+// Sort key of a photon: its voxel's index (a hashed grid: its slot), or VOXEL_KEY_INVALID for an
+// invalid photon or one outside the grid (those sort to the end of the map).
+INLINE uint photon_voxel_key(vec3 position, uint flags, vec3 origin, float cell, uvec3 dims,
+                             bool hashed) {
   if ((flags & PHOTON_VALID) == 0u) return VOXEL_KEY_INVALID;
+  if (hashed) return hashed_voxel_key(hashed_voxel_coords(position, origin, cell), dims.x);
   ivec3 v = voxel_coords(position, origin, cell);
   if (!voxel_in_grid(v, dims)) return VOXEL_KEY_INVALID;
   return voxel_index(uvec3(v), dims);

@@ -197,7 +197,8 @@ void Ui::panel(Viewer& viewer) {
       apply_now = true;
     }
 
-    // GRID_PHOTONS, GRID_BOUNDS (shared/grid.h): over this frame's photons, or the paper's.
+    // GRID_PHOTONS, GRID_BOUNDS, GRID_HASHED (shared/grid.h): over this frame's photons, the
+    // paper's, or hashed cells of side eps.
     apply_now |= choice("voxel grid", names::grid_modes, e.render.grid);
     apply_now |= choice("kernel", names::kernels, e.render.kernel);
     if (choice("gather", names::gathers, e.render.gather)) {

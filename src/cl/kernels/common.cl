@@ -17,10 +17,11 @@
 
 // The sort key of a photon: its voxel's index, or `cell_count` (one past every voxel) for an
 // invalid photon, so that a radix sort needs only the bits of cell_count, as the CPU's does.
+// grid_dims.w: 1 for a hashed grid (its slots are the keys).
 uint photon_sort_key(global const Photon* p, float4 grid_origin, float cell, uint4 grid_dims,
                      uint cell_count) {
   uint key = photon_voxel_key(vload3(0, p->position), p->flags, grid_origin.xyz, cell,
-                              grid_dims.xyz);
+                              grid_dims.xyz, grid_dims.w != 0u);
   return key == VOXEL_KEY_INVALID ? cell_count : key;
 }
 

@@ -65,7 +65,8 @@ uint photon_sort_key(Photon p) {
   if ((p.flags & PHOTON_VALID) == 0u) return VOXEL_KEY_INVALID;
   return float_order_key(p.position.x);
 #else
-  return photon_voxel_key(p.position, p.flags, FRAME.grid_origin, FRAME.cell, FRAME.grid_dims);
+  return photon_voxel_key(p.position, p.flags, FRAME.grid_origin, FRAME.cell, FRAME.grid_dims,
+                          (FRAME.flags & FRAME_HASHED_GRID) != 0u);
 #endif
 }
 

@@ -26,7 +26,6 @@ shared vec3 partial[SHARED_GATHER_SIZE];
 void main() {
   uint lane = gl_LocalInvocationID.x;
   uint pixels = FRAME.image_size.x * FRAME.image_size.y;
-  bool brute = FRAME.gather == GATHER_BRUTE;
   float normalization = kernel_normalization(FRAME.gather_kernel, FRAME.eps);
   uint index = shared_pixels[gl_WorkGroupID.x];
   uint n = gather_counts[index];
@@ -36,11 +35,9 @@ void main() {
     GatherRuns runs = gather_runs(point.position);
     vec3 sum = vec3(0.0f);
     for (uint r = 0u; r < GATHER_RUNS; ++r) {
-      for (uint i = runs.begin[r] + lane; i < runs.end[r]; i += SHARED_GATHER_SIZE) {
-        Photon photon = PHOTON(i);
-        if (!brute || (photon.flags & PHOTON_VALID) != 0u)
-          sum += photon_contribution(photon, point.position, FRAME.gather_kernel, FRAME.eps);
-      }
+      RunColumn column = run_column(point.position, r);
+      for (uint i = runs.begin[r] + lane; i < runs.end[r]; i += SHARED_GATHER_SIZE)
+        sum += run_photon_contribution(i, column, point.position);
     }
     partial[lane] = sum;
     group_sync();
