@@ -197,22 +197,13 @@ void read_bench_json(const std::string& path, BenchHeader& h, std::vector<BenchR
   }
 }
 
-void write_bench_chart(const std::string& path, const BenchHeader& h,
-                       const std::vector<BenchRow>& rows) {
-  // Series: method -> (photons, fps), ours then the paper's.
-  std::map<std::string, std::vector<std::pair<double, double>>> series;
-  for (const BenchRow& r : rows)
-    if (!r.skipped && r.fps > 0) series[r.method].push_back({double(r.photons), r.fps});
-  std::map<std::string, std::vector<std::pair<double, double>>> paper;
-  for (const PaperPoint& p : kPaper) paper[p.series].push_back({double(p.photons), p.fps});
-
-  double xmin = 1e4, xmax = 2e7, ymin = 0.1, ymax = 10.0;
-  for (auto* s : {&series, &paper})
-    for (auto& [name, pts] : *s)
-      for (auto& [x, y] : pts) {
-        xmin = std::min(xmin, x), xmax = std::max(xmax, x);
-        ymin = std::min(ymin, y), ymax = std::max(ymax, y);
-      }
+std::string loglog_chart_svg(const LogLogChart& chart) {
+  double xmin = chart.xmin, xmax = chart.xmax, ymin = chart.ymin, ymax = chart.ymax;
+  for (const ChartSeries& s : chart.series)
+    for (auto& [x, y] : s.points) {
+      xmin = std::min(xmin, x), xmax = std::max(xmax, x);
+      ymin = std::min(ymin, y), ymax = std::max(ymax, y);
+    }
   ymin = std::pow(10.0, std::floor(std::log10(ymin)));
   ymax = std::pow(10.0, std::ceil(std::log10(ymax)));
   const double W = 900, H = 560, L = 70, R = 260, T = 50, B = 60;
@@ -231,11 +222,9 @@ void write_bench_chart(const std::string& path, const BenchHeader& h,
   std::snprintf(buf, sizeof buf,
                 "<svg xmlns='http://www.w3.org/2000/svg' width='%g' height='%g' "
                 "font-family='sans-serif' font-size='12'>\n<rect width='100%%' height='100%%' "
-                "fill='white'/>\n<text x='%g' y='22' font-size='15'>caustics bench: frames per "
-                "second against photons (%s, %ux%u, eps %g, depth %u)</text>\n<text x='%g' "
+                "fill='white'/>\n<text x='%g' y='22' font-size='15'>%s</text>\n<text x='%g' "
                 "y='36' font-size='10' fill='#555'>%s</text>\n",
-                W, H, L, h.scene.c_str(), h.width, h.height, double(h.eps), h.depth, L,
-                h.backend.c_str());
+                W, H, L, chart.title.c_str(), L, chart.subtitle.c_str());
   svg += buf;
   for (double y = ymin; y <= ymax * 1.0001; y *= 10) {
     std::snprintf(buf, sizeof buf,
@@ -244,49 +233,80 @@ void write_bench_chart(const std::string& path, const BenchHeader& h,
                   L, W - R, py(y), py(y), L - 6, py(y) + 4, y);
     svg += buf;
   }
-  for (double x = 16384; x <= xmax * 1.0001; x *= 4) {
+  for (double x = chart.x_first_tick; x <= xmax * 1.0001; x *= chart.x_tick_factor) {
+    if (x < xmin * 0.9999) continue;
     std::snprintf(buf, sizeof buf,
                   "<line x1='%g' x2='%g' y1='%g' y2='%g' stroke='#ddd'/><text x='%g' y='%g' "
-                  "text-anchor='middle'>%gK</text>\n",
-                  px(x), px(x), T, H - B, px(x), H - B + 16, x / 1024);
+                  "text-anchor='middle'>%s</text>\n",
+                  px(x), px(x), T, H - B, px(x), H - B + 16, chart.x_tick_label(x).c_str());
     svg += buf;
   }
   std::snprintf(buf, sizeof buf,
-                "<text x='%g' y='%g' text-anchor='middle'>photons</text><text x='16' y='%g' "
-                "transform='rotate(-90 16 %g)' text-anchor='middle'>fps</text>\n",
-                (L + W - R) / 2, H - 20, (T + H - B) / 2, (T + H - B) / 2);
+                "<text x='%g' y='%g' text-anchor='middle'>%s</text><text x='16' y='%g' "
+                "transform='rotate(-90 16 %g)' text-anchor='middle'>%s</text>\n",
+                (L + W - R) / 2, H - 20, chart.x_label.c_str(), (T + H - B) / 2, (T + H - B) / 2,
+                chart.y_label.c_str());
   svg += buf;
   int index = 0;
-  auto draw = [&](const std::string& name, const std::vector<std::pair<double, double>>& pts,
-                  bool dashed) {
+  for (const ChartSeries& series : chart.series) {
     const char* c = colours[index % 10];
+    const char* dash = series.dashed ? " stroke-dasharray='6 4'" : "";
     std::string d;
-    for (auto& [x, y] : pts) {
+    for (auto& [x, y] : series.points) {
       std::snprintf(buf, sizeof buf, "%s%g,%g", d.empty() ? "" : " ", px(x), py(y));
       d += buf;
     }
     std::snprintf(buf, sizeof buf,
                   "<polyline points='%s' fill='none' stroke='%s' stroke-width='2'%s/>\n", d.c_str(),
-                  c, dashed ? " stroke-dasharray='6 4'" : "");
+                  c, dash);
     svg += buf;
-    for (auto& [x, y] : pts) {
-      std::snprintf(buf, sizeof buf, "<circle cx='%g' cy='%g' r='3' fill='%s'/>\n", px(x), py(y),
-                    c);
-      svg += buf;
+    if (series.markers) {
+      for (auto& [x, y] : series.points) {
+        std::snprintf(buf, sizeof buf, "<circle cx='%g' cy='%g' r='3' fill='%s'/>\n", px(x),
+                      py(y), c);
+        svg += buf;
+      }
     }
     std::snprintf(buf, sizeof buf,
                   "<line x1='%g' x2='%g' y1='%g' y2='%g' stroke='%s' stroke-width='2'%s/><text "
                   "x='%g' y='%g'>%s</text>\n",
-                  W - R + 12, W - R + 36, T + 10 + 18.0 * index, T + 10 + 18.0 * index, c,
-                  dashed ? " stroke-dasharray='6 4'" : "", W - R + 42, T + 14 + 18.0 * index,
-                  name.c_str());
+                  W - R + 12, W - R + 36, T + 10 + 18.0 * index, T + 10 + 18.0 * index, c, dash,
+                  W - R + 42, T + 14 + 18.0 * index, series.name.c_str());
     svg += buf;
     ++index;
-  };
-  for (auto& [name, pts] : series) draw(name, pts, false);
-  for (auto& [name, pts] : paper) draw(name, pts, true);
+  }
   svg += "</svg>\n";
-  write_file(path, svg);
+  return svg;
+}
+
+void write_bench_chart(const std::string& path, const BenchHeader& h,
+                       const std::vector<BenchRow>& rows) {
+  // Series: method -> (photons, fps), ours then the paper's.
+  std::map<std::string, std::vector<std::pair<double, double>>> ours;
+  for (const BenchRow& r : rows)
+    if (!r.skipped && r.fps > 0) ours[r.method].push_back({double(r.photons), r.fps});
+  std::map<std::string, std::vector<std::pair<double, double>>> paper;
+  for (const PaperPoint& p : kPaper) paper[p.series].push_back({double(p.photons), p.fps});
+  LogLogChart chart;
+  char title[256];
+  std::snprintf(title, sizeof title,
+                "caustics bench: frames per second against photons (%s, %ux%u, eps %g, depth %u)",
+                h.scene.c_str(), h.width, h.height, double(h.eps), h.depth);
+  chart.title = title;
+  chart.subtitle = h.backend;
+  chart.x_label = "photons";
+  chart.y_label = "fps";
+  chart.xmin = 1e4, chart.xmax = 2e7, chart.ymin = 0.1, chart.ymax = 10.0;
+  chart.x_first_tick = 16384;
+  chart.x_tick_factor = 4;
+  chart.x_tick_label = [](double x) {
+    char t[32];
+    std::snprintf(t, sizeof t, "%gK", x / 1024);
+    return std::string(t);
+  };
+  for (auto& [name, pts] : ours) chart.series.push_back({name, pts, false, true});
+  for (auto& [name, pts] : paper) chart.series.push_back({name, pts, true, true});
+  write_file(path, loglog_chart_svg(chart));
 }
 
 }  // namespace caustics::app

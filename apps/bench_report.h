@@ -1,9 +1,11 @@
 // Benchmark rows and their reports (table, JSON, SVG chart), shared by every backend's bench.
 #pragma once
 
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/frame.h"
@@ -54,6 +56,22 @@ void report_bench(const BenchHeader& header, const std::vector<BenchRow>& rows,
 void print_bench_table(const BenchHeader& header, const std::vector<BenchRow>& rows);
 void write_bench_json(const std::string& path, const BenchHeader& header,
                       const std::vector<BenchRow>& rows);
+// A log-log line chart as SVG: the bench's and the progressive bench's.
+struct ChartSeries {
+  std::string name;
+  std::vector<std::pair<double, double>> points;
+  bool dashed = false;
+  bool markers = true;
+};
+struct LogLogChart {
+  std::string title, subtitle, x_label, y_label;
+  double xmin = 1, xmax = 10, ymin = 1, ymax = 10;  // at least this range (widened to the data)
+  double x_first_tick = 1, x_tick_factor = 10;
+  std::function<std::string(double)> x_tick_label;
+  std::vector<ChartSeries> series;
+};
+std::string loglog_chart_svg(const LogLogChart& chart);
+
 // fps against photon count (log-log), one line per method, with the paper's figures
 // (Radeon HD 5870 and Quadro FX 5600, Tables 1 and 2) beside them.
 void write_bench_chart(const std::string& path, const BenchHeader& header,

@@ -26,10 +26,21 @@ struct BenchOptions {
   uint32_t shared_gather_visits = 1024;  // GL: --shared-gather, for every method
   // GL: the OpenCL rows' device and handover paths (--handover auto: every path that runs).
   cli::SortEngineOptions engine;
+  // The progressive bench (bench_progressive): passes per grid until `passes` or `seconds`
+  // (either given makes the bench progressive), the radius schedule, the reference image to
+  // measure the error against ("": the passes' own estimate) and the error to time.
+  uint32_t passes = 0;
+  double seconds = 0.0;
+  float alpha = 2.0f / 3.0f;
+  std::string reference;
+  double target_error = 0.01;
+  bool progressive() const { return passes > 0 || seconds > 0.0; }
 };
 
 // The bench on `device` (apps/bench.cpp).
 int bench(const BenchOptions& options, Device& device);
+// Its progressive form (apps/bench_progressive.cpp): passes per second and error per pass.
+int bench_progressive(const BenchOptions& options, Device& device);
 // Runs caustics-view from this binary's folder with `args` (apps/view.cpp); returns only if it
 // cannot (RuntimeError naming the missing file).
 int run_view(const std::vector<std::string>& args);

@@ -274,6 +274,26 @@ int run(int argc, char** argv) {
                   "count pass 4's work per row (rays, photons visited, bytes read; on the CPU "
                   "reference's frame) and the bandwidth its time implies");
   bench
+      ->add_option("--passes", bo.passes,
+                   "progressive bench: this many passes per photon grid (the voxel gather), "
+                   "passes per second and the error after 1, 2, 4, ... passes")
+      ->check(cli::integer_validator(1, UINT32_MAX));
+  bench
+      ->add_option("--seconds", bo.seconds,
+                   "progressive bench: passes for this long per grid (with --passes: whichever "
+                   "first)")
+      ->check(cli::number_validator(positive_complaint));
+  bench->add_option("--alpha", bo.alpha, "progressive bench: the radius schedule's alpha")
+      ->capture_default_str();
+  bench->add_option("--reference", bo.reference,
+                    "progressive bench: measure the error against this image (.pfm, .exr: a "
+                    "long render --passes run of the same scene and size)");
+  bench
+      ->add_option("--target-error", bo.target_error,
+                   "progressive bench: report when the error first falls to this (relative)")
+      ->check(cli::number_validator(positive_complaint))
+      ->capture_default_str();
+  bench
       ->add_option("--brute-budget", bo.brute_budget_s,
                    "skip brute force where its estimated frame time exceeds this (s)")
       ->check(cli::number_validator(non_negative_complaint))
@@ -320,6 +340,7 @@ int run(int argc, char** argv) {
     Scene scene;
     braw.size = bench_size;
     cli::resolve(bo.common, braw, scene, bo.settings);
+    if (bo.progressive() && braw.grid.empty()) bo.settings.grid = GRID_HASHED;
     // The reports are written after the whole bench: find out now that they can be. (The bench
     // checks each row before the first.)
     for (const std::string& path : {bo.json_path, bo.chart_path})
@@ -331,6 +352,7 @@ int run(int argc, char** argv) {
       throw InputError(
           "--handover chooses how the GL backend hands its map to the OpenCL rows; "
           "the CPU reference's goes through the host (use --backend gl)");
+    if (bo.progressive()) return caustics::app::bench_progressive(bo, *device);
     return caustics::app::bench(bo, *device);
   } catch (const InputError& e) {
     std::fprintf(stderr, "caustics: error: %s\n", cli::error_line(e).c_str());

@@ -148,6 +148,37 @@ TEST(CliProgressive, SecondsStopThePassesAndBadValuesAreRefused) {
   expect_input_error("render --hdr x.png", "--hdr", never);
 }
 
+TEST(CliProgressive, TheBenchTimesPassesAndMeasuresTheErrorAgainstAReference) {
+  fs::path json = temp_path("passes.json"), chart = temp_path("passes.svg"),
+           chart_s = temp_path("passes-seconds.svg");
+  const std::string reference =
+      std::string(CAUSTICS_SOURCE_DIR) + "/tests/data/metaballs-96x54.exr";
+  Outcome r = run_cli("bench --backend cpu --size 96x54 --grids 32 --passes 8 --reference '" +
+                      reference + "' --json '" + json.string() + "' --chart '" + chart.string() +
+                      "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("passes/s"), std::string::npos) << r.out;
+  std::ifstream f(json);
+  nlohmann::json j = nlohmann::json::parse(f);
+  EXPECT_TRUE(j["progressive"].get<bool>());
+  EXPECT_EQ(j["voxel_grid"], "hashed");
+  ASSERT_EQ(j["rows"].size(), 1u);
+  const nlohmann::json& samples = j["rows"][0]["samples"];
+  ASSERT_EQ(samples.size(), 4u);  // after 1, 2, 4 and 8 passes
+  EXPECT_EQ(samples[3]["passes"], 8);
+  EXPECT_LT(samples[3]["error"].get<double>(), samples[0]["error"].get<double>());
+  EXPECT_TRUE(fs::exists(chart));
+  EXPECT_TRUE(fs::exists(chart_s));
+  // A reference of another size, and methods the progressive bench does not run.
+  Outcome wrong = run_cli("bench --backend cpu --size 48x27 --grids 32 --passes 2 --reference '" +
+                          reference + "'");
+  EXPECT_EQ(wrong.code, 2);
+  EXPECT_NE(wrong.err.find("96 x 54"), std::string::npos) << wrong.err;
+  Outcome methods = run_cli("bench --backend cpu --passes 2 --methods brute");
+  EXPECT_EQ(methods.code, 2);
+  EXPECT_NE(methods.err.find("--methods"), std::string::npos) << methods.err;
+}
+
 TEST(Cli, BadOptionsAreOneLineErrorsWithExitCodeTwo) {
   fs::path out = temp_path("never.png");
   expect_input_error("render --photons 12x", "--photons", out);

@@ -134,15 +134,6 @@ struct SphereCaustic {
   }
 };
 
-double rms_difference(const Image& a, const Image& b) {
-  double d2 = 0.0;
-  for (size_t i = 0; i < a.pixels.size(); ++i) {
-    const vec3 d = a.pixels[i] - b.pixels[i];
-    d2 += double(d.x) * d.x + double(d.y) * d.y + double(d.z) * d.z;
-  }
-  return std::sqrt(d2 / (3.0 * a.pixels.size()));
-}
-
 double mean_value(const Image& a) {
   double s = 0.0;
   for (const vec3& p : a.pixels) s += double(p.x) + p.y + p.z;

@@ -189,6 +189,36 @@ TEST_P(RendererTest, TheHashedGridGivesTheDenseGridsFrame) {
                     device->make_renderer(scene, narrow_dense, {})->render_frame().image);
 }
 
+TEST_P(RendererTest, ProgressivePassesConvergeToTheStoredReferences) {
+  // tests/data/<scene>-96x54.exr: 4096 passes of 256^2 photons on the CPU reference
+  // (tools/make-references.sh). 64 passes of 128^2 photons from another seed come within a few
+  // percent of it (RMSE over the image's mean radiance), much closer than two passes do, on
+  // every backend: the backends converge to the same image.
+  for (const char* name : {"metaballs", "glass-sphere"}) {
+    SCOPED_TRACE(name);
+    Scene scene = load_scene(name);
+    set_photon_grid(scene, 128, 128);
+    RenderSettings s = default_settings(scene);
+    s.image_width = 96;
+    s.image_height = 54;
+    s.grid = GRID_HASHED;
+    s.seed = 3;
+    const Image reference =
+        read_hdr_image(std::string(CAUSTICS_SOURCE_DIR) + "/tests/data/" + name + "-96x54.exr");
+    double mean = 0;
+    for (const vec3& p : reference.pixels) mean += (double(p.x) + p.y + p.z) / 3.0;
+    mean /= double(reference.pixels.size());
+    std::unique_ptr<Renderer> renderer = device->make_renderer(scene, s, {});
+    ProgressiveRender passes(*renderer, scene, s, {});
+    passes.run({.passes = 2});
+    const double two = rms_difference(passes.image(), reference) / mean;
+    passes.run({.passes = 64});
+    const double many = rms_difference(passes.image(), reference) / mean;
+    EXPECT_LT(many, 0.4 * two) << "2 passes " << two << ", 64 passes " << many;
+    EXPECT_LT(many, 0.06);
+  }
+}
+
 TEST_P(RendererTest, GathersAgreeOnOneRenderer) {
   const Scene scene = small_scene();
   std::unique_ptr<Renderer> renderer =

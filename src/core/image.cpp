@@ -129,6 +129,66 @@ void check_image_path(const std::string& path, const std::string& what) {
     throw InputError(what + " '" + path + "': unsupported image type (use .png, .pfm or .exr)");
 }
 
+namespace {
+Image read_pfm(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) throw InputError("'" + path + "': " + std::strerror(errno));
+  char magic[3] = {};
+  unsigned w = 0, h = 0;
+  float scale = 0.0f;
+  const bool header = std::fscanf(f, "%2s %u %u %f", magic, &w, &h, &scale) == 4 &&
+                      std::fgetc(f) != EOF && std::string(magic) == "PF" && scale < 0.0f &&
+                      w > 0 && h > 0 && uint64_t(w) * h < (uint64_t(1) << 28);
+  if (!header) {
+    std::fclose(f);
+    throw InputError("'" + path + "': not a little-endian RGB PFM");
+  }
+  Image image(w, h);
+  for (uint y = h; y-- > 0;) {
+    if (std::fread(&image.at(0, y), sizeof(vec3), w, f) != w) {
+      std::fclose(f);
+      throw InputError("'" + path + "': the PFM ends before its " + std::to_string(h) + " rows");
+    }
+  }
+  std::fclose(f);
+  return image;
+}
+
+Image read_exr(const std::string& path) {
+  float* rgba = nullptr;
+  int w = 0, h = 0;
+  const char* err = nullptr;
+  if (LoadEXR(&rgba, &w, &h, path.c_str(), &err) != TINYEXR_SUCCESS) {
+    std::string why = err ? err : "unknown error";
+    if (err) FreeEXRErrorMessage(err);
+    throw InputError("'" + path + "': " + one_line(why));
+  }
+  Image image(static_cast<uint>(w), static_cast<uint>(h));
+  for (size_t i = 0; i < image.pixels.size(); ++i)
+    image.pixels[i] = vec3(rgba[4 * i], rgba[4 * i + 1], rgba[4 * i + 2]);
+  std::free(rgba);
+  return image;
+}
+}  // namespace
+
+Image read_hdr_image(const std::string& path) {
+  if (is_pfm_path(path)) return read_pfm(path);
+  if (is_exr_path(path)) return read_exr(path);
+  throw InputError("'" + path + "': a reference image is linear radiance: use .pfm or .exr");
+}
+
+double rms_difference(const Image& a, const Image& b) {
+  CAUSTICS_CHECK(a.width == b.width && a.height == b.height);
+  double sum = 0.0;
+  for (size_t i = 0; i < a.pixels.size(); ++i) {
+    for (int c = 0; c < 3; ++c) {
+      const double d = double(a.pixels[i][c]) - double(b.pixels[i][c]);
+      sum += d * d;
+    }
+  }
+  return a.pixels.empty() ? 0.0 : std::sqrt(sum / (3.0 * double(a.pixels.size())));
+}
+
 void write_image(const Image& image, OutputFile& out, float exposure) {
   check_image_path(out.path(), "output");
   if (is_pfm_path(out.path())) {

@@ -35,5 +35,11 @@ bool is_exr_path(const std::string& path);
 bool is_hdr_path(const std::string& path);  // .pfm or .exr: linear radiance
 // InputError "<what> '<path>': unsupported image type" unless .png, .pfm or .exr.
 void check_image_path(const std::string& path, const std::string& what);
+// Reads a linear image written as above (.pfm, or .exr with R, G and B channels): references
+// to compare renders with. InputError naming the file where it cannot be read or is not such
+// an image.
+Image read_hdr_image(const std::string& path);
+// Root-mean-square difference of a and b over pixels and channels (same sizes).
+double rms_difference(const Image& a, const Image& b);
 
 }  // namespace caustics
