@@ -124,10 +124,18 @@ int run_render(RenderOptions& o) {
   if (o.progressive()) {
     passes.emplace(*renderer, scene, s, pipeline, o.alpha);
     const ProgressiveLimits limits{o.passes ? o.passes : UINT32_MAX, o.seconds};
+    // The line is rewritten four times a second, not every pass: its error estimate reads the
+    // GPU's sums back.
+    double printed = -1.0;
     passes->run(limits, [&] {
-      if (terminal) print_pass_progress(*passes, limits);
+      if (!terminal || passes->seconds() - printed < 0.25) return;
+      print_pass_progress(*passes, limits);
+      printed = passes->seconds();
     });
-    if (terminal) std::fprintf(stderr, "\n");
+    if (terminal) {
+      print_pass_progress(*passes, limits);
+      std::fprintf(stderr, "\n");
+    }
     r = passes->last();
     r.image = passes->image();
     r.total_ms = passes->seconds() * 1e3;

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "gl/accumulator.h"
 #include "gl/backend.h"
 #include "gl/context.h"
 #include "render/backends.h"
@@ -99,8 +100,19 @@ class GlRenderer : public Renderer {
   uint32_t gl_image_texture() const override {
     return renderer_.image_texture();
   }
+  bool can_accumulate() const override { return true; }
+  void accumulate(uint32_t slot, float keep) override {
+    std::unique_ptr<gl::FrameAccumulator>& sum = sums_[slot & 1u];
+    if (!sum) sum = std::make_unique<gl::FrameAccumulator>();
+    sum->add(renderer_.image_texture(), uvec2(settings_.image_width, settings_.image_height), keep);
+  }
+  Image read_mean(uint32_t slot) const override {
+    const auto& sum = sums_[slot & 1u];
+    return sum ? sum->read() : Image();
+  }
 
  private:
+  std::unique_ptr<gl::FrameAccumulator> sums_[2];  // made on first use
   SortMethod sort() const {
     return pipeline_.sort.value_or(default_sort(settings_.gather));
   }

@@ -57,6 +57,19 @@ void PassAccumulator::add(const Image& pass) {
   ++passes_;
 }
 
+void PassAccumulator::set_means(const Image& even, const Image& odd, uint32_t passes) {
+  *this = PassAccumulator(even.width, even.height);
+  passes_ = passes;
+  const double n[2] = {double((passes + 1) / 2), double(passes / 2)};
+  const Image* means[2] = {&even, &odd};
+  for (int half = 0; half < 2; ++half) {
+    if (n[half] == 0) continue;
+    CAUSTICS_CHECK(means[half]->width == width_ && means[half]->height == height_);
+    for (size_t i = 0; i < means[half]->pixels.size(); ++i)
+      for (int c = 0; c < 3; ++c) sums_[half][3 * i + c] = double(means[half]->pixels[i][c]) * n[half];
+  }
+}
+
 Image PassAccumulator::mean() const {
   Image image(width_, height_);
   if (passes_ == 0) return image;
@@ -93,17 +106,33 @@ ProgressiveRender::ProgressiveRender(Renderer& renderer, const Scene& scene,
       first_(first),
       pipeline_(pipeline),
       alpha_(alpha),
+      on_device_(renderer.can_accumulate()),
       accumulator_(first.image_width, first.image_height) {
   check_progressive(first, alpha);
 }
 
 const FrameResult& ProgressiveRender::next_pass() {
-  if (passes() == 0) start_ = std::chrono::steady_clock::now();
-  renderer_.update(scene_, pass_settings(first_, passes(), alpha_), pipeline_);
-  last_ = renderer_.render_frame(true);
-  accumulator_.add(last_.image);
-  last_.image = Image();
+  if (passes_ == 0) start_ = std::chrono::steady_clock::now();
+  const uint32_t k = passes_;
+  renderer_.update(scene_, pass_settings(first_, k, alpha_), pipeline_);
+  last_ = renderer_.render_frame(!on_device_);
+  if (on_device_) {
+    renderer_.accumulate(k & 1u, k < 2 ? 0.0f : 1.0f);  // passes 0 and 1 start their sums
+  } else {
+    accumulator_.add(last_.image);
+    last_.image = Image();
+  }
+  ++passes_;
   return last_;
+}
+
+const PassAccumulator& ProgressiveRender::accumulator() const {
+  if (on_device_ && accumulator_.passes() != passes_) {
+    const Image even = renderer_.read_mean(0);
+    const Image odd = passes_ > 1 ? renderer_.read_mean(1) : even;
+    accumulator_.set_means(even, odd, passes_);
+  }
+  return accumulator_;
 }
 
 void ProgressiveRender::run(const ProgressiveLimits& limits,
@@ -115,7 +144,7 @@ void ProgressiveRender::run(const ProgressiveLimits& limits,
 }
 
 double ProgressiveRender::seconds() const {
-  if (passes() == 0) return 0.0;
+  if (passes_ == 0) return 0.0;
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
 }
 

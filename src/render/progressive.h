@@ -55,6 +55,9 @@ class PassAccumulator {
   PassAccumulator() = default;
   PassAccumulator(uint32_t width, uint32_t height);
   void add(const Image& pass);  // the next pass, of the accumulator's size
+  // The sums as a device kept them: the means of the even passes and of the odd passes, and
+  // how many passes there were in all.
+  void set_means(const Image& even, const Image& odd, uint32_t passes);
   uint32_t passes() const { return passes_; }
   Image mean() const;
   // The estimated RMS error of mean() over its pixels and channels, relative to the image's mean
@@ -76,8 +79,10 @@ struct ProgressiveLimits {
 };
 
 // Drives a renderer pass after pass: each pass's settings into update(), the frame into the
-// accumulator. The renderer must accept pass_settings(first, k, alpha) for every k (the
-// photons grid, check_progressive).
+// accumulator: on the renderer's device where it can (Renderer::can_accumulate: the GL
+// backend's sums stay on the GPU, and are read back only when the image or its error is asked
+// for), else on the host from each frame's image. The renderer must accept
+// pass_settings(first, k, alpha) for every k (the photons grid, check_progressive).
 class ProgressiveRender {
  public:
   ProgressiveRender(Renderer& renderer, const Scene& scene, const RenderSettings& first,
@@ -87,10 +92,10 @@ class ProgressiveRender {
   // Passes until `limits` (calling `progress` after each, where given).
   void run(const ProgressiveLimits& limits, const std::function<void()>& progress = {});
 
-  uint32_t passes() const { return accumulator_.passes(); }
+  uint32_t passes() const { return passes_; }
   double seconds() const;  // since the first pass began
-  const PassAccumulator& accumulator() const { return accumulator_; }
-  Image image() const { return accumulator_.mean(); }
+  const PassAccumulator& accumulator() const;  // reads the device's sums where they are there
+  Image image() const { return accumulator().mean(); }
   float radius() const { return pass_radius(first_.eps, passes(), alpha_); }  // the next pass's
   const FrameResult& last() const { return last_; }  // the last pass's counts and times
 
@@ -100,7 +105,9 @@ class ProgressiveRender {
   RenderSettings first_;
   PipelineOptions pipeline_;
   float alpha_;
-  PassAccumulator accumulator_;
+  bool on_device_;
+  uint32_t passes_ = 0;
+  mutable PassAccumulator accumulator_;
   FrameResult last_;
   std::chrono::steady_clock::time_point start_{};
 };

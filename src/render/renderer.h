@@ -102,6 +102,15 @@ class Renderer {
   // For a viewer: the GL texture (rgba32f, row 0 at the top) that pass 4 writes, drawn without a
   // readback; 0 where the backend has none (Device::can_present()).
   virtual uint32_t gl_image_texture() const { return 0; }
+
+  // Progressive passes without a readback (render/progressive.h), where the backend keeps its
+  // image on its device: accumulate() adds the last frame's image to running sum `slot` (0 or 1,
+  // the even and the odd passes), after scaling the sum by `keep` (0 starts it again);
+  // read_mean() is sum `slot` over its weight (waits for it). The CPU reference has no device:
+  // its passes are summed on the host from render_frame's image.
+  virtual bool can_accumulate() const { return false; }
+  virtual void accumulate(uint32_t /*slot*/, float /*keep*/) {}
+  virtual Image read_mean(uint32_t /*slot*/) const { return {}; }
 };
 
 // What Device::check() checks, for `backend`, without a device (before a window or context

@@ -5,7 +5,6 @@
 // add to the frame time.
 #pragma once
 
-#include "core/image.h"
 #include "gl/kernel.h"
 #include "gl/objects.h"
 #include "shared/prelude.h"
@@ -29,29 +28,6 @@ class Display {
   gl::Texture ldr_;
   gl::Framebuffer source_;  // reads ldr_ for the blit
   uvec2 size_{0u};
-};
-
-// The viewer's running sum of frames (gl/shaders/accumulate.comp), for progressive passes while
-// the view stands still and a short temporal average while it moves: sum = keep * sum + image,
-// with the weight the sum carries, so that the display shows sum / weight (its exposure divided
-// by the weight) and a screenshot saves the same mean.
-class FrameAccumulator {
- public:
-  FrameAccumulator();  // compiles the shader; needs a current context
-
-  // Adds `image` (rgba32f, `size` pixels) after multiplying the sum by `keep` (0: starts
-  // again, 1: a progressive pass, between: a decaying average). A new size starts again.
-  void add(GLuint image, uvec2 size, float keep);
-  GLuint texture() const { return sum_.id(); }
-  double weight() const { return weight_; }
-  // The mean, sum / weight (waits for the GPU).
-  Image read() const;
-
- private:
-  gl::ComputeKernel accumulate_;
-  gl::Texture sum_;
-  uvec2 size_{0u};
-  double weight_ = 0.0;
 };
 
 // An rgba8 framebuffer standing in for a window's: where --headless runs and the tests draw.

@@ -15,6 +15,7 @@
 
 #include "core/scene.h"
 #include "core/settings.h"
+#include "gl/accumulator.h"
 #include "render/renderer.h"
 #include "view/animation.h"
 #include "view/display.h"
@@ -103,7 +104,7 @@ class Viewer {
   float time_ = 0.0f;
   std::unique_ptr<Renderer> renderer_;
   Display display_;
-  FrameAccumulator accumulator_;
+  gl::FrameAccumulator accumulator_;
   // What the last frame showed: the next frame is a further pass where it shows the same.
   struct View {
     ViewSettings settings;
