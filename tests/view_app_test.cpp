@@ -158,6 +158,21 @@ TEST(ViewApp, HeadlessPausedFramesAreWhatRenderMakes) {
       << "the paused viewer's frame differs from render's";
 }
 
+TEST(ViewApp, TheTemporalAverageSteadiesAMovingCaustic) {
+  // The blobs move every frame: the shown image's change from frame to frame (--measure-flicker)
+  // falls with a temporal average of 8 frames to well under that of single frames.
+  auto flicker = [](const std::string& temporal) {
+    const Outcome r = shell(caustics("view --headless --bench-frames 12 --warmup 2 --size 160x90 "
+                                     "--photons 96 --no-accumulate --measure-flicker --temporal " +
+                                     temporal));
+    EXPECT_EQ(r.code, 0) << r.err;
+    return nlohmann::json::parse(r.out)["flicker"]["mean"].get<double>();
+  };
+  const double single = flicker("0"), averaged = flicker("8");
+  EXPECT_GT(single, 0.0);
+  EXPECT_LT(averaged, 0.6 * single) << "single frames " << single << ", averaged " << averaged;
+}
+
 TEST(ViewApp, AStillViewAccumulatesWhatRenderPassesMake) {
   // Frame 1 sees the view unchanged and starts the passes; frames 2-4 add passes 1-3: the
   // screenshot is the mean of four passes, as `render --passes 4` makes it (the PFM: linear
@@ -223,7 +238,8 @@ TEST(ViewApp, BadInputIsOneLineAndExitCode2) {
        {"--eps -1", "--photons 0", "--bogus", "no-such-scene --headless --frames 1",
         "--gather lexicographic --sort counting --headless --frames 1", "--headless",
         "--screenshot x.jpg", "--sort-engine opencl --gather brute --headless --frames 1",
-        "--handover staged --headless --frames 1",
+        "--handover staged --headless --frames 1", "--measure-flicker --headless --frames 1",
+        "--temporal 5000 --headless --frames 1",
         // Checked before the frames (issue 9): the screenshot's folder, the options' ranges.
         "--headless --frames 1 --screenshot /no/such/folder/x.png", "--exposure nan",
         "--size 16385x16"}) {

@@ -40,6 +40,7 @@ struct Options {
   bool paused = false;
   bool no_accumulate = false;
   unsigned temporal = 0;
+  bool measure_flicker = false;
   bool no_panel = false;
   float speed = 1.0f;
   bool headless = false;
@@ -69,6 +70,20 @@ struct Offscreen {
 struct BenchLog {
   std::vector<double> frame_ms;
   std::vector<PassTimes> passes;
+  // --measure-flicker: each timed frame's shown image against the one before, RMS over pixels
+  // and channels, relative to the image's mean.
+  std::vector<double> flicker;
+  Image previous;
+
+  void add_shown(const Image& shown) {
+    if (!previous.pixels.empty()) {
+      double mean = 0.0;
+      for (const vec3& p : shown.pixels) mean += (double(p.x) + double(p.y) + double(p.z)) / 3.0;
+      mean /= double(std::max<size_t>(shown.pixels.size(), 1));
+      if (mean > 0.0) flicker.push_back(rms_difference(shown, previous) / mean);
+    }
+    previous = shown;
+  }
 
   void print(const Viewer& viewer, uvec2 size) const {
     double sum = 0.0;
@@ -96,7 +111,15 @@ struct BenchLog {
                           {"render", pass(&PassTimes::render_ms)},
                           {"total", gpu_total}}},
                         // How much longer a frame of the viewer takes than the four passes alone.
-                        {"overhead", gpu_total > 0.0 ? mean / gpu_total - 1.0 : 0.0}};
+                        {"overhead", gpu_total > 0.0 ? mean / gpu_total - 1.0 : 0.0},
+                        {"temporal_frames", s.temporal_frames},
+                        {"accumulate", s.accumulate}};
+    if (!flicker.empty()) {
+      double f = 0.0;
+      for (double x : flicker) f += x;
+      j["flicker"] = {{"mean", f / double(flicker.size())}, {"median", median(flicker)},
+                      {"frames", flicker.size()}};
+    }
     std::cout << j.dump() << std::endl;
     std::fprintf(stderr, "view: %zu frames, mean %.3f ms a frame (%.1f fps); GPU passes %.3f ms\n",
                  frame_ms.size(), mean, mean > 0.0 ? 1000.0 / mean : 0.0, gpu_total);
@@ -138,6 +161,8 @@ int run(Options& o) {
   const unsigned stop_after = o.bench_frames > 0
                                   ? warmup + o.bench_frames
                                   : (o.frames > 0 ? o.frames : (o.screenshot.empty() ? 0 : 1));
+  if (o.measure_flicker && o.bench_frames == 0)
+    throw InputError("--measure-flicker measures the frames of --bench-frames: give it too");
   if (o.headless && stop_after == 0)
     throw InputError(
         "--headless needs --frames, --screenshot or --bench-frames (it has no window to close)");
@@ -192,6 +217,7 @@ int run(Options& o) {
                                                : 0.9 * stats.frame_ms + 0.1 * ms;
       const bool timing = o.bench_frames > 0 && frame >= warmup;
       if (timing) bench.frame_ms.push_back(ms);
+      if (timing && o.measure_flicker) bench.add_shown(viewer.shown_image());
       if (viewer.timed_frames() != timed_frames) {
         timed_frames = viewer.timed_frames();
         if (timing) bench.passes.push_back(*viewer.pass_times());
@@ -240,6 +266,9 @@ int main(int argc, char** argv) {
                  "frames (a steadier caustic that trails the motion; 0 = off)")
       ->check(CLI::Range(0u, 1000u))
       ->capture_default_str();
+  app.add_flag("--measure-flicker", o.measure_flicker,
+               "with --bench-frames: the shown image's change from frame to frame (RMS over its "
+               "mean) in the JSON line; reads every frame back, so its frame times include that");
   app.add_flag("--no-panel", o.no_panel,
                "start with the panel hidden (H shows it), the overlay only");
   app.add_option("--speed", o.speed, "animation speed (animation seconds per second)")

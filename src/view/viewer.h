@@ -84,6 +84,8 @@ class Viewer {
   uint64_t timed_frames() const { return timed_frames_; }
   // Progressive passes in the image shown: 0 while the view moves.
   uint32_t passes() const { return passes_; }
+  // The image shown (the passes' mean, or the temporal average), read back.
+  Image shown_image() const { return accumulator_.read(); }
   uint32_t photons_emitted() const { return emitted_photon_count(base_); }
   const Device& device() const { return device_; }
   // Who runs passes 2-3: "GL engine", or the OpenCL engine's description (device, path).
