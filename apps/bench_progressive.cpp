@@ -116,7 +116,7 @@ int bench_progressive(const BenchOptions& o, Device& device) {
   Scene scene = load_scene(o.common.scene);
   RenderSettings s = o.settings;
   s.gather = GATHER_VOXEL;
-  check_progressive(s, o.alpha);
+  check_progressive(s, o.progressive.alpha);
   std::vector<unsigned> grids(o.photon_grids.begin(), o.photon_grids.end());
   if (grids.empty()) grids = {device.backend() == Backend::cpu ? 256u : 1024u};
   std::optional<Reference> reference;
@@ -136,7 +136,7 @@ int bench_progressive(const BenchOptions& o, Device& device) {
   if (device.is_software())
     std::fprintf(stderr, "warning: %s is a software rasteriser; its timings say little\n",
                  device.device_name().c_str());
-  const ProgressiveLimits limits{o.passes ? o.passes : UINT32_MAX, o.seconds};
+  const ProgressiveLimits limits{o.progressive.passes ? o.progressive.passes : UINT32_MAX, o.progressive.seconds};
 
   if (reference) {
     // The direct light, converged as far as the longest run goes (its anti-aliasing), from
@@ -145,7 +145,7 @@ int bench_progressive(const BenchOptions& o, Device& device) {
     direct.gather = GATHER_NONE;
     set_photon_grid(scene, grids.front(), grids.front());
     std::unique_ptr<Renderer> r = device.make_renderer(scene, direct, {});
-    ProgressiveRender passes(*r, scene, direct, {}, o.alpha);
+    ProgressiveRender passes(*r, scene, direct, {}, o.progressive.alpha);
     passes.run({std::min<uint32_t>(limits.passes, 64u), 0.0});
     reference = caustic_of(std::move(reference->image), passes.image());
     std::fprintf(stderr, "  reference: mean caustic radiance %.4g over %zu pixels\n",
@@ -171,10 +171,10 @@ int bench_progressive(const BenchOptions& o, Device& device) {
     }
     // One pass first, not timed: shaders compile, buffers settle.
     {
-      ProgressiveRender warm(*renderer, scene, s, {}, o.alpha);
+      ProgressiveRender warm(*renderer, scene, s, {}, o.progressive.alpha);
       warm.next_pass();
     }
-    ProgressiveRender passes(*renderer, scene, s, {}, o.alpha);
+    ProgressiveRender passes(*renderer, scene, s, {}, o.progressive.alpha);
     double measuring = 0;  // seconds spent on the error measurements, not counted
     do {
       passes.next_pass();
@@ -204,7 +204,7 @@ int bench_progressive(const BenchOptions& o, Device& device) {
                  row.ms_per_pass);
     rows.push_back(row);
   }
-  print_table(device.description(), scene.name, s, o.alpha, reference, o.target_error, rows);
+  print_table(device.description(), scene.name, s, o.progressive.alpha, reference, o.target_error, rows);
 
   if (!o.json_path.empty()) {
     nlohmann::json j = {{"progressive", true},
@@ -212,7 +212,7 @@ int bench_progressive(const BenchOptions& o, Device& device) {
                         {"scene", scene.name},
                         {"image", {s.image_width, s.image_height}},
                         {"eps", s.eps},
-                        {"alpha", o.alpha},
+                        {"alpha", o.progressive.alpha},
                         {"depth", s.max_depth},
                         {"voxel_grid", names::grid_modes.name(s.grid)},
                         {"reference", o.reference},

@@ -29,12 +29,9 @@ struct BenchOptions {
   // The progressive bench (bench_progressive): passes per grid until `passes` or `seconds`
   // (either given makes the bench progressive), the radius schedule, the reference image to
   // measure the error against ("": the passes' own estimate) and the error to time.
-  uint32_t passes = 0;
-  double seconds = 0.0;
-  float alpha = 2.0f / 3.0f;
+  cli::ProgressiveOptions progressive;
   std::string reference;
   double target_error = 0.01;
-  bool progressive() const { return passes > 0 || seconds > 0.0; }
 };
 
 // The bench on `device` (apps/bench.cpp).

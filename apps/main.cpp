@@ -69,12 +69,9 @@ struct RenderOptions {
   bool work = false;  // with stats: pass 4's work
   bool quiet = false;
   bool progress = false;
-  // Progressive passes (render/progressive.h): until `passes` or `seconds`, whichever comes
-  // first; a single frame, the paper's, where neither is given.
-  uint32_t passes = 0;
-  double seconds = 0.0;
-  float alpha = DEFAULT_PPM_ALPHA;
-  bool progressive() const { return passes > 1 || seconds > 0.0; }
+  // Progressive passes (render/progressive.h); a single frame, the paper's, where neither
+  // --passes nor --seconds is given.
+  cli::ProgressiveOptions progressive;
   // Passes 2-3 by the OpenCL engine (src/cl): on the CPU reference's photon map, or between the
   // GL passes through a handover (src/interop).
   cli::SortEngineOptions engine;
@@ -100,11 +97,11 @@ int run_render(RenderOptions& o) {
 
   // Every check before any message or work: a refused frame prints only its error.
   make_frame_params(scene, s, initial_grid(scene, s));
-  if (o.progressive()) {
+  if (o.progressive.progressive()) {
     // Passes shrink the radius: the hashed grid keeps cells of side eps in memory that follows
     // the photons, where the photons grid would grow its cells past the voxel limit.
     if (o.raw.grid.empty()) s.grid = GRID_HASHED;
-    check_progressive(s, o.alpha);
+    check_progressive(s, o.progressive.alpha);
   }
   std::string note;
   std::unique_ptr<Device> device = open_device(cli::resolve_device(o.common), &note);
@@ -121,9 +118,9 @@ int run_render(RenderOptions& o) {
   const bool terminal = !o.quiet && (o.progress || isatty(STDERR_FILENO));
   FrameResult r;
   std::optional<ProgressiveRender> passes;
-  if (o.progressive()) {
-    passes.emplace(*renderer, scene, s, pipeline, o.alpha);
-    const ProgressiveLimits limits{o.passes ? o.passes : UINT32_MAX, o.seconds};
+  if (o.progressive.progressive()) {
+    passes.emplace(*renderer, scene, s, pipeline, o.progressive.alpha);
+    const ProgressiveLimits limits{o.progressive.passes ? o.progressive.passes : UINT32_MAX, o.progressive.seconds};
     // The line is rewritten four times a second, not every pass: its error estimate reads the
     // GPU's sums back.
     double printed = -1.0;
@@ -145,7 +142,7 @@ int run_render(RenderOptions& o) {
     r = renderer->render_frame(true, [&](double f) { bar(f); });
   }
   // Photons the voxel grid left out change the picture, grown cells the speed: say so.
-  const float last_eps = passes ? pass_radius(s.eps, passes->passes() - 1, o.alpha) : s.eps;
+  const float last_eps = passes ? pass_radius(s.eps, passes->passes() - 1, o.progressive.alpha) : s.eps;
   const std::string warning =
       s.gather == GATHER_VOXEL ? grid_warning(r.grid, last_eps, r.outside) : "";
   if (!warning.empty() && !o.quiet)
@@ -200,7 +197,7 @@ int run_render(RenderOptions& o) {
       const double error = passes->accumulator().relative_error();
       j["progressive"] = {{"passes", passes->passes()},
                           {"seconds", passes->seconds()},
-                          {"alpha", o.alpha},
+                          {"alpha", o.progressive.alpha},
                           {"eps_first", s.eps},
                           {"eps_last", last_eps},
                           {"error_estimate", error >= 0.0 ? nlohmann::json(error) : nullptr}};
@@ -233,19 +230,8 @@ int run(int argc, char** argv) {
   render->add_option("--hdr", ro.hdr_output, "also write the linear image here (.pfm or .exr)");
   cli::add_pass_options(*render, ro.raw);
   cli::add_sort_engine_options(*render, ro.engine);
-  render
-      ->add_option("--passes", ro.passes,
-                   "progressive passes: their mean is the image (a new photon set, sub-pixel "
-                   "camera offset and a smaller radius each pass); 1 = one frame, the paper's")
-      ->check(cli::integer_validator(1, UINT32_MAX));
-  render
-      ->add_option("--seconds", ro.seconds,
-                   "progressive passes until this many seconds (with --passes: whichever first)")
-      ->check(cli::number_validator(positive_complaint));
-  render
-      ->add_option("--alpha", ro.alpha,
-                   "progressive radius schedule: r^2 shrinks by (k + alpha) / (k + 1) each pass")
-      ->capture_default_str();
+  cli::add_progressive_options(*render, ro.progressive,
+                               "their mean is the image (1 = one frame, the paper's)");
   render->add_flag("--stats", ro.stats, "print a JSON line: photons, voxels, each pass's time");
   render->add_flag("--work", ro.work,
                    "with --stats: count pass 4's work (rays, photons visited, bytes read; on the "
@@ -281,18 +267,10 @@ int run(int argc, char** argv) {
   bench->add_flag("--work", bo.work,
                   "count pass 4's work per row (rays, photons visited, bytes read; on the CPU "
                   "reference's frame) and the bandwidth its time implies");
-  bench
-      ->add_option("--passes", bo.passes,
-                   "progressive bench: this many passes per photon grid (the voxel gather), "
-                   "passes per second and the error after 1, 2, 4, ... passes")
-      ->check(cli::integer_validator(1, UINT32_MAX));
-  bench
-      ->add_option("--seconds", bo.seconds,
-                   "progressive bench: passes for this long per grid (with --passes: whichever "
-                   "first)")
-      ->check(cli::number_validator(positive_complaint));
-  bench->add_option("--alpha", bo.alpha, "progressive bench: the radius schedule's alpha")
-      ->capture_default_str();
+  cli::add_progressive_options(
+      *bench, bo.progressive,
+      "the progressive bench (the voxel gather): passes per second and the error after 1, 2, 4, "
+      "... passes, per photon grid");
   bench->add_option("--reference", bo.reference,
                     "progressive bench: measure the error against this image (.pfm, .exr: a "
                     "long render --passes run of the same scene and size)");
@@ -348,7 +326,7 @@ int run(int argc, char** argv) {
     Scene scene;
     braw.size = bench_size;
     cli::resolve(bo.common, braw, scene, bo.settings);
-    if (bo.progressive() && braw.grid.empty()) bo.settings.grid = GRID_HASHED;
+    if ((bo.progressive.passes > 0 || bo.progressive.seconds > 0.0) && braw.grid.empty()) bo.settings.grid = GRID_HASHED;
     // The reports are written after the whole bench: find out now that they can be. (The bench
     // checks each row before the first.)
     for (const std::string& path : {bo.json_path, bo.chart_path})
@@ -360,7 +338,7 @@ int run(int argc, char** argv) {
       throw InputError(
           "--handover chooses how the GL backend hands its map to the OpenCL rows; "
           "the CPU reference's goes through the host (use --backend gl)");
-    if (bo.progressive()) return caustics::app::bench_progressive(bo, *device);
+    if ((bo.progressive.passes > 0 || bo.progressive.seconds > 0.0)) return caustics::app::bench_progressive(bo, *device);
     return caustics::app::bench(bo, *device);
   } catch (const InputError& e) {
     std::fprintf(stderr, "caustics: error: %s\n", cli::error_line(e).c_str());

@@ -200,6 +200,19 @@ DeviceOptions resolve_device(const CommonOptions& common) {
   return d;
 }
 
+void add_progressive_options(CLI::App& cmd, ProgressiveOptions& o, const std::string& what) {
+  cmd.add_option("--passes", o.passes,
+                 "progressive passes, each with new photons, a sub-pixel camera offset and a "
+                 "smaller radius: " + what)
+      ->check(integer_validator(1, UINT32_MAX));
+  cmd.add_option("--seconds", o.seconds,
+                 "progressive passes for this long (with --passes: whichever comes first)")
+      ->check(number_validator(positive_complaint));
+  cmd.add_option("--alpha", o.alpha,
+                 "progressive radius schedule: r^2 shrinks by (k + alpha) / (k + 1) each pass")
+      ->capture_default_str();
+}
+
 std::string flag_for(const std::string& setting) {
   static const std::pair<const char*, const char*> kFlags[] = {
       {"backend", "--backend"},

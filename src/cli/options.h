@@ -63,6 +63,17 @@ void add_pass_options(CLI::App& cmd, RawOptions& raw);
 // --shared-gather alone (the bench, whose methods make the other choices).
 void add_shared_gather_option(CLI::App& cmd, uint32_t& visits);
 
+// Progressive passes (render/progressive.h), as render and bench take them: until `passes` or
+// `seconds`, whichever comes first (0: no such limit), with the radius schedule's alpha.
+struct ProgressiveOptions {
+  uint32_t passes = 0;
+  double seconds = 0.0;
+  float alpha = 2.0f / 3.0f;
+  bool progressive() const { return passes > 1 || seconds > 0.0; }
+};
+// --passes, --seconds, --alpha; `what` says what the passes make ("their mean is the image").
+void add_progressive_options(CLI::App& cmd, ProgressiveOptions& o, const std::string& what);
+
 // Who runs passes 2 and 3: the backend itself, or the OpenCL engine (src/cl), which with the GL
 // backend takes the map through a handover (src/interop).
 struct SortEngineOptions {
