@@ -17,6 +17,7 @@ namespace {
 // Every struct of types.h with every member, in declaration order.
 #define CAUSTICS_LAYOUT(S, M)                                                                     \
   S(Material) M(Material, color) M(Material, type) M(Material, absorption) M(Material, ior)       \
+  M(Material, dispersion) M(Material, pad0)                                                       \
   S(Shape) M(Shape, type) M(Shape, material) M(Shape, first_blob) M(Shape, blob_count)            \
   M(Shape, p0) M(Shape, p1)                                                                       \
   S(Blob) M(Blob, center) M(Blob, radius) M(Blob, weight) M(Blob, inv_radius2) M(Blob, pad0)      \

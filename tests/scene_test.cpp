@@ -106,8 +106,8 @@ void expect_scene_error(const std::string& text, int line, const std::string& fi
 Scene code_scene() {
   Scene s;
   s.name = "code";
-  s.materials = {Material{vec3(0.8f), MATERIAL_DIFFUSE, vec3(0.0f), 1.0f},
-                 Material{vec3(1.0f), MATERIAL_GLASS, vec3(0.0f), 1.5f}};
+  s.materials = {Material{vec3(0.8f), MATERIAL_DIFFUSE, vec3(0.0f), 1.0f, vec3(0.0f), 0.0f},
+                 Material{vec3(1.0f), MATERIAL_GLASS, vec3(0.0f), 1.5f, vec3(0.0f), 0.0f}};
   s.material_names = {"white", "glass"};
   Shape plane{};
   plane.type = SHAPE_PLANE;
@@ -216,7 +216,7 @@ TEST(SceneFiles, LoadSceneDispatchesByName) {
   } catch (const InputError& e) {
     EXPECT_STREQ(e.what(),
                  "unknown scene 'metaball' (built-in scenes: metaballs, ball-lens, mirror, "
-                 "rect-light, glass-sphere, empty-room; or a .json file)");
+                 "rect-light, glass-sphere, empty-room, dispersive-metaballs; or a .json file)");
   }
   try {
     load_scene("/nonexistent/none.json");
@@ -559,6 +559,31 @@ TEST(SceneErrors, ValuesOutOfRange) {
                 "    {\"type\": \"point\", \"position\": [0, 5, 0], \"power\": 100, "
                 "\"aim\": {\"corner\": [0, 0, 0], \"u\": [1, 0, 0], \"v\": [2, 0, 0]}}"),
       16, "lights[0].aim.v", "must not be parallel to u");
+}
+
+TEST(SceneErrors, DispersionForms) {
+  auto glass = [](const std::string& rest) {
+    return with_line(5, "    \"glass\": {\"type\": \"glass\"" + rest + "}");
+  };
+  expect_scene_error(glass(", \"dispersion\": \"crown\""), 5, "materials.glass.dispersion",
+                     "unknown glass 'crown' (BK7, fused-silica, flint, diamond, water)");
+  expect_scene_error(glass(", \"ior\": 1.5, \"dispersion\": \"BK7\""), 5,
+                     "materials.glass.dispersion", "gives the index itself");
+  expect_scene_error(glass(", \"dispersion\": {\"abbe\": 0}"), 5,
+                     "materials.glass.dispersion.abbe", "must be > 0");
+  expect_scene_error(glass(", \"dispersion\": {\"cauchy\": [0, 0.004]}"), 5,
+                     "materials.glass.dispersion.cauchy[0]", "A must be > 0");
+  expect_scene_error(glass(", \"dispersion\": {\"sellmeier\": [[1.0, -0.1]]}"), 5,
+                     "materials.glass.dispersion.sellmeier[0]", "C must be >= 0");
+  expect_scene_error(glass(", \"dispersion\": {\"abbe\": 30, \"cauchy\": [1.5, 0.004]}"), 5,
+                     "materials.glass.dispersion", "expected one of abbe, cauchy, sellmeier");
+  // The accepted forms give the glass its d-line index and a series about it.
+  const Scene bk7 = load_scene_json(glass(", \"dispersion\": \"BK7\""), "bk7.json");
+  EXPECT_NEAR(bk7.materials[1].ior, 1.5168f, 2e-4f);
+  EXPECT_GT(bk7.materials[1].dispersion.x, 0.0f);
+  const Scene cauchy = load_scene_json(glass(", \"dispersion\": {\"cauchy\": [1.5, 0.0042]}"), "c.json");
+  EXPECT_NEAR(cauchy.materials[1].ior, 1.5f + 0.0042f / (0.58756f * 0.58756f), 1e-5f);
+  EXPECT_NEAR(cauchy.materials[1].dispersion.x, 0.0042f, 1e-6f);
 }
 
 TEST(SceneErrors, PlanesAloneNeedBounds) {

@@ -8,6 +8,8 @@
 //   glass-sphere  the paper's room with one glass sphere: a tightly focused caustic (pass 4's
 //                 worst case, issue 12)
 //   empty-room  the paper's room with no objects: pass 4's fixed cost (issue 12)
+//   dispersive-metaballs  the paper's scene in a dense flint: spectral photons and camera
+//                         paths (issue 15)
 #include <string>
 #include <string_view>
 #include <utility>
@@ -25,8 +27,9 @@ extern const unsigned embedded_scenes_count;
 namespace {
 
 // In the order builtin_scene_names() lists them; the first is the default.
-const char* const kBuiltins[] = {"metaballs",    "ball-lens",  "mirror",
-                                "rect-light",   "glass-sphere", "empty-room"};
+const char* const kBuiltins[] = {"metaballs",  "ball-lens",    "mirror",
+                                "rect-light", "glass-sphere", "empty-room",
+                                "dispersive-metaballs"};
 
 std::string_view embedded_scene(const std::string& name) {
   std::string key = name + ".json";

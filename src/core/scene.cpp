@@ -12,6 +12,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "shared/spectrum.h"
 
 namespace caustics {
 
@@ -63,6 +64,14 @@ void check_materials(const Scene& scene) {
         fail(scene, label + ": ior must be > 0 (got " + std::to_string(m.ior) + ")");
       if (!finite(m.absorption) || min(m.absorption.x, min(m.absorption.y, m.absorption.z)) < 0.0f)
         fail(scene, label + ": absorption must be >= 0");
+      if (!finite(m.dispersion))
+        fail(scene, label + ": dispersion coefficients must be finite");
+      for (float nm : {SPECTRUM_MIN_NM, SPECTRUM_MAX_NM}) {
+        const float n = dispersive_ior(m, nm);
+        if (!(n > 0.0f) || !std::isfinite(n))
+          fail(scene, label + ": its dispersion gives no positive index at " +
+                          std::to_string(int(nm)) + " nm");
+      }
     }
   }
 }

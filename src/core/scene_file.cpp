@@ -37,10 +37,12 @@
 #include <vector>
 
 #include "core/checks.h"
+#include "core/dispersion.h"
 #include "core/error.h"
 #include "core/names.h"
 #include "core/scene.h"
 #include "core/settings.h"
+#include "shared/spectrum.h"
 
 namespace caustics {
 
@@ -503,6 +505,59 @@ void read_bounds(const Reader& r, const Node& n, Scene& scene) {
   scene.has_bounds = true;
 }
 
+// A glass's "dispersion": a named glass ("BK7"), {"abbe": V} with the glass's ior as n_d,
+// {"cauchy": [A, B, C?]} or {"sellmeier": [[B, C], ...]} (lambda in um). The named, Cauchy and
+// Sellmeier forms give the index themselves: an "ior" beside them is refused.
+void read_dispersion(const Reader& r, const Node& n, bool has_ior, Material& mat) {
+  DispersionLaw law;
+  bool gives_index = true;
+  if (n->is_string()) {
+    const std::string name = r.string(n);
+    std::optional<DispersionLaw> preset = dispersion_preset(name);
+    if (!preset)
+      r.fail(n, "unknown glass '" + name + "' (" + dispersion_preset_names() + ")");
+    law = *preset;
+  } else if (n->is_object()) {
+    r.object(n, {"abbe", "cauchy", "sellmeier"});
+    if (n->size() != 1) r.fail(n, "expected one of abbe, cauchy, sellmeier");
+    if (auto v = r.optional(n, "abbe")) {
+      law.form = DispersionLaw::Form::abbe;
+      law.abbe = r.positive(*v);
+      law.nd = mat.ior;
+      gives_index = false;
+    } else if (auto c = r.optional(n, "cauchy")) {
+      r.array(*c, 0, "[A, B] or [A, B, C]", 2);
+      if ((*c)->size() > 3) r.fail(*c, "expected [A, B] or [A, B, C]");
+      law.form = DispersionLaw::Form::cauchy;
+      for (size_t i = 0; i < (*c)->size(); ++i) law.cauchy.push_back(r.number(r.element(*c, i)));
+      if (!(law.cauchy[0] > 0.0)) r.fail(r.element(*c, 0), "A must be > 0");
+    } else {
+      Node s = *r.optional(n, "sellmeier");
+      r.array(s, 0, "[[B, C], ...]", 1);
+      if (s->size() > 6) r.fail(s, "at most 6 terms");
+      law.form = DispersionLaw::Form::sellmeier;
+      for (size_t i = 0; i < s->size(); ++i) {
+        const vec2 bc = r.pair(r.element(s, i), "[B, C]");
+        if (!(bc.y >= 0.0f)) r.fail(r.element(s, i), "C must be >= 0 (a resonance, um^2)");
+        law.sellmeier.push_back({double(bc.x), double(bc.y)});
+      }
+    }
+  } else {
+    r.fail(n, std::string("expected a glass's name or an object (abbe, cauchy, sellmeier), got ") +
+                  json_kind(*n));
+  }
+  if (gives_index && has_ior)
+    r.fail(n, "gives the index itself: leave out the material's ior (or use {\"abbe\": V})");
+  for (double nm : {double(SPECTRUM_MIN_NM), double(FRAUNHOFER_D_NM), double(SPECTRUM_MAX_NM)}) {
+    const double index = law.index(nm);
+    if (!(index > 0.0) || !std::isfinite(index))
+      r.fail(n, "gives no positive index at " + std::to_string(int(nm)) + " nm");
+  }
+  const FittedDispersion fit = fit_dispersion(law);
+  mat.ior = fit.ior;
+  mat.dispersion = fit.dispersion;
+}
+
 void read_materials(const Reader& r, const Node& n, Scene& scene) {
   if (!n->is_object())
     r.fail(n, std::string("expected an object (name -> material), got ") + json_kind(*n));
@@ -528,11 +583,13 @@ void read_materials(const Reader& r, const Node& n, Scene& scene) {
       mat.color = vec3(0.95f);
       if (auto v = r.optional(m, "reflectance")) mat.color = r.colour(*v, 1.0f);
     } else if (type == "glass") {
-      r.object(m, {"type", "ior", "absorption"});
+      r.object(m, {"type", "ior", "absorption", "dispersion"});
       mat.type = MATERIAL_GLASS;
       mat.ior = 1.5f;
-      if (auto v = r.optional(m, "ior")) mat.ior = r.positive(*v);
+      std::optional<Node> ior = r.optional(m, "ior");
+      if (ior) mat.ior = r.positive(*ior);
       if (auto v = r.optional(m, "absorption")) mat.absorption = r.colour(*v);
+      if (auto v = r.optional(m, "dispersion")) read_dispersion(r, *v, ior.has_value(), mat);
     } else {
       r.fail(type_node, "unknown material type '" + type + "' (diffuse, mirror, glass)");
     }

@@ -10,6 +10,7 @@
 
 #include "core/error.h"
 #include "core/names.h"
+#include "shared/spectrum.h"
 #include "shared/voxel.h"
 
 namespace caustics {
@@ -187,6 +188,8 @@ FrameParams make_frame_params(const Scene& scene, const RenderSettings& s, const
   vec3 size = scene.bounds_max - scene.bounds_min;
   f.scene_scale = std::max({size.x, size.y, size.z, 1e-30f});
   f.flags = s.flags | (grid.hashed() ? FRAME_HASHED_GRID : 0u);
+  for (const Material& m : scene.materials)
+    if (is_dispersive(m)) f.flags |= FRAME_SPECTRAL;
   f.ambient = scene.ambient;
   f.seed = s.seed;
   f.background = scene.background;

@@ -9,6 +9,7 @@
 #include "intersect.h"
 #include "optics.h"
 #include "sampling.h"
+#include "spectrum.h"
 #include "types.h"
 
 CAUSTICS_BEGIN
@@ -90,6 +91,15 @@ INLINE Photon trace_photon(SCENE_IN uint index) {
   Ray ray;
   vec3 power;
   if (!emit_photon(SCENE index, ray, power)) return photon;
+  float wavelength = 0.0f;
+  if ((FRAME.flags & FRAME_SPECTRAL) != 0u) {
+    // Wavelengths along the photon index by the golden ratio (a Weyl sequence, exact in 32-bit
+    // fixed point), turned by the seed: the grid's neighbours take wavelengths far apart, so a
+    // gather sees the whole spectrum and a pass covers it evenly, with no bands of one colour.
+    uint u = index * 2654435769u + hash_u32(FRAME.seed ^ 0x5bd1e995u);
+    wavelength = spectrum_wavelength(u01(u));
+    power *= spectral_rgb_weight(wavelength);
+  }
   uint bounces = 0u;
   for (uint depth = 0u; depth < FRAME.max_depth; ++depth) {
     Hit hit;
@@ -100,6 +110,7 @@ INLINE Photon trace_photon(SCENE_IN uint index) {
         photon.position = hit.position;
         photon.flags = PHOTON_VALID | (min(bounces, 255u) << 8u);
         photon.power = power;
+        photon.wavelength = wavelength;
       }
       return photon;
     }
@@ -108,7 +119,7 @@ INLINE Photon trace_photon(SCENE_IN uint index) {
       power *= m.color;
       dir = reflect_dir(ray.dir, hit.normal);
     } else {
-      Interface side = glass_interface(ray.dir, hit.normal, m.ior);
+      Interface side = glass_interface(ray.dir, hit.normal, dispersive_ior(m, wavelength));
       if (!side.entering) power *= beer_lambert(m.absorption, hit.t);
       vec3 refracted;
       bool reflects = !refract_dir(ray.dir, side.normal, side.eta, refracted);  // TIR
@@ -203,8 +214,9 @@ CONST float MIN_PATH_WEIGHT = 1e-3f;  // branches weaker than this are not trace
 
 struct PathVertex {
   Ray ray;
-  vec3 weight;  // product of the Fresnel, reflectance and absorption factors so far
-  uint depth;   // segments traced before this ray
+  vec3 weight;       // product of the Fresnel, reflectance and absorption factors so far
+  uint depth;        // segments traced before this ray
+  float wavelength;  // nm, once the path has met dispersive glass; 0: RGB
 };
 
 // Camera ray through pixel (x, y), y = 0 at the top of the image, `offset` pixels from its
@@ -221,11 +233,14 @@ INLINE bool path_weight_matters(vec3 w) { return max(max(w.x, w.y), w.z) >= MIN_
 
 // Radiance along a camera ray: reflection and refraction split with Fresnel weights (TIR sends
 // everything back), up to FRAME.max_depth segments per path.
-INLINE vec3 trace_radiance(SCENE_IN Ray primary) {
+// `spectral_u` in [0, 1): where in the spectrum a path that meets dispersive glass takes its
+// wavelength.
+INLINE vec3 trace_radiance(SCENE_IN Ray primary, float spectral_u) {
   PathVertex stack[TRACE_STACK_SIZE];
   stack[0].ray = primary;
   stack[0].weight = vec3(1.0f);
   stack[0].depth = 0u;
+  stack[0].wavelength = 0.0f;
   int top = 1;
   vec3 radiance = vec3(0.0f);
   while (top > 0) {
@@ -253,13 +268,21 @@ INLINE vec3 trace_radiance(SCENE_IN Ray primary) {
                                    reflect_dir(vertex.ray.dir, hit.normal), FRAME.scene_scale);
         stack[top].weight = w;
         stack[top].depth = depth;
+        stack[top].wavelength = vertex.wavelength;
         top++;
       }
       continue;
     }
     if (!HAS_MATERIAL_TYPE(MATERIAL_GLASS)) continue;
-    Interface side = glass_interface(vertex.ray.dir, hit.normal, m.ior);
     vec3 w = vertex.weight;
+    float nm = vertex.wavelength;
+    if ((FRAME.flags & FRAME_SPECTRAL) != 0u && nm == 0.0f && is_dispersive(m)) {
+      // From its first dispersive surface on, the path follows one wavelength, weighted by its
+      // colour.
+      nm = spectrum_wavelength(spectral_u);
+      w *= spectral_rgb_weight(nm);
+    }
+    Interface side = glass_interface(vertex.ray.dir, hit.normal, dispersive_ior(m, nm));
     if (!side.entering) w *= beer_lambert(m.absorption, hit.t);
     vec3 refracted;
     bool can_refract = refract_dir(vertex.ray.dir, side.normal, side.eta, refracted);
@@ -270,6 +293,7 @@ INLINE vec3 trace_radiance(SCENE_IN Ray primary) {
                                     FRAME.scene_scale);
       stack[top].weight = w_reflect;
       stack[top].depth = depth;
+      stack[top].wavelength = nm;
       top++;
     }
     vec3 w_refract = w * (1.0f - fresnel);
@@ -277,15 +301,25 @@ INLINE vec3 trace_radiance(SCENE_IN Ray primary) {
       stack[top].ray = spawn_ray(hit.position, hit.normal, refracted, FRAME.scene_scale);
       stack[top].weight = w_refract;
       stack[top].depth = depth;
+      stack[top].wavelength = nm;
       top++;
     }
   }
   return radiance;
 }
 
+// The pixel's place in the spectrum: the golden-ratio sequence over the pixel index, turned by
+// the seed (as the photons' wavelengths are over theirs), so that neighbouring pixels seen
+// through dispersive glass take wavelengths far apart and each pass covers the spectrum.
+INLINE float pixel_spectral_u(SCENE_IN uvec2 pixel) {
+  return u01((pixel.y * FRAME.image_size.x + pixel.x) * 2654435769u +
+             hash_u32(FRAME.seed ^ 0x27d4eb2fu));
+}
+
 INLINE vec3 shade_pixel(SCENE_IN uvec2 pixel) {
   return trace_radiance(SCENE camera_ray(FRAME.camera, pixel, FRAME.image_size,
-                                         vec2(FRAME.pixel_offset_x, FRAME.pixel_offset_y)));
+                                         vec2(FRAME.pixel_offset_x, FRAME.pixel_offset_y)),
+                        pixel_spectral_u(SCENE pixel));
 }
 
 CAUSTICS_END

@@ -35,7 +35,12 @@ struct Material {
   VEC3(color);       // diffuse: albedo; mirror: reflectance; glass: unused. Each in [0, 1]
   uint type;        // MATERIAL_*
   VEC3(absorption);  // glass: Beer-Lambert coefficient per scene unit (>= 0); 0 = clear glass
-  float ior;        // glass: index of refraction of the inside relative to the outside (> 0)
+  float ior;        // glass: index of refraction of the inside relative to the outside (> 0),
+                    // at the d line (587.56 nm) where the glass is dispersive
+  VEC3(dispersion);  // glass: Cauchy coefficients (B, C, D) about the d line, lambda in um
+                     // (shared/spectrum.h's dispersive_ior); 0 = the same index at every
+                     // wavelength
+  float pad0;
 };
 
 // ---- Shapes ----------------------------------------------------------------------------------
@@ -135,6 +140,9 @@ CONST uint FRAME_PHOTON_ROULETTE = 2u;  // at glass, choose reflection or refrac
 CONST uint FRAME_JITTER = 4u;           // jitter photons inside their grid cells (by seed)
 CONST uint FRAME_HASHED_GRID = 8u;      // the voxel grid is hashed (shared/voxel.h): voxel keys
                                         // are slots of a table of grid_dims.x entries
+CONST uint FRAME_SPECTRAL = 16u;        // the scene has dispersive glass: photons carry a
+                                        // wavelength each, and camera paths through that glass
+                                        // one (shared/spectrum.h)
 
 CONST uint MAX_TRACE_DEPTH = 16u;  // upper bound of FrameParams.max_depth (the ray stack's size)
 
@@ -256,7 +264,7 @@ CAUSTICS_END
 #include <cstddef>
 namespace caustics {
 // C++ and GLSL must agree byte for byte (std430; FrameParams also as std140).
-static_assert(sizeof(Material) == 32);
+static_assert(sizeof(Material) == 48 && offsetof(Material, dispersion) == 32);
 static_assert(sizeof(Shape) == 48 && offsetof(Shape, p0) == 16);
 static_assert(sizeof(Blob) == 32);
 static_assert(sizeof(Light) == 96 && offsetof(Light, power) == 32 && offsetof(Light, edge_v) == 80);
