@@ -13,6 +13,7 @@
 #include "cpu/pipeline.h"
 #include "render/progressive.h"
 #include "render/renderer.h"
+#include "shared/optics.h"
 #include "shared/spectrum.h"
 #include "shared/trace.h"
 #include "test_scenes.h"
@@ -144,6 +145,92 @@ TEST(Dispersion, EachPhotonIsRefractedByItsOwnWavelengthsIndex) {
   EXPECT_LT(worst, 2e-4) << "a photon landed away from Snell's law at its wavelength";
   EXPECT_LT(shortest, 385.0);  // the spectrum is covered
   EXPECT_GT(longest, 775.0);
+}
+
+// A 60-degree prism of F2 flint, its apex up, lit by a point light 1000 units away whose beam
+// meets the left face near minimum deviation; a screen 10^5 units to the right. The deviation of
+// the F, d and C lines, measured from where their photons land, is Snell's law's for the glass's
+// Sellmeier index (shared/spectrum.h's fitted series is what the renderer bends by).
+TEST(Dispersion, APrismDeviatesEachLineAsSnellsLawSays) {
+  const DispersionLaw law = *dispersion_preset("flint");
+  const FittedDispersion fit = fit_dispersion(law);
+  const double apex = 60.0 * PI / 180.0, h = 1.0 / std::tan(apex / 2.0);
+  Scene scene;
+  scene.name = "test-prism";
+  scene.materials = {test_scenes::diffuse(vec3(0.8f)),
+                     Material{vec3(1.0f), MATERIAL_GLASS, vec3(0.0f), fit.ior, fit.dispersion, 0.0f}};
+  scene.material_names = {"screen", "flint"};
+  scene.shapes.push_back(Shape{SHAPE_PRISM, 1, 0, 0, vec4(0.0f, 0.0f, 0.0f, 1.0f),
+                               vec4(1.0f, float(h), 0.0f, 0.0f)});
+  scene.shapes.push_back(Shape{SHAPE_PLANE, 0, 0, 0, vec4(-1.0f, 0.0f, 0.0f, -1e5f), vec4(0.0f)});
+  // Minimum deviation at n_d: incidence asin(n sin(A/2)) from the left face's inward normal,
+  // which points 30 degrees below +x.
+  const double n_d = law.index(FRAUNHOFER_D_NM);
+  const double incidence = std::asin(n_d * std::sin(apex / 2.0));
+  const double heading = -apex / 2.0 + incidence;  // above +x
+  const dvec3 dir(std::cos(heading), std::sin(heading), 0.0);
+  const dvec3 face_centre(-0.5, h / 2.0, 0.0), along_face(0.5, h / 2.0, 0.0);
+  Light l{};
+  l.type = LIGHT_POINT_AIMED;
+  l.grid_x = l.grid_y = 128;
+  l.position = vec3(face_centre - 1000.0 * dir);
+  l.power = vec3(1e6f);
+  l.corner = vec3(face_centre - 0.05 * along_face / glm::length(along_face) - dvec3(0, 0, 0.05));
+  l.edge_u = vec3(0.1 * along_face / glm::length(along_face));
+  l.edge_v = vec3(0.0f, 0.0f, 0.1f);
+  scene.lights.push_back(l);
+  scene.has_bounds = true;
+  scene.bounds_min = vec3(-1e5f, -1e5f, -10.0f);
+  scene.bounds_max = vec3(1e5f, 1e5f, 10.0f);
+  finalize_scene(scene);
+  RenderSettings s = default_settings(scene);
+  const FrameParams frame = make_frame_params(scene, s, initial_grid(scene, s));
+  const SceneBuffers buffers = cpu::scene_buffers(scene, frame);
+  const std::vector<Photon> map = cpu::trace_photons(buffers, 2);
+
+  // Deviation by Snell's law for an incidence angle and an index (the prism's apex angle A):
+  // refracted into the glass, onto the second face at A minus that, out again.
+  auto snell_deviation = [&](double theta1, double n) {
+    const double theta2 = std::asin(std::sin(theta1) / n), theta3 = apex - theta2;
+    return theta1 + std::asin(n * std::sin(theta3)) - apex;
+  };
+  const dvec3 centre(0.0, h / 3.0, 0.0);
+  const dvec3 inward(std::cos(-apex / 2.0), std::sin(-apex / 2.0), 0.0);
+  const double lines[3] = {FRAUNHOFER_F_NM, FRAUNHOFER_D_NM, FRAUNHOFER_C_NM};
+  double measured[3] = {}, predicted[3] = {};
+  int counts[3] = {};
+  for (uint i = 0; i < map.size(); ++i) {
+    const Photon& p = map[i];
+    if ((p.flags & PHOTON_VALID) == 0u) continue;
+    for (int k = 0; k < 3; ++k) {
+      if (std::abs(p.wavelength - lines[k]) > 1.5) continue;
+      Ray ray;
+      vec3 power;
+      ASSERT_TRUE(emit_photon(buffers, i, ray, power));
+      const dvec3 in = glm::normalize(dvec3(ray.dir));
+      // The way out, from the prism to where the photon landed: 10^5 units away, the exit's
+      // place on the face (within a unit of the centre) moves it by 10^-5 rad at most.
+      const dvec3 out = glm::normalize(dvec3(p.position) - centre);
+      measured[k] += std::acos(glm::dot(in, out));
+      predicted[k] += snell_deviation(std::acos(glm::dot(in, inward)), law.index(p.wavelength));
+      ++counts[k];
+    }
+  }
+  for (int k = 0; k < 3; ++k) {
+    ASSERT_GT(counts[k], 20) << lines[k] << " nm";
+    measured[k] /= counts[k];
+    predicted[k] /= counts[k];
+    EXPECT_NEAR(measured[k] * 180.0 / PI, predicted[k] * 180.0 / PI, 0.005) << lines[k] << " nm";
+  }
+  // Blue bends most: F2 spreads F from C by about 1.7 degrees here.
+  std::printf("deviation F %.4f d %.4f C %.4f degrees (Snell: %.4f %.4f %.4f)\n",
+              measured[0] * 180.0 / PI, measured[1] * 180.0 / PI, measured[2] * 180.0 / PI,
+              predicted[0] * 180.0 / PI, predicted[1] * 180.0 / PI, predicted[2] * 180.0 / PI);
+  EXPECT_GT(measured[0], measured[1]);
+  EXPECT_GT(measured[1], measured[2]);
+  EXPECT_NEAR((measured[0] - measured[2]) * 180.0 / PI, (predicted[0] - predicted[2]) * 180.0 / PI,
+              0.005);
+  EXPECT_GT((measured[0] - measured[2]) * 180.0 / PI, 1.0);
 }
 
 TEST(Dispersion, TheStoredPowerDoesNotDependOnTheDispersion) {

@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "shared/intersect.h"
 #include "shared/kernels.h"
 #include "shared/optics.h"
 #include "shared/sampling.h"
@@ -105,6 +106,33 @@ TEST(Kernels, ProfilesMatchThePaper) {
   // 1 - (3t^2 - 2t^3) at t = 0.5 is 0.5.
   EXPECT_NEAR(kernel_profile(KERNEL_SMOOTHSTEP, 0.02f, 0.04f), 0.5f, 1e-6f);
   EXPECT_NEAR(kernel_profile(KERNEL_SMOOTHSTEP, 0.01f, 0.04f), 1.0f - (3 * 0.0625f - 2 * 0.015625f), 1e-6f);
+}
+
+TEST(Intersect, APrismIsItsFiveFacesHalfSpaces) {
+  // Base centre (0, 1, 0), half width 1, height 2, half length 1.5: apex at (0, 3, 0).
+  const vec4 p0(0.0f, 1.0f, 0.0f, 1.5f), p1(1.0f, 2.0f, 0.0f, 0.0f);
+  float t;
+  vec3 n;
+  // Straight down onto the apex's left of centre: the left slanted face, outward normal up-left.
+  ASSERT_TRUE(intersect_prism(p0, p1, make_ray(vec3(-0.5f, 10.0f, 0.0f), vec3(0, -1, 0), 0.0f, 1e30f), t, n));
+  EXPECT_NEAR(t, 10.0f - 2.0f, 1e-5f);  // the face is at y = 1 + 2 (1 - 0.5) = 2
+  EXPECT_NEAR(n.x, -2.0f / std::sqrt(5.0f), 1e-5f);
+  EXPECT_NEAR(n.y, 1.0f / std::sqrt(5.0f), 1e-5f);
+  // Up from below: the base.
+  ASSERT_TRUE(intersect_prism(p0, p1, make_ray(vec3(0.3f, -1.0f, 0.2f), vec3(0, 1, 0), 0.0f, 1e30f), t, n));
+  EXPECT_NEAR(t, 2.0f, 1e-5f);
+  EXPECT_EQ(n, vec3(0.0f, -1.0f, 0.0f));
+  // Along z into the end cap, and from inside out through the other.
+  ASSERT_TRUE(intersect_prism(p0, p1, make_ray(vec3(0.0f, 1.5f, -5.0f), vec3(0, 0, 1), 0.0f, 1e30f), t, n));
+  EXPECT_NEAR(t, 3.5f, 1e-5f);
+  EXPECT_EQ(n, vec3(0.0f, 0.0f, -1.0f));
+  ASSERT_TRUE(intersect_prism(p0, p1, make_ray(vec3(0.0f, 1.5f, 0.0f), vec3(0, 0, 1), 0.0f, 1e30f), t, n));
+  EXPECT_NEAR(t, 1.5f, 1e-5f);
+  EXPECT_EQ(n, vec3(0.0f, 0.0f, 1.0f));
+  // Misses: beside the apex, beyond the caps, parallel to the base below it.
+  EXPECT_FALSE(intersect_prism(p0, p1, make_ray(vec3(-0.9f, 10.0f, 0.0f), vec3(0.1f, -0.995f, 0.0f), 0.0f, 1.0f), t, n));
+  EXPECT_FALSE(intersect_prism(p0, p1, make_ray(vec3(0.0f, 10.0f, 2.0f), vec3(0, -1, 0), 0.0f, 1e30f), t, n));
+  EXPECT_FALSE(intersect_prism(p0, p1, make_ray(vec3(-5.0f, 0.5f, 0.0f), vec3(1, 0, 0), 0.0f, 1e30f), t, n));
 }
 
 TEST(Voxel, KeysFollowFormulaFour) {

@@ -216,7 +216,7 @@ TEST(SceneFiles, LoadSceneDispatchesByName) {
   } catch (const InputError& e) {
     EXPECT_STREQ(e.what(),
                  "unknown scene 'metaball' (built-in scenes: metaballs, ball-lens, mirror, "
-                 "rect-light, glass-sphere, empty-room, dispersive-metaballs; or a .json file)");
+                 "rect-light, glass-sphere, empty-room, dispersive-metaballs, prism; or a .json file)");
   }
   try {
     load_scene("/nonexistent/none.json");

@@ -10,6 +10,7 @@
 //   empty-room  the paper's room with no objects: pass 4's fixed cost (issue 12)
 //   dispersive-metaballs  the paper's scene in a dense flint: spectral photons and camera
 //                         paths (issue 15)
+//   prism       a flint prism casting a spectrum on a wall (issue 15)
 #include <string>
 #include <string_view>
 #include <utility>
@@ -29,7 +30,7 @@ namespace {
 // In the order builtin_scene_names() lists them; the first is the default.
 const char* const kBuiltins[] = {"metaballs",  "ball-lens",    "mirror",
                                 "rect-light", "glass-sphere", "empty-room",
-                                "dispersive-metaballs"};
+                                "dispersive-metaballs", "prism"};
 
 std::string_view embedded_scene(const std::string& name) {
   std::string key = name + ".json";

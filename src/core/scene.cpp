@@ -40,6 +40,8 @@ const char* shape_type_name(uint type) {
       return "sphere";
     case SHAPE_METABALLS:
       return "metaballs";
+    case SHAPE_PRISM:
+      return "prism";
     default:
       return "unknown";
   }
@@ -95,6 +97,11 @@ void finalize_shape(Scene& scene, size_t i) {
       if (!finite(vec3(s.p0)) || !finite(vec3(s.p1)) || !(s.p0.x < s.p1.x) || !(s.p0.y < s.p1.y) ||
           !(s.p0.z < s.p1.z))
         fail(scene, shape_label(scene, i) + ": max must exceed min on every axis");
+      break;
+    case SHAPE_PRISM:
+      if (!finite(vec3(s.p0)) || !(s.p0.w > 0.0f) || !(s.p1.x > 0.0f) || !(s.p1.y > 0.0f) ||
+          !std::isfinite(s.p0.w) || !std::isfinite(s.p1.x) || !std::isfinite(s.p1.y))
+        fail(scene, shape_label(scene, i) + ": width, height and length must be > 0");
       break;
     case SHAPE_SPHERE:
       if (!finite(vec3(s.p0)) || !(s.p0.w > 0.0f) || !std::isfinite(s.p0.w))
@@ -158,6 +165,10 @@ bool shape_box(const Shape& s, vec3& lo, vec3& hi) {
     case SHAPE_SPHERE:
       lo = vec3(s.p0) - vec3(s.p0.w);
       hi = vec3(s.p0) + vec3(s.p0.w);
+      return true;
+    case SHAPE_PRISM:
+      lo = vec3(s.p0) - vec3(s.p1.x, 0.0f, s.p0.w);
+      hi = vec3(s.p0) + vec3(s.p1.x, s.p1.y, s.p0.w);
       return true;
     default:
       return false;

@@ -42,6 +42,7 @@
 #include "core/names.h"
 #include "core/scene.h"
 #include "core/settings.h"
+#include "shared/optics.h"
 #include "shared/spectrum.h"
 
 namespace caustics {
@@ -677,8 +678,30 @@ void read_shape(const Reader& r, const Node& n, Scene& scene, const MaterialIds&
     s.p0.w = 0.25f;
     if (auto t = r.optional(n, "threshold")) s.p0.w = r.positive(*t);
     read_blobs(r, r.required(n, "blobs"), scene, s);
+  } else if (type == "prism") {
+    // A triangular prism along z with its apex up: the base's centre, its width (x), its
+    // length (z), and its height or its apex angle.
+    r.object(n, {"type", "material", "center", "width", "height", "apex_angle", "length"});
+    s.type = SHAPE_PRISM;
+    const vec3 c = r.vector(r.required(n, "center"));
+    const float width = r.positive(r.required(n, "width"));
+    const float length = r.positive(r.required(n, "length"));
+    std::optional<Node> height = r.optional(n, "height"), apex = r.optional(n, "apex_angle");
+    if (height.has_value() == apex.has_value())
+      r.fail(n, "give one of height and apex_angle (degrees)");
+    float h = 0.0f;
+    if (height) {
+      h = r.positive(*height);
+    } else {
+      const float angle = r.positive(*apex);
+      if (!(angle < 180.0f))
+        r.fail(*apex, "must be < 180 degrees (got " + std::to_string(angle) + ")");
+      h = 0.5f * width / std::tan(0.5f * angle * PI / 180.0f);
+    }
+    s.p0 = vec4(c, 0.5f * length);
+    s.p1 = vec4(0.5f * width, h, 0.0f, 0.0f);
   } else {
-    r.fail(type_node, "unknown shape type '" + type + "' (plane, box, sphere, metaballs)");
+    r.fail(type_node, "unknown shape type '" + type + "' (plane, box, sphere, metaballs, prism)");
   }
   s.material = material_index(r, r.required(n, "material"), scene, ids);
   scene.shapes.push_back(s);

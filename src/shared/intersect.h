@@ -118,6 +118,63 @@ INLINE bool intersect_box(vec3 lo, vec3 hi, Ray ray, OUT(float) t, OUT(vec3) nor
   return true;
 }
 
+// Face i (0..4) of a prism as a plane dot(n, x) = d with n pointing out: the base, the two
+// slanted sides that meet at the apex, the two end caps.
+INLINE vec4 prism_face(vec4 p0, vec4 p1, uint i) {
+  vec3 c = vec3(p0);
+  float w = p1.x;
+  float h = p1.y;
+  if (i == 0u) return vec4(0.0f, -1.0f, 0.0f, -c.y);
+  if (i == 1u || i == 2u) {
+    float s = i == 1u ? -1.0f : 1.0f;
+    vec3 n = normalize(vec3(s * h, w, 0.0f));
+    return vec4(n, dot(n, c + vec3(s * w, 0.0f, 0.0f)));
+  }
+  float s = i == 3u ? -1.0f : 1.0f;
+  return vec4(0.0f, 0.0f, s, s * c.z + p0.w);
+}
+
+// A convex solid's entry and exit along the ray, its faces' half-spaces clipped one by one
+// (Haines, "Fast Ray-Convex Polyhedron Intersection", Graphics Gems II, 1991): the entry where
+// the ray starts outside, else the exit; the hit face's outward normal.
+INLINE bool intersect_prism(vec4 p0, vec4 p1, Ray ray, OUT(float) t, OUT(vec3) normal) {
+  float t_in = -T_INFINITY;
+  float t_out = T_INFINITY;
+  vec3 n_in = vec3(0.0f);
+  vec3 n_out = vec3(0.0f);
+  t = 0.0f;
+  normal = vec3(0.0f);
+  for (uint i = 0u; i < 5u; ++i) {
+    vec4 face = prism_face(p0, p1, i);
+    vec3 n = vec3(face);
+    float denom = dot(n, ray.dir);
+    float dist = face.w - dot(n, ray.origin);  // > 0: the origin is inside this face's plane
+    if (denom == 0.0f) {
+      if (dist < 0.0f) return false;
+      continue;
+    }
+    float ti = dist / denom;
+    if (denom < 0.0f) {
+      if (ti > t_in) {
+        t_in = ti;
+        n_in = n;
+      }
+    } else if (ti < t_out) {
+      t_out = ti;
+      n_out = n;
+    }
+    if (t_in > t_out) return false;
+  }
+  if (t_in > ray.tmin) {
+    t = t_in;
+    normal = n_in;
+  } else {
+    t = t_out;
+    normal = n_out;
+  }
+  return t > ray.tmin && t < ray.tmax;
+}
+
 // The two roots t0 <= t1 of |origin + t dir - centre| = radius for a unit `dir`, or false.
 // The discriminant is radius^2 - |f - (f.d) d|^2 (f = origin - centre): the squared distance
 // of the line from the centre, whose error grows with the square of (f.d)'s rounding, where
@@ -403,6 +460,8 @@ INLINE bool intersect_shape(SCENE_IN Shape shape, Ray ray, OUT(float) t, OUT(vec
     return intersect_box(vec3(shape.p0), vec3(shape.p1), ray, t, normal);
   if (HAS_SHAPE_TYPE(SHAPE_SPHERE) && shape.type == SHAPE_SPHERE)
     return intersect_sphere(shape.p0, ray, t, normal);
+  if (HAS_SHAPE_TYPE(SHAPE_PRISM) && shape.type == SHAPE_PRISM)
+    return intersect_prism(shape.p0, shape.p1, ray, t, normal);
   normal = vec3(0.0f);  // metaballs: see intersect_metaballs
   if (HAS_SHAPE_TYPE(SHAPE_METABALLS) && shape.type == SHAPE_METABALLS)
     return intersect_metaballs(SCENE shape, ray, t);
@@ -429,6 +488,11 @@ INLINE void project_onto_surface(SCENE_IN Shape shape, Ray ray, float t, INOUT(v
     vec3 c = vec3(shape.p0);
     normal = normalize(p - c);
     p = c + shape.p0.w * normal;
+  } else if (HAS_SHAPE_TYPE(SHAPE_PRISM) && shape.type == SHAPE_PRISM) {
+    for (uint i = 0u; i < 5u; ++i) {  // onto the plane of the face that was hit
+      vec4 face = prism_face(shape.p0, shape.p1, i);
+      if (dot(vec3(face), normal) > 0.999f) p -= (dot(vec3(face), p) - face.w) * vec3(face);
+    }
   } else if (HAS_SHAPE_TYPE(SHAPE_METABALLS) && shape.type == SHAPE_METABALLS) {
     vec3 ao = abs(ray.origin);
     vec3 ap = abs(p);

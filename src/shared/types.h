@@ -49,6 +49,9 @@ CONST uint SHAPE_BOX = 1u;        // axis-aligned: p0.xyz = min corner, p1.xyz =
 CONST uint SHAPE_SPHERE = 2u;     // p0 = (centre, radius)
 CONST uint SHAPE_METABALLS = 3u;  // blobs [first_blob, first_blob + blob_count); p0.w = threshold;
                                   // p0.xyz / p1.xyz = bounding box of the blobs' supports
+CONST uint SHAPE_PRISM = 4u;      // a triangular prism along z, apex up: p0 = (centre of its base
+                                  // edge's line at mid-length, half its length), p1 = (half the
+                                  // base's width, the height, 0, 0)
 
 struct Shape {
   uint type;        // SHAPE_*
