@@ -163,6 +163,9 @@ void read_bench_json(const std::string& path, BenchHeader& h, std::vector<BenchR
   if (!in) throw InputError("cannot open bench results '" + path + "'");
   try {
     nlohmann::json j = nlohmann::json::parse(in);
+    if (j.value("progressive", false))
+      throw InputError("bench results '" + path +
+                       "' are the progressive bench's (bench --passes): its --chart draws them");
     h.backend = j.at("backend").get<std::string>();
     h.scene = j.at("scene").get<std::string>();
     h.width = j.at("image").at(0).get<unsigned>();

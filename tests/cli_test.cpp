@@ -169,6 +169,10 @@ TEST(CliProgressive, TheBenchTimesPassesAndMeasuresTheErrorAgainstAReference) {
   EXPECT_LT(samples[3]["error"].get<double>(), samples[0]["error"].get<double>());
   EXPECT_TRUE(fs::exists(chart));
   EXPECT_TRUE(fs::exists(chart_s));
+  // `caustics chart` draws the other bench's results, and says so.
+  Outcome charted = run_cli("chart '" + json.string() + "' -o '" + temp_path("x.svg").string() + "'");
+  EXPECT_EQ(charted.code, 2);
+  EXPECT_NE(charted.err.find("progressive bench"), std::string::npos) << charted.err;
   // A reference of another size, and methods the progressive bench does not run.
   Outcome wrong = run_cli("bench --backend cpu --size 48x27 --grids 32 --passes 2 --reference '" +
                           reference + "'");
