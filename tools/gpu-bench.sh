@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# The GPU measurements that docs/benchmarks.md still lacks, in one command for the GPU machine
+# (shared/gpu/README.md): issue 12's frame table against a baseline binary, pass 4's counters on
+# the three scenes, the hashed grid, and issue 13's progressive error against a reference made
+# there. Build the `gpu` preset here, copy build/gpu/apps/caustics to gpu-bin/new/ (and a
+# baseline's to gpu-bin/old/, e.g. aa7da13's), then on the GPU machine, with .gl and gpu-bin
+# carried:
+#   bash tools/gpu-bench.sh            (results under $OUT; about four minutes)
+set -uo pipefail
+. .gl/prelude.sh
+new=gpu-bin/new/caustics old=gpu-bin/old/caustics
+out=${OUT:-/tmp/gpu-bench}
+mkdir -p "$out"
+nvidia-smi --query-gpu=name,driver_version --format=csv > "$out/gpu.txt" 2>&1
+for v in old new; do
+  bin=gpu-bin/$v/caustics
+  [ -x "$bin" ] || continue
+  timeout 60 "$bin" bench --backend gl --grids 256 1024 4096 --methods voxel --frames 30 \
+    --json "$out/paper_$v.json" > "$out/paper_$v.txt" 2>&1
+done
+for s in metaballs glass-sphere empty-room; do
+  timeout 40 "$new" bench --backend gl --scene $s --grids 1024 --methods none voxel/inline voxel \
+    --work --frames 30 --json "$out/work_$s.json" > "$out/work_$s.txt" 2>&1
+done
+timeout 30 "$new" bench --backend gl --grids 1024 4096 --methods voxel --grid hashed --frames 30 \
+  --json "$out/hashed.json" > "$out/hashed.txt" 2>&1
+for s in metaballs glass-sphere; do
+  timeout 60 "$new" render --backend gl $s --photons 1024 --passes 2048 --seconds 40 --seed 1000 \
+    -q -o "/tmp/ref_$s.exr"
+  timeout 60 "$new" bench --backend gl --scene $s --passes 256 --seconds 4 --grids 256 512 1024 \
+    --reference "/tmp/ref_$s.exr" --json "$out/progressive_$s.json" \
+    --chart "$out/progressive_$s.svg" > "$out/progressive_$s.txt" 2>&1
+done
+for s in metaballs dispersive-metaballs; do
+  timeout 30 "$new" bench --backend gl --scene $s --grids 1024 --methods voxel --frames 30 \
+    > "$out/dispersion_$s.txt" 2>&1
+done
+cat "$out"/*.txt | grep -v '^  [0-9]* photons'
