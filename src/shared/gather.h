@@ -142,8 +142,11 @@ struct RunColumn {
 INLINE RunColumn run_column(SCENE_IN vec3 p, uint r) {
   RunColumn c;
   c.check = (FRAME.flags & FRAME_HASHED_GRID) != 0u && FRAME.gather == GATHER_VOXEL;
-  ivec3 v = hashed_voxel_coords(p, FRAME.grid_origin, FRAME.cell);
-  c.xy = ivec2(v.x + int(r / 3u) - 1, v.y + int(r % 3u) - 1);
+  c.xy = ivec2(0);
+  if (c.check) {
+    ivec3 v = hashed_voxel_coords(p, FRAME.grid_origin, FRAME.cell);
+    c.xy = ivec2(v.x + int(r / 3u) - 1, v.y + int(r % 3u) - 1);
+  }
   return c;
 }
 

@@ -310,8 +310,10 @@ INLINE vec3 trace_radiance(SCENE_IN Ray primary, float spectral_u) {
 
 // The pixel's place in the spectrum: the golden-ratio sequence over the pixel index, turned by
 // the seed (as the photons' wavelengths are over theirs), so that neighbouring pixels seen
-// through dispersive glass take wavelengths far apart and each pass covers the spectrum.
+// through dispersive glass take wavelengths far apart and each pass covers the spectrum. 0 in
+// a scene without dispersive glass, where no path uses it.
 INLINE float pixel_spectral_u(SCENE_IN uvec2 pixel) {
+  if ((FRAME.flags & FRAME_SPECTRAL) == 0u) return 0.0f;
   return u01((pixel.y * FRAME.image_size.x + pixel.x) * 2654435769u +
              hash_u32(FRAME.seed ^ 0x27d4eb2fu));
 }
