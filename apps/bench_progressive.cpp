@@ -136,11 +136,11 @@ int bench_progressive(const BenchOptions& o, Device& device) {
   if (device.is_software())
     std::fprintf(stderr, "warning: %s is a software rasteriser; its timings say little\n",
                  device.device_name().c_str());
-  const ProgressiveLimits limits{o.progressive.passes ? o.progressive.passes : UINT32_MAX, o.progressive.seconds};
+  const ProgressiveLimits limits = o.progressive.limits();
 
   if (reference) {
-    // The direct light, converged as far as the longest run goes (its anti-aliasing), from
-    // passes without a gather: what the reference's caustic term is measured above.
+    // The direct light from passes without a gather (64 at most: its anti-aliasing converges
+    // fast), what the reference's caustic term is measured above.
     RenderSettings direct = s;
     direct.gather = GATHER_NONE;
     set_photon_grid(scene, grids.front(), grids.front());

@@ -120,7 +120,7 @@ int run_render(RenderOptions& o) {
   std::optional<ProgressiveRender> passes;
   if (o.progressive.progressive()) {
     passes.emplace(*renderer, scene, s, pipeline, o.progressive.alpha);
-    const ProgressiveLimits limits{o.progressive.passes ? o.progressive.passes : UINT32_MAX, o.progressive.seconds};
+    const ProgressiveLimits limits = o.progressive.limits();
     // The line is rewritten four times a second, not every pass: its error estimate reads the
     // GPU's sums back.
     double printed = -1.0;
@@ -142,7 +142,7 @@ int run_render(RenderOptions& o) {
     r = renderer->render_frame(true, [&](double f) { bar(f); });
   }
   // Photons the voxel grid left out change the picture, grown cells the speed: say so.
-  const float last_eps = passes ? pass_radius(s.eps, passes->passes() - 1, o.progressive.alpha) : s.eps;
+  const float last_eps = passes ? passes->last_radius() : s.eps;
   const std::string warning =
       s.gather == GATHER_VOXEL ? grid_warning(r.grid, last_eps, r.outside) : "";
   if (!warning.empty() && !o.quiet)
@@ -326,7 +326,7 @@ int run(int argc, char** argv) {
     Scene scene;
     braw.size = bench_size;
     cli::resolve(bo.common, braw, scene, bo.settings);
-    if ((bo.progressive.passes > 0 || bo.progressive.seconds > 0.0) && braw.grid.empty()) bo.settings.grid = GRID_HASHED;
+    if (bo.progressive.given() && braw.grid.empty()) bo.settings.grid = GRID_HASHED;
     // The reports are written after the whole bench: find out now that they can be. (The bench
     // checks each row before the first.)
     for (const std::string& path : {bo.json_path, bo.chart_path})
@@ -338,7 +338,7 @@ int run(int argc, char** argv) {
       throw InputError(
           "--handover chooses how the GL backend hands its map to the OpenCL rows; "
           "the CPU reference's goes through the host (use --backend gl)");
-    if ((bo.progressive.passes > 0 || bo.progressive.seconds > 0.0)) return caustics::app::bench_progressive(bo, *device);
+    if (bo.progressive.given()) return caustics::app::bench_progressive(bo, *device);
     return caustics::app::bench(bo, *device);
   } catch (const InputError& e) {
     std::fprintf(stderr, "caustics: error: %s\n", cli::error_line(e).c_str());

@@ -10,6 +10,7 @@
 
 #include "core/checks.h"
 #include "core/settings.h"
+#include "render/progressive.h"
 #include "render/renderer.h"
 
 namespace caustics::cli {
@@ -68,8 +69,11 @@ void add_shared_gather_option(CLI::App& cmd, uint32_t& visits);
 struct ProgressiveOptions {
   uint32_t passes = 0;
   double seconds = 0.0;
-  float alpha = 2.0f / 3.0f;
-  bool progressive() const { return passes > 1 || seconds > 0.0; }
+  float alpha = DEFAULT_PPM_ALPHA;
+  bool progressive() const { return passes > 1 || seconds > 0.0; }  // render: else one frame
+  bool given() const { return passes > 0 || seconds > 0.0; }         // bench: the passes' bench
+  // The limits the options give: no pass limit where only --seconds is.
+  ProgressiveLimits limits() const { return {passes ? passes : UINT32_MAX, seconds}; }
 };
 // --passes, --seconds, --alpha; `what` says what the passes make ("their mean is the image").
 void add_progressive_options(CLI::App& cmd, ProgressiveOptions& o, const std::string& what);

@@ -9,9 +9,12 @@
 namespace caustics {
 
 float pass_radius(float first, uint32_t k, float alpha) {
-  double r2 = 1.0;
-  for (uint32_t i = 1; i <= k; ++i) r2 *= (double(i) + double(alpha)) / (double(i) + 1.0);
-  return float(double(first) * std::sqrt(r2));
+  // prod_{i=1..k} (i + a)/(i + 1) = Gamma(k + 1 + a) / (Gamma(1 + a) Gamma(k + 2)): one
+  // evaluation, not k multiplications per pass.
+  const double a = double(alpha);
+  const double log_r2 = std::lgamma(double(k) + 1.0 + a) - std::lgamma(1.0 + a) -
+                        std::lgamma(double(k) + 2.0);
+  return float(double(first) * std::exp(0.5 * log_r2));
 }
 
 vec2 pass_pixel_offset(uint32_t k) {
@@ -37,8 +40,8 @@ void check_progressive(const RenderSettings& first, float alpha) {
   if (first.gather == GATHER_VOXEL && first.grid == GRID_BOUNDS)
     throw SettingError("grid",
                        "the bounds grid lays cells of side eps over the whole scene, which grow "
-                       "without bound as progressive passes shrink the radius: use the photons "
-                       "grid");
+                       "without bound as progressive passes shrink the radius: use the hashed "
+                       "grid (the default of passes)");
 }
 
 PassAccumulator::PassAccumulator(uint32_t width, uint32_t height)

@@ -16,8 +16,9 @@
 // other, so a pixel whose ray tree meets several diffuse surfaces (through the glass) gathers at
 // each as in a single frame, and every backend and gather runs its passes unchanged. SPPM
 // (Hachisuka and Jensen 2009) would keep a radius, a count and a flux per visible point, which a
-// ray tree of up to 2^depth diffuse points per pixel and a moving camera make awkward; PPPM's
-// estimate converges to the same limit (docs/architecture.md, "Progressive passes").
+// ray tree of up to 2^depth diffuse points per pixel and a moving camera make awkward; it
+// converges to the same limit, faster per pass on a focused caustic
+// (tests/progressive_choice_test.cpp; docs/architecture.md, "Progressive passes").
 //
 // Front ends (render, bench, the viewer, the tests) drive a Renderer through ProgressiveRender;
 // the schedule is in these functions only.
@@ -45,7 +46,7 @@ vec2 pass_pixel_offset(uint32_t k);
 RenderSettings pass_settings(const RenderSettings& first, uint32_t k, float alpha);
 // SettingError where progressive passes cannot run with these settings: alpha outside (0, 1),
 // or the bounds grid ("grid"), whose cells of side eps over the whole scene would grow as
-// 1/r^3 as the radius shrinks (the photons grid keeps its size and follows the photons).
+// 1/r^3 as the radius shrinks (the hashed grid's memory follows the photons).
 void check_progressive(const RenderSettings& first, float alpha);
 
 // The running mean of the passes' images, kept as two sums, the even passes' and the odd
@@ -97,6 +98,7 @@ class ProgressiveRender {
   const PassAccumulator& accumulator() const;  // reads the device's sums where they are there
   Image image() const { return accumulator().mean(); }
   float radius() const { return pass_radius(first_.eps, passes(), alpha_); }  // the next pass's
+  float last_radius() const { return pass_radius(first_.eps, passes() ? passes() - 1 : 0, alpha_); }
   const FrameResult& last() const { return last_; }  // the last pass's counts and times
 
  private:

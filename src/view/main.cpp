@@ -151,9 +151,7 @@ int run(Options& o) {
   on_host.image_width = size.x;
   on_host.image_height = size.y;
   check_frame_memory(scene, on_host, grid, false);
-  if (!o.screenshot.empty() && !is_supported_image_path(o.screenshot))
-    throw InputError("--screenshot '" + o.screenshot +
-                     "': unsupported image type (use .png or .pfm)");
+  if (!o.screenshot.empty()) check_image_path(o.screenshot, "--screenshot");
   // Written after the frames: find out now that it can be (created and removed again).
   if (!o.screenshot.empty()) OutputFile probe(o.screenshot);
 

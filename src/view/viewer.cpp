@@ -140,9 +140,7 @@ void Viewer::frame(float dt, uvec2 size, GLuint framebuffer) {
 }
 
 void Viewer::screenshot(const std::string& path) const {
-  if (!is_supported_image_path(path))
-    throw InputError("screenshot '" + path +
-                     "': unsupported image type (use .png, .pfm or .exr)");
+  check_image_path(path, "screenshot");
   write_image(accumulator_.read(), path, settings_.render.exposure);
 }
 
