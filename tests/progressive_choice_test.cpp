@@ -20,17 +20,15 @@ namespace caustics {
 namespace {
 
 struct Experiment {
-  Scene scene = test_scenes::glass_over_floor(SHAPE_SPHERE, 2.0f, 7.0f, 1.0f, 24);
+  Scene scene;
   RenderSettings first;
-  uvec2 size{48u, 32u};
+  uvec2 size;
   Experiment() {
-    scene.camera.position = vec3(0.0f, 0.7f, 3.0f);
-    scene.camera.target = vec3(0.0f);
-    first = default_settings(scene);
-    first.image_width = size.x;
-    first.image_height = size.y;
-    first.eps = 0.25f;
+    const test_scenes::FocusedCaustic f = test_scenes::focused_caustic();
+    scene = f.scene;
+    first = f.settings;
     first.gather = GATHER_BRUTE;
+    size = uvec2(first.image_width, first.image_height);
   }
 
   struct Pass {

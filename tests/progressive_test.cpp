@@ -102,21 +102,13 @@ TEST(PassAccumulator, TheMeanAndItsErrorOnImagesOfKnownNoise) {
 }
 
 // The focused caustic of a glass sphere over a floor, small: a pass takes a few milliseconds.
-struct SphereCaustic {
-  Scene scene = test_scenes::glass_over_floor(SHAPE_SPHERE, 2.0f, 7.0f, 1.0f, 24);
-  RenderSettings settings;
+struct SphereCaustic : test_scenes::FocusedCaustic {
   std::unique_ptr<Device> device;
-  SphereCaustic() {
+  SphereCaustic() : FocusedCaustic(test_scenes::focused_caustic()) {
     DeviceOptions options;
     options.backend = Backend::cpu;
     options.threads = 2;
     device = open_device(options);
-    scene.camera.position = vec3(0.0f, 0.7f, 3.0f);  // under the sphere, onto its caustic
-    scene.camera.target = vec3(0.0f, 0.0f, 0.0f);
-    settings = default_settings(scene);
-    settings.image_width = 48;
-    settings.image_height = 32;
-    settings.eps = 0.25f;
   }
   // The mean of `passes` passes from `seed`, and the images after each pass where `each`.
   Image run(uint32_t passes, uint32_t seed, std::vector<Image>* each = nullptr,
@@ -134,11 +126,6 @@ struct SphereCaustic {
   }
 };
 
-double mean_value(const Image& a) {
-  double s = 0.0;
-  for (const vec3& p : a.pixels) s += double(p.x) + p.y + p.z;
-  return s / (3.0 * a.pixels.size());
-}
 
 TEST(ProgressiveConvergence, TheErrorFallsAsTheTheoryPredicts) {
   // The caustic term (each image less the same passes without the gather, which takes away the
@@ -177,7 +164,7 @@ TEST(ProgressiveConvergence, TheErrorFallsAsTheTheoryPredicts) {
   EXPECT_GT(slope, -0.55) << "faster than the theory allows: is the reference the same run?";
   EXPECT_LT(slope, -0.22) << "RMSE(8) " << std::exp(loge[0]) << " RMSE(128) " << std::exp(loge[4]);
   EXPECT_LT(std::exp(loge[4]), 0.55 * std::exp(loge[0]));  // 16^(-1/3) = 0.40
-  EXPECT_GT(mean_value(reference), 0.0);
+  EXPECT_GT(mean_radiance(reference), 0.0);
 }
 
 TEST(ProgressiveConvergence, TheImageChangesLessAndLessPerPass) {
@@ -199,13 +186,13 @@ TEST(ProgressiveConvergence, BrightnessDoesNotDependOnThePhotonsOrTheRadius) {
   // The same 16 passes with twice the photons a side, and with half the first radius: the mean
   // radiance (the caustic's energy on the floor, and the direct light) stays within 2%.
   SphereCaustic c;
-  const double base = mean_value(c.run(16, 4));
+  const double base = mean_radiance(c.run(16, 4));
   SphereCaustic more;
   set_photon_grid(more.scene, 48, 48);
-  EXPECT_NEAR(mean_value(more.run(16, 4)) / base, 1.0, 0.02);
+  EXPECT_NEAR(mean_radiance(more.run(16, 4)) / base, 1.0, 0.02);
   SphereCaustic narrow;
   narrow.settings.eps = 0.125f;
-  EXPECT_NEAR(mean_value(narrow.run(16, 4)) / base, 1.0, 0.02);
+  EXPECT_NEAR(mean_radiance(narrow.run(16, 4)) / base, 1.0, 0.02);
 }
 
 }  // namespace

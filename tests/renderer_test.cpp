@@ -205,9 +205,7 @@ TEST_P(RendererTest, ProgressivePassesConvergeToTheStoredReferences) {
     s.seed = 3;
     const Image reference =
         read_hdr_image(std::string(CAUSTICS_SOURCE_DIR) + "/tests/data/" + name + "-96x54.exr");
-    double mean = 0;
-    for (const vec3& p : reference.pixels) mean += (double(p.x) + p.y + p.z) / 3.0;
-    mean /= double(reference.pixels.size());
+    const double mean = mean_radiance(reference);
     std::unique_ptr<Renderer> renderer = device->make_renderer(scene, s, {});
     ProgressiveRender passes(*renderer, scene, s, {});
     passes.run({.passes = 2});

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "core/scene.h"
+#include "core/settings.h"
 #include "shared/optics.h"
 
 namespace caustics::test_scenes {
@@ -50,6 +51,24 @@ inline Scene glass_over_floor(uint shape_type, float centre_y, float height, flo
   s.camera.target = vec3(0.0f);
   finalize_scene(s);
   return s;
+}
+
+// The progressive tests' focused caustic: glass_over_floor's sphere (centre 2, light 7 up, 24^2
+// photons) seen from under it onto the floor it focuses on, at 48 x 32 with a first radius of
+// 0.25: a pass takes a few milliseconds on the CPU.
+struct FocusedCaustic {
+  Scene scene;
+  RenderSettings settings;
+};
+inline FocusedCaustic focused_caustic() {
+  FocusedCaustic f{glass_over_floor(SHAPE_SPHERE, 2.0f, 7.0f, 1.0f, 24), {}};
+  f.scene.camera.position = vec3(0.0f, 0.7f, 3.0f);
+  f.scene.camera.target = vec3(0.0f);
+  f.settings = default_settings(f.scene);
+  f.settings.image_width = 48;
+  f.settings.image_height = 32;
+  f.settings.eps = 0.25f;
+  return f;
 }
 
 // The scene with every length times k: the same picture, if the optics do not depend on the

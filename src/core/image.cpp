@@ -189,6 +189,12 @@ double rms_difference(const Image& a, const Image& b) {
   return a.pixels.empty() ? 0.0 : std::sqrt(sum / (3.0 * double(a.pixels.size())));
 }
 
+double mean_radiance(const Image& image) {
+  double sum = 0.0;
+  for (const vec3& p : image.pixels) sum += double(p.x) + double(p.y) + double(p.z);
+  return image.pixels.empty() ? 0.0 : sum / (3.0 * double(image.pixels.size()));
+}
+
 void write_image(const Image& image, OutputFile& out, float exposure) {
   check_image_path(out.path(), "output");
   if (is_pfm_path(out.path())) {

@@ -41,5 +41,7 @@ void check_image_path(const std::string& path, const std::string& what);
 Image read_hdr_image(const std::string& path);
 // Root-mean-square difference of a and b over pixels and channels (same sizes).
 double rms_difference(const Image& a, const Image& b);
+// The mean over pixels and channels (0 for an empty image).
+double mean_radiance(const Image& image);
 
 }  // namespace caustics

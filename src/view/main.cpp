@@ -77,9 +77,7 @@ struct BenchLog {
 
   void add_shown(const Image& shown) {
     if (!previous.pixels.empty()) {
-      double mean = 0.0;
-      for (const vec3& p : shown.pixels) mean += (double(p.x) + double(p.y) + double(p.z)) / 3.0;
-      mean /= double(std::max<size_t>(shown.pixels.size(), 1));
+      const double mean = mean_radiance(shown);
       if (mean > 0.0) flicker.push_back(rms_difference(shown, previous) / mean);
     }
     previous = shown;
