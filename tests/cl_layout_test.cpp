@@ -17,8 +17,9 @@ namespace {
 // Every struct of types.h with every member, in declaration order.
 #define CAUSTICS_LAYOUT(S, M)                                                                     \
   S(Material) M(Material, color) M(Material, type) M(Material, absorption) M(Material, ior)       \
-  M(Material, dispersion) M(Material, pad0)                                                       \
-  S(Shape) M(Shape, type) M(Shape, material) M(Shape, first_blob) M(Shape, blob_count)            \
+  M(Material, dispersion) M(Material, outside_ior) M(Material, outside_absorption)                \
+  M(Material, pad0)                                                                               \
+  S(Shape) M(Shape, type) M(Shape, material) M(Shape, first) M(Shape, count)            \
   M(Shape, p0) M(Shape, p1)                                                                       \
   S(Blob) M(Blob, center) M(Blob, radius) M(Blob, weight) M(Blob, inv_radius2) M(Blob, pad0)      \
   M(Blob, pad1)                                                                                   \
@@ -33,11 +34,15 @@ namespace {
   M(FrameParams, eps) M(FrameParams, grid_dims) M(FrameParams, flags) M(FrameParams, ambient)     \
   M(FrameParams, seed) M(FrameParams, background) M(FrameParams, emitted_photons)                 \
   M(FrameParams, cell) M(FrameParams, scene_scale) M(FrameParams, pixel_offset_x) M(FrameParams, pixel_offset_y)      \
+  M(FrameParams, unbounded_count) M(FrameParams, node_count) M(FrameParams, time)                 \
+  M(FrameParams, pad0)                                                                            \
+  S(Primitive) M(Primitive, v0) M(Primitive, v1) M(Primitive, v2) M(Primitive, shape)             \
+  S(Vertex) M(Vertex, position) M(Vertex, pad0) M(Vertex, normal) M(Vertex, pad1)                 \
+  S(BvhNode) M(BvhNode, lo) M(BvhNode, first) M(BvhNode, hi) M(BvhNode, count)                    \
   S(Photon) M(Photon, position) M(Photon, flags) M(Photon, power) M(Photon, wavelength)           \
   S(VoxelRange) M(VoxelRange, begin) M(VoxelRange, end)                                           \
   S(Ray) M(Ray, origin) M(Ray, tmin) M(Ray, dir) M(Ray, tmax)                                     \
-  S(Hit) M(Hit, position) M(Hit, t) M(Hit, normal) M(Hit, material) M(Hit, shape) M(Hit, pad0)    \
-  M(Hit, pad1) M(Hit, pad2)
+  S(Hit) M(Hit, position) M(Hit, t) M(Hit, normal) M(Hit, material) M(Hit, shading) M(Hit, shape)
 
 std::vector<uint> cpp_layout() {
   std::vector<uint> v;

@@ -60,8 +60,8 @@ void check_scene(const std::string& name) {
   gpu.bind();
   Buffer ray_buffer = Buffer::from_vector(rays);
   Buffer result_buffer(rays.size() * sizeof(RayResult));
-  ray_buffer.bind_storage(8);
-  result_buffer.bind_storage(9);
+  ray_buffer.bind_storage(10);  // test_intersect.comp's bindings
+  result_buffer.bind_storage(11);
   ComputeKernel kernel("gl/shaders/test_intersect.comp");
   DispatchParams params{};
   params.count = uint32_t(rays.size());

@@ -24,8 +24,8 @@ struct BlobScene {
       hi = max(hi, blob.center + vec3(blob.radius));
     }
     shape.type = SHAPE_METABALLS;
-    shape.first_blob = 0;
-    shape.blob_count = uint(blobs.size());
+    shape.first = 0;
+    shape.count = uint(blobs.size());
     shape.p0 = vec4(lo, threshold);
     shape.p1 = vec4(hi, 0.0f);
     buffers.blobs = blobs.data();

@@ -66,11 +66,11 @@ TEST(Optics, FresnelKnownValues) {
 
 TEST(Optics, GlassInterfaceSides) {
   vec3 out(0.0f, 1.0f, 0.0f);
-  Interface enter = glass_interface(vec3(0.0f, -1.0f, 0.0f), out, 1.5f);
+  Interface enter = glass_interface(vec3(0.0f, -1.0f, 0.0f), out, out, 1.5f);
   EXPECT_TRUE(enter.entering);
   EXPECT_FLOAT_EQ(enter.eta, 1.0f / 1.5f);
   EXPECT_FLOAT_EQ(enter.normal.y, 1.0f);
-  Interface leave = glass_interface(vec3(0.0f, 1.0f, 0.0f), out, 1.5f);
+  Interface leave = glass_interface(vec3(0.0f, 1.0f, 0.0f), out, out, 1.5f);
   EXPECT_FALSE(leave.entering);
   EXPECT_FLOAT_EQ(leave.eta, 1.5f);
   EXPECT_FLOAT_EQ(leave.normal.y, -1.0f);

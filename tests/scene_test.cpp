@@ -36,7 +36,7 @@ bool same_vec(vec3 a, vec3 b) {
 // The metaball field of a shape at p (the kernel of Blob's comment).
 float field(const Scene& s, const Shape& shape, vec3 p) {
   float f = 0.0f;
-  for (uint i = shape.first_blob; i < shape.first_blob + shape.blob_count; ++i) {
+  for (uint i = shape.first; i < shape.first + shape.count; ++i) {
     const Blob& b = s.blobs[i];
     float q = 1.0f - dot(p - b.center, p - b.center) * b.inv_radius2;
     if (q > 0.0f) f += b.weight * q * q * q;
@@ -119,8 +119,8 @@ Scene code_scene() {
   Shape balls{};
   balls.type = SHAPE_METABALLS;
   balls.material = 1u;
-  balls.first_blob = 0u;
-  balls.blob_count = 2u;
+  balls.first = 0u;
+  balls.count = 2u;
   balls.p0.w = 0.25f;
   s.shapes = {plane, sphere, balls};
   s.blobs = {Blob{vec3(0.0f, 1.0f, 0.0f), 2.0f, 1.0f, 0.0f, 0.0f, 0.0f},
@@ -255,7 +255,7 @@ TEST(SceneFiles, MetaballsIsThePapersScene) {
   }
   EXPECT_EQ(planes, 6);
   ASSERT_NE(balls, nullptr);
-  EXPECT_EQ(balls->blob_count, 6u);
+  EXPECT_EQ(balls->count, 6u);
   EXPECT_EQ(s.materials[balls->material].type, MATERIAL_GLASS);
 
   // The lowest point of the surface, scanned on a 0.05 grid: about 1 above the floor, and the
@@ -271,8 +271,8 @@ TEST(SceneFiles, MetaballsIsThePapersScene) {
   // Every blob centre is seen from the light through the aim rectangle.
   const Light& l = s.lights[0];
   vec3 n = normalize(cross(l.edge_u, l.edge_v));
-  for (uint i = 0; i < balls->blob_count; ++i) {
-    vec3 c = s.blobs[balls->first_blob + i].center;
+  for (uint i = 0; i < balls->count; ++i) {
+    vec3 c = s.blobs[balls->first + i].center;
     vec3 d = c - l.position;
     float t = dot(l.corner - l.position, n) / dot(d, n);
     vec3 q = l.position + t * d - l.corner;
@@ -380,7 +380,7 @@ TEST(SceneModel, FinalizeRejectsWhatTheShadersCannotUse) {
 
   s = code_scene();
   s.blobs.resize(40, s.blobs[0]);
-  s.shapes[2].blob_count = 40u;
+  s.shapes[2].count = 40u;
   expect_input_error(s, "40 blobs, at most 32");
 
   s = code_scene();

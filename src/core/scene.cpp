@@ -11,7 +11,9 @@
 #include <limits>
 #include <string>
 
+#include "core/bvh.h"
 #include "core/error.h"
+#include "core/mesh.h"
 #include "shared/spectrum.h"
 
 namespace caustics {
@@ -42,6 +44,8 @@ const char* shape_type_name(uint type) {
       return "metaballs";
     case SHAPE_PRISM:
       return "prism";
+    case SHAPE_MESH:
+      return "mesh";
     default:
       return "unknown";
   }
@@ -109,13 +113,13 @@ void finalize_shape(Scene& scene, size_t i) {
              shape_label(scene, i) + ": radius must be > 0 (got " + std::to_string(s.p0.w) + ")");
       break;
     case SHAPE_METABALLS: {
-      if (s.blob_count == 0u) fail(scene, shape_label(scene, i) + ": no blobs");
-      if (s.blob_count > MAX_BLOBS_PER_SHAPE)
-        fail(scene, shape_label(scene, i) + ": " + std::to_string(s.blob_count) +
+      if (s.count == 0u) fail(scene, shape_label(scene, i) + ": no blobs");
+      if (s.count > MAX_BLOBS_PER_SHAPE)
+        fail(scene, shape_label(scene, i) + ": " + std::to_string(s.count) +
                         " blobs, at most " + std::to_string(MAX_BLOBS_PER_SHAPE));
-      if (uint64_t(s.first_blob) + s.blob_count > scene.blobs.size())
-        fail(scene, shape_label(scene, i) + ": blobs [" + std::to_string(s.first_blob) + ", " +
-                        std::to_string(s.first_blob + s.blob_count) + ") out of range (" +
+      if (uint64_t(s.first) + s.count > scene.blobs.size())
+        fail(scene, shape_label(scene, i) + ": blobs [" + std::to_string(s.first) + ", " +
+                        std::to_string(s.first + s.count) + ") out of range (" +
                         std::to_string(scene.blobs.size()) + " blobs)");
       float threshold = s.p0.w;
       if (!(threshold > 0.0f) || !std::isfinite(threshold))
@@ -124,9 +128,9 @@ void finalize_shape(Scene& scene, size_t i) {
       vec3 lo(std::numeric_limits<float>::infinity());
       vec3 hi(-std::numeric_limits<float>::infinity());
       float total_weight = 0.0f;
-      for (uint b = s.first_blob; b < s.first_blob + s.blob_count; ++b) {
+      for (uint b = s.first; b < s.first + s.count; ++b) {
         Blob& blob = scene.blobs[b];
-        std::string label = shape_label(scene, i) + ": blob " + std::to_string(b - s.first_blob);
+        std::string label = shape_label(scene, i) + ": blob " + std::to_string(b - s.first);
         if (!finite(blob.center)) fail(scene, label + ": centre is not finite");
         if (!(blob.radius > 0.0f) || !std::isfinite(blob.radius))
           fail(scene, label + ": radius must be > 0 (got " + std::to_string(blob.radius) + ")");
@@ -149,9 +153,47 @@ void finalize_shape(Scene& scene, size_t i) {
       s.p1 = vec4(hi, 0.0f);
       break;
     }
+    case SHAPE_MESH: {
+      if (s.count == 0u) fail(scene, shape_label(scene, i) + ": no vertices");
+      if (uint64_t(s.first) + s.count > scene.vertices.size())
+        fail(scene, shape_label(scene, i) + ": vertices [" + std::to_string(s.first) + ", " +
+                        std::to_string(uint64_t(s.first) + s.count) + ") out of range (" +
+                        std::to_string(scene.vertices.size()) + " vertices)");
+      Aabb box;
+      for (uint v = s.first; v < s.first + s.count; ++v) {
+        const Vertex& vertex = scene.vertices[v];
+        if (!finite(vertex.position) || !finite(vertex.normal))
+          fail(scene, shape_label(scene, i) + ": vertex " + std::to_string(v - s.first) +
+                          " is not finite");
+        box.grow(vertex.position);
+      }
+      s.p0 = vec4(box.lo, 0.0f);
+      s.p1 = vec4(box.hi, 0.0f);
+      break;
+    }
     default:
       fail(scene, "shape " + std::to_string(i) + ": unknown type " + std::to_string(s.type));
   }
+}
+
+// Each triangle's vertices lie in its mesh's range, and each mesh has triangles.
+void check_triangles(const Scene& scene) {
+  std::vector<uint> per_shape(scene.shapes.size(), 0u);
+  for (size_t t = 0; t < scene.triangles.size(); ++t) {
+    const Primitive& p = scene.triangles[t];
+    if (p.shape >= scene.shapes.size() || scene.shapes[p.shape].type != SHAPE_MESH)
+      fail(scene, "triangle " + std::to_string(t) + ": shape " + std::to_string(p.shape) +
+                      " is not a mesh");
+    const Shape& s = scene.shapes[p.shape];
+    for (uint v : {p.v0, p.v1, p.v2})
+      if (v < s.first || v - s.first >= s.count)
+        fail(scene, "triangle " + std::to_string(t) + ": vertex " + std::to_string(v) +
+                        " outside its mesh's vertices (" + shape_label(scene, p.shape) + ")");
+    per_shape[p.shape]++;
+  }
+  for (size_t i = 0; i < scene.shapes.size(); ++i)
+    if (scene.shapes[i].type == SHAPE_MESH && per_shape[i] == 0u)
+      fail(scene, shape_label(scene, i) + ": no triangles");
 }
 
 // The shape's box, or false for an infinite shape (a plane).
@@ -159,6 +201,7 @@ bool shape_box(const Shape& s, vec3& lo, vec3& hi) {
   switch (s.type) {
     case SHAPE_BOX:
     case SHAPE_METABALLS:
+    case SHAPE_MESH:
       lo = vec3(s.p0);
       hi = vec3(s.p1);
       return true;
@@ -202,6 +245,79 @@ void finalize_bounds(Scene& scene) {
   scene.bounds_max = hi;
 }
 
+// One number for what the hierarchy's primitives are: the shape types in order and the
+// triangles (FNV-1a). Equal keys mean the same primitive list, so a refit suffices.
+uint64_t geometry_key(const Scene& scene) {
+  uint64_t h = 1469598103934665603ull;
+  auto mix = [&](uint64_t v) {
+    h ^= v;
+    h *= 1099511628211ull;
+  };
+  mix(scene.shapes.size());
+  for (const Shape& s : scene.shapes) mix(s.type);
+  mix(scene.triangles.size());
+  for (const Primitive& p : scene.triangles) mix((uint64_t(p.v0) << 32) ^ p.v1 ^ (uint64_t(p.v2) << 16) ^ p.shape);
+  return h;
+}
+
+// The box of each primitive in `prims` from `first` on.
+std::vector<Aabb> primitive_boxes(const Scene& scene, size_t first) {
+  std::vector<Aabb> boxes(scene.prims.size() - first);
+  for (size_t i = first; i < scene.prims.size(); ++i) {
+    const Primitive& p = scene.prims[i];
+    Aabb& box = boxes[i - first];
+    if (p.v0 == PRIM_SHAPE) {
+      shape_box(scene.shapes[p.shape], box.lo, box.hi);
+    } else {
+      box.grow(scene.vertices[p.v0].position);
+      box.grow(scene.vertices[p.v1].position);
+      box.grow(scene.vertices[p.v2].position);
+    }
+  }
+  return boxes;
+}
+
+// The primitive list and the BVH over it (Scene::prims, nodes): built where the primitives
+// changed, else refitted to where they are now.
+void finalize_hierarchy(Scene& scene) {
+  const uint64_t key = geometry_key(scene);
+  if (key == scene.bvh_key && !scene.prims.empty()) {
+    if (!scene.nodes.empty()) {
+      std::vector<Aabb> boxes = primitive_boxes(scene, 0);
+      refit_bvh(scene.nodes, boxes);
+    }
+    return;
+  }
+  std::vector<Primitive> unbounded;
+  std::vector<Primitive> bounded;
+  for (uint i = 0; i < uint(scene.shapes.size()); ++i) {
+    const Shape& s = scene.shapes[i];
+    if (s.type == SHAPE_MESH) continue;  // its triangles are the primitives
+    vec3 lo;
+    vec3 hi;
+    const bool has_box = shape_box(s, lo, hi);
+    CAUSTICS_CHECK(has_box || s.type == SHAPE_PLANE);  // the traversal tests unbounded ones as planes
+    (has_box ? bounded : unbounded).push_back(Primitive{PRIM_SHAPE, 0u, 0u, i});
+  }
+  bounded.insert(bounded.end(), scene.triangles.begin(), scene.triangles.end());
+  scene.unbounded_count = uint(unbounded.size());
+  scene.prims = unbounded;
+  scene.nodes.clear();
+  scene.bvh_depth = 0u;
+  if (!bounded.empty()) {
+    scene.prims.insert(scene.prims.end(), bounded.begin(), bounded.end());
+    std::vector<Aabb> boxes = primitive_boxes(scene, scene.unbounded_count);
+    Bvh bvh = build_bvh(boxes);
+    for (size_t i = 0; i < bvh.order.size(); ++i)
+      scene.prims[scene.unbounded_count + i] = bounded[bvh.order[i]];
+    for (BvhNode& node : bvh.nodes)
+      if (node.count > 0u) node.first += scene.unbounded_count;
+    scene.nodes = std::move(bvh.nodes);
+    scene.bvh_depth = bvh.depth;
+  }
+  scene.bvh_key = key;
+}
+
 void finalize_lights(Scene& scene) {
   if (scene.lights.empty()) fail(scene, "no lights");
   uint64_t photons = 0;
@@ -240,6 +356,8 @@ void finalize_scene(Scene& scene) {
                     std::to_string(scene.materials.size()) + " materials");
   if (scene.shapes.empty()) fail(scene, "no shapes");
   for (size_t i = 0; i < scene.shapes.size(); ++i) finalize_shape(scene, i);
+  check_triangles(scene);
+  finalize_hierarchy(scene);
   finalize_bounds(scene);
   finalize_lights(scene);
 
@@ -260,6 +378,31 @@ void finalize_scene(Scene& scene) {
   } catch (const InputError& e) {
     fail(scene, e.what());
   }
+}
+
+uint add_mesh(Scene& scene, const TriangleMesh& mesh, uint material) {
+  CAUSTICS_CHECK(mesh.normals.empty() || mesh.normals.size() == mesh.positions.size());
+  if (scene.vertices.size() + mesh.positions.size() >= (size_t(1) << 31) ||
+      scene.triangles.size() + mesh.triangles.size() >= (size_t(1) << 31))
+    throw InputError(scene_label(scene) + ": more than 2^31 vertices or triangles");
+  Shape s{};
+  s.type = SHAPE_MESH;
+  s.material = material;
+  s.first = uint(scene.vertices.size());
+  s.count = uint(mesh.positions.size());
+  const uint index = uint(scene.shapes.size());
+  scene.shapes.push_back(s);
+  scene.vertices.reserve(scene.vertices.size() + mesh.positions.size());
+  for (size_t i = 0; i < mesh.positions.size(); ++i) {
+    Vertex v{};
+    v.position = mesh.positions[i];
+    v.normal = mesh.normals.empty() ? vec3(0.0f) : mesh.normals[i];
+    scene.vertices.push_back(v);
+  }
+  scene.triangles.reserve(scene.triangles.size() + mesh.triangles.size());
+  for (uvec3 t : mesh.triangles)
+    scene.triangles.push_back(Primitive{s.first + t.x, s.first + t.y, s.first + t.z, index});
+  return index;
 }
 
 uint emitted_photon_count(const Scene& scene) {

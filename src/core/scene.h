@@ -37,8 +37,24 @@ struct Scene {
   std::vector<Material> materials;
   std::vector<std::string> material_names;  // same order as materials
   std::vector<Shape> shapes;
-  std::vector<Blob> blobs;    // referenced by metaball shapes (first_blob, blob_count)
+  std::vector<Blob> blobs;    // referenced by metaball shapes (first, count)
   std::vector<Light> lights;  // first_photon is filled by finalize_scene()
+
+  // Triangle meshes, in world space: a SHAPE_MESH shape owns vertices [first, first + count)
+  // and the entries of `triangles` whose shape it is (Primitive, vertex indices into
+  // `vertices`, counter-clockwise seen from outside).
+  std::vector<Vertex> vertices;
+  std::vector<Primitive> triangles;  // not uploaded: the BVH's leaves hold them, in `prims`
+
+  // The hierarchy rays meet the scene through, made by finalize_scene (core/bvh.h): `prims`
+  // holds the unbounded shapes first (unbounded_count of them), then the bounded shapes and
+  // the triangles in leaf order; `nodes` the BVH over the latter. Rebuilt when the primitives
+  // change, refitted when only their places do (moved blobs).
+  std::vector<Primitive> prims;
+  std::vector<BvhNode> nodes;
+  uint unbounded_count = 0u;
+  uint bvh_depth = 0u;
+  uint64_t bvh_key = 0u;  // what `prims` was built from: shape types and triangle count
 
   CameraDesc camera;
   RenderDefaults defaults;
@@ -51,6 +67,12 @@ struct Scene {
   vec3 bounds_min{0.0f};
   vec3 bounds_max{0.0f};
 };
+
+struct TriangleMesh;  // core/mesh.h
+
+// Appends a mesh shape of `material` holding the mesh's triangles (its normals, or flat ones
+// where it has none); returns the shape's index. finalize_scene then builds the hierarchy.
+uint add_mesh(Scene& scene, const TriangleMesh& mesh, uint material);
 
 // Fills derived fields (blob inv_radius2, metaball bounding boxes, lights' first_photon, the
 // bounds when not given) and checks what the loader cannot check field by field. Throws

@@ -36,9 +36,12 @@
 #include <utility>
 #include <vector>
 
+#include <glm/gtc/matrix_transform.hpp>
+
 #include "core/checks.h"
 #include "core/dispersion.h"
 #include "core/error.h"
+#include "core/mesh.h"
 #include "core/names.h"
 #include "core/scene.h"
 #include "core/settings.h"
@@ -584,7 +587,7 @@ void read_materials(const Reader& r, const Node& n, Scene& scene) {
       mat.color = vec3(0.95f);
       if (auto v = r.optional(m, "reflectance")) mat.color = r.colour(*v, 1.0f);
     } else if (type == "glass") {
-      r.object(m, {"type", "ior", "absorption", "dispersion"});
+      r.object(m, {"type", "ior", "absorption", "dispersion", "outside"});
       mat.type = MATERIAL_GLASS;
       mat.ior = 1.5f;
       std::optional<Node> ior = r.optional(m, "ior");
@@ -596,6 +599,26 @@ void read_materials(const Reader& r, const Node& n, Scene& scene) {
     }
     scene.materials.push_back(mat);
     scene.material_names.push_back(it.key());
+  }
+  // Interfaces: a glass whose outer side is another glass (water inside a glass) takes that
+  // one's index and absorption there, once every material is known.
+  size_t i = 0;
+  for (auto it = n->begin(); it != n->end(); ++it, ++i) {
+    Node m = r.member(n, it);
+    std::optional<Node> outside = r.optional(m, "outside");
+    if (!outside) continue;
+    const std::string name = r.string(*outside);
+    if (name == "air") continue;
+    auto found = std::find(scene.material_names.begin(), scene.material_names.end(), name);
+    if (found == scene.material_names.end())
+      r.fail(*outside, "unknown material '" + name + "' (a glass material of this file, or air)");
+    const Material& other = scene.materials[size_t(found - scene.material_names.begin())];
+    if (other.type != MATERIAL_GLASS)
+      r.fail(*outside, "'" + name + "' is not glass: the medium outside must be glass or air");
+    if (size_t(found - scene.material_names.begin()) == i)
+      r.fail(*outside, "a material cannot be its own outside");
+    scene.materials[i].outside_ior = other.ior;
+    scene.materials[i].outside_absorption = other.absorption;
   }
 }
 
@@ -621,8 +644,8 @@ void read_blobs(const Reader& r, const Node& n, Scene& scene, Shape& shape) {
   if (n->size() > MAX_BLOBS_PER_SHAPE)
     r.fail(n, "at most " + std::to_string(MAX_BLOBS_PER_SHAPE) + " blobs per shape (got " +
                   std::to_string(n->size()) + "); split them into several metaballs shapes");
-  shape.first_blob = uint(scene.blobs.size());
-  shape.blob_count = uint(n->size());
+  shape.first = uint(scene.blobs.size());
+  shape.count = uint(n->size());
   float total_weight = 0.0f;
   for (size_t i = 0; i < n->size(); ++i) {
     Node b = r.element(n, i);
@@ -641,11 +664,133 @@ void read_blobs(const Reader& r, const Node& n, Scene& scene, Shape& shape) {
                   "), else the surface is empty");
 }
 
-void read_shape(const Reader& r, const Node& n, Scene& scene, const MaterialIds& ids) {
+// {"scale": s or [x, y, z], "rotate": {"axis": [x, y, z], "degrees": d}, "translate": [x, y, z]}:
+// scale, then rotate, then translate.
+glm::mat4 read_transform(const Reader& r, const Node& n) {
+  r.object(n, {"scale", "rotate", "translate"});
+  glm::mat4 m(1.0f);
+  if (auto t = r.optional(n, "translate")) m = glm::translate(m, r.vector(*t));
+  if (auto rot = r.optional(n, "rotate")) {
+    r.object(*rot, {"axis", "degrees"});
+    vec3 axis = normalize(r.direction(r.required(*rot, "axis")));
+    float degrees = r.number(r.required(*rot, "degrees"));
+    m = glm::rotate(m, degrees * PI / 180.0f, axis);
+  }
+  if (auto sc = r.optional(n, "scale")) {
+    vec3 v = (*sc)->is_number() ? vec3(r.positive(*sc)) : r.vector(*sc);
+    if (!(v.x > 0.0f && v.y > 0.0f && v.z > 0.0f)) r.fail(*sc, "every factor must be > 0");
+    m = glm::scale(m, v);
+  }
+  return m;
+}
+
+// How a mesh gets its shading normals: "file" (the file's where it has them, else smooth),
+// "smooth" (computed, with the crease angle), "flat".
+void shade_mesh(const Reader& r, const Node& n, TriangleMesh& mesh, bool has_file_normals) {
+  std::string mode = "file";
+  std::optional<Node> mode_node = r.optional(n, "normals");
+  if (mode_node) mode = r.string(*mode_node);
+  float crease = 60.0f;
+  if (auto c = r.optional(n, "crease_angle")) {
+    crease = r.non_negative(*c);
+    if (!(crease <= 180.0f)) r.fail(*c, "must be in [0, 180] degrees");
+  }
+  if (mode == "flat") {
+    smooth_normals(mesh, 0.0f);
+  } else if (mode == "smooth" || (mode == "file" && !has_file_normals)) {
+    smooth_normals(mesh, crease);
+  } else if (mode == "file") {
+    orient_by_normals(mesh);
+  } else {
+    r.fail(*mode_node, "unknown normals '" + mode + "' (file, smooth, flat)");
+  }
+}
+
+// A mesh file's parts as shapes: each of the scene's material where the shape names one, else
+// of the file's own (added to the scene's materials as "file:name").
+void read_mesh(const Reader& r, const Node& n, Scene& scene, const MaterialIds& ids,
+               const std::string& base_dir) {
+  r.object(n, {"type", "file", "material", "transform", "normals", "crease_angle"});
+  Node file_node = r.required(n, "file");
+  std::filesystem::path file(r.string(file_node));
+  if (file.is_relative() && !base_dir.empty()) file = std::filesystem::path(base_dir) / file;
+  MeshFile mesh_file;
+  try {
+    mesh_file = load_mesh_file(file.string());
+  } catch (const SceneError&) {
+    throw;
+  } catch (const InputError& e) {
+    r.fail(file_node, e.what());
+  }
+  glm::mat4 transform(1.0f);
+  if (auto t = r.optional(n, "transform")) transform = read_transform(r, *t);
+  std::optional<Node> material = r.optional(n, "material");
+  std::optional<uint> named;
+  if (material) named = material_index(r, *material, scene, ids);
+  for (TriangleMesh& part : mesh_file.parts) {
+    uint m = 0;
+    if (named) {
+      m = *named;
+    } else if (part.material >= 0 && size_t(part.material) < mesh_file.materials.size()) {
+      const MeshMaterial& mm = mesh_file.materials[size_t(part.material)];
+      scene.materials.push_back(mm.material);
+      scene.material_names.push_back(file.filename().string() + ":" +
+                                     (mm.name.empty() ? std::to_string(part.material) : mm.name));
+      m = uint(scene.materials.size() - 1);
+    } else {
+      r.fail(n, "missing field 'material' (the mesh file gives none for some triangles)");
+    }
+    const bool has_normals = !part.normals.empty();
+    transform_mesh(part, transform);
+    if (glm::determinant(glm::mat3(transform)) < 0.0f)
+      for (uvec3& t : part.triangles) std::swap(t.y, t.z);
+    shade_mesh(r, n, part, has_normals);
+    add_mesh(scene, part, m);
+  }
+}
+
+// A solid of revolution: {"profile": [[radius, height], ...], "segments": n, "crease_angle":
+// degrees, "transform"}; core/mesh.h's lathe_mesh says which way the profile runs.
+void read_lathe(const Reader& r, const Node& n, Scene& scene, const MaterialIds& ids) {
+  r.object(n, {"type", "profile", "segments", "crease_angle", "material", "transform"});
+  Node profile_node = r.required(n, "profile");
+  r.array(profile_node, 0, "an array of [radius, height] points", 2);
+  std::vector<vec2> profile;
+  for (size_t i = 0; i < profile_node->size(); ++i) {
+    Node p = r.element(profile_node, i);
+    vec2 v = r.pair(p, "[radius, height]");
+    if (v.x < 0.0f) r.fail(p, "the radius must be >= 0");
+    if (!profile.empty() && profile.back() == v) r.fail(p, "repeats the point before it");
+    profile.push_back(v);
+  }
+  uint segments = 64u;
+  if (auto sg = r.optional(n, "segments")) segments = r.integer(*sg, 3u, 1u << 16);
+  float crease = 30.0f;
+  if (auto c = r.optional(n, "crease_angle")) {
+    crease = r.non_negative(*c);
+    if (!(crease <= 180.0f)) r.fail(*c, "must be in [0, 180] degrees");
+  }
+  if (uint64_t(segments) * profile.size() * 2u >= (uint64_t(1) << 31))
+    r.fail(profile_node, "too many triangles (segments x profile points)");
+  TriangleMesh mesh = lathe_mesh(profile, segments, crease);
+  if (mesh.triangles.empty()) r.fail(profile_node, "the profile sweeps no surface");
+  if (auto t = r.optional(n, "transform")) {
+    glm::mat4 m = read_transform(r, *t);
+    transform_mesh(mesh, m);
+    if (glm::determinant(glm::mat3(m)) < 0.0f)
+      for (uvec3& tri : mesh.triangles) std::swap(tri.y, tri.z);
+  }
+  add_mesh(scene, mesh, material_index(r, r.required(n, "material"), scene, ids));
+}
+
+void read_shape(const Reader& r, const Node& n, Scene& scene, const MaterialIds& ids,
+                const std::string& base_dir) {
   if (!n->is_object()) r.fail(n, std::string("expected an object, got ") + json_kind(*n));
   Node type_node = r.required(n, "type");
   std::string type = r.string(type_node);
   Shape s{};
+  if (type == "mesh") return read_mesh(r, n, scene, ids, base_dir);
+  if (type == "lathe") return read_lathe(r, n, scene, ids);
   if (type == "plane") {
     r.object(n, {"type", "material", "normal", "offset", "point"});
     s.type = SHAPE_PLANE;
@@ -701,7 +846,8 @@ void read_shape(const Reader& r, const Node& n, Scene& scene, const MaterialIds&
     s.p0 = vec4(c, 0.5f * length);
     s.p1 = vec4(0.5f * width, h, 0.0f, 0.0f);
   } else {
-    r.fail(type_node, "unknown shape type '" + type + "' (plane, box, sphere, metaballs, prism)");
+    r.fail(type_node, "unknown shape type '" + type +
+                          "' (plane, box, sphere, metaballs, prism, mesh, lathe)");
   }
   s.material = material_index(r, r.required(n, "material"), scene, ids);
   scene.shapes.push_back(s);
@@ -852,7 +998,10 @@ Scene load_scene_json(const std::string& text, const std::string& file_name) {
   r.array(shapes, 0, "an array of shapes", 1);
   MaterialIds ids;
   for (size_t i = 0; i < scene.material_names.size(); ++i) ids.emplace(scene.material_names[i], uint(i));
-  for (size_t i = 0; i < shapes->size(); ++i) read_shape(r, r.element(shapes, i), scene, ids);
+  // Mesh files are found relative to the scene file.
+  const std::string base_dir = std::filesystem::path(file_name).parent_path().string();
+  for (size_t i = 0; i < shapes->size(); ++i)
+    read_shape(r, r.element(shapes, i), scene, ids, base_dir);
   bool any_finite = false;
   for (const Shape& s : scene.shapes) any_finite = any_finite || s.type != SHAPE_PLANE;
   if (!scene.has_bounds && !any_finite)

@@ -196,6 +196,9 @@ FrameParams make_frame_params(const Scene& scene, const RenderSettings& s, const
   f.emitted_photons = emitted_photon_count(scene);
   f.pixel_offset_x = s.pixel_offset.x;
   f.pixel_offset_y = s.pixel_offset.y;
+  f.unbounded_count = scene.unbounded_count;
+  f.node_count = uint(scene.nodes.size());
+  f.time = s.time;
   return f;
 }
 

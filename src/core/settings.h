@@ -23,6 +23,7 @@ struct RenderSettings {
   // progressive passes move it (render/progressive.h).
   vec2 pixel_offset{0.0f};
   float exposure = 1.0f;
+  float time = 0.0f;  // seconds: where animated geometry (water's waves) stands
   uint grid = GRID_PHOTONS;  // GRID_*: where the voxel grid lies (shared/grid.h)
   // Largest voxel grid accepted (cells). The paper keeps it at 256^3.
   uint64_t max_voxels = 256ull * 256ull * 256ull;

@@ -358,8 +358,8 @@ INLINE bool blob_interval(Blob blob, Ray ray, OUT(float) t0, OUT(float) t1) {
 INLINE float metaball_field(SCENE_IN Shape shape, vec3 p, OUT(vec3) gradient) {
   float f = 0.0f;
   gradient = vec3(0.0f);
-  for (uint i = 0u; i < shape.blob_count; ++i) {
-    Blob blob = BLOB(shape.first_blob + i);
+  for (uint i = 0u; i < shape.count; ++i) {
+    Blob blob = BLOB(shape.first + i);
     vec3 d = p - blob.center;
     float q = 1.0f - dot(d, d) * blob.inv_radius2;
     if (q <= 0.0f) continue;
@@ -384,12 +384,12 @@ OUT_OF_LINE bool intersect_metaballs(SCENE_IN Shape shape, Ray ray, OUT(float) t
   float blob_t0[MAX_BLOBS_PER_SHAPE];
   float blob_t1[MAX_BLOBS_PER_SHAPE];
   uint live = 0u;
-  for (uint i = 0u; i < shape.blob_count; ++i) {
+  for (uint i = 0u; i < shape.count; ++i) {
     float t0;
     float t1;
     blob_t0[i] = 0.0f;
     blob_t1[i] = 0.0f;
-    if (!blob_interval(BLOB(shape.first_blob + i), ray, t0, t1)) continue;
+    if (!blob_interval(BLOB(shape.first + i), ray, t0, t1)) continue;
     if (t1 <= t_cur || t0 >= t_end) continue;
     blob_t0[i] = t0;
     blob_t1[i] = t1;
@@ -403,7 +403,7 @@ OUT_OF_LINE bool intersect_metaballs(SCENE_IN Shape shape, Ray ray, OUT(float) t
     for (int j = 0; j <= 6; ++j) field.c[j] = 0.0f;
     field.c[0] = -threshold;
     bool any_support = false;  // some blob contributes here ("active" is reserved in GLSL)
-    for (uint i = 0u; i < shape.blob_count; ++i) {
+    for (uint i = 0u; i < shape.count; ++i) {
       if ((live & (1u << i)) == 0u) continue;
       float t0 = blob_t0[i];
       float t1 = blob_t1[i];
@@ -415,7 +415,7 @@ OUT_OF_LINE bool intersect_metaballs(SCENE_IN Shape shape, Ray ray, OUT(float) t
         live &= ~(1u << i);  // behind the walk from here on
         continue;
       }
-      Blob blob = BLOB(shape.first_blob + i);
+      Blob blob = BLOB(shape.first + i);
       t_next = min(t_next, t1);
       any_support = true;
       // q(tau) = 1 - |m + tau d|^2 / R^2 = q0 + q1 tau + q2 tau^2, with m the offset at t_cur.
@@ -508,37 +508,198 @@ INLINE void project_onto_surface(SCENE_IN Shape shape, Ray ray, float t, INOUT(v
   }
 }
 
-// Closest hit along the ray within (tmin, tmax).
-INLINE_ALWAYS bool intersect_scene(SCENE_IN Ray ray, OUT(Hit) hit) {
+// ---- Triangles -------------------------------------------------------------------------------
+
+// Möller-Trumbore, both sides: the ray's t and the barycentric coordinates (u, v) of the hit
+// (weights of v1 and v2). The edge tests allow TRIANGLE_EDGE_SLACK of overlap, so that a ray
+// through an edge shared by two triangles meets at least one of them, not a crack between
+// (a leak into a closed glass mesh); meeting both is harmless, the nearer wins.
+CONST float TRIANGLE_EDGE_SLACK = 1e-6f;
+
+INLINE bool intersect_triangle(vec3 p0, vec3 p1, vec3 p2, Ray ray, OUT(float) t, OUT(float) u,
+                               OUT(float) v) {
+  vec3 e1 = p1 - p0;
+  vec3 e2 = p2 - p0;
+  vec3 pv = cross(ray.dir, e2);
+  float det = dot(e1, pv);
+  t = 0.0f;
+  u = 0.0f;
+  v = 0.0f;
+  if (det == 0.0f) return false;
+  float inv = 1.0f / det;
+  vec3 tv = ray.origin - p0;
+  u = dot(tv, pv) * inv;
+  if (u < -TRIANGLE_EDGE_SLACK || u > 1.0f + TRIANGLE_EDGE_SLACK) return false;
+  vec3 qv = cross(tv, e1);
+  v = dot(ray.dir, qv) * inv;
+  if (v < -TRIANGLE_EDGE_SLACK || u + v > 1.0f + TRIANGLE_EDGE_SLACK) return false;
+  t = dot(e2, qv) * inv;
+  return t > ray.tmin && t < ray.tmax;
+}
+
+// ---- The scene: primitives and the BVH --------------------------------------------------------------
+
+// Primitive `index` along the ray: a triangle (its t and barycentrics in `uvt`), or an analytic
+// shape (t, and its normal).
+INLINE bool intersect_primitive(SCENE_IN uint index, Ray ray, OUT(float) t, OUT(vec3) normal,
+                                       OUT(vec2) uv) {
+  Primitive prim = PRIM(index);
+  uv = vec2(0.0f);
+  if (HAS_SHAPE_TYPE(SHAPE_MESH) && prim.v0 != PRIM_SHAPE) {
+    normal = vec3(0.0f);  // worked out for the closest hit only
+    float u;
+    float v;
+    bool hit = intersect_triangle(VERTEX(prim.v0).position, VERTEX(prim.v1).position,
+                                  VERTEX(prim.v2).position, ray, t, u, v);
+    uv = vec2(u, v);
+    return hit;
+  }
+  return intersect_shape(SCENE SHAPE(prim.shape), ray, t, normal);
+}
+
+// The ray's parameter interval inside a node's box, or false where it misses it or enters it
+// beyond tmax. `inv_dir` = 1 / dir. The far end is widened by 2 gamma(3) (pbrt-v4), so that
+// rounding never loses a box the ray touches.
+INLINE bool node_interval(BvhNode node, vec3 origin, vec3 inv_dir, float tmin, float tmax,
+                          OUT(float) t_near) {
+  vec3 a = (node.lo - origin) * inv_dir;
+  vec3 b = (node.hi - origin) * inv_dir;
+  vec3 near3 = min(a, b);
+  vec3 far3 = max(a, b);
+  t_near = max(max(max(near3.x, near3.y), near3.z), tmin);
+  float t_far = min(min(min(far3.x, far3.y), far3.z), tmax) * (1.0f + 4.0f * 5.97e-8f);
+  return t_near <= t_far;
+}
+
+// The scene's primitives along the ray within (tmin, tmax): the closest (any_hit false), or the
+// first found (any_hit: shadow rays). `best` returns the primitive, `best_t` its t, and
+// `best_normal` / `best_uv` what intersect_primitive gave for it. The planes first, then the
+// BVH, nearer child first, a child skipped once the closest hit so far lies before its box.
+// One loop tests every leaf's primitives (one copy of the shape tests: inlined twice, they
+// cost the CPU reference a fifth of pass 4).
+INLINE_ALWAYS bool trace_primitives(SCENE_IN Ray ray, bool any_hit, OUT(uint) best,
+                                    OUT(float) best_t, OUT(vec3) best_normal, OUT(vec2) best_uv) {
+  best = 0u;
+  best_t = ray.tmax;
+  best_normal = vec3(0.0f);
+  best_uv = vec2(0.0f);
   bool found = false;
-  Hit best = {vec3(0.0f), ray.tmax, vec3(0.0f), 0u, 0u, 0u, 0u, 0u};
-  for (uint i = 0u; i < FRAME.shape_count; ++i) {
-    Shape shape = SHAPE(i);
+  vec3 inv_dir = vec3(1.0f) / ray.dir;
+  uint stack[BVH_STACK_SIZE];
+  uint top = 0u;
+  float t_root;
+  if (FRAME.node_count > 0u &&
+      node_interval(NODE(0u), ray.origin, inv_dir, ray.tmin, best_t, t_root))
+    stack[top++] = 0u;
+  // The unbounded primitives are planes (the only shape without a box), tested inline.
+  for (uint i = 0u; i < FRAME.unbounded_count; ++i) {
     float t;
     vec3 n;
-    Ray clipped = make_ray(ray.origin, ray.dir, ray.tmin, best.t);
-    if (intersect_shape(SCENE shape, clipped, t, n)) {
+    if (intersect_plane(SHAPE(PRIM(i).shape).p0, make_ray(ray.origin, ray.dir, ray.tmin, best_t),
+                        t, n)) {
       found = true;
-      best.t = t;
-      best.normal = n;
-      best.material = shape.material;
-      best.shape = i;
+      best = i;
+      best_t = t;
+      best_normal = n;
+      if (any_hit) return true;
     }
   }
-  best.position = ray.origin + best.t * ray.dir;
-  if (found) project_onto_surface(SCENE SHAPE(best.shape), ray, best.t, best.position, best.normal);
-  hit = best;
+  uint p = 0u;  // the leaf being tested: primitives [p, end)
+  uint end = 0u;
+  for (;;) {
+    for (; p < end; ++p) {
+      float t;
+      vec3 n;
+      vec2 uv;
+      if (intersect_primitive(SCENE p, make_ray(ray.origin, ray.dir, ray.tmin, best_t), t, n,
+                              uv)) {
+        found = true;
+        best = p;
+        best_t = t;
+        best_normal = n;
+        best_uv = uv;
+        if (any_hit) return true;
+      }
+    }
+    // The next leaf the ray enters before best_t, or the end.
+    bool leaf = false;
+    while (!leaf && top > 0u) {
+      uint index = stack[--top];
+      BvhNode node = NODE(index);
+      while (node.count == 0u) {
+        uint near_child = index + 1u;
+        uint far_child = node.first;
+        float t_near;
+        float t_far;
+        bool hit_near = node_interval(NODE(near_child), ray.origin, inv_dir, ray.tmin, best_t, t_near);
+        bool hit_far = node_interval(NODE(far_child), ray.origin, inv_dir, ray.tmin, best_t, t_far);
+        if (!hit_near && !hit_far) break;
+        if (hit_near && hit_far) {
+          if (t_far < t_near) {
+            uint swap = near_child;
+            near_child = far_child;
+            far_child = swap;
+          }
+          if (top < BVH_STACK_SIZE) stack[top++] = far_child;
+        } else if (hit_far) {
+          near_child = far_child;
+        }
+        index = near_child;
+        node = NODE(index);
+      }
+      if (node.count > 0u) {
+        leaf = true;
+        p = node.first;
+        end = node.first + node.count;
+      }
+    }
+    if (!leaf) break;
+  }
+  return found;
+}
+
+// Closest hit along the ray within (tmin, tmax). A triangle's hit point is its barycentric
+// combination of the vertices (pbrt-v4: its error is that of the vertices, not of the ray's
+// length), its normal the face's, its shading normal the vertex normals interpolated.
+INLINE_ALWAYS bool intersect_scene(SCENE_IN Ray ray, OUT(Hit) hit) {
+  uint best;
+  float t;
+  vec3 n;
+  vec2 uv;
+  bool found = trace_primitives(SCENE ray, false, best, t, n, uv);
+  Hit h = {ray.origin + t * ray.dir, t, n, 0u, n, 0u};
+  if (found) {
+    Primitive prim = PRIM(best);
+    Shape shape = SHAPE(prim.shape);
+    h.material = shape.material;
+    h.shape = prim.shape;
+    if (HAS_SHAPE_TYPE(SHAPE_MESH) && prim.v0 != PRIM_SHAPE) {
+      Vertex a = VERTEX(prim.v0);
+      Vertex b = VERTEX(prim.v1);
+      Vertex c = VERTEX(prim.v2);
+      float w = 1.0f - uv.x - uv.y;
+      h.position = w * a.position + uv.x * b.position + uv.y * c.position;
+      h.normal = normalize(cross(b.position - a.position, c.position - a.position));
+      vec3 s = w * a.normal + uv.x * b.normal + uv.y * c.normal;
+      float s2 = dot(s, s);
+      h.shading = s2 > 0.0f ? s * inversesqrt(s2) : h.normal;
+      if (dot(h.shading, h.normal) < 0.0f) h.shading = -h.shading;
+    } else {
+      project_onto_surface(SCENE shape, ray, t, h.position, h.normal);
+      h.shading = h.normal;
+    }
+  }
+  hit = h;
   return found;
 }
 
 // Whether anything blocks the ray within (tmin, tmax): shadow rays.
 INLINE bool occluded(SCENE_IN Ray ray) {
-  for (uint i = 0u; i < FRAME.shape_count; ++i) {
-    float t;
-    vec3 n;
-    if (intersect_shape(SCENE SHAPE(i), ray, t, n)) return true;
-  }
-  return false;
+  uint best;
+  float t;
+  vec3 n;
+  vec2 uv;
+  return trace_primitives(SCENE ray, true, best, t, n, uv);
 }
 
 CAUSTICS_END

@@ -39,24 +39,40 @@ INLINE float fresnel_dielectric(float cos_i, float eta) {
   return 0.5f * (rs * rs + rp * rp);
 }
 
-// The two sides of a glass surface as a ray meets it. `outward` is the shape's outward normal.
+// The two sides of a glass surface as a ray meets it. `outward` is the shape's outward
+// (geometric) normal, `shading` its shading normal on the same side (a smooth mesh's
+// interpolated normal; `outward` itself elsewhere), `ior` the index of the inside relative to
+// the outside.
 struct Interface {
-  vec3 normal;    // unit normal facing the incoming ray
+  vec3 normal;    // unit normal facing the incoming ray, that reflection and refraction use
   float eta;      // n_incident / n_transmitted
   float cos_i;    // cosine of the angle of incidence
   bool entering;  // the ray goes from outside into the glass
 };
 
-INLINE Interface glass_interface(vec3 dir, vec3 outward, float ior) {
+// The shading normal where it faces the ray and reflects it back to the ray's side of the
+// surface, else the geometric normal (a shading normal can tilt past the ray at grazing
+// angles, and a reflection through the surface would leak into the object).
+INLINE vec3 facing_shading_normal(vec3 dir, vec3 geometric_facing, vec3 shading_facing) {
+  float c = dot(dir, shading_facing);
+  bool usable = c < 0.0f && dot(dir - 2.0f * c * shading_facing, geometric_facing) > 0.0f;
+  return usable ? shading_facing : geometric_facing;
+}
+
+INLINE Interface glass_interface(vec3 dir, vec3 outward, vec3 shading, float ior) {
   float c = dot(dir, outward);
-  Interface s = {outward, 1.0f / ior, -c, true};
-  if (c > 0.0f) {
-    s.normal = -outward;
-    s.eta = ior;
-    s.cos_i = c;
-    s.entering = false;
-  }
+  bool entering = c <= 0.0f;
+  vec3 geometric = entering ? outward : -outward;
+  vec3 n = facing_shading_normal(dir, geometric, entering ? shading : -shading);
+  Interface s = {n, entering ? 1.0f / ior : ior, -dot(dir, n), entering};
   return s;
+}
+
+// Mirror reflection about the shading normal (where usable, as above).
+INLINE vec3 mirror_dir(vec3 dir, vec3 outward, vec3 shading) {
+  bool front = dot(dir, outward) <= 0.0f;
+  return reflect_dir(dir, facing_shading_normal(dir, front ? outward : -outward,
+                                                front ? shading : -shading));
 }
 
 // Fraction of power left after travelling `dist` through a medium of absorption `sigma`.

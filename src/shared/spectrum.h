@@ -36,6 +36,12 @@ INLINE float dispersive_ior(Material m, float nm) {
          m.dispersion.z * (x * x * x - xd * xd * xd);
 }
 
+// The index the surface refracts by: the inside's (at `nm`) over the outer medium's
+// (Material::outside_ior; 0 reads as air, 1).
+INLINE float relative_ior(Material m, float nm) {
+  return dispersive_ior(m, nm) / (m.outside_ior > 0.0f ? m.outside_ior : 1.0f);
+}
+
 INLINE bool is_dispersive(Material m) {
   return m.type == MATERIAL_GLASS &&
          (m.dispersion.x != 0.0f || m.dispersion.y != 0.0f || m.dispersion.z != 0.0f);

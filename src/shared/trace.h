@@ -117,10 +117,11 @@ INLINE Photon trace_photon(SCENE_IN uint index) {
     vec3 dir;
     if (m.type == MATERIAL_MIRROR) {
       power *= m.color;
-      dir = reflect_dir(ray.dir, hit.normal);
+      dir = mirror_dir(ray.dir, hit.normal, hit.shading);
     } else {
-      Interface side = glass_interface(ray.dir, hit.normal, dispersive_ior(m, wavelength));
-      if (!side.entering) power *= beer_lambert(m.absorption, hit.t);
+      Interface side = glass_interface(ray.dir, hit.normal, hit.shading,
+                                       relative_ior(m, wavelength));
+      power *= beer_lambert(side.entering ? m.outside_absorption : m.absorption, hit.t);
       vec3 refracted;
       bool reflects = !refract_dir(ray.dir, side.normal, side.eta, refracted);  // TIR
       if (!reflects) {
@@ -191,7 +192,7 @@ INLINE vec3 direct_irradiance(SCENE_IN vec3 p, vec3 n) {
 // Outgoing radiance of a diffuse hit towards `wo`: albedo / pi times the direct and caustic
 // irradiance, plus the scene's ambient term; without the caustic where `caustic_deferred`.
 INLINE vec3 diffuse_radiance(SCENE_IN Hit hit, Material m, vec3 wo, bool caustic_deferred) {
-  vec3 n = dot(hit.normal, wo) < 0.0f ? -hit.normal : hit.normal;
+  vec3 n = dot(hit.normal, wo) < 0.0f ? -hit.shading : hit.shading;
   vec3 irradiance = direct_irradiance(SCENE hit.position, n);
   if (!caustic_deferred) irradiance += caustic_irradiance(SCENE hit.position);
   return m.color * (irradiance / PI + FRAME.ambient);
@@ -265,7 +266,8 @@ INLINE vec3 trace_radiance(SCENE_IN Ray primary, float spectral_u) {
       vec3 w = vertex.weight * m.color;
       if (path_weight_matters(w)) {
         stack[top].ray = spawn_ray(hit.position, hit.normal,
-                                   reflect_dir(vertex.ray.dir, hit.normal), FRAME.scene_scale);
+                                   mirror_dir(vertex.ray.dir, hit.normal, hit.shading),
+                                   FRAME.scene_scale);
         stack[top].weight = w;
         stack[top].depth = depth;
         stack[top].wavelength = vertex.wavelength;
@@ -282,8 +284,8 @@ INLINE vec3 trace_radiance(SCENE_IN Ray primary, float spectral_u) {
       nm = spectrum_wavelength(spectral_u);
       w *= spectral_rgb_weight(nm);
     }
-    Interface side = glass_interface(vertex.ray.dir, hit.normal, dispersive_ior(m, nm));
-    if (!side.entering) w *= beer_lambert(m.absorption, hit.t);
+    Interface side = glass_interface(vertex.ray.dir, hit.normal, hit.shading, relative_ior(m, nm));
+    w *= beer_lambert(side.entering ? m.outside_absorption : m.absorption, hit.t);
     vec3 refracted;
     bool can_refract = refract_dir(vertex.ray.dir, side.normal, side.eta, refracted);
     float fresnel = can_refract ? fresnel_dielectric(side.cos_i, side.eta) : 1.0f;

@@ -24,6 +24,9 @@ typedef struct Photon Photon;
 typedef struct VoxelRange VoxelRange;
 typedef struct Ray Ray;
 typedef struct Hit Hit;
+typedef struct BvhNode BvhNode;
+typedef struct Primitive Primitive;
+typedef struct Vertex Vertex;
 #endif
 
 // ---- Materials -------------------------------------------------------------------------------
@@ -35,11 +38,16 @@ struct Material {
   VEC3(color);       // diffuse: albedo; mirror: reflectance; glass: unused. Each in [0, 1]
   uint type;        // MATERIAL_*
   VEC3(absorption);  // glass: Beer-Lambert coefficient per scene unit (>= 0); 0 = clear glass
-  float ior;        // glass: index of refraction of the inside relative to the outside (> 0),
-                    // at the d line (587.56 nm) where the glass is dispersive
+  float ior;        // glass: index of refraction of the inside (> 0), at the d line
+                    // (587.56 nm) where the glass is dispersive
   VEC3(dispersion);  // glass: Cauchy coefficients (B, C, D) about the d line, lambda in um
                      // (shared/spectrum.h's dispersive_ior); 0 = the same index at every
                      // wavelength
+  float outside_ior;  // glass: the index of the medium on the surface's outer side (0 or 1:
+                      // air; 1.5 where water meets the glass it fills). The surface refracts
+                      // by ior / outside_ior (docs/scene-format.md, "Interfaces")
+  VEC3(outside_absorption);  // glass: that outer medium's absorption, applied to a segment
+                             // that ends entering this surface
   float pad0;
 };
 
@@ -47,17 +55,20 @@ struct Material {
 CONST uint SHAPE_PLANE = 0u;      // p0 = (unit normal, offset d): points x with dot(n, x) = d
 CONST uint SHAPE_BOX = 1u;        // axis-aligned: p0.xyz = min corner, p1.xyz = max corner
 CONST uint SHAPE_SPHERE = 2u;     // p0 = (centre, radius)
-CONST uint SHAPE_METABALLS = 3u;  // blobs [first_blob, first_blob + blob_count); p0.w = threshold;
+CONST uint SHAPE_METABALLS = 3u;  // blobs [first, first + count); p0.w = threshold;
                                   // p0.xyz / p1.xyz = bounding box of the blobs' supports
 CONST uint SHAPE_PRISM = 4u;      // a triangular prism along z, apex up: p0 = (centre of its base
                                   // edge's line at mid-length, half its length), p1 = (half the
                                   // base's width, the height, 0, 0)
+CONST uint SHAPE_MESH = 5u;       // triangles (the Primitive entries whose shape it is), their
+                                  // vertices [first, first + count) of the vertex array;
+                                  // p0.xyz / p1.xyz = bounding box
 
 struct Shape {
-  uint type;        // SHAPE_*
-  uint material;    // index into the material buffer
-  uint first_blob;  // metaballs only
-  uint blob_count;  // metaballs only, at most MAX_BLOBS_PER_SHAPE
+  uint type;      // SHAPE_*
+  uint material;  // index into the material buffer
+  uint first;     // metaballs: first blob; meshes: first vertex
+  uint count;     // metaballs: blobs, at most MAX_BLOBS_PER_SHAPE; meshes: vertices
   vec4 p0;
   vec4 p1;
 };
@@ -75,6 +86,39 @@ struct Blob {
 };
 
 CONST uint MAX_BLOBS_PER_SHAPE = 32u;
+
+// ---- Triangles and the bounding volume hierarchy ---------------------------------------------
+// Every ray meets the scene through one BVH (shared/intersect.h's traversal, the builder in
+// core/bvh.cpp): its leaves hold Primitive entries, each a triangle of a mesh or a whole
+// bounded analytic shape (sphere, box, prism, metaballs). Unbounded shapes (planes) are the
+// first FrameParams.unbounded_count entries of the primitive array, which every ray tests
+// before the hierarchy.
+CONST uint PRIM_SHAPE = 0xffffffffu;  // Primitive.v0 of an analytic shape
+
+struct Primitive {
+  uint v0;     // a triangle's vertices (indices into the vertex array), counter-clockwise
+  uint v1;     // seen from outside: the geometric normal cross(v1 - v0, v2 - v0) points out;
+  uint v2;     // v0 = PRIM_SHAPE: the whole shape `shape`
+  uint shape;  // the shape it belongs to (material, and the surface a hit is projected onto)
+};
+
+struct Vertex {
+  VEC3(position);
+  float pad0;
+  VEC3(normal);  // unit shading normal, or zero: the triangle's own (flat shading)
+  float pad1;
+};
+
+// A node of the hierarchy, in depth-first order: an interior node's first child follows it,
+// its second is at `first`; a leaf (count > 0) holds primitives [first, first + count).
+struct BvhNode {
+  VEC3(lo);
+  uint first;
+  VEC3(hi);
+  uint count;
+};
+
+CONST uint BVH_STACK_SIZE = 64u;  // the traversal's stack; the builder keeps depth below it
 
 // The shape and material types a scene holds, one bit each (1 << SHAPE_*, 1 << MATERIAL_*). A
 // backend that compiles its passes for one scene (GL) defines them, and the code for the types
@@ -174,6 +218,10 @@ struct FrameParams {
   float pixel_offset_x;  // where in its pixel the camera ray passes, from the pixel's centre in
   float pixel_offset_y;  // pixels, each in [-0.5, 0.5): 0 = the centre (progressive passes
                          // move it for anti-aliasing)
+  uint unbounded_count;  // primitives tested by every ray before the BVH (planes)
+  uint node_count;       // BVH nodes (0: no bounded primitive)
+  float time;            // seconds: where animated geometry (water's waves) stands
+  uint pad0;
 };
 
 // ---- Photon map and voxel array ------------------------------------------------------------------
@@ -210,10 +258,9 @@ struct Hit {
   float t;
   VEC3(normal);  // unit geometric normal, pointing out of the shape (for planes: as given)
   uint material;
+  VEC3(shading);  // unit shading normal on the same side as `normal`: a smooth mesh's
+                  // interpolated vertex normals, else `normal` itself
   uint shape;
-  uint pad0;
-  uint pad1;
-  uint pad2;
 };
 
 // ---- The scene's arrays ----------------------------------------------------------------------
@@ -233,13 +280,16 @@ struct Hit {
   X(Shape, shapes, ShapeBlock, shapes_, BINDING_SHAPES, 1u, readonly)                \
   X(Material, materials, MaterialBlock, materials_, BINDING_MATERIALS, 2u, readonly) \
   X(Blob, blobs, BlobBlock, blobs_, BINDING_BLOBS, 3u, readonly)                     \
-  X(Light, lights, LightBlock, lights_, BINDING_LIGHTS, 4u, readonly)
+  X(Light, lights, LightBlock, lights_, BINDING_LIGHTS, 4u, readonly)                \
+  X(BvhNode, nodes, NodeBlock, nodes_, BINDING_NODES, 5u, GEOMETRY_ACCESS)           \
+  X(Primitive, prims, PrimBlock, prims_, BINDING_PRIMS, 6u, readonly)                \
+  X(Vertex, vertices, VertexBlock, vertices_, BINDING_VERTICES, 7u, GEOMETRY_ACCESS)
 // The arrays each frame makes, bound by the GL renderer and map builder, not uploaded from the
 // scene: the photon map, ordered as FrameParams.gather needs, and the voxel array (voxel gather
 // only). The passes that write them set their access before including bindings.glsl.
 #define CAUSTICS_FRAME_ARRAYS(X)                                                    \
-  X(Photon, photons, PhotonBlock, photons_, BINDING_PHOTONS, 5u, PHOTON_MAP_ACCESS) \
-  X(VoxelRange, voxels, VoxelBlock, voxels_, BINDING_VOXELS, 6u, VOXEL_ARRAY_ACCESS)
+  X(Photon, photons, PhotonBlock, photons_, BINDING_PHOTONS, 8u, PHOTON_MAP_ACCESS) \
+  X(VoxelRange, voxels, VoxelBlock, voxels_, BINDING_VOXELS, 9u, VOXEL_ARRAY_ACCESS)
 
 // How the shared code reaches the arrays: SCENE_AT(member, array, i) is each backend's element
 // access (C++: below; GLSL: bindings.glsl). A new array adds its accessor here.
@@ -247,6 +297,9 @@ struct Hit {
 #define MATERIAL(i) SCENE_AT(materials, materials_, i)
 #define BLOB(i) SCENE_AT(blobs, blobs_, i)
 #define LIGHT(i) SCENE_AT(lights, lights_, i)
+#define NODE(i) SCENE_AT(nodes, nodes_, i)
+#define PRIM(i) SCENE_AT(prims, prims_, i)
+#define VERTEX(i) SCENE_AT(vertices, vertices_, i)
 #define PHOTON(i) SCENE_AT(photons, photons_, i)
 #define VOXEL(i) SCENE_AT(voxels, voxels_, i)
 
@@ -267,14 +320,18 @@ CAUSTICS_END
 #include <cstddef>
 namespace caustics {
 // C++ and GLSL must agree byte for byte (std430; FrameParams also as std140).
-static_assert(sizeof(Material) == 48 && offsetof(Material, dispersion) == 32);
+static_assert(sizeof(Material) == 64 && offsetof(Material, dispersion) == 32);
+static_assert(offsetof(Material, outside_absorption) == 48);
 static_assert(sizeof(Shape) == 48 && offsetof(Shape, p0) == 16);
 static_assert(sizeof(Blob) == 32);
 static_assert(sizeof(Light) == 96 && offsetof(Light, power) == 32 && offsetof(Light, edge_v) == 80);
 static_assert(sizeof(Camera) == 64);
 static_assert(offsetof(FrameParams, image_size) == 64 && offsetof(FrameParams, grid_origin) == 96);
 static_assert(offsetof(FrameParams, grid_dims) == 112 && offsetof(FrameParams, ambient) == 128);
-static_assert(sizeof(FrameParams) == 176 && offsetof(FrameParams, cell) == 160);
+static_assert(sizeof(FrameParams) == 192 && offsetof(FrameParams, cell) == 160);
+static_assert(offsetof(FrameParams, unbounded_count) == 176);
+static_assert(sizeof(Primitive) == 16 && sizeof(Vertex) == 32 && sizeof(BvhNode) == 32);
+static_assert(offsetof(BvhNode, hi) == 16 && offsetof(Vertex, normal) == 16);
 static_assert(sizeof(Photon) == 32 && offsetof(Photon, power) == 16);
 static_assert(sizeof(VoxelRange) == 8);
 

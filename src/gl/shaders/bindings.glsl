@@ -18,6 +18,9 @@
 #ifndef VOXEL_ARRAY_ACCESS
 #define VOXEL_ARRAY_ACCESS readonly
 #endif
+#ifndef GEOMETRY_ACCESS  // the BVH nodes and vertices: animated geometry's passes write them
+#define GEOMETRY_ACCESS readonly
+#endif
 
 // The per-frame block is uniform (std140, identical to std430 for FrameParams): every
 // invocation reads the same values.

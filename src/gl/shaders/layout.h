@@ -10,29 +10,29 @@
 CAUSTICS_BEGIN
 
 // Binding points after the scene's (BINDING_FRAME .. BINDING_IMAGE).
-CONST uint BINDING_SORTED_PHOTONS = 8u;  // the photon map in gather order (pass 3 writes it)
-CONST uint BINDING_SORTED_KEYS = 9u;     // voxel key of each sorted photon; the next frame
+CONST uint BINDING_SORTED_PHOTONS = 10u;  // the photon map in gather order (pass 3 writes it)
+CONST uint BINDING_SORTED_KEYS = 11u;     // voxel key of each sorted photon; the next frame
                                          // resets exactly these voxels
-CONST uint BINDING_PAIRS = 10u;          // (key, photon index) being sorted
-CONST uint BINDING_PAIRS_OUT = 11u;      // radix sort: the other buffer of the ping-pong
-CONST uint BINDING_RANKS = 12u;          // counting sort: photon's place within its voxel
-CONST uint BINDING_CELL_COUNTS = 13u;    // counting sort: photons per voxel (all zero between
+CONST uint BINDING_PAIRS = 12u;          // (key, photon index) being sorted
+CONST uint BINDING_PAIRS_OUT = 13u;      // radix sort: the other buffer of the ping-pong
+CONST uint BINDING_RANKS = 14u;          // counting sort: photon's place within its voxel
+CONST uint BINDING_CELL_COUNTS = 15u;    // counting sort: photons per voxel (all zero between
                                          // frames: the pass that reads them clears them)
-CONST uint BINDING_BUCKET_MARKS = 14u;   // counting sort: 1 where a bucket is on the touched list
-CONST uint BINDING_BUCKET_SUMS = 15u;    // counting sort: photons per bucket, then (scanned)
+CONST uint BINDING_BUCKET_MARKS = 16u;   // counting sort: 1 where a bucket is on the touched list
+CONST uint BINDING_BUCKET_SUMS = 17u;    // counting sort: photons per bucket, then (scanned)
                                          // the index of the bucket's first photon
-CONST uint BINDING_TOUCHED = 16u;        // counting sort: the buckets holding photons
-CONST uint BINDING_COUNTERS = 17u;       // BuildCounters
-CONST uint BINDING_SCAN_DATA = 18u;      // the array an exclusive scan works on, in place
-CONST uint BINDING_SCAN_BLOCKS = 19u;    // its per-block sums
-CONST uint BINDING_STATS = 20u;          // FrameStats
-CONST uint BINDING_FRAME_WRITE = 21u;    // the frame block as a storage block: grid.comp lays
+CONST uint BINDING_TOUCHED = 18u;        // counting sort: the buckets holding photons
+CONST uint BINDING_COUNTERS = 19u;       // BuildCounters
+CONST uint BINDING_SCAN_DATA = 20u;      // the array an exclusive scan works on, in place
+CONST uint BINDING_SCAN_BLOCKS = 21u;    // its per-block sums
+CONST uint BINDING_STATS = 22u;          // FrameStats
+CONST uint BINDING_FRAME_WRITE = 23u;    // the frame block as a storage block: grid.comp lays
                                          // the frame's grid in it
-CONST uint BINDING_DISPATCH = 22u;       // uniform block: DispatchParams
-CONST uint BINDING_GATHER_POINTS = 23u;  // deferred gather: the diffuse points pass 4's ray
+CONST uint BINDING_DISPATCH = 24u;       // uniform block: DispatchParams
+CONST uint BINDING_GATHER_POINTS = 25u;  // deferred gather: the diffuse points pass 4's ray
                                          // trees met, GATHER_SLOTS planes of one per pixel
-CONST uint BINDING_GATHER_COUNTS = 24u;  // deferred gather: points recorded per pixel
-CONST uint BINDING_SHARED_GATHERS = 25u; // deferred gather: SharedGathers, the pixels whose
+CONST uint BINDING_GATHER_COUNTS = 26u;  // deferred gather: points recorded per pixel
+CONST uint BINDING_SHARED_GATHERS = 27u; // deferred gather: SharedGathers, the pixels whose
                                          // gathers a whole work group makes
 
 // Work-group sizes. All fit llvmpipe's limits (1024 invocations, 32 KiB of shared memory).

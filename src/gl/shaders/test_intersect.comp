@@ -13,8 +13,8 @@ struct RayResult {
   uint pad2;
 };
 
-layout(std430, binding = 8) readonly buffer RayBlock { Ray rays[]; };
-layout(std430, binding = 9) writeonly buffer ResultBlock { RayResult results[]; };
+layout(std430, binding = 10) readonly buffer RayBlock { Ray rays[]; };
+layout(std430, binding = 11) writeonly buffer ResultBlock { RayResult results[]; };
 
 void main() {
   uint i = gl_GlobalInvocationID.x;

@@ -1,0 +1,204 @@
+#include "core/bvh.h"
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <cmath>
+#include <future>
+#include <thread>
+
+#include "core/error.h"
+
+namespace caustics {
+
+namespace {
+
+constexpr uint kMaxBins = 64u;
+constexpr float kTraversalCost = 1.0f;  // a node visit, against 1 per primitive test
+constexpr uint kParallelMinimum = 16384u;  // primitives below which a subtree stays on its thread
+
+struct Builder {
+  const std::vector<Aabb>& boxes;
+  std::vector<vec3> centres;
+  std::vector<uint>& order;
+  BvhBuildOptions options;
+  uint parallel_depth = 0u;
+  std::atomic<uint> depth{0u};
+
+  // Appends the subtree over order[begin, end) to `out` in depth-first order. Interior nodes'
+  // second-child indices are relative to `out`'s start (the caller that splices a subtree
+  // built on another thread shifts them).
+  void build(std::vector<BvhNode>& out, uint begin, uint end, uint level);
+
+  // The SAH split of order[begin, end): the partition point, or `begin` where a leaf is cheaper
+  // (or the centres coincide and the range is small enough for one).
+  uint split(uint begin, uint end, const Aabb& bounds, const Aabb& centre_bounds);
+};
+
+uint Builder::split(uint begin, uint end, const Aabb& bounds, const Aabb& centre_bounds) {
+  const uint n = end - begin;
+  const uint bins = std::clamp(options.bins, 2u, kMaxBins);
+  const vec3 extent = centre_bounds.hi - centre_bounds.lo;
+  std::array<std::array<uint, kMaxBins>, 3> counts{};
+  std::array<std::array<Aabb, kMaxBins>, 3> bin_boxes{};
+  vec3 scale;
+  for (int a = 0; a < 3; ++a)
+    scale[a] = extent[a] > 0.0f ? float(bins) * (1.0f - 1e-6f) / extent[a] : 0.0f;
+  for (uint i = begin; i < end; ++i) {
+    const uint p = order[i];
+    for (int a = 0; a < 3; ++a) {
+      uint b = std::min(bins - 1u, uint((centres[p][a] - centre_bounds.lo[a]) * scale[a]));
+      counts[a][b]++;
+      bin_boxes[a][b].grow(boxes[p]);
+    }
+  }
+  float best_cost = std::numeric_limits<float>::infinity();
+  int best_axis = -1;
+  uint best_bin = 0u;
+  for (int a = 0; a < 3; ++a) {
+    if (!(extent[a] > 0.0f)) continue;
+    std::array<float, kMaxBins> right_area{};
+    std::array<uint, kMaxBins> right_count{};
+    Aabb acc;
+    uint count = 0u;
+    for (uint b = bins - 1u; b > 0u; --b) {  // right side of a split before bin b
+      acc.grow(bin_boxes[a][b]);
+      count += counts[a][b];
+      right_area[b] = acc.half_area();
+      right_count[b] = count;
+    }
+    acc = Aabb{};
+    count = 0u;
+    for (uint b = 1u; b < bins; ++b) {
+      acc.grow(bin_boxes[a][b - 1u]);
+      count += counts[a][b - 1u];
+      if (count == 0u || right_count[b] == 0u) continue;
+      const float cost = float(count) * acc.half_area() + float(right_count[b]) * right_area[b];
+      if (cost < best_cost) {
+        best_cost = cost;
+        best_axis = a;
+        best_bin = b;
+      }
+    }
+  }
+  const float area = bounds.half_area();
+  if (best_axis < 0) {  // every centre in one place: halve by count, or keep a small leaf
+    return n <= options.max_leaf_size ? begin : begin + n / 2u;
+  }
+  const float split_cost = kTraversalCost * area + best_cost;
+  const float leaf_cost = float(n) * area;
+  if (n <= options.max_leaf_size && leaf_cost <= split_cost) return begin;
+  const int a = best_axis;
+  uint* first = order.data() + begin;
+  uint* mid = std::partition(first, order.data() + end, [&](uint p) {
+    return std::min(bins - 1u, uint((centres[p][a] - centre_bounds.lo[a]) * scale[a])) < best_bin;
+  });
+  const uint m = uint(mid - order.data());
+  return (m == begin || m == end) ? begin + n / 2u : m;
+}
+
+void Builder::build(std::vector<BvhNode>& out, uint begin, uint end, uint level) {
+  const uint self = uint(out.size());
+  out.push_back(BvhNode{});
+  Aabb bounds;
+  Aabb centre_bounds;
+  for (uint i = begin; i < end; ++i) {
+    bounds.grow(boxes[order[i]]);
+    centre_bounds.grow(centres[order[i]]);
+  }
+  const uint n = end - begin;
+  // The traversal's stack holds one entry per level: a branch at the limit ends in a leaf.
+  uint mid = (n <= 1u || level + 2u >= BVH_STACK_SIZE) ? begin
+                                                       : split(begin, end, bounds, centre_bounds);
+  if (mid == begin) {
+    out[self] = BvhNode{bounds.lo, begin, bounds.hi, n};
+    uint d = depth.load();
+    while (level > d && !depth.compare_exchange_weak(d, level)) {
+    }
+    return;
+  }
+  uint second = 0u;
+  if (level < parallel_depth && n >= kParallelMinimum) {
+    std::vector<BvhNode> right;
+    right.reserve(2u * (end - mid) / std::max(1u, options.max_leaf_size) + 1u);
+    auto task = std::async(std::launch::async, [&] { build(right, mid, end, level + 1u); });
+    build(out, begin, mid, level + 1u);
+    task.get();
+    second = uint(out.size());
+    for (BvhNode node : right) {
+      if (node.count == 0u) node.first += second;
+      out.push_back(node);
+    }
+  } else {
+    build(out, begin, mid, level + 1u);
+    second = uint(out.size());
+    build(out, mid, end, level + 1u);
+  }
+  out[self] = BvhNode{bounds.lo, second, bounds.hi, 0u};
+}
+
+}  // namespace
+
+Bvh build_bvh(const std::vector<Aabb>& boxes, const BvhBuildOptions& options) {
+  CAUSTICS_CHECK(!boxes.empty());
+  CAUSTICS_CHECK(boxes.size() < (size_t(1) << 31));
+  Bvh bvh;
+  bvh.order.resize(boxes.size());
+  for (uint i = 0; i < uint(boxes.size()); ++i) bvh.order[i] = i;
+  Builder builder{boxes, {}, bvh.order, options};
+  builder.centres.resize(boxes.size());
+  for (size_t i = 0; i < boxes.size(); ++i) builder.centres[i] = boxes[i].centre();
+  uint threads = options.threads ? options.threads : std::max(1u, std::thread::hardware_concurrency());
+  while ((1u << builder.parallel_depth) < threads) builder.parallel_depth++;
+  if (threads > 1u) builder.parallel_depth++;  // twice the tasks: the halves are seldom equal
+  bvh.nodes.reserve(2u * boxes.size() / std::max(1u, options.max_leaf_size) + 1u);
+  builder.build(bvh.nodes, 0u, uint(boxes.size()), 0u);
+  bvh.depth = builder.depth.load();
+  return bvh;
+}
+
+void refit_bvh(std::vector<BvhNode>& nodes, const std::vector<Aabb>& leaf_prim_boxes) {
+  // Depth-first order puts every child after its parent: one backward sweep.
+  for (size_t i = nodes.size(); i-- > 0;) {
+    BvhNode& node = nodes[i];
+    Aabb box;
+    if (node.count > 0u) {
+      for (uint p = node.first; p < node.first + node.count; ++p) box.grow(leaf_prim_boxes[p]);
+    } else {
+      const BvhNode& a = nodes[i + 1];
+      const BvhNode& b = nodes[node.first];
+      box.lo = min(a.lo, b.lo);
+      box.hi = max(a.hi, b.hi);
+    }
+    node.lo = box.lo;
+    node.hi = box.hi;
+  }
+}
+
+BvhLevels bvh_levels(const std::vector<BvhNode>& nodes) {
+  BvhLevels levels;
+  if (nodes.empty()) return levels;
+  std::vector<uint> depth(nodes.size(), 0u);
+  uint max_depth = 0u;
+  for (size_t i = 0; i < nodes.size(); ++i) {  // parents come first
+    if (nodes[i].count > 0u) continue;
+    depth[i + 1] = depth[i] + 1u;
+    depth[nodes[i].first] = depth[i] + 1u;
+    max_depth = std::max(max_depth, depth[i] + 1u);
+  }
+  levels.level_offsets.push_back(0u);
+  for (size_t i = 0; i < nodes.size(); ++i)
+    if (nodes[i].count > 0u) levels.nodes.push_back(uint(i));
+  levels.level_offsets.push_back(uint(levels.nodes.size()));
+  std::vector<std::vector<uint>> by_depth(max_depth + 1u);
+  for (size_t i = 0; i < nodes.size(); ++i)
+    if (nodes[i].count == 0u) by_depth[depth[i]].push_back(uint(i));
+  for (uint d = max_depth + 1u; d-- > 0u;) {
+    if (by_depth[d].empty()) continue;
+    levels.nodes.insert(levels.nodes.end(), by_depth[d].begin(), by_depth[d].end());
+    levels.level_offsets.push_back(uint(levels.nodes.size()));
+  }
+  return levels;
+}
+
+}  // namespace caustics

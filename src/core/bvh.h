@@ -1,0 +1,62 @@
+// The bounding volume hierarchy every ray meets the scene through: built here on the CPU with
+// the binned surface area heuristic (Wald, "On fast Construction of SAH-based Bounding Volume
+// Hierarchies", 2007), in the flat depth-first layout of shared/types.h's BvhNode that the
+// shared traversal (shared/intersect.h) reads on every backend; refitted in place where the
+// geometry moves but its primitives stay (moved blobs on the CPU, water on the GPU).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "shared/types.h"
+
+namespace caustics {
+
+struct Aabb {
+  vec3 lo{1e30f};
+  vec3 hi{-1e30f};
+  void grow(vec3 p) {
+    lo = min(lo, p);
+    hi = max(hi, p);
+  }
+  void grow(const Aabb& b) {
+    lo = min(lo, b.lo);
+    hi = max(hi, b.hi);
+  }
+  vec3 centre() const { return 0.5f * (lo + hi); }
+  float half_area() const {  // half the surface area; 0 for an empty box
+    vec3 d = max(hi - lo, vec3(0.0f));
+    return d.x * d.y + d.y * d.z + d.z * d.x;
+  }
+};
+
+struct BvhBuildOptions {
+  uint max_leaf_size = 4u;  // a leaf is split above this many primitives
+  uint bins = 16u;          // SAH candidates per axis
+  uint threads = 0u;        // 0: the machine's cores
+};
+
+struct Bvh {
+  std::vector<BvhNode> nodes;  // depth first; leaves' `first` indexes `order`
+  std::vector<uint> order;     // the input primitives in leaf order
+  uint depth = 0u;             // the deepest leaf's depth (root: 0)
+};
+
+// The hierarchy over primitives with the given boxes (at least one). Its depth stays below
+// BVH_STACK_SIZE: a branch that would grow deeper ends in a leaf.
+Bvh build_bvh(const std::vector<Aabb>& boxes, const BvhBuildOptions& options = {});
+
+// Recomputes every node's box from its leaves' primitive boxes (`boxes`, indexed as the
+// primitives of the leaves' ranges), children before parents.
+void refit_bvh(std::vector<BvhNode>& nodes, const std::vector<Aabb>& leaf_prim_boxes);
+
+// Nodes by depth for a refit that runs level by level (the GL backend's): the leaves, then the
+// interior nodes grouped deepest first; level_offsets[k]..level_offsets[k + 1] is a group
+// (group 0: the leaves).
+struct BvhLevels {
+  std::vector<uint> nodes;
+  std::vector<uint> level_offsets;
+};
+BvhLevels bvh_levels(const std::vector<BvhNode>& nodes);
+
+}  // namespace caustics
