@@ -12,6 +12,7 @@
 #include "gl_testing.h"
 #include "shared/intersect.h"
 #include "shared/sampling.h"
+#include "test_scenes.h"
 
 namespace caustics::gl {
 namespace {
@@ -26,8 +27,8 @@ static_assert(sizeof(RayResult) == 64);
 class GlIntersectTest : public testing::GlTest {};
 
 // Camera rays over the image and random rays from inside the room, against the scene.
-void check_scene(const std::string& name) {
-  Scene scene = builtin_scene(name);
+void check_scene(const Scene& scene) {
+  const std::string& name = scene.name;
   RenderSettings settings = default_settings(scene);
   settings.image_width = 32;
   settings.image_height = 24;
@@ -93,7 +94,29 @@ void check_scene(const std::string& name) {
 }
 
 TEST_F(GlIntersectTest, MatchesCppOnEveryBuiltinScene) {
-  for (const std::string& name : builtin_scene_names()) check_scene(name);
+  for (const std::string& name : builtin_scene_names()) check_scene(builtin_scene(name));
+}
+
+// Meshes through the BVH: a smooth tessellated sphere over the floor, and the same scene with
+// every analytic shape type beside a soup of small triangles.
+TEST_F(GlIntersectTest, MatchesCppOnMeshes) {
+  Scene sphere = test_scenes::glass_mesh_over_floor(2.0f, 7.0f, 1.0f, 8, 32, 48);
+  check_scene(sphere);
+  Scene mixed = test_scenes::glass_mesh_over_floor(2.0f, 7.0f, 1.0f, 8, 16, 24);
+  mixed.shapes.push_back(Shape{SHAPE_SPHERE, 1, 0, 0, vec4(2.0f, 1.0f, 0.0f, 0.7f), vec4(0.0f)});
+  mixed.shapes.push_back(Shape{SHAPE_PRISM, 1, 0, 0, vec4(-2.0f, 2.0f, 2.0f, 0.5f), vec4(0.5f, 1.0f, 0.0f, 0.0f)});
+  TriangleMesh soup;
+  for (uint i = 0; i < 2000; ++i) {
+    vec3 c = vec3(u01(hash_u32(3 * i)), u01(hash_u32(3 * i + 1)), u01(hash_u32(3 * i + 2)));
+    c = vec3(-3.5f, 3.0f, -3.5f) + c * vec3(7.0f, 4.0f, 7.0f);
+    soup.positions.push_back(c);
+    soup.positions.push_back(c + vec3(0.3f, 0.05f, 0.0f));
+    soup.positions.push_back(c + vec3(0.0f, 0.1f, 0.3f));
+    soup.triangles.push_back(uvec3(3 * i, 3 * i + 1, 3 * i + 2));
+  }
+  add_mesh(mixed, soup, 0u);
+  finalize_scene(mixed);
+  check_scene(mixed);
 }
 
 }  // namespace

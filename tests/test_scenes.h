@@ -1,6 +1,9 @@
 // Scenes the tests build by hand, where a known answer needs a known geometry.
 #pragma once
 
+#include <vector>
+
+#include "core/mesh.h"
 #include "core/scene.h"
 #include "core/settings.h"
 #include "shared/optics.h"
@@ -49,6 +52,28 @@ inline Scene glass_over_floor(uint shape_type, float centre_y, float height, flo
   s.bounds_max = vec3(4.0f, 8.0f, 4.0f);
   s.camera.position = vec3(0.0f, 6.0f, 6.0f);
   s.camera.target = vec3(0.0f);
+  finalize_scene(s);
+  return s;
+}
+
+// A sphere as a lathe mesh: `rings` profile points from pole to pole, `segments` around.
+inline TriangleMesh lathe_sphere(vec3 centre, float radius, uint rings, uint segments) {
+  std::vector<vec2> profile;
+  for (uint i = 0; i <= rings; ++i) {
+    float a = PI * (float(i) / float(rings) - 0.5f);  // from the bottom pole up the outside
+    profile.push_back(vec2(i == 0 || i == rings ? 0.0f : radius * std::cos(a), radius * std::sin(a)));
+  }
+  TriangleMesh mesh = lathe_mesh(profile, segments, 90.0f);
+  for (vec3& p : mesh.positions) p += centre;
+  return mesh;
+}
+
+// glass_over_floor's sphere (SHAPE_SPHERE) as a smooth lathe mesh of the given tessellation.
+inline Scene glass_mesh_over_floor(float centre_y, float height, float a, uint photons,
+                                   uint rings, uint segments) {
+  Scene s = glass_over_floor(SHAPE_SPHERE, centre_y, height, a, photons);
+  s.shapes.pop_back();
+  add_mesh(s, lathe_sphere(vec3(0.0f, centre_y, 0.0f), 1.0f, rings, segments), 1u);
   finalize_scene(s);
   return s;
 }

@@ -409,6 +409,16 @@ void smooth_normals(TriangleMesh& mesh, float crease_degrees) {
     for (int c = 0; c < 3; ++c) faces[fill[mesh.triangles[f][c]]++] = f;
 
   const float cos_crease = std::cos(crease_degrees * 3.14159265358979f / 180.0f);
+  // Faces weigh by their angle at the vertex (Thürmer and Wüthrich 1998): the normal does not
+  // depend on how a face was cut into triangles.
+  auto corner_angle = [&](uint f, uint v) {
+    const uvec3 t = mesh.triangles[f];
+    const int c = t.x == v ? 0 : t.y == v ? 1 : 2;
+    const vec3 p = mesh.positions[t[c]];
+    const vec3 a = normalize(mesh.positions[t[(c + 1) % 3]] - p);
+    const vec3 b = normalize(mesh.positions[t[(c + 2) % 3]] - p);
+    return std::acos(std::clamp(dot(a, b), -1.0f, 1.0f));
+  };
   TriangleMesh out;
   out.material = mesh.material;
   out.triangles.resize(mesh.triangles.size());
@@ -422,8 +432,8 @@ void smooth_normals(TriangleMesh& mesh, float crease_degrees) {
       vec3 sum(0.0f);
       if (crease_degrees > 0.0f) {
         for (uint j = start[v]; j < start[v + 1]; ++j) {
-          const vec3 g = face_normal[faces[j]];
-          if (dot(nf, normalize(g)) >= cos_crease) sum += g;
+          const vec3 g = normalize(face_normal[faces[j]]);
+          if (dot(nf, g) >= cos_crease) sum += corner_angle(faces[j], v) * g;
         }
       }
       const vec3 n = length(sum) > 0.0f ? normalize(sum) : nf;
@@ -495,8 +505,14 @@ TriangleMesh lathe_mesh(const std::vector<vec2>& profile, uint segments, float c
   };
   for (size_t e = 0; e + 1 < k; ++e) {
     if (edge_normal[e] == vec2(0.0f)) continue;
-    const vec2 n0 = e > 0 ? blended(e, e - 1) : edge_normal[e];
-    const vec2 n1 = e + 2 < k ? blended(e, e + 1) : edge_normal[e];
+    vec2 n0 = e > 0 ? blended(e, e - 1) : edge_normal[e];
+    vec2 n1 = e + 2 < k ? blended(e, e + 1) : edge_normal[e];
+    // On the axis a smooth surface's normal is the axis itself.
+    auto pole = [&](vec2 p, vec2 n) {
+      return p.x <= 0.0f && std::abs(n.y) >= cos_crease ? vec2(0.0f, n.y > 0.0f ? 1.0f : -1.0f) : n;
+    };
+    n0 = pole(profile[e], n0);
+    n1 = pole(profile[e + 1], n1);
     const uint a = ring(profile[e], n0);
     const uint b = ring(profile[e + 1], n1);
     const bool a_pole = profile[e].x <= 0.0f;

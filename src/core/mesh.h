@@ -38,7 +38,7 @@ struct MeshFile {
 // the parser says, the line or the glTF field.
 MeshFile load_mesh_file(const std::string& path);
 
-// Vertex normals for a mesh without them: each corner takes the area-weighted mean of the face
+// Vertex normals for a mesh without them: each corner takes the angle-weighted mean of the face
 // normals around its vertex that lie within `crease_degrees` of its own face's, and a vertex
 // whose corners disagree is split. 0 degrees: flat faces.
 void smooth_normals(TriangleMesh& mesh, float crease_degrees);
