@@ -151,23 +151,36 @@ struct Bench {
 
   // Times `frames` frames after `warmup` of the renderer as it stands (with `s`); the row's
   // medians, and with --work pass 4's work beside them.
-  void time_frames(Renderer& renderer, const RenderSettings& s, BenchRow& row,
-                   const std::string& note = "") {
+  // A scene with water moves it 1/60 s a frame, so that the frames include its animation.
+  void time_frames(Renderer& renderer, const RenderSettings& s, const PipelineOptions& pipeline,
+                   BenchRow& row, const std::string& note = "") {
     FrameSamples samples;
     std::vector<double> engine_ms;
+    std::vector<double> animate_ms;
     for (unsigned f = 0; f < warmup + frames; ++f) {
+      if (!scene.waters.empty()) {
+        RenderSettings moved = s;
+        moved.time = float(f + 1) / 60.0f;
+        renderer.update(scene, moved, pipeline);
+      }
       FrameResult r = renderer.render_frame(false);
       if (f < warmup) continue;
       samples.add(r);
+      animate_ms.push_back(r.animate_ms);
       row.stored = r.stored;
       if (std::optional<EngineReport> e = note.empty() ? std::nullopt : renderer.engine_report())
         engine_ms.push_back(e->passes_ms);
     }
     samples.fill(row);
+    if (!scene.waters.empty()) {
+      char text[96];
+      std::snprintf(text, sizeof text, "water moved and BVH refitted: %.3f ms", median(animate_ms));
+      row.note += text;
+    }
     if (!note.empty()) {
       char text[96];
       std::snprintf(text, sizeof text, "; OpenCL device %.3f ms", median(engine_ms));
-      row.note = note + text;
+      row.note = note + text + (row.note.empty() ? "" : "; " + row.note);
     }
     if (o.work) {
       row.work = work_of(s);
@@ -254,7 +267,7 @@ struct Bench {
             rows.push_back(row);
             continue;
           }
-          time_frames(*renderer, s, row, renderer->sort_description());
+          time_frames(*renderer, s, v, row, renderer->sort_description());
         }
         continue;
       }
@@ -266,7 +279,7 @@ struct Bench {
         rows.push_back(row);
         continue;
       }
-      time_frames(*renderer, s, row);
+      time_frames(*renderer, s, pipeline, row);
       if (method.gather == GATHER_BRUTE)
         brute_ms_per_visit =
             rows.back().render_ms / (double(row.photons) * s.image_width * s.image_height);

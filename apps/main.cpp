@@ -3,6 +3,7 @@
 //   caustics bench  [options]           time every pass per photon count and gather method
 //   caustics view   [SCENE] [options]   the interactive viewer (runs caustics-view, beside this)
 // Exit codes: 0 ok, 1 runtime failure, 2 bad input (options, scene file, sizes).
+#include <chrono>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -81,7 +82,10 @@ int run_render(RenderOptions& o) {
   if (o.work && !o.stats) throw InputError("--work adds to --stats' JSON line: give --stats too");
   Scene scene;
   RenderSettings s;
+  const auto load_start = std::chrono::steady_clock::now();
   cli::resolve(o.common, o.raw, scene, s);
+  const double load_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - load_start).count();
   const PipelineOptions pipeline = cli::resolve_pipeline(o.raw, o.engine);
   // Check the outputs before spending the render time on them.
   check_image_path(o.output, "--output");
@@ -185,8 +189,16 @@ int run_render(RenderOptions& o) {
                           {"clipped", r.grid.clipped()},
                           {"photons_outside", r.outside.photons},
                           {"power_outside", r.outside.power_share}}},
+                        {"geometry",
+                         {{"triangles", scene.triangles.size()},
+                          {"bvh_nodes", scene.nodes.size()},
+                          {"bvh_depth", scene.bvh_depth},
+                          {"bvh_build_ms", scene.bvh_build_ms},
+                          {"bvh_refit_ms", scene.bvh_refit_ms},
+                          {"load_ms", load_ms}}},
                         {"times_ms",
-                         {{"trace", r.trace_ms},
+                         {{"animate", r.animate_ms},
+                          {"trace", r.trace_ms},
                           {"sort", r.sort_ms},
                           {"build", r.build_ms},
                           {"render", r.render_ms},

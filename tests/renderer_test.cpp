@@ -135,6 +135,49 @@ TEST_P(RendererTest, TheImageIsTheCpuReferences) {
   EXPECT_EQ(device->can_present(), renderer->gl_image_texture() != 0u);
 }
 
+// A small pool: a 24 x 24-cell water surface with two wave trains over a floor.
+Scene small_pool() {
+  Scene scene = load_scene_json(R"({
+    "camera": {"position": [0, 2.5, 2.5], "target": [0, 0, 0]},
+    "materials": {"floor": {"type": "diffuse", "albedo": 0.7}, "water": {"type": "glass", "ior": 1.33}},
+    "shapes": [{"type": "plane", "normal": [0, 1, 0], "point": [0, 0, 0], "material": "floor"},
+               {"type": "water", "center": [0, 0.6, 0], "size": [2, 2], "cells": [24, 24],
+                "waves": [{"amplitude": 0.03, "wavelength": 0.8},
+                          {"amplitude": 0.02, "wavelength": 0.5, "direction": [0.3, 1]}],
+                "material": "water"}],
+    "lights": [{"type": "point", "position": [0.3, 3, 0.2], "power": 120, "photons": [48, 48],
+                "aim": {"center": [0, 0.6, 0], "size": [2, 2], "normal": [0, 1, 0]}}]})",
+                                 "small-pool");
+  return scene;
+}
+
+// Animated water: each frame's vertices and refitted BVH give the CPU reference's image of the
+// scene moved to the frame's time, frame after frame, and the frames differ.
+TEST_P(RendererTest, MovingWaterIsTheCpuReferencesAtEachTime) {
+  const Scene scene = small_pool();
+  RenderSettings s = small_settings(scene);
+  std::unique_ptr<Renderer> renderer = device->make_renderer(scene, s, {});
+  Image first;
+  for (float t : {0.0f, 0.37f, 1.1f}) {
+    SCOPED_TRACE(t);
+    s.time = t;
+    renderer->update(scene, s, {});
+    const FrameResult r = renderer->render_frame();
+    Scene moved = scene;
+    animate_scene(moved, t);
+    const FrameResult reference = cpu::render_frame(moved, s, 2);
+    const Diff d = compare(r.image, reference.image, 0.01, 0.001);
+    EXPECT_LT(d.mean_abs, 0.002 * d.mean) << "max " << d.max_abs;
+    EXPECT_LT(d.outside, 0.01);
+    if (t == 0.0f) {
+      first = r.image;
+    } else {
+      EXPECT_GT(compare(r.image, first, 0.01, 0.001).outside, 0.05);  // the water moved
+      EXPECT_GE(r.animate_ms, 0.0);
+    }
+  }
+}
+
 TEST_P(RendererTest, ProgressivePassesAreTheCpuReferencesPasses) {
   // Four passes, each with its own photons, radius and camera offset: the backend's mean is the
   // CPU reference's mean, within the single frame's tolerance.
@@ -388,6 +431,7 @@ TEST_F(GlRendererTest, TheDeferredGatherGivesTheInlineFrameWhicheverGathersAreSh
 TEST_F(GlRendererTest, EachSceneRendersTheCpuReferenceWithItsTypesCompiledIn) {
   std::vector<std::string> names = builtin_scene_names();
   names.push_back(CAUSTICS_SOURCE_DIR "/scenes/box.json");
+  names.push_back(CAUSTICS_SOURCE_DIR "/scenes/ring.json");  // meshes through the BVH
   for (const std::string& name : names) {
     SCOPED_TRACE(name);
     Scene scene = load_scene(name);

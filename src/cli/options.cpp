@@ -87,6 +87,9 @@ void add_settings_options(CLI::App& cmd, RawOptions& raw) {
   cmd.add_option("--depth,-d", raw.depth, "trace depth: ray segments per path (scene default, 5)")
       ->check(integer_validator(1, MAX_TRACE_DEPTH));
   cmd.add_option("--seed", raw.seed, "seed for --roulette and --jitter");
+  cmd.add_option("--time", raw.time,
+                 "seconds: where animated geometry stands (a water surface's waves; default 0)")
+      ->check(number_validator(non_negative_complaint));
   cmd.add_flag("--store-direct", raw.store_direct,
                "store photons at direct diffuse hits too (the paper's literal text)");
   cmd.add_flag("--roulette", raw.roulette,
@@ -172,6 +175,7 @@ void resolve(CommonOptions& common, const RawOptions& raw, Scene& scene, RenderS
   if (!raw.gather.empty()) s.gather = names::gathers.parse(raw.gather);
   if (raw.depth > 0) s.max_depth = raw.depth;
   s.seed = raw.seed;
+  s.time = raw.time;
   if (raw.store_direct) s.flags |= FRAME_STORE_DIRECT;
   if (raw.roulette) s.flags |= FRAME_PHOTON_ROULETTE;
   if (raw.jitter) s.flags |= FRAME_JITTER;

@@ -30,6 +30,7 @@ struct RawOptions {
   float eps = 0.0f, exposure = 0.0f;
   unsigned depth = 0;
   uint seed = 0;
+  float time = 0.0f;
   bool store_direct = false, roulette = false, jitter = false;
   uint64_t max_voxels = 0;
   std::string sort;     // names::sorts ("" = the gather's default)
@@ -54,7 +55,7 @@ constexpr uint MAX_CLI_PHOTON_GRID_SIDE = 65536u;
 void add_common_options(CLI::App& cmd, CommonOptions& common, RawOptions& raw);
 // --scene alone.
 void add_scene_option(CLI::App& cmd, CommonOptions& common);
-// --eps, --kernel, --depth, --seed, --store-direct, --roulette, --jitter, --grid, --max-voxels.
+// --eps, --kernel, --depth, --seed, --time, --store-direct, --roulette, --jitter, --grid, --max-voxels.
 void add_settings_options(CLI::App& cmd, RawOptions& raw);
 // The positional SCENE, --photons, --size, --gather, --exposure (render and view).
 void add_frame_options(CLI::App& cmd, CommonOptions& common, RawOptions& raw);

@@ -11,6 +11,8 @@ namespace caustics {
 
 // A frame's times per pass, ms: wall clock on the CPU, timer queries on the GPU.
 struct PassTimes {
+  double animate_ms = 0;  // before pass 1: moving animated geometry (water) and refitting the
+                          // BVH; 0 where nothing moved
   double trace_ms = 0;   // pass 1 (GL counting sort: with the fused histogram)
   double sort_ms = 0;    // pass 2: keys and sort (counting: bucket sums, scan, ranges)
   double build_ms = 0;   // pass 3: the voxel array (counting: the scatter)

@@ -6,6 +6,7 @@
 // so that a scene assembled in code cannot upload something the shaders would misread.
 #include "core/scene.h"
 
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -14,7 +15,9 @@
 #include "core/bvh.h"
 #include "core/error.h"
 #include "core/mesh.h"
+#include "shared/intersect.h"
 #include "shared/spectrum.h"
+#include "shared/water.h"
 
 namespace caustics {
 
@@ -197,26 +200,7 @@ void check_triangles(const Scene& scene) {
 }
 
 // The shape's box, or false for an infinite shape (a plane).
-bool shape_box(const Shape& s, vec3& lo, vec3& hi) {
-  switch (s.type) {
-    case SHAPE_BOX:
-    case SHAPE_METABALLS:
-    case SHAPE_MESH:
-      lo = vec3(s.p0);
-      hi = vec3(s.p1);
-      return true;
-    case SHAPE_SPHERE:
-      lo = vec3(s.p0) - vec3(s.p0.w);
-      hi = vec3(s.p0) + vec3(s.p0.w);
-      return true;
-    case SHAPE_PRISM:
-      lo = vec3(s.p0) - vec3(s.p1.x, 0.0f, s.p0.w);
-      hi = vec3(s.p0) + vec3(s.p1.x, s.p1.y, s.p0.w);
-      return true;
-    default:
-      return false;
-  }
-}
+bool shape_box(const Shape& s, vec3& lo, vec3& hi) { return shape_bounds(s, lo, hi); }
 
 void finalize_bounds(Scene& scene) {
   if (scene.has_bounds) {
@@ -262,29 +246,29 @@ uint64_t geometry_key(const Scene& scene) {
 
 // The box of each primitive in `prims` from `first` on.
 std::vector<Aabb> primitive_boxes(const Scene& scene, size_t first) {
+  SceneBuffers b;
+  b.shapes = scene.shapes.data();
+  b.prims = scene.prims.data();
+  b.vertices = scene.vertices.data();
   std::vector<Aabb> boxes(scene.prims.size() - first);
-  for (size_t i = first; i < scene.prims.size(); ++i) {
-    const Primitive& p = scene.prims[i];
-    Aabb& box = boxes[i - first];
-    if (p.v0 == PRIM_SHAPE) {
-      shape_box(scene.shapes[p.shape], box.lo, box.hi);
-    } else {
-      box.grow(scene.vertices[p.v0].position);
-      box.grow(scene.vertices[p.v1].position);
-      box.grow(scene.vertices[p.v2].position);
-    }
-  }
+  for (size_t i = first; i < scene.prims.size(); ++i)
+    primitive_bounds(b, uint(i), boxes[i - first].lo, boxes[i - first].hi);
   return boxes;
 }
 
 // The primitive list and the BVH over it (Scene::prims, nodes): built where the primitives
 // changed, else refitted to where they are now.
 void finalize_hierarchy(Scene& scene) {
+  const auto start = std::chrono::steady_clock::now();
+  auto elapsed_ms = [&] {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  };
   const uint64_t key = geometry_key(scene);
   if (key == scene.bvh_key && !scene.prims.empty()) {
     if (!scene.nodes.empty()) {
       std::vector<Aabb> boxes = primitive_boxes(scene, 0);
       refit_bvh(scene.nodes, boxes);
+      scene.bvh_refit_ms = elapsed_ms();
     }
     return;
   }
@@ -316,6 +300,7 @@ void finalize_hierarchy(Scene& scene) {
     scene.bvh_depth = bvh.depth;
   }
   scene.bvh_key = key;
+  scene.bvh_build_ms = elapsed_ms();
 }
 
 void finalize_lights(Scene& scene) {
@@ -403,6 +388,52 @@ uint add_mesh(Scene& scene, const TriangleMesh& mesh, uint material) {
   for (uvec3 t : mesh.triangles)
     scene.triangles.push_back(Primitive{s.first + t.x, s.first + t.y, s.first + t.z, index});
   return index;
+}
+
+namespace {
+// The surface's vertices at `time`, written into the scene's vertex array.
+void place_water(Scene& scene, const WaterSurface& w, float time) {
+  const uint n = (w.cells_x + 1u) * (w.cells_z + 1u);
+  for (uint i = 0; i < n; ++i) {
+    const vec2 xz = water_rest_xz(w, i);
+    vec3 h(0.0f);
+    for (uint k = w.first_wave; k < w.first_wave + w.wave_count; ++k)
+      h += wave_height_slope(scene.waves[k], xz, time);
+    scene.vertices[w.first_vertex + i] = water_vertex(w, xz, h);
+  }
+}
+}  // namespace
+
+uint add_water(Scene& scene, WaterSurface surface, const std::vector<Wave>& waves, uint material) {
+  CAUSTICS_CHECK(surface.cells_x >= 1u && surface.cells_z >= 1u);
+  const uint64_t vertices = uint64_t(surface.cells_x + 1u) * (surface.cells_z + 1u);
+  if (vertices >= (uint64_t(1) << 30))
+    throw InputError(scene_label(scene) + ": a water surface of " + std::to_string(vertices) +
+                     " vertices is too big");
+  TriangleMesh mesh;
+  mesh.positions.resize(size_t(vertices), vec3(0.0f));
+  mesh.normals.resize(size_t(vertices), vec3(0.0f, 1.0f, 0.0f));
+  const uint row = surface.cells_x + 1u;
+  for (uint z = 0; z < surface.cells_z; ++z)
+    for (uint x = 0; x < surface.cells_x; ++x) {  // counter-clockwise seen from above
+      const uint a = z * row + x;
+      mesh.triangles.push_back(uvec3(a, a + row, a + 1u));
+      mesh.triangles.push_back(uvec3(a + 1u, a + row, a + row + 1u));
+    }
+  const uint shape = add_mesh(scene, mesh, material);
+  surface.first_vertex = scene.shapes[shape].first;
+  surface.first_wave = uint(scene.waves.size());
+  surface.wave_count = uint(waves.size());
+  scene.waves.insert(scene.waves.end(), waves.begin(), waves.end());
+  scene.waters.push_back(surface);
+  place_water(scene, surface, 0.0f);
+  return shape;
+}
+
+void animate_scene(Scene& scene, float time) {
+  if (scene.waters.empty()) return;
+  for (const WaterSurface& w : scene.waters) place_water(scene, w, time);
+  finalize_scene(scene);  // the same primitives: the BVH is refitted, not rebuilt
 }
 
 uint emitted_photon_count(const Scene& scene) {

@@ -46,6 +46,11 @@ struct Scene {
   std::vector<Vertex> vertices;
   std::vector<Primitive> triangles;  // not uploaded: the BVH's leaves hold them, in `prims`
 
+  // Water surfaces (shared/water.h): meshes whose vertices move with their waves. Not in the
+  // scene's uploaded arrays: the GL backend moves the vertices in a pass of its own.
+  std::vector<WaterSurface> waters;
+  std::vector<Wave> waves;
+
   // The hierarchy rays meet the scene through, made by finalize_scene (core/bvh.h): `prims`
   // holds the unbounded shapes first (unbounded_count of them), then the bounded shapes and
   // the triangles in leaf order; `nodes` the BVH over the latter. Rebuilt when the primitives
@@ -54,6 +59,8 @@ struct Scene {
   std::vector<BvhNode> nodes;
   uint unbounded_count = 0u;
   uint bvh_depth = 0u;
+  double bvh_build_ms = 0.0;  // the last build's time (with the primitives' boxes)
+  double bvh_refit_ms = 0.0;  // the last refit's
   uint64_t bvh_key = 0u;  // what `prims` was built from: shape types and triangle count
 
   CameraDesc camera;
@@ -73,6 +80,14 @@ struct TriangleMesh;  // core/mesh.h
 // Appends a mesh shape of `material` holding the mesh's triangles (its normals, or flat ones
 // where it has none); returns the shape's index. finalize_scene then builds the hierarchy.
 uint add_mesh(Scene& scene, const TriangleMesh& mesh, uint material);
+
+// A water surface of `material` (its mesh at time 0, added with add_mesh) with the given
+// waves; returns the mesh shape's index.
+uint add_water(Scene& scene, WaterSurface surface, const std::vector<Wave>& waves, uint material);
+
+// Moves the water surfaces' vertices to where their waves are at `time` (seconds) and refits
+// the BVH: the CPU renderer's frames; the GL backend does the same on the GPU.
+void animate_scene(Scene& scene, float time);
 
 // Fills derived fields (blob inv_radius2, metaball bounding boxes, lights' first_photon, the
 // bounds when not given) and checks what the loader cannot check field by field. Throws

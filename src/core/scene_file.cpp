@@ -783,6 +783,52 @@ void read_lathe(const Reader& r, const Node& n, Scene& scene, const MaterialIds&
   add_mesh(scene, mesh, material_index(r, r.required(n, "material"), scene, ids));
 }
 
+// A water surface: {"center": [x, y, z] (at rest), "size": [x, z], "cells": [x, z], "waves":
+// [{"amplitude", "wavelength", "direction": [x, z], "phase" (radians), "speed" (phase speed;
+// default deep water's, sqrt(g wavelength / 2 pi) with g = 9.81 units/s^2)}], "material"}.
+void read_water(const Reader& r, const Node& n, Scene& scene, const MaterialIds& ids) {
+  r.object(n, {"type", "center", "size", "cells", "waves", "material"});
+  WaterSurface w{};
+  const vec3 centre = r.vector(r.required(n, "center"));
+  Node size_node = r.required(n, "size");
+  const vec2 size = r.pair(size_node, "[x, z]");
+  if (!(size.x > 0.0f && size.y > 0.0f)) r.fail(size_node, "must be > 0 on both axes");
+  w.corner = vec3(centre.x - 0.5f * size.x, centre.y, centre.z - 0.5f * size.y);
+  w.size_x = size.x;
+  w.size_z = size.y;
+  w.cells_x = w.cells_z = 64u;
+  if (auto c = r.optional(n, "cells")) {
+    r.array(*c, 2, "[x, z]");
+    w.cells_x = r.integer(r.element(*c, 0), 1u, 8192u);
+    w.cells_z = r.integer(r.element(*c, 1), 1u, 8192u);
+  }
+  std::vector<Wave> waves;
+  if (auto list = r.optional(n, "waves")) {
+    r.array(*list, 0, "an array of waves");
+    for (size_t i = 0; i < (*list)->size(); ++i) {
+      Node wn = r.element(*list, i);
+      r.object(wn, {"amplitude", "wavelength", "direction", "phase", "speed"});
+      Wave wave{};
+      wave.amplitude = r.non_negative(r.required(wn, "amplitude"));
+      const float length = r.positive(r.required(wn, "wavelength"));
+      wave.k = 2.0f * PI / length;
+      vec2 dir(1.0f, 0.0f);
+      if (auto d = r.optional(wn, "direction")) {
+        dir = r.pair(*d, "[x, z]");
+        if (!(glm::length(dir) > 0.0f)) r.fail(*d, "must be a non-zero vector");
+        dir = normalize(dir);
+      }
+      wave.dir_x = dir.x;
+      wave.dir_z = dir.y;
+      if (auto ph = r.optional(wn, "phase")) wave.phase = r.number(*ph);
+      wave.omega = std::sqrt(9.81f * wave.k);
+      if (auto sp = r.optional(wn, "speed")) wave.omega = wave.k * r.non_negative(*sp);
+      waves.push_back(wave);
+    }
+  }
+  add_water(scene, w, waves, material_index(r, r.required(n, "material"), scene, ids));
+}
+
 void read_shape(const Reader& r, const Node& n, Scene& scene, const MaterialIds& ids,
                 const std::string& base_dir) {
   if (!n->is_object()) r.fail(n, std::string("expected an object, got ") + json_kind(*n));
@@ -791,6 +837,7 @@ void read_shape(const Reader& r, const Node& n, Scene& scene, const MaterialIds&
   Shape s{};
   if (type == "mesh") return read_mesh(r, n, scene, ids, base_dir);
   if (type == "lathe") return read_lathe(r, n, scene, ids);
+  if (type == "water") return read_water(r, n, scene, ids);
   if (type == "plane") {
     r.object(n, {"type", "material", "normal", "offset", "point"});
     s.type = SHAPE_PLANE;
@@ -847,7 +894,7 @@ void read_shape(const Reader& r, const Node& n, Scene& scene, const MaterialIds&
     s.p1 = vec4(0.5f * width, h, 0.0f, 0.0f);
   } else {
     r.fail(type_node, "unknown shape type '" + type +
-                          "' (plane, box, sphere, metaballs, prism, mesh, lathe)");
+                          "' (plane, box, sphere, metaballs, prism, mesh, lathe, water)");
   }
   s.material = material_index(r, r.required(n, "material"), scene, ids);
   scene.shapes.push_back(s);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstddef>
 
+#include "core/bvh.h"
 #include "core/error.h"
 #include "gl/gpu_scene.h"
 #include "gl/kernel.h"
@@ -15,9 +16,9 @@ std::string mib(uint64_t bytes) {
   return std::to_string((bytes + (1u << 20) - 1) >> 20) + " MiB";
 }
 
-// The pass boundaries a frame stamps (GL_TIMESTAMP): begin, prepared, traced, sorted, built,
-// rendered.
-constexpr int kStamps = 7;
+// The pass boundaries a frame stamps (GL_TIMESTAMP): begin, animated, prepared, traced,
+// sorted, built, ray trees done, rendered.
+constexpr int kStamps = 8;
 
 }  // namespace
 
@@ -103,8 +104,51 @@ struct Renderer::Gpu {
   Framebuffer photon_target;  // no attachments, PX x PY: the fragments write the map
   Framebuffer image_target;   // the image texture
 
-  explicit Gpu(const Scene& s) : scene(s) {}
+  // Animated geometry (scenes with water): the vertices moved, the BVH refitted on the GPU.
+  ComputeKernel water, refit;
+  Buffer waters, waves, refit_order;
+  std::vector<WaterSurface> water_surfaces;
+  std::vector<uint32_t> refit_levels;  // BvhLevels::level_offsets
+  float animated_time = 0.0f;          // where the vertices in scene's buffers stand
+
+  explicit Gpu(const Scene& s) : scene(s) {
+    if (s.waters.empty()) return;
+    water = ComputeKernel("gl/shaders/water.comp");
+    refit = ComputeKernel("gl/shaders/refit.comp");
+    waters = Buffer::from_vector(s.waters);
+    waves = Buffer::from_vector(s.waves);
+    water_surfaces = s.waters;
+    BvhLevels levels = bvh_levels(s.nodes);
+    refit_order = Buffer::from_vector(levels.nodes);
+    refit_levels = levels.level_offsets;
+  }
 };
+
+// Moves the water to the frame's time and refits the BVH to it: one dispatch per surface, then
+// one per level of the refit order, each after the last's writes.
+void Renderer::animate(const FrameParams& frame) {
+  Gpu& gpu = *gpu_;
+  if (gpu.water_surfaces.empty() || frame.time == gpu.animated_time) return;
+  gpu.waters.bind_storage(BINDING_WATERS);
+  gpu.waves.bind_storage(BINDING_WAVES);
+  gpu.refit_order.bind_storage(BINDING_REFIT_ORDER);
+  for (uint32_t i = 0; i < gpu.water_surfaces.size(); ++i) {
+    const WaterSurface& w = gpu.water_surfaces[i];
+    DispatchParams params{};
+    params.count = (w.cells_x + 1u) * (w.cells_z + 1u);
+    params.first = i;
+    gpu.water.dispatch(params, group_count(params.count, 256));
+  }
+  for (size_t level = 0; level + 1 < gpu.refit_levels.size(); ++level) {
+    shader_write_barrier();
+    DispatchParams params{};
+    params.first = gpu.refit_levels[level];
+    params.count = gpu.refit_levels[level + 1] - params.first;
+    gpu.refit.dispatch(params, group_count(params.count, 256));
+  }
+  shader_write_barrier();
+  gpu.animated_time = frame.time;
+}
 
 Renderer::Sizes Renderer::sizes_of(const Scene& scene, const RenderSettings& settings) {
   Sizes s;
@@ -115,6 +159,9 @@ Renderer::Sizes Renderer::sizes_of(const Scene& scene, const RenderSettings& set
   s.shapes = scene.shapes.size();
   s.materials = scene.materials.size();
   s.blobs = scene.blobs.size();
+  s.vertices = scene.vertices.size();
+  s.prims = scene.prims.size();
+  s.nodes = scene.nodes.size();
   for (const Shape& shape : scene.shapes) s.shape_types |= 1u << shape.type;
   for (const Material& material : scene.materials) s.material_types |= 1u << material.type;
   s.lights = scene.lights.size();
@@ -140,6 +187,17 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings)
   check_limits(device_, photons, settings.gather == GATHER_VOXEL ? sizes_.cells : 1, settings.image_width,
                settings.image_height, settings.gather);
   frame_.photon_count = photons;  // brute force gathers the whole map; the builds overwrite it
+  // The scene's arrays each live in one storage block: a mesh too big for the device's.
+  auto check_array = [&](const char* what, uint64_t bytes, uint64_t count) {
+    if (bytes > uint64_t(device_.max_storage_block_size))
+      throw InputError("scene '" + scene.name + "': its " + std::to_string(count) + " " + what +
+                       " take " + mib(bytes) + ", more than GL_MAX_SHADER_STORAGE_BLOCK_SIZE (" +
+                       mib(uint64_t(device_.max_storage_block_size)) + ") of " + device_.renderer);
+  };
+  check_array("vertices", scene.vertices.size() * sizeof(Vertex), scene.vertices.size());
+  check_array("primitives (triangles and shapes)", scene.prims.size() * sizeof(Primitive),
+              scene.prims.size());
+  check_array("BVH nodes", scene.nodes.size() * sizeof(BvhNode), scene.nodes.size());
   raster_width_ = sizes_.raster_width;
   raster_height_ = std::max(1u, (photons + raster_width_ - 1) / raster_width_);
 
@@ -205,6 +263,7 @@ void Renderer::update(const Scene& scene, const RenderSettings& settings) {
     allocate_image(w, h);
   }
   gpu_->scene.update(scene);
+  gpu_->animated_time = 0.0f;  // the scene's own vertices: its water at time 0
   frame_ = frame;
   // No throw_gl_errors() here: glGetError can make a driver wait, and this runs every frame of
   // the viewer, which checks once at its end. The next render_frame() checks too.
@@ -312,12 +371,13 @@ PassTimes Renderer::read_times(int slot, bool wait) const {
   }
   auto ms = [&](int a, int b) { return double(t[b] - t[a]) * 1e-6; };
   PassTimes r;
-  r.trace_ms = ms(1, 2);
-  r.sort_ms = ms(0, 1) + ms(2, 3);  // the reset of the last frame's voxels belongs to the build
-  r.build_ms = ms(3, 4);
-  r.render_ms = ms(4, 6);
-  r.gather_ms = ms(5, 6);  // 0 but for the deferred gather: stamps 5 and 6 are then one apart
-  r.total_ms = ms(0, 6);
+  r.animate_ms = ms(0, 1);
+  r.trace_ms = ms(2, 3);
+  r.sort_ms = ms(1, 2) + ms(3, 4);  // the reset of the last frame's voxels belongs to the build
+  r.build_ms = ms(4, 5);
+  r.render_ms = ms(5, 7);
+  r.gather_ms = ms(6, 7);  // 0 but for the deferred gather: stamps 6 and 7 are then one apart
+  r.total_ms = ms(0, 7);
   return r;
 }
 
@@ -381,10 +441,12 @@ void Renderer::submit_frame(const FrameOptions& options) {
   gpu.stats.fill_u32(0u, offsetof(FrameStats, stored_photons), sizeof(FrameStats) - sizeof(uvec3));
 
   stamp(0);
+  animate(frame);
+  stamp(1);
   if (builds) {
     gpu.builder->begin(voxel ? MapOrder::voxel : MapOrder::lexicographic, options.sort, photons);
   }
-  stamp(1);
+  stamp(2);
   if (options.raster) {
     glBindVertexArray(gpu.vertex_array.id());
     glBindFramebuffer(GL_FRAMEBUFFER, gpu.photon_target.id());
@@ -407,7 +469,7 @@ void Renderer::submit_frame(const FrameOptions& options) {
     gpu.grid.dispatch(params, 1);
     shader_write_barrier();
   }
-  stamp(2);
+  stamp(3);
   if (external) {
     glMemoryBarrier(GL_ALL_BARRIER_BITS);  // the other API reads what pass 1 wrote
     // Hands over and back: in the sort time. The other API takes the grid from the host, so a
@@ -417,7 +479,7 @@ void Renderer::submit_frame(const FrameOptions& options) {
     if (!fused) gpu.builder->compute_keys();
     gpu.builder->sort();
   }
-  stamp(3);
+  stamp(4);
   if (external) {
     copy_buffer(external->valid_count(), 0, gpu.scene.frame_buffer(),
                 offsetof(FrameParams, photon_count), sizeof(uint32_t));
@@ -429,7 +491,7 @@ void Renderer::submit_frame(const FrameOptions& options) {
     gpu.builder->publish_photon_count(gpu.scene.frame_buffer());
     gpu.builder->bind_for_gather();
   }
-  stamp(4);
+  stamp(5);
   if (options.raster) {
     glBindFramebuffer(GL_FRAMEBUFFER, gpu.image_target.id());
     glViewport(0, 0, GLsizei(frame.image_size.x), GLsizei(frame.image_size.y));
@@ -451,7 +513,7 @@ void Renderer::submit_frame(const FrameOptions& options) {
       gpu.shared_gathers.upload(&empty, sizeof empty);
       gpu.render_deferred.dispatch(tiles_x, tiles_y);
       shader_write_barrier();
-      stamp(5);
+      stamp(6);
       DispatchParams params{};
       params.shared_visits = options.shared_gather_visits;
       params.count = uint32_t(std::min<uint64_t>(uint64_t(frame.image_size.x) * frame.image_size.y,
@@ -466,8 +528,8 @@ void Renderer::submit_frame(const FrameOptions& options) {
     }
   }
   shader_write_barrier();
-  if (!deferred) stamp(5);
-  stamp(6);
+  if (!deferred) stamp(6);
+  stamp(7);
   ++submitted_;
 }
 

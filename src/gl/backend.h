@@ -127,7 +127,7 @@ class Renderer {
   struct Sizes {
     uint32_t photons = 0;
     uint32_t raster_width = 0;  // rasterised pass 1: the photon rectangle's width (PX)
-    size_t shapes = 0, materials = 0, blobs = 0, lights = 0;
+    size_t shapes = 0, materials = 0, blobs = 0, lights = 0, vertices = 0, prims = 0, nodes = 0;
     // The scene's shape and material types (shared/types.h's SCENE_SHAPE_TYPES and
     // SCENE_MATERIAL_TYPES): the passes that trace are compiled for them.
     uint32_t shape_types = 0, material_types = 0;
@@ -144,6 +144,7 @@ class Renderer {
   Defines scene_defines(Defines defines = {}) const;  // `defines` and the scene's types
   void prepare_deferred_gather();
   void allocate_image(uint32_t width, uint32_t height);
+  void animate(const FrameParams& frame);  // animated geometry to the frame's time
   PassTimes read_times(int slot, bool wait) const;  // of timed frame `slot`
   DeviceInfo device_;
   Sizes sizes_;

@@ -1,5 +1,6 @@
 // The CPU reference behind the Renderer interface: cpu::render_frame on the scene and settings
 // it holds, with passes 2-3 by the OpenCL engine on its map where the pipeline says so.
+#include <chrono>
 #include <memory>
 #include <string>
 #include <utility>
@@ -105,6 +106,7 @@ class CpuRenderer : public Renderer {
       engine_ = make_cpu_engine(pipeline);
     }
     scene_ = scene;
+    animated_time_ = 0.0f;  // a scene's water stands where it is at time 0
     settings_ = settings;
     pipeline_ = pipeline;
   }
@@ -124,13 +126,23 @@ class CpuRenderer : public Renderer {
 
  private:
   void run(const std::function<void(double)>& progress) {
+    double animate_ms = 0.0;
+    if (!scene_.waters.empty() && settings_.time != animated_time_) {
+      const auto start = std::chrono::steady_clock::now();
+      animate_scene(scene_, settings_.time);
+      animated_time_ = settings_.time;
+      animate_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    }
     last_ = cpu::render_frame(scene_, settings_, threads_, progress,
                               engine_ ? engine_->build : cpu::VoxelBuilder{});
+    last_.animate_ms = animate_ms;
+    last_.total_ms += animate_ms;
     image_ = std::move(last_.image);
   }
 
   unsigned threads_;
   Scene scene_;
+  float animated_time_ = 0.0f;  // the time scene_'s animated geometry stands at
   RenderSettings settings_;
   PipelineOptions pipeline_;
   std::unique_ptr<CpuEngine> engine_;  // passes 2-3 by OpenCL, where the pipeline says so

@@ -508,6 +508,21 @@ INLINE void project_onto_surface(SCENE_IN Shape shape, Ray ray, float t, INOUT(v
   }
 }
 
+// The box of a bounded shape, or false for a plane (the only unbounded type).
+INLINE bool shape_bounds(Shape s, OUT(vec3) lo, OUT(vec3) hi) {
+  lo = vec3(s.p0);
+  hi = vec3(s.p1);  // boxes, metaballs and meshes keep their box in p0 / p1
+  if (s.type == SHAPE_PLANE) return false;
+  if (s.type == SHAPE_SPHERE) {
+    lo = vec3(s.p0) - vec3(s.p0.w);
+    hi = vec3(s.p0) + vec3(s.p0.w);
+  } else if (s.type == SHAPE_PRISM) {
+    lo = vec3(s.p0) - vec3(s.p1.x, 0.0f, s.p0.w);
+    hi = vec3(s.p0) + vec3(s.p1.x, s.p1.y, s.p0.w);
+  }
+  return true;
+}
+
 // ---- Triangles -------------------------------------------------------------------------------
 
 // Möller-Trumbore, both sides: the ray's t and the barycentric coordinates (u, v) of the hit
@@ -656,6 +671,23 @@ INLINE_ALWAYS bool trace_primitives(SCENE_IN Ray ray, bool any_hit, OUT(uint) be
     if (!leaf) break;
   }
   return found;
+}
+
+// The box of primitive `index`: its triangle's, or its shape's (empty for a plane).
+INLINE void primitive_bounds(SCENE_IN uint index, OUT(vec3) lo, OUT(vec3) hi) {
+  Primitive prim = PRIM(index);
+  if (prim.v0 == PRIM_SHAPE) {
+    if (!shape_bounds(SHAPE(prim.shape), lo, hi)) {
+      lo = vec3(T_INFINITY);
+      hi = vec3(-T_INFINITY);
+    }
+    return;
+  }
+  vec3 a = VERTEX(prim.v0).position;
+  vec3 b = VERTEX(prim.v1).position;
+  vec3 c = VERTEX(prim.v2).position;
+  lo = min(min(a, b), c);
+  hi = max(max(a, b), c);
 }
 
 // Closest hit along the ray within (tmin, tmax). A triangle's hit point is its barycentric

@@ -27,6 +27,8 @@ typedef struct Hit Hit;
 typedef struct BvhNode BvhNode;
 typedef struct Primitive Primitive;
 typedef struct Vertex Vertex;
+typedef struct Wave Wave;
+typedef struct WaterSurface WaterSurface;
 #endif
 
 // ---- Materials -------------------------------------------------------------------------------
@@ -119,6 +121,36 @@ struct BvhNode {
 };
 
 CONST uint BVH_STACK_SIZE = 64u;  // the traversal's stack; the builder keeps depth below it
+
+// ---- Water: a heightfield mesh that moves (shared/water.h) -----------------------------------
+// One train of waves: height amplitude sin(k (dir . (x, z)) - omega t + phase).
+struct Wave {
+  float dir_x;  // unit direction of travel in the xz plane
+  float dir_z;
+  float k;      // wave number, 2 pi / wavelength
+  float omega;  // angular frequency (deep water: sqrt(g k))
+  float amplitude;
+  float phase;
+  float pad0;
+  float pad1;
+};
+
+// A water surface: a grid of cells_x x cells_z cells (two triangles each) over the rectangle
+// from `corner` (its min x and z, at the rest height y) of size_x by size_z, its vertices
+// [first_vertex, first_vertex + (cells_x + 1)(cells_z + 1)) of the vertex array, row by row
+// along x; its height the sum of waves [first_wave, first_wave + wave_count).
+struct WaterSurface {
+  VEC3(corner);
+  uint first_vertex;
+  float size_x;
+  float size_z;
+  uint cells_x;
+  uint cells_z;
+  uint first_wave;
+  uint wave_count;
+  uint pad0;
+  uint pad1;
+};
 
 // The shape and material types a scene holds, one bit each (1 << SHAPE_*, 1 << MATERIAL_*). A
 // backend that compiles its passes for one scene (GL) defines them, and the code for the types
@@ -332,6 +364,7 @@ static_assert(sizeof(FrameParams) == 192 && offsetof(FrameParams, cell) == 160);
 static_assert(offsetof(FrameParams, unbounded_count) == 176);
 static_assert(sizeof(Primitive) == 16 && sizeof(Vertex) == 32 && sizeof(BvhNode) == 32);
 static_assert(offsetof(BvhNode, hi) == 16 && offsetof(Vertex, normal) == 16);
+static_assert(sizeof(Wave) == 32 && sizeof(WaterSurface) == 48);
 static_assert(sizeof(Photon) == 32 && offsetof(Photon, power) == 16);
 static_assert(sizeof(VoxelRange) == 8);
 

@@ -32,7 +32,11 @@ CONST uint BINDING_DISPATCH = 24u;       // uniform block: DispatchParams
 CONST uint BINDING_GATHER_POINTS = 25u;  // deferred gather: the diffuse points pass 4's ray
                                          // trees met, GATHER_SLOTS planes of one per pixel
 CONST uint BINDING_GATHER_COUNTS = 26u;  // deferred gather: points recorded per pixel
-CONST uint BINDING_SHARED_GATHERS = 27u; // deferred gather: SharedGathers, the pixels whose
+CONST uint BINDING_SHARED_GATHERS = 27u;
+CONST uint BINDING_WATERS = 28u;       // animated geometry: the scene's WaterSurface entries
+CONST uint BINDING_WAVES = 29u;        // ... and their Wave entries
+CONST uint BINDING_REFIT_ORDER = 30u;  // core/bvh.h's BvhLevels: the nodes, leaves first and
+                                       // then by depth, deepest first // deferred gather: SharedGathers, the pixels whose
                                          // gathers a whole work group makes
 
 // Work-group sizes. All fit llvmpipe's limits (1024 invocations, 32 KiB of shared memory).
@@ -132,7 +136,8 @@ struct DispatchParams {
   uint shared_visits; // gather.comp: a pixel one of whose gathers visits more photons than
                       // this goes to gather_shared.comp
   float keep;         // accumulate.comp: factor on the running sum before the image is added
-  uint pad2;
+  uint first;         // water.comp: the water surface; refit.comp: the level's first entry in
+                      // the refit order
 };
 
 CAUSTICS_END
