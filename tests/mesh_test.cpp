@@ -513,3 +513,81 @@ TEST(MeshOptics, InterfaceRefractsByTheRelativeIndex) {
 
 }  // namespace
 }  // namespace caustics
+
+namespace caustics {
+namespace {
+
+// A scene of a floor (y = 0, albedo 0.8) under a far aimed light straight above, with or
+// without a flat water surface at y = 1 between them; the camera looks straight down.
+Scene floor_under_light(bool water) {
+  std::string shapes = R"({"type": "plane", "normal": [0, 1, 0], "point": [0, 0, 0], "material": "floor"})";
+  if (water)
+    shapes += R"(, {"type": "water", "center": [0, 1, 0], "size": [6, 6], "cells": [4, 4], "material": "water"})";
+  return load_scene_json(R"({
+    "camera": {"position": [0, 3, 0], "target": [0, 0, 0], "up": [0, 0, -1], "fov": 10},
+    "bounds": {"min": [-3, 0, -3], "max": [3, 1.5, 3]},
+    "ambient": 0, "background": 0,
+    "materials": {"floor": {"type": "diffuse", "albedo": 0.8}, "water": {"type": "glass", "ior": 1.333}},
+    "shapes": [)" + shapes + R"(],
+    "lights": [{"type": "point", "position": [0, 1000, 0], "power": 1.2e7, "photons": [256, 256],
+                "aim": {"center": [0, 1, 0], "size": [3, 3], "normal": [0, 1, 0]}}]})",
+                         water ? "flat-water" : "dry-floor");
+}
+
+// Flat water over a floor: the light crosses the surface once on its way down and the view
+// once on its way up, so the floor seen through it is (1 - F)^2 as bright as without it, F the
+// Fresnel reflectance at normal incidence, ((n - 1) / (n + 1))^2.
+TEST(MeshOptics, FlatWaterTransmitsOneMinusFresnelSquared) {
+  auto centre_radiance = [](const Scene& scene) {
+    RenderSettings s = default_settings(scene);
+    s.image_width = s.image_height = 16;
+    s.eps = 0.1f;
+    const Image image = cpu::render_frame(scene, s, 2).image;
+    double sum = 0.0;
+    for (const vec3& p : image.pixels) sum += p.x;
+    return sum / double(image.pixels.size());
+  };
+  const double dry = centre_radiance(floor_under_light(false));
+  const double wet = centre_radiance(floor_under_light(true));
+  const double f = std::pow((1.333 - 1.0) / (1.333 + 1.0), 2.0);
+  ASSERT_GT(dry, 0.0);
+  EXPECT_NEAR(wet / dry, (1.0 - f) * (1.0 - f), 0.01) << "dry " << dry << ", wet " << wet;
+}
+
+// The ring: parallel light in (nearly) the plane of a circular mirror makes a nephroid whose
+// cusp, the paraxial focus of the mirror, lies R/2 from the centre. A gold ring of radius 1 and
+// height 0.5 on a table, a light 10^3 units away descending 1 in 4 (so the rays that meet the
+// far wall land inside the ring), its photons aimed at a band 0.2 wide about the axis: the
+// stored photons in a strip |x| < 0.004 along the axis peak within a voxel (0.02) of z = R/2.
+// (In a strip of half-width w the peak lies where the caustic's two branches, z - R/2 ~ x^(2/3),
+// leave it: 0.045 beyond the cusp for w = 0.02, 0.012 for w = 0.004.)
+TEST(MeshOptics, RingCausticCuspLiesHalfARadiusFromTheCentre) {
+  Scene scene = load_scene_json(R"({
+    "camera": {"position": [0, 3, 2], "target": [0, 0, 0]},
+    "bounds": {"min": [-1.2, 0, -1.2], "max": [1.2, 0.6, 1.2]},
+    "materials": {"table": {"type": "diffuse"}, "gold": {"type": "mirror", "reflectance": 1}},
+    "shapes": [{"type": "plane", "normal": [0, 1, 0], "point": [0, 0, 0], "material": "table"},
+               {"type": "lathe", "profile": [[1, 0], [1.05, 0], [1.05, 0.5], [1, 0.5], [1, 0]],
+                "segments": 1024, "crease_angle": 30, "material": "gold"}],
+    "lights": [{"type": "point", "position": [0, 250, -1000], "power": 1e6, "photons": [1024, 1024],
+                "aim": {"center": [0, 0.5, 0], "size": [0.2, 2.2], "normal": [0, 0.24, -0.97]}}]})",
+                                "ring");
+  RenderSettings s = default_settings(scene);
+  s.flags |= FRAME_JITTER;  // no aliasing between the photons' grid and the bins
+  FrameParams frame = make_frame_params(scene, s, make_voxel_grid(scene, 0.02f, 1u << 24));
+  const std::vector<Photon> map = cpu::trace_photons(cpu::scene_buffers(scene, frame), 2);
+  const float bin = 0.005f;
+  std::vector<double> along(200, 0.0);  // z in [0, 1), |x| < 0.004
+  for (const Photon& p : map) {
+    if ((p.flags & PHOTON_VALID) == 0u || std::abs(p.position.x) >= 0.004f) continue;
+    if (p.position.z < 0.0f || p.position.z >= 1.0f) continue;
+    along[size_t(p.position.z / bin)] += p.power.x;
+  }
+  const size_t peak = size_t(std::max_element(along.begin(), along.end()) - along.begin());
+  const float z = (float(peak) + 0.5f) * bin;
+  EXPECT_NEAR(z, 0.5f, 0.02f) << "the density along the axis peaks at z = " << z;
+  EXPECT_GT(along[peak], 3.0 * along[size_t(0.25f / bin)]);  // a cusp, not a plateau
+}
+
+}  // namespace
+}  // namespace caustics

@@ -2,9 +2,9 @@
 # The GPU measurements that docs/benchmarks.md still lacks, in one command for the GPU machine
 # (shared/gpu/README.md): issue 12's frame table against a baseline binary, pass 4's counters on
 # the three scenes, the hashed grid, and issue 13's progressive error against a reference made
-# there. Build the `gpu` preset here, copy build/gpu/apps/caustics to gpu-bin/new/ (and a
-# baseline's to gpu-bin/old/, e.g. aa7da13's), then on the GPU machine, with .gl and gpu-bin
-# carried:
+# there, and issue 14's mesh scenes. Build the `gpu` preset here, copy build/gpu/apps/caustics
+# to gpu-bin/new/ (and baselines' to gpu-bin/old/ and gpu-bin/pre/, e.g. aa7da13's and
+# f141ece's, the last before the BVH), then on the GPU machine, with .gl and gpu-bin carried:
 #   bash tools/gpu-bench.sh            (results under $OUT; about four minutes)
 set -uo pipefail
 . .gl/prelude.sh
@@ -12,7 +12,7 @@ new=gpu-bin/new/caustics old=gpu-bin/old/caustics
 out=${OUT:-/tmp/gpu-bench}
 mkdir -p "$out"
 nvidia-smi --query-gpu=name,driver_version --format=csv > "$out/gpu.txt" 2>&1
-for v in old new; do
+for v in old pre new; do
   bin=gpu-bin/$v/caustics
   [ -x "$bin" ] || continue
   timeout 60 "$bin" bench --backend gl --grids 256 1024 4096 --methods voxel --frames 30 \
@@ -34,5 +34,11 @@ done
 for s in metaballs dispersive-metaballs; do
   timeout 30 "$new" bench --backend gl --scene $s --grids 1024 --methods voxel --frames 30 \
     > "$out/dispersion_$s.txt" 2>&1
+done
+# Issue 14: the million-triangle glass in the paper's room, the pool's 524K-triangle water moving
+# (its refit in the row's note), the ring.
+for s in room-vase pool ring; do
+  timeout 120 "$new" bench --backend gl --scene scenes/$s.json --grids 1024 --methods none voxel \
+    --depth 5 --frames 30 --json "$out/mesh_$s.json" > "$out/mesh_$s.txt" 2>&1
 done
 cat "$out"/*.txt | grep -v '^  [0-9]* photons'

@@ -78,12 +78,14 @@ def write(name, scene):
 def ring():
     # A gold ring of inner radius 1 on a table, lit by a low far light: the nephroid (the
     # caustic of parallel light in a circular mirror) on the table inside it.
-    profile = [[1.0, 0.0], [1.08, 0.0], [1.08, 0.35], [1.0, 0.35], [1.0, 0.0]]
+    # Height 0.5 and a light descending 1 in 4: the rays that reach the far wall over the near
+    # one land inside the ring, the cusp's among them (tests/mesh_test.cpp checks it).
+    profile = [[1.0, 0.0], [1.08, 0.0], [1.08, 0.5], [1.0, 0.5], [1.0, 0.0]]
     write("ring.json", {
         "description": "A gold ring (inner radius 1) on a table under a low, distant light: the nephroid caustic its inner wall focuses on the table, cusp half a radius from the centre (issue 14).",
         "camera": {"position": [0.0, 3.2, 2.6], "target": [0.0, 0.0, 0.0], "up": [0, 1, 0], "fov": 45},
         "render": {"eps": 0.02, "depth": 5, "width": 1280, "height": 720},
-        "bounds": {"min": [-2, 0, -2], "max": [2, 0.5, 2]},
+        "bounds": {"min": [-2, 0, -2], "max": [2, 0.6, 2]},
         "ambient": 0.03,
         "materials": {
             "table": {"type": "diffuse", "albedo": [0.55, 0.45, 0.35]},
@@ -93,7 +95,7 @@ def ring():
             {"type": "plane", "normal": [0, 1, 0], "point": [0, 0, 0], "material": "table"},
             {"type": "lathe", "profile": profile, "segments": 512, "crease_angle": 30, "material": "gold"},
         ],
-        "lights": [{"type": "point", "position": [0, 180, -600], "power": 1.6e7,
+        "lights": [{"type": "point", "position": [0, 250, -1000], "power": 4.2e7,
                     "aim": {"center": [0, 0.2, 0], "size": [2.3, 2.3], "normal": [0, 1, 0]},
                     "photons": [512, 512]}],
     })
