@@ -384,6 +384,7 @@ uint add_mesh(Scene& scene, const TriangleMesh& mesh, uint material) {
     v.normal = mesh.normals.empty() ? vec3(0.0f) : mesh.normals[i];
     scene.vertices.push_back(v);
   }
+  scene.vertices_version++;
   scene.triangles.reserve(scene.triangles.size() + mesh.triangles.size());
   for (uvec3 t : mesh.triangles)
     scene.triangles.push_back(Primitive{s.first + t.x, s.first + t.y, s.first + t.z, index});
@@ -433,6 +434,7 @@ uint add_water(Scene& scene, WaterSurface surface, const std::vector<Wave>& wave
 void animate_scene(Scene& scene, float time) {
   if (scene.waters.empty()) return;
   for (const WaterSurface& w : scene.waters) place_water(scene, w, time);
+  scene.vertices_version++;
   finalize_scene(scene);  // the same primitives: the BVH is refitted, not rebuilt
 }
 

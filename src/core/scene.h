@@ -45,6 +45,9 @@ struct Scene {
   // `vertices`, counter-clockwise seen from outside).
   std::vector<Vertex> vertices;
   std::vector<Primitive> triangles;  // not uploaded: the BVH's leaves hold them, in `prims`
+  // Counts the changes to `vertices` (add_mesh, animate_scene; code that moves vertices itself
+  // adds one), so that a GPU copy is uploaded again only when it is stale.
+  uint64_t vertices_version = 0u;
 
   // Water surfaces (shared/water.h): meshes whose vertices move with their waves. Not in the
   // scene's uploaded arrays: the GL backend moves the vertices in a pass of its own.

@@ -262,8 +262,8 @@ void Renderer::update(const Scene& scene, const RenderSettings& settings) {
     }
     allocate_image(w, h);
   }
-  gpu_->scene.update(scene);
-  gpu_->animated_time = 0.0f;  // the scene's own vertices: its water at time 0
+  // New vertices from the scene: its water stands where the scene's vertices have it, time 0.
+  if (gpu_->scene.update(scene)) gpu_->animated_time = 0.0f;
   frame_ = frame;
   // No throw_gl_errors() here: glGetError can make a driver wait, and this runs every frame of
   // the viewer, which checks once at its end. The next render_frame() checks too.

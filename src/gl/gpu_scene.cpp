@@ -10,7 +10,10 @@ namespace caustics::gl {
   Buffer::from_vector(scene.member),
 
 GpuScene::GpuScene(const Scene& scene)
-    : frame_(sizeof(FrameParams)), arrays_{CAUSTICS_SCENE_ARRAYS(CAUSTICS_ARRAY_FROM_SCENE)} {}
+    : frame_(sizeof(FrameParams)),
+      arrays_{CAUSTICS_SCENE_ARRAYS(CAUSTICS_ARRAY_FROM_SCENE)},
+      uploaded_key_(scene.bvh_key),
+      uploaded_version_(scene.vertices_version) {}
 
 #undef CAUSTICS_ARRAY_FROM_SCENE
 
@@ -27,11 +30,23 @@ void upload_array(Buffer& buffer, const std::vector<T>& values) {
 }
 }  // namespace
 
-void GpuScene::update(const Scene& scene) {
+bool GpuScene::update(const Scene& scene) {
 #define CAUSTICS_ARRAY_UPLOAD(type, member, Block, array, BINDING_NAME, binding, access) \
   upload_array(arrays_.member, scene.member);
-  CAUSTICS_SCENE_ARRAYS(CAUSTICS_ARRAY_UPLOAD)
+  CAUSTICS_SHAPE_ARRAYS(CAUSTICS_ARRAY_UPLOAD)
+  // The geometry (a million triangles: tens of MiB) only where it changed: a new hierarchy,
+  // moved vertices, or metaballs whose blobs may have moved their leaves' boxes.
+  bool metaballs = false;
+  for (const Shape& s : scene.shapes) metaballs |= s.type == SHAPE_METABALLS;
+  const bool geometry = scene.bvh_key != uploaded_key_ ||
+                        scene.vertices_version != uploaded_version_ || metaballs;
+  if (geometry) {
+    CAUSTICS_GEOMETRY_ARRAYS(CAUSTICS_ARRAY_UPLOAD)
+  }
 #undef CAUSTICS_ARRAY_UPLOAD
+  uploaded_key_ = scene.bvh_key;
+  uploaded_version_ = scene.vertices_version;
+  return geometry;
 }
 
 void GpuScene::bind() const {

@@ -13,8 +13,9 @@ class GpuScene {
   explicit GpuScene(const Scene& scene);
 
   void set_frame(const FrameParams& frame);  // glNamedBufferSubData: no synchronisation
-  // Re-uploads the arrays of a scene with the same array lengths (moved blobs and lights).
-  void update(const Scene& scene);
+  // Re-uploads the arrays of a scene with the same array lengths (moved blobs and lights); the
+  // geometry's only where it changed. True where the vertices were uploaded again.
+  bool update(const Scene& scene);
   // Binds the frame block and the scene's arrays (not the photon map or voxel array).
   void bind() const;
   const Buffer& frame_buffer() const { return frame_; }
@@ -30,6 +31,8 @@ class GpuScene {
 
   Buffer frame_;
   Arrays arrays_;
+  uint64_t uploaded_key_ = 0;      // Scene::bvh_key of the geometry in the buffers
+  uint64_t uploaded_version_ = 0;  // Scene::vertices_version of it
 };
 
 }  // namespace caustics::gl

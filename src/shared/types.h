@@ -308,11 +308,15 @@ struct Hit {
 //
 // The arrays a scene uploads (Scene's vectors of the same names). They are the scene's
 // geometry: a pass that never intersects it leaves them out (bindings.glsl's WITHOUT_GEOMETRY).
-#define CAUSTICS_SCENE_ARRAYS(X)                                                     \
+// The small arrays, uploaded whenever the scene changes (moved blobs and lights, materials),
+// and the geometry, large, uploaded only where it changed (Scene::bvh_key, vertices_version).
+#define CAUSTICS_SCENE_ARRAYS(X) CAUSTICS_SHAPE_ARRAYS(X) CAUSTICS_GEOMETRY_ARRAYS(X)
+#define CAUSTICS_SHAPE_ARRAYS(X)                                                     \
   X(Shape, shapes, ShapeBlock, shapes_, BINDING_SHAPES, 1u, readonly)                \
   X(Material, materials, MaterialBlock, materials_, BINDING_MATERIALS, 2u, readonly) \
   X(Blob, blobs, BlobBlock, blobs_, BINDING_BLOBS, 3u, readonly)                     \
-  X(Light, lights, LightBlock, lights_, BINDING_LIGHTS, 4u, readonly)                \
+  X(Light, lights, LightBlock, lights_, BINDING_LIGHTS, 4u, readonly)
+#define CAUSTICS_GEOMETRY_ARRAYS(X)                                                  \
   X(BvhNode, nodes, NodeBlock, nodes_, BINDING_NODES, 5u, GEOMETRY_ACCESS)           \
   X(Primitive, prims, PrimBlock, prims_, BINDING_PRIMS, 6u, readonly)                \
   X(Vertex, vertices, VertexBlock, vertices_, BINDING_VERTICES, 7u, GEOMETRY_ACCESS)

@@ -32,6 +32,7 @@ BlobAnimation::BlobAnimation(const Scene& scene) {
 
 void BlobAnimation::apply(float time, Scene& scene) const {
   CAUSTICS_CHECK_EQ(scene.blobs.size(), rest_.size());
+  if (rest_.empty()) return;  // nothing moves: no refit of the scene's hierarchy
   for (size_t i = 0; i < rest_.size(); ++i) {
     const float k = float(i);
     const vec3 w = kFrequency + k * kFrequencyStep;

@@ -22,15 +22,25 @@ std::string Viewer::engine_description() const {
 namespace {
 
 // The scene at `time`, with the light moved and the camera placed.
-Scene posed_scene(const Scene& base, const BlobAnimation& animation, float time, vec3 light_offset,
-                  const OrbitCamera& camera) {
-  Scene scene = base;
-  animation.apply(time, scene);
-  for (Light& light : scene.lights) {
+// `posed` (a copy of `base`) with the blobs where the animation has them at `time`, the lights
+// moved by `light_offset` and the camera's view. In place, copying only the small arrays: a
+// scene of a million triangles is not copied each frame.
+void pose(Scene& posed, const Scene& base, const BlobAnimation& animation, float time,
+          vec3 light_offset, const OrbitCamera& camera) {
+  posed.blobs = base.blobs;
+  posed.lights = base.lights;
+  animation.apply(time, posed);
+  for (Light& light : posed.lights) {
     light.position += light_offset;
     if (light.type == LIGHT_RECT) light.corner += light_offset;
   }
-  scene.camera = camera.desc();
+  posed.camera = camera.desc();
+}
+
+Scene posed_scene(const Scene& base, const BlobAnimation& animation, float time, vec3 light_offset,
+                  const OrbitCamera& camera) {
+  Scene scene = base;
+  pose(scene, base, animation, time, light_offset, camera);
   return scene;
 }
 
@@ -63,8 +73,9 @@ Viewer::Viewer(const ViewSettings& settings, uvec2 size, Device& device)
       camera_(base_.camera),
       size_(size) {
   check_presents(device_);
-  renderer_ = device_.make_renderer(posed_scene(base_, animation_, time_, light_offset, camera_),
-                                    sized(settings_.render, size_), settings_.pipeline);
+  time_ = settings_.render.time;  // --time: where the animation starts
+  posed_ = posed_scene(base_, animation_, time_, light_offset, camera_);
+  renderer_ = device_.make_renderer(posed_, sized(settings_.render, size_), settings_.pipeline);
 }
 
 vec3 Viewer::light_position() const {
@@ -90,6 +101,7 @@ void Viewer::apply(const ViewSettings& next) {
   }
 
   settings_ = with_grid(next, base);
+  posed_ = scene;
   base_ = std::move(base);
   animation_ = std::move(animation);
   camera_ = camera;
@@ -127,8 +139,9 @@ void Viewer::frame(float dt, uvec2 size, GLuint framebuffer) {
       if (moving_frames_ > 1) keep = 1.0f - 1.0f / float(settings_.temporal_frames);
     }
   }
-  renderer_->update(posed_scene(base_, animation_, time_, light_offset, camera_), pass,
-                    settings_.pipeline);
+  pass.time = time_;  // water moves with the viewer's clock
+  pose(posed_, base_, animation_, time_, light_offset, camera_);
+  renderer_->update(posed_, pass, settings_.pipeline);
   renderer_->submit_frame();
   if (std::optional<PassTimes> times = renderer_->poll_times()) {
     pass_times_ = times;

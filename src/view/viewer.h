@@ -99,6 +99,7 @@ class Viewer {
 
   Device& device_;
   Scene base_;  // blobs at rest, lights unmoved
+  Scene posed_;  // base_ as the last frame showed it (moved blobs, lights, camera)
   ViewSettings settings_;
   BlobAnimation animation_;
   OrbitCamera camera_;

@@ -36,7 +36,7 @@ const char* controls_help() {
   return "mouse: left drag orbits, right (or shift+left, or middle) drag pans, wheel zooms\n"
          "arrows: orbit    W/S: zoom in/out    A/D, Q/E: pan sideways, down/up\n"
          "J/L, U/O, I/K: move the light in x, y, z\n"
-         "space: pause the blobs    +/-: animation speed    0: restart the animation\n"
+         "space: pause the animation (blobs, water)    +/-: its speed    0: restart the animation\n"
          "P or F12: screenshot (caustics-NNN.png)    R: reset the camera\n"
          "H: hide the panel    Esc: quit";
 }
