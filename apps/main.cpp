@@ -195,6 +195,7 @@ int run_render(RenderOptions& o) {
                           {"bvh_depth", scene.bvh_depth},
                           {"bvh_build_ms", scene.bvh_build_ms},
                           {"bvh_refit_ms", scene.bvh_refit_ms},
+                          {"mesh_files_ms", scene.mesh_load_ms},
                           {"load_ms", load_ms}}},
                         {"times_ms",
                          {{"animate", r.animate_ms},

@@ -5,6 +5,10 @@ renderer sweeps the profiles (the scene format's "lathe" shape, core/mesh.h's la
 moves the water ("water"), so the files stay small; run this again after changing a profile.
 
     python3 tools/make-mesh-scenes.py      (from the repository root)
+    python3 tools/make-mesh-scenes.py --obj-sphere /tmp/sphere.obj 1000000
+        (a UV sphere of a million triangles as OBJ, and /tmp/sphere.json placing it as glass in
+        the paper's room: the mesh-loading benchmark of docs/benchmarks.md)
+    python3 tools/make-mesh-scenes.py --glb-sphere /tmp/sphere.glb 1000000   (the same as .glb)
 """
 import json
 import math
@@ -222,7 +226,97 @@ def pool():
     })
 
 
+def sphere_arrays(triangles):
+    rings = max(4, int(math.sqrt(triangles / 4)))
+    segments = 2 * rings
+    pos = []
+    for i in range(rings + 1):
+        a = math.pi * i / rings
+        for j in range(segments):
+            b = 2 * math.pi * j / segments
+            pos.append((math.sin(a) * math.cos(b), math.cos(a), math.sin(a) * math.sin(b)))
+    tris = []
+    for i in range(rings):
+        for j in range(segments):
+            a = i * segments + j
+            b = i * segments + (j + 1) % segments
+            tris += [(a, b, a + segments), (b, b + segments, a + segments)]
+    return pos, tris
+
+
+def glb_sphere(path, triangles):
+    """The same sphere as binary glTF (positions, normals, 32-bit indices)."""
+    import struct
+    pos, tris = sphere_arrays(triangles)
+    positions = b"".join(struct.pack("<3f", *p) for p in pos)
+    indices = b"".join(struct.pack("<3I", *t) for t in tris)
+    binary = positions + positions + indices  # a unit sphere's normals are its positions
+    gltf = {
+        "asset": {"version": "2.0"},
+        "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+        "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1}, "indices": 2}]}],
+        "buffers": [{"byteLength": len(binary)}],
+        "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": len(positions)},
+                        {"buffer": 0, "byteOffset": len(positions), "byteLength": len(positions)},
+                        {"buffer": 0, "byteOffset": 2 * len(positions), "byteLength": len(indices)}],
+        "accessors": [{"bufferView": 0, "componentType": 5126, "count": len(pos), "type": "VEC3",
+                       "min": [-1, -1, -1], "max": [1, 1, 1]},
+                      {"bufferView": 1, "componentType": 5126, "count": len(pos), "type": "VEC3"},
+                      {"bufferView": 2, "componentType": 5125, "count": 3 * len(tris), "type": "SCALAR"}],
+    }
+    text = json.dumps(gltf).encode()
+    text += b" " * ((4 - len(text) % 4) % 4)
+    binary += b"\0" * ((4 - len(binary) % 4) % 4)
+    with open(path, "wb") as f:
+        f.write(struct.pack("<III", 0x46546C67, 2, 12 + 8 + len(text) + 8 + len(binary)))
+        f.write(struct.pack("<II", len(text), 0x4E4F534A) + text)
+        f.write(struct.pack("<II", len(binary), 0x004E4942) + binary)
+    print("wrote", path)
+
+
+def obj_sphere(path, triangles):
+    """A UV sphere of about `triangles` triangles as OBJ (positions, normals, faces), and a scene
+    of the paper's room holding it as glass: the file for issue 14's OBJ loading target."""
+    rings = max(4, int(math.sqrt(triangles / 4)))
+    segments = 2 * rings
+    with open(path, "w") as f:
+        f.write("# a UV sphere, %d rings x %d segments\n" % (rings, segments))
+        for i in range(rings + 1):
+            a = math.pi * i / rings
+            for j in range(segments):
+                b = 2 * math.pi * j / segments
+                x, y, z = math.sin(a) * math.cos(b), math.cos(a), math.sin(a) * math.sin(b)
+                f.write("v %.6f %.6f %.6f\nvn %.6f %.6f %.6f\n" % (x, y, z, x, y, z))
+        for i in range(rings):
+            for j in range(segments):
+                a = i * segments + j + 1
+                b = i * segments + (j + 1) % segments + 1
+                c, d = a + segments, b + segments
+                f.write("f %d//%d %d//%d %d//%d\nf %d//%d %d//%d %d//%d\n" % (a, a, b, b, c, c, b, b, d, d, c, c))
+    scene = os.path.splitext(path)[0] + ".json"
+    with open(scene, "w") as f:
+        json.dump({
+            "description": "The paper's room with a glass sphere of %d triangles read from %s" % (2 * rings * segments, os.path.basename(path)),
+            "camera": {"position": [0, 6.5, 4.8], "target": [0, 1.0, -0.3], "fov": 55},
+            "bounds": {"min": [-5, 0, -5], "max": [5, 10, 5]},
+            "materials": dict(ROOM_MATERIALS, glass={"type": "glass", "ior": 1.5}),
+            "shapes": ROOM + [{"type": "mesh", "file": os.path.basename(path), "material": "glass",
+                               "transform": {"scale": 1.3, "translate": [0, 2.3, 0]}}],
+            "lights": [{"type": "point", "position": [0.6, 8.5, 0.8], "power": [1850, 1800, 1700],
+                        "aim": {"center": [0, 2.2, 0], "size": [5, 5], "normal": [0, 1, 0]},
+                        "photons": [1024, 1024]}],
+        }, f, indent=1)
+    print("wrote", path, "and", scene)
+
+
 if __name__ == "__main__":
+    import sys
+    if len(sys.argv) == 4 and sys.argv[1] == "--obj-sphere":
+        obj_sphere(sys.argv[2], int(sys.argv[3]))
+        sys.exit(0)
+    if len(sys.argv) == 4 and sys.argv[1] == "--glb-sphere":
+        glb_sphere(sys.argv[2], int(sys.argv[3]))
+        sys.exit(0)
     ring()
     wine_glass()
     glass_of_water()

@@ -52,32 +52,33 @@ bool finite(vec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::is
 // ---- OBJ -------------------------------------------------------------------------------------
 
 MeshFile load_obj(const std::string& path) {
-  tinyobj::ObjReaderConfig config;
-  config.triangulate = true;
-  config.vertex_color = false;
-  config.mtl_search_path = "";
-  tinyobj::ObjReader reader;
-  // Materials are the scene's: a missing .mtl is no error, so read the geometry only.
   std::ifstream in(path, std::ios::binary);
   if (!in) fail(path, "cannot open the file");
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (!reader.ParseFromString(text, "", config))
-    fail(path, first_line(reader.Error().empty() ? "unreadable OBJ" : reader.Error()));
-  if (!reader.Error().empty()) fail(path, first_line(reader.Error()));
-  const tinyobj::attrib_t& attrib = reader.GetAttrib();
+  tinyobj::attrib_t attrib;
+  std::vector<tinyobj::shape_t> shapes;
+  std::vector<tinyobj::material_t> materials;
+  std::string warn;
+  std::string err;
+  // Materials are the scene's: no material reader, so a missing .mtl is no error.
+  if (!tinyobj::LoadObj(&attrib, &shapes, &materials, &warn, &err, &in, nullptr, true, false) ||
+      !err.empty())
+    fail(path, first_line(err.empty() ? "unreadable OBJ" : err));
   TriangleMesh mesh;
-  // One vertex per distinct (position, normal) pair of the faces' corners.
+  // One vertex per distinct (position, normal) pair of the faces' corners: the first pair of
+  // each position in an array (most files give a position one normal), the others in a map.
+  const size_t positions = attrib.vertices.size() / 3;
+  std::vector<uint> first_vertex(positions, ~0u);
+  std::vector<int> first_normal(positions, -1);
   std::unordered_map<uint64_t, uint> corners;
-  corners.reserve(attrib.vertices.size() / 3 * 2);
   bool any_normal = false;
   bool all_normals = true;
-  for (const tinyobj::shape_t& shape : reader.GetShapes())
+  for (const tinyobj::shape_t& shape : shapes)
     for (const tinyobj::index_t& index : shape.mesh.indices) {
       any_normal |= index.normal_index >= 0;
       all_normals &= index.normal_index >= 0;
     }
   const bool use_normals = any_normal && all_normals;
-  for (const tinyobj::shape_t& shape : reader.GetShapes()) {
+  for (const tinyobj::shape_t& shape : shapes) {
     const std::vector<tinyobj::index_t>& indices = shape.mesh.indices;
     size_t offset = 0;
     for (size_t f = 0; f < shape.mesh.num_face_vertices.size(); ++f) {
@@ -92,8 +93,21 @@ MeshFile load_obj(const std::string& path) {
         if (index.vertex_index < 0 || size_t(index.vertex_index) * 3 + 2 >= attrib.vertices.size())
           fail(path, "shape '" + shape.name + "': vertex index out of range");
         const int normal = use_normals ? index.normal_index : -1;
-        const uint64_t key = (uint64_t(uint32_t(index.vertex_index)) << 32) | uint32_t(normal);
-        auto [it, inserted] = corners.try_emplace(key, uint(mesh.positions.size()));
+        const size_t v = size_t(index.vertex_index);
+        uint made = uint(mesh.positions.size());
+        bool inserted = false;
+        if (first_vertex[v] == ~0u) {
+          first_vertex[v] = made;
+          first_normal[v] = normal;
+          inserted = true;
+        } else if (first_normal[v] == normal) {
+          made = first_vertex[v];
+        } else {
+          const uint64_t key = (uint64_t(uint32_t(index.vertex_index)) << 32) | uint32_t(normal);
+          auto [it, fresh] = corners.try_emplace(key, made);
+          inserted = fresh;
+          made = it->second;
+        }
         if (inserted) {
           const float* p = &attrib.vertices[size_t(index.vertex_index) * 3];
           mesh.positions.push_back(vec3(p[0], p[1], p[2]));
@@ -106,7 +120,7 @@ MeshFile load_obj(const std::string& path) {
             mesh.normals.push_back(len > 0.0f && std::isfinite(len) ? v / len : vec3(0.0f));
           }
         }
-        tri[c] = it->second;
+        tri[c] = made;
       }
       mesh.triangles.push_back(tri);
       offset += 3;

@@ -64,6 +64,7 @@ struct Scene {
   uint bvh_depth = 0u;
   double bvh_build_ms = 0.0;  // the last build's time (with the primitives' boxes)
   double bvh_refit_ms = 0.0;  // the last refit's
+  double mesh_load_ms = 0.0;  // reading and parsing the scene's mesh files
   uint64_t bvh_key = 0u;  // what `prims` was built from: shape types and triangle count
 
   CameraDesc camera;

@@ -18,6 +18,7 @@
 // ignored key that leaves a default in place.
 #include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -716,7 +717,10 @@ void read_mesh(const Reader& r, const Node& n, Scene& scene, const MaterialIds& 
   if (file.is_relative() && !base_dir.empty()) file = std::filesystem::path(base_dir) / file;
   MeshFile mesh_file;
   try {
+    const auto start = std::chrono::steady_clock::now();
     mesh_file = load_mesh_file(file.string());
+    scene.mesh_load_ms +=
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   } catch (const SceneError&) {
     throw;
   } catch (const InputError& e) {
