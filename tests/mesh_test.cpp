@@ -20,12 +20,7 @@
 #include "shared/trace.h"
 #include "test_scenes.h"
 
-#define TINYGLTF_NO_STB_IMAGE
-#define TINYGLTF_NO_STB_IMAGE_WRITE
-#define TINYGLTF_NO_EXTERNAL_IMAGE
-#define TINYGLTF_NO_INCLUDE_STB_IMAGE
-#define TINYGLTF_NO_INCLUDE_STB_IMAGE_WRITE
-#include <tiny_gltf.h>
+#include "core/tinygltf.h"
 
 namespace caustics {
 namespace {
@@ -386,6 +381,21 @@ TEST(MeshFiles, GltfNodeTransformsAndMaterials) {
     EXPECT_NEAR(child.positions[1].x, 2.0f, 1e-6f);  // scaled by 2 ...
     EXPECT_NEAR(child.positions[1].z, 5.0f, 1e-6f);  // ... and moved 5 along z
     EXPECT_EQ(child.normals.size(), child.positions.size());  // flat normals where none given
+  }
+  // A broken accessor is named by its field.
+  tinygltf::TinyGLTF writer;
+  tinygltf::Model model = two_triangle_model();
+  model.accessors[1].count = 300;
+  fs::path p = temp_dir() / "broken-indices.gltf";
+  ASSERT_TRUE(writer.WriteGltfSceneToFile(&model, p.string(), true, true, true, false));
+  try {
+    load_mesh_file(p.string());
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("meshes[0].primitives[0].indices (accessor 1): runs past "
+                                         "the end of its buffer"),
+              std::string::npos)
+        << e.what();
   }
 }
 

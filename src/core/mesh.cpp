@@ -19,12 +19,7 @@
 #include <tiny_obj_loader.h>
 
 #define TINYGLTF_IMPLEMENTATION
-#define TINYGLTF_NO_STB_IMAGE
-#define TINYGLTF_NO_STB_IMAGE_WRITE
-#define TINYGLTF_NO_EXTERNAL_IMAGE
-#define TINYGLTF_NO_INCLUDE_STB_IMAGE
-#define TINYGLTF_NO_INCLUDE_STB_IMAGE_WRITE
-#include <tiny_gltf.h>
+#include "core/tinygltf.h"
 
 namespace caustics {
 
@@ -133,63 +128,72 @@ MeshFile load_obj(const std::string& path) {
 
 // ---- glTF ------------------------------------------------------------------------------------
 
-// Reads accessor `index` as `components` floats per element.
-std::vector<float> read_floats(const std::string& path, const tinygltf::Model& model, int index,
-                               int components, const std::string& field) {
+// An accessor's elements in its buffer: where the first starts, the stride between them, and
+// the accessor, after checking that every element of `element_size` bytes lies in the buffer
+// and in its view. `check_type` refuses what the caller cannot read.
+struct AccessorBytes {
+  const tinygltf::Accessor* acc = nullptr;
+  const unsigned char* first = nullptr;
+  size_t stride = 0;
+};
+
+template <class CheckType>
+AccessorBytes accessor_bytes(const std::string& path, const tinygltf::Model& model, int index,
+                             const std::string& field, CheckType check_type) {
   if (index < 0 || size_t(index) >= model.accessors.size())
     fail(path, field + ": accessor " + std::to_string(index) + " does not exist");
   const tinygltf::Accessor& acc = model.accessors[size_t(index)];
   const std::string where = field + " (accessor " + std::to_string(index) + ")";
   if (acc.sparse.isSparse) fail(path, where + ": sparse accessors are not supported");
-  if (acc.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT)
-    fail(path, where + ": expected float components");
-  if (tinygltf::GetNumComponentsInType(uint32_t(acc.type)) != components)
-    fail(path, where + ": expected " + std::to_string(components) + " components per element");
+  const size_t element = check_type(acc, where);
   if (acc.bufferView < 0 || size_t(acc.bufferView) >= model.bufferViews.size())
     fail(path, where + ": no buffer view");
   const tinygltf::BufferView& view = model.bufferViews[size_t(acc.bufferView)];
   if (view.buffer < 0 || size_t(view.buffer) >= model.buffers.size())
     fail(path, where + ": its buffer view names no buffer");
   const tinygltf::Buffer& buffer = model.buffers[size_t(view.buffer)];
-  const size_t element = sizeof(float) * size_t(components);
   const size_t stride = view.byteStride ? view.byteStride : element;
   const size_t start = view.byteOffset + acc.byteOffset;
-  if (acc.count > 0 && (start + stride * (acc.count - 1) + element > buffer.data.size() ||
-                        start + stride * (acc.count - 1) + element > view.byteOffset + view.byteLength))
+  const size_t last = acc.count > 0 ? start + stride * (acc.count - 1) + element : 0;
+  if (last > buffer.data.size() || last > view.byteOffset + view.byteLength)
     fail(path, where + ": runs past the end of its buffer");
-  std::vector<float> out(acc.count * size_t(components));
-  for (size_t i = 0; i < acc.count; ++i)
-    std::memcpy(&out[i * size_t(components)], buffer.data.data() + start + i * stride, element);
+  return {&acc, buffer.data.data() + start, stride};
+}
+
+// Reads accessor `index` as `components` floats per element.
+std::vector<float> read_floats(const std::string& path, const tinygltf::Model& model, int index,
+                               int components, const std::string& field) {
+  const size_t element = sizeof(float) * size_t(components);
+  AccessorBytes a = accessor_bytes(path, model, index, field,
+                                   [&](const tinygltf::Accessor& acc, const std::string& where) {
+    if (acc.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT)
+      fail(path, where + ": expected float components");
+    if (tinygltf::GetNumComponentsInType(uint32_t(acc.type)) != components)
+      fail(path, where + ": expected " + std::to_string(components) + " components per element");
+    return element;
+  });
+  std::vector<float> out(a.acc->count * size_t(components));
+  for (size_t i = 0; i < a.acc->count; ++i)
+    std::memcpy(&out[i * size_t(components)], a.first + i * a.stride, element);
   return out;
 }
 
 std::vector<uint> read_indices(const std::string& path, const tinygltf::Model& model, int index,
                                const std::string& field) {
-  if (size_t(index) >= model.accessors.size())
-    fail(path, field + ": accessor " + std::to_string(index) + " does not exist");
-  const tinygltf::Accessor& acc = model.accessors[size_t(index)];
-  const std::string where = field + " (accessor " + std::to_string(index) + ")";
-  if (acc.sparse.isSparse) fail(path, where + ": sparse accessors are not supported");
   size_t size = 0;
-  switch (acc.componentType) {
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: size = 1; break;
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: size = 2; break;
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: size = 4; break;
-    default: fail(path, where + ": indices must be unsigned byte, short or int");
-  }
-  if (acc.bufferView < 0 || size_t(acc.bufferView) >= model.bufferViews.size())
-    fail(path, where + ": no buffer view");
-  const tinygltf::BufferView& view = model.bufferViews[size_t(acc.bufferView)];
-  if (view.buffer < 0 || size_t(view.buffer) >= model.buffers.size())
-    fail(path, where + ": its buffer view names no buffer");
-  const tinygltf::Buffer& buffer = model.buffers[size_t(view.buffer)];
-  const size_t stride = view.byteStride ? view.byteStride : size;
-  const size_t start = view.byteOffset + acc.byteOffset;
-  if (acc.count > 0 && start + stride * (acc.count - 1) + size > buffer.data.size())
-    fail(path, where + ": runs past the end of its buffer");
-  std::vector<uint> out(acc.count);
-  for (size_t i = 0; i < acc.count; ++i) {
-    const unsigned char* p = buffer.data.data() + start + i * stride;
+  AccessorBytes a = accessor_bytes(path, model, index, field,
+                                   [&](const tinygltf::Accessor& acc, const std::string& where) {
+    switch (acc.componentType) {
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: size = 1; break;
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: size = 2; break;
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: size = 4; break;
+      default: fail(path, where + ": indices must be unsigned byte, short or int");
+    }
+    return size;
+  });
+  std::vector<uint> out(a.acc->count);
+  for (size_t i = 0; i < a.acc->count; ++i) {
+    const unsigned char* p = a.first + i * a.stride;
     if (size == 1) out[i] = p[0];
     if (size == 2) out[i] = uint(p[0]) | (uint(p[1]) << 8);
     if (size == 4) std::memcpy(&out[i], p, 4);
