@@ -73,6 +73,7 @@ MeshFile load_obj(const std::string& path) {
       all_normals &= index.normal_index >= 0;
     }
   const bool use_normals = any_normal && all_normals;
+  size_t faces_read = 0;
   for (const tinyobj::shape_t& shape : shapes) {
     const std::vector<tinyobj::index_t>& indices = shape.mesh.indices;
     size_t offset = 0;
@@ -85,8 +86,12 @@ MeshFile load_obj(const std::string& path) {
       uvec3 tri;
       for (unsigned c = 0; c < 3; ++c) {
         const tinyobj::index_t& index = indices[offset + c];
+        const std::string face = "triangle " + std::to_string(faces_read + 1) +
+                                 (shape.name.empty() ? "" : " (group '" + shape.name + "')");
         if (index.vertex_index < 0 || size_t(index.vertex_index) * 3 + 2 >= attrib.vertices.size())
-          fail(path, "shape '" + shape.name + "': vertex index out of range");
+          fail(path, face + ": vertex index " + std::to_string(index.vertex_index + 1) +
+                         " out of range (" + std::to_string(attrib.vertices.size() / 3) +
+                         " vertices)");
         const int normal = use_normals ? index.normal_index : -1;
         const size_t v = size_t(index.vertex_index);
         uint made = uint(mesh.positions.size());
@@ -108,7 +113,7 @@ MeshFile load_obj(const std::string& path) {
           mesh.positions.push_back(vec3(p[0], p[1], p[2]));
           if (use_normals) {
             if (size_t(normal) * 3 + 2 >= attrib.normals.size())
-              fail(path, "shape '" + shape.name + "': normal index out of range");
+              fail(path, face + ": normal index out of range");
             const float* n = &attrib.normals[size_t(normal) * 3];
             vec3 v(n[0], n[1], n[2]);
             float len = length(v);
@@ -119,6 +124,7 @@ MeshFile load_obj(const std::string& path) {
       }
       mesh.triangles.push_back(tri);
       offset += 3;
+      ++faces_read;
     }
   }
   MeshFile file;
