@@ -274,6 +274,36 @@ def glb_sphere(path, triangles):
     print("wrote", path)
 
 
+def gem():
+    # A round brilliant simplified to 16-fold facets: a lathe of 16 segments with flat normals
+    # (crease 0), so that each segment's band is one plane facet: the pavilion from the culet to
+    # the girdle, the girdle, the crown up to the table. Diamond's dispersion splits its light.
+    h = 0.63  # the girdle's height: the culet rests on the stand's top (0.2)
+    profile = [[0.0, h - 0.43 * 1.0], [1.0, h], [1.0, h + 0.03], [0.56, h + 0.19], [0.0, h + 0.19]]
+    write("gem.json", {
+        "description": "A diamond (a round brilliant simplified to 16-fold facets) on a dark table under a small light: its fire, the spectral caustic a dispersive gem throws (issues 14 and 15).",
+        "camera": {"position": [0.0, 3.4, 4.6], "target": [0.0, 0.3, -0.3], "up": [0, 1, 0], "fov": 40},
+        "render": {"eps": 0.02, "depth": 10, "width": 1280, "height": 720},
+        "bounds": {"min": [-3, 0, -3], "max": [3, 1, 3]},
+        "ambient": 0.01,
+        "background": 0.25,
+        "materials": {
+            "table": {"type": "diffuse", "albedo": 0.35},
+            "diamond": {"type": "glass", "dispersion": "diamond"},
+            "stand": {"type": "diffuse", "albedo": 0.2},
+        },
+        "shapes": [
+            {"type": "plane", "normal": [0, 1, 0], "point": [0, 0, 0], "material": "table"},
+            {"type": "lathe", "profile": [[0.0, 0.0], [0.12, 0.0], [0.12, 0.2], [0.0, 0.2]], "segments": 32,
+             "crease_angle": 30, "material": "stand"},
+            {"type": "lathe", "profile": profile, "segments": 16, "crease_angle": 0, "material": "diamond"},
+        ],
+        "lights": [{"type": "point", "position": [0.8, 4.0, 0.6], "power": 900,
+                    "aim": {"center": [0, 0.7, 0], "size": [2.2, 2.2], "normal": [0.2, 1, 0.15]},
+                    "photons": [512, 512]}],
+    })
+
+
 def obj_sphere(path, triangles):
     """A UV sphere of about `triangles` triangles as OBJ (positions, normals, faces), and a scene
     of the paper's room holding it as glass: the file for issue 14's OBJ loading target."""
@@ -322,3 +352,4 @@ if __name__ == "__main__":
     glass_of_water()
     room_vase()
     pool()
+    gem()
