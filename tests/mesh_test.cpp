@@ -285,7 +285,8 @@ void expect_mesh_error(const std::string& text, const std::string& name, const s
 
 TEST(MeshFiles, ErrorsNameTheFileAndWhatIsWrong) {
   expect_mesh_error("", "missing.obj", "cannot open");
-  expect_mesh_error("v 0 0 0\nv 1 0 0\nf 1 2 9\n", "bad-index.obj", "vertex index out of range");
+  expect_mesh_error("v 0 0 0\nv 1 0 0\nf 1 2 9\n", "bad-index.obj",
+                    "triangle 1: vertex index 9 out of range (2 vertices)");
   expect_mesh_error("v 0 0 0\nv 1 0 0\n", "empty.obj", "no triangles");
   expect_mesh_error("v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n", "degenerate.obj", "no triangles");
   expect_mesh_error("solid x\n", "model.stl", "unknown mesh format");
