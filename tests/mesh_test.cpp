@@ -478,7 +478,7 @@ TEST(MeshOptics, TessellatedSphereCausticMatchesTheAnalyticSphere) {
     diff += std::abs(a[k] - m[k]);
   }
   EXPECT_NEAR(total_m / total_a, 1.0, 0.01);
-  EXPECT_LT(diff / total_a, 0.08) << "the rings' irradiance differs by " << diff / total_a;
+  EXPECT_LT(diff / total_a, 0.02) << "the rings' irradiance differs by " << diff / total_a;
   // The focus: the brightest ring is the same.
   EXPECT_EQ(std::max_element(a.begin(), a.end()) - a.begin(),
             std::max_element(m.begin(), m.end()) - m.begin());
@@ -562,7 +562,7 @@ TEST(MeshOptics, FlatWaterTransmitsOneMinusFresnelSquared) {
   const double wet = centre_radiance(floor_under_light(true));
   const double f = std::pow((1.333 - 1.0) / (1.333 + 1.0), 2.0);
   ASSERT_GT(dry, 0.0);
-  EXPECT_NEAR(wet / dry, (1.0 - f) * (1.0 - f), 0.01) << "dry " << dry << ", wet " << wet;
+  EXPECT_NEAR(wet / dry, (1.0 - f) * (1.0 - f), 0.003) << "dry " << dry << ", wet " << wet;
 }
 
 // The ring: parallel light in (nearly) the plane of a circular mirror makes a nephroid whose
