@@ -115,9 +115,9 @@ MeshFile load_obj(const std::string& path) {
             if (size_t(normal) * 3 + 2 >= attrib.normals.size())
               fail(path, face + ": normal index out of range");
             const float* n = &attrib.normals[size_t(normal) * 3];
-            vec3 v(n[0], n[1], n[2]);
-            float len = length(v);
-            mesh.normals.push_back(len > 0.0f && std::isfinite(len) ? v / len : vec3(0.0f));
+            const vec3 nv(n[0], n[1], n[2]);
+            const float len = length(nv);
+            mesh.normals.push_back(len > 0.0f && std::isfinite(len) ? nv / len : vec3(0.0f));
           }
         }
         tri[c] = made;

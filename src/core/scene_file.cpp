@@ -665,6 +665,21 @@ void read_blobs(const Reader& r, const Node& n, Scene& scene, Shape& shape) {
                   "), else the surface is empty");
 }
 
+// Geometry a shape would add: refused where it cannot fit in memory, since a few numbers in a
+// file (a lathe's segments, a water surface's cells) or one line naming a big mesh file can ask
+// for billions of triangles. About 200 bytes a triangle (its vertices, the source and leaf
+// lists, the BVH and the builder's records) and 64 a vertex, with the scene's geometry so far.
+void check_geometry_memory(const Reader& r, const Node& n, const Scene& scene, uint64_t triangles,
+                           uint64_t vertices, const std::string& what) {
+  const uint64_t needed = 200u * (triangles + scene.triangles.size()) +
+                          64u * (vertices + scene.vertices.size());
+  const uint64_t available = available_memory();
+  if (available > 0 && needed > available)
+    r.fail(n, what + " would make " + std::to_string(triangles) + " triangles, needing about " +
+                  std::to_string(needed >> 20) + " MiB of memory with the scene's other geometry, but " +
+                  std::to_string(available >> 20) + " MiB are available");
+}
+
 // {"scale": s or [x, y, z], "rotate": {"axis": [x, y, z], "degrees": d}, "translate": [x, y, z]}:
 // scale, then rotate, then translate.
 glm::mat4 read_transform(const Reader& r, const Node& n) {
@@ -715,6 +730,16 @@ void read_mesh(const Reader& r, const Node& n, Scene& scene, const MaterialIds& 
   Node file_node = r.required(n, "file");
   std::filesystem::path file(r.string(file_node));
   if (file.is_relative() && !base_dir.empty()) file = std::filesystem::path(base_dir) / file;
+  // A folder reads as nothing, a device (/dev/zero) as an endless file.
+  std::error_code ec;
+  const auto status = std::filesystem::status(file, ec);
+  if (!ec && status.type() != std::filesystem::file_type::regular)
+    r.fail(file_node, "mesh '" + file.string() + "' is not a regular file");
+  if (!ec) {
+    // A text mesh takes about 30 bytes a triangle, and loading one about 200 more (above).
+    const uint64_t size = std::filesystem::file_size(file, ec);
+    if (!ec) check_geometry_memory(r, file_node, scene, size / 30u, size / 60u, "mesh '" + file.string() + "'");
+  }
   MeshFile mesh_file;
   try {
     const auto start = std::chrono::steady_clock::now();
@@ -776,6 +801,8 @@ void read_lathe(const Reader& r, const Node& n, Scene& scene, const MaterialIds&
   }
   if (uint64_t(segments) * profile.size() * 2u >= (uint64_t(1) << 31))
     r.fail(profile_node, "too many triangles (segments x profile points)");
+  check_geometry_memory(r, n, scene, 2u * uint64_t(segments) * (profile.size() - 1u),
+                        2u * uint64_t(segments) * profile.size(), "the lathe");
   TriangleMesh mesh = lathe_mesh(profile, segments, crease);
   if (mesh.triangles.empty()) r.fail(profile_node, "the profile sweeps no surface");
   if (auto t = r.optional(n, "transform")) {
@@ -806,6 +833,8 @@ void read_water(const Reader& r, const Node& n, Scene& scene, const MaterialIds&
     w.cells_x = r.integer(r.element(*c, 0), 1u, 8192u);
     w.cells_z = r.integer(r.element(*c, 1), 1u, 8192u);
   }
+  check_geometry_memory(r, n, scene, 2u * uint64_t(w.cells_x) * w.cells_z,
+                        uint64_t(w.cells_x + 1u) * (w.cells_z + 1u), "the water surface");
   std::vector<Wave> waves;
   if (auto list = r.optional(n, "waves")) {
     r.array(*list, 0, "an array of waves");
