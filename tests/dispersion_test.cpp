@@ -58,7 +58,7 @@ TEST(Dispersion, NamedGlassesHaveTheirCatalogueIndicesAndAbbeNumbers) {
     const FittedDispersion fit = fit_dispersion(*law);
     EXPECT_NEAR(fit.ior, c.nd, std::string(c.name) == "water" ? 6e-4 : 2e-4);
     EXPECT_LT(fit.max_error, 2e-4) << "the series departs from the Sellmeier law";
-    Material m{vec3(1.0f), MATERIAL_GLASS, vec3(0.0f), fit.ior, fit.dispersion, 0.0f};
+    Material m{vec3(1.0f), MATERIAL_GLASS, vec3(0.0f), fit.ior, fit.dispersion, 0.0f, vec3(0.0f), 0.0f};
     const double v = (dispersive_ior(m, FRAUNHOFER_D_NM) - 1.0) /
                      (dispersive_ior(m, FRAUNHOFER_F_NM) - dispersive_ior(m, FRAUNHOFER_C_NM));
     EXPECT_NEAR(v, c.abbe, 0.02 * c.abbe);
@@ -72,7 +72,7 @@ TEST(Dispersion, AnAbbeNumberGivesThatAbbeNumber) {
   law.nd = 1.7;
   law.abbe = 30.0;
   const FittedDispersion fit = fit_dispersion(law);
-  Material m{vec3(1.0f), MATERIAL_GLASS, vec3(0.0f), fit.ior, fit.dispersion, 0.0f};
+  Material m{vec3(1.0f), MATERIAL_GLASS, vec3(0.0f), fit.ior, fit.dispersion, 0.0f, vec3(0.0f), 0.0f};
   EXPECT_NEAR(fit.ior, 1.7f, 1e-6f);
   EXPECT_NEAR((dispersive_ior(m, FRAUNHOFER_D_NM) - 1.0f) /
                   (dispersive_ior(m, FRAUNHOFER_F_NM) - dispersive_ior(m, FRAUNHOFER_C_NM)),
@@ -90,7 +90,7 @@ Scene slab_scene(const char* glass) {
   s.name = "test-slab";
   const FittedDispersion fit = fit_dispersion(*dispersion_preset(glass));
   s.materials = {test_scenes::diffuse(vec3(0.8f)),
-                 Material{vec3(1.0f), MATERIAL_GLASS, vec3(0.0f), fit.ior, fit.dispersion, 0.0f}};
+                 Material{vec3(1.0f), MATERIAL_GLASS, vec3(0.0f), fit.ior, fit.dispersion, 0.0f, vec3(0.0f), 0.0f}};
   s.material_names = {"floor", "glass"};
   s.shapes.push_back(Shape{SHAPE_PLANE, 0, 0, 0, vec4(0.0f, 1.0f, 0.0f, 0.0f), vec4(0.0f)});
   s.shapes.push_back(Shape{SHAPE_BOX, 1, 0, 0, vec4(-20.0f, 1.0f, -20.0f, 0.0f), vec4(20.0f, 2.0f, 20.0f, 0.0f)});
@@ -158,7 +158,7 @@ TEST(Dispersion, APrismDeviatesEachLineAsSnellsLawSays) {
   Scene scene;
   scene.name = "test-prism";
   scene.materials = {test_scenes::diffuse(vec3(0.8f)),
-                     Material{vec3(1.0f), MATERIAL_GLASS, vec3(0.0f), fit.ior, fit.dispersion, 0.0f}};
+                     Material{vec3(1.0f), MATERIAL_GLASS, vec3(0.0f), fit.ior, fit.dispersion, 0.0f, vec3(0.0f), 0.0f}};
   scene.material_names = {"screen", "flint"};
   scene.shapes.push_back(Shape{SHAPE_PRISM, 1, 0, 0, vec4(0.0f, 0.0f, 0.0f, 1.0f),
                                vec4(1.0f, float(h), 0.0f, 0.0f)});

@@ -173,7 +173,7 @@ TEST_P(RendererTest, MovingWaterIsTheCpuReferencesAtEachTime) {
       first = r.image;
     } else {
       EXPECT_GT(compare(r.image, first, 0.01, 0.001).outside, 0.05);  // the water moved
-      EXPECT_GE(r.animate_ms, 0.0);
+      EXPECT_GT(r.animate_ms, 0.0);  // the move and the refit are timed
     }
   }
 }

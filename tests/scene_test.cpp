@@ -3,6 +3,7 @@
 // file and the embedded copy loads to the same arrays (the build's embedding is current),
 // derived fields are filled, and a bad file names the right line and field in one line.
 #include "core/scene.h"
+#include "test_scenes.h"
 
 #include <gtest/gtest.h>
 
@@ -106,8 +107,7 @@ void expect_scene_error(const std::string& text, int line, const std::string& fi
 Scene code_scene() {
   Scene s;
   s.name = "code";
-  s.materials = {Material{vec3(0.8f), MATERIAL_DIFFUSE, vec3(0.0f), 1.0f, vec3(0.0f), 0.0f},
-                 Material{vec3(1.0f), MATERIAL_GLASS, vec3(0.0f), 1.5f, vec3(0.0f), 0.0f}};
+  s.materials = {test_scenes::diffuse(vec3(0.8f)), test_scenes::glass(1.5f)};
   s.material_names = {"white", "glass"};
   Shape plane{};
   plane.type = SHAPE_PLANE;

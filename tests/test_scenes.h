@@ -11,9 +11,12 @@
 namespace caustics::test_scenes {
 
 inline Material diffuse(vec3 albedo) {
-  return Material{albedo, MATERIAL_DIFFUSE, vec3(0.0f), 1.0f, vec3(0.0f), 0.0f};
+  return Material{albedo, MATERIAL_DIFFUSE, vec3(0.0f), 1.0f, vec3(0.0f), 0.0f, vec3(0.0f), 0.0f};
 }
-inline Material glass(float ior) { return Material{vec3(1.0f), MATERIAL_GLASS, vec3(0.0f), ior, vec3(0.0f), 0.0f}; }
+// Outside: air (outside_ior 0).
+inline Material glass(float ior) {
+  return Material{vec3(1.0f), MATERIAL_GLASS, vec3(0.0f), ior, vec3(0.0f), 0.0f, vec3(0.0f), 0.0f};
+}
 
 // A clear glass shape (n = 1.5) of radius about 1 centred at height `centre_y` over a floor at
 // y = 0: a sphere of radius 1, a 2 x 2 x 2 box, or a lone blob whose surface is a sphere of

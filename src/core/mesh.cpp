@@ -352,8 +352,6 @@ MeshFile load_gltf(const std::string& path, bool binary) {
         }
         if (local.normals.empty()) smooth_normals(local, 0.0f);  // glTF: no normals means flat
         transform_mesh(local, world);
-        if (glm::determinant(glm::mat3(world)) < 0.0f)  // a mirroring transform turns windings
-          for (uvec3& t : local.triangles) std::swap(t.y, t.z);
         TriangleMesh& target = part(prim.material);
         const uint base = uint(target.positions.size());
         if (!target.positions.empty() && target.normals.size() != target.positions.size())
@@ -490,6 +488,8 @@ void orient_by_normals(TriangleMesh& mesh) {
 
 void transform_mesh(TriangleMesh& mesh, const glm::mat4& transform) {
   const glm::mat3 normal_matrix = glm::transpose(glm::inverse(glm::mat3(transform)));
+  if (glm::determinant(glm::mat3(transform)) < 0.0f)  // a mirror turns the windings
+    for (uvec3& t : mesh.triangles) std::swap(t.y, t.z);
   for (vec3& p : mesh.positions) p = vec3(transform * vec4(p, 1.0f));
   for (vec3& n : mesh.normals) {
     vec3 m = normal_matrix * n;

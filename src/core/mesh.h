@@ -47,7 +47,8 @@ void smooth_normals(TriangleMesh& mesh, float crease_degrees);
 // the face's back) so that cross(v1 - v0, v2 - v0) points the way the normals do.
 void orient_by_normals(TriangleMesh& mesh);
 
-// A 4x4 affine transform applied to positions (and, by the inverse transpose, normals).
+// A 4x4 affine transform applied to positions (and, by the inverse transpose, normals); a
+// mirroring one also turns the windings, so that they stay counter-clockwise from outside.
 void transform_mesh(TriangleMesh& mesh, const glm::mat4& transform);
 
 // A solid of revolution about the y axis: the profile's points (radius >= 0, height) joined

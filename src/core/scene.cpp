@@ -199,9 +199,6 @@ void check_triangles(const Scene& scene) {
       fail(scene, shape_label(scene, i) + ": no triangles");
 }
 
-// The shape's box, or false for an infinite shape (a plane).
-bool shape_box(const Shape& s, vec3& lo, vec3& hi) { return shape_bounds(s, lo, hi); }
-
 void finalize_bounds(Scene& scene) {
   if (scene.has_bounds) {
     if (!finite(scene.bounds_min) || !finite(scene.bounds_max) ||
@@ -218,7 +215,7 @@ void finalize_bounds(Scene& scene) {
   for (const Shape& s : scene.shapes) {
     vec3 a;
     vec3 b;
-    if (!shape_box(s, a, b)) continue;
+    if (!shape_bounds(s, a, b)) continue;
     lo = any ? min(lo, a) : a;
     hi = any ? max(hi, b) : b;
     any = true;
@@ -279,7 +276,7 @@ void finalize_hierarchy(Scene& scene) {
     if (s.type == SHAPE_MESH) continue;  // its triangles are the primitives
     vec3 lo;
     vec3 hi;
-    const bool has_box = shape_box(s, lo, hi);
+    const bool has_box = shape_bounds(s, lo, hi);
     CAUSTICS_CHECK(has_box || s.type == SHAPE_PLANE);  // the traversal tests unbounded ones as planes
     (has_box ? bounded : unbounded).push_back(Primitive{PRIM_SHAPE, 0u, 0u, i});
   }

@@ -746,8 +746,6 @@ void read_mesh(const Reader& r, const Node& n, Scene& scene, const MaterialIds& 
     mesh_file = load_mesh_file(file.string());
     scene.mesh_load_ms +=
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  } catch (const SceneError&) {
-    throw;
   } catch (const InputError& e) {
     r.fail(file_node, e.what());
   }
@@ -771,8 +769,6 @@ void read_mesh(const Reader& r, const Node& n, Scene& scene, const MaterialIds& 
     }
     const bool has_normals = !part.normals.empty();
     transform_mesh(part, transform);
-    if (glm::determinant(glm::mat3(transform)) < 0.0f)
-      for (uvec3& t : part.triangles) std::swap(t.y, t.z);
     shade_mesh(r, n, part, has_normals);
     add_mesh(scene, part, m);
   }
@@ -806,10 +802,7 @@ void read_lathe(const Reader& r, const Node& n, Scene& scene, const MaterialIds&
   TriangleMesh mesh = lathe_mesh(profile, segments, crease);
   if (mesh.triangles.empty()) r.fail(profile_node, "the profile sweeps no surface");
   if (auto t = r.optional(n, "transform")) {
-    glm::mat4 m = read_transform(r, *t);
-    transform_mesh(mesh, m);
-    if (glm::determinant(glm::mat3(m)) < 0.0f)
-      for (uvec3& tri : mesh.triangles) std::swap(tri.y, tri.z);
+    transform_mesh(mesh, read_transform(r, *t));
   }
   add_mesh(scene, mesh, material_index(r, r.required(n, "material"), scene, ids));
 }
