@@ -253,6 +253,15 @@ std::vector<Aabb> primitive_boxes(const Scene& scene, size_t first) {
   return boxes;
 }
 
+// The BVH's boxes to where its primitives are now (the same primitives).
+void refit_hierarchy(Scene& scene) {
+  if (scene.nodes.empty()) return;
+  const auto start = std::chrono::steady_clock::now();
+  refit_bvh(scene.nodes, primitive_boxes(scene, 0));
+  scene.bvh_refit_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
 // The primitive list and the BVH over it (Scene::prims, nodes): built where the primitives
 // changed, else refitted to where they are now.
 void finalize_hierarchy(Scene& scene) {
@@ -262,11 +271,7 @@ void finalize_hierarchy(Scene& scene) {
   };
   const uint64_t key = geometry_key(scene);
   if (key == scene.bvh_key && !scene.prims.empty()) {
-    if (!scene.nodes.empty()) {
-      std::vector<Aabb> boxes = primitive_boxes(scene, 0);
-      refit_bvh(scene.nodes, boxes);
-      scene.bvh_refit_ms = elapsed_ms();
-    }
+    refit_hierarchy(scene);
     return;
   }
   std::vector<Primitive> unbounded;
@@ -432,7 +437,15 @@ void animate_scene(Scene& scene, float time) {
   if (scene.waters.empty()) return;
   for (const WaterSurface& w : scene.waters) place_water(scene, w, time);
   scene.vertices_version++;
-  finalize_scene(scene);  // the same primitives: the BVH is refitted, not rebuilt
+  // Only what the moved vertices change: their meshes' boxes (and checks), the scene's bounds
+  // where derived, the BVH's boxes. The primitives are the same, so no finalize_scene (its
+  // hash of every triangle and its checks of every shape) each frame.
+  for (size_t i = 0; i < scene.shapes.size(); ++i)
+    for (const WaterSurface& w : scene.waters)
+      if (scene.shapes[i].type == SHAPE_MESH && scene.shapes[i].first == w.first_vertex)
+        finalize_shape(scene, i);
+  finalize_bounds(scene);
+  refit_hierarchy(scene);
 }
 
 uint emitted_photon_count(const Scene& scene) {
