@@ -308,7 +308,7 @@ int bench(const BenchOptions& o, Device& device) {
     grids = cpu ? std::vector<unsigned>{128, 256, 512, 1024}
                 : std::vector<unsigned>{128, 256, 512, 1024, 2048, 4096};
   const std::vector<Method> methods = selected_methods(o.methods, device.backend());
-  b.warmup = o.warmup ? o.warmup : (cpu ? 1 : 5);
+  b.warmup = o.warmup.value_or(cpu ? 1 : 5);
   b.frames = o.frames ? o.frames : (cpu ? 3 : 50);
   // Every row's checks before the first is timed: a refused bench prints only its error.
   for (unsigned grid : grids) {

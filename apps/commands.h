@@ -2,6 +2,7 @@
 // each returns the process exit code (0 ok, 1 runtime failure, 2 bad input).
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,9 +17,10 @@ struct BenchOptions {
   RenderSettings settings;            // image size, eps, depth, kernel (gather is swept)
   std::vector<uint> photon_grids;     // grid sides to sweep (128 = 128x128 photons)
   std::vector<std::string> methods;   // which methods to run; empty = all
-  unsigned warmup = 0;                // warm-up frames per row; 0 = the backend's default
-  unsigned frames = 0;                // timed frames per row (median); 0 = backend default
-                                      // (CPU: 1 and 3; GL: 5 and 50)
+  // Warm-up and timed frames per row (median of the timed ones); unset = the backend's default
+  // (CPU: 1 and 3; GL: 5 and 50). --warmup 0 is no warm-up.
+  std::optional<unsigned> warmup;
+  unsigned frames = 0;
   std::string json_path;              // write results as JSON ("" = no)
   std::string chart_path;             // write an SVG chart ("" = no)
   double brute_budget_s = 60.0;       // skip brute force where its estimate exceeds this

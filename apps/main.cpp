@@ -262,8 +262,10 @@ int run(int argc, char** argv) {
   bench->add_option("--grids", bo.photon_grids, "photon grid sides to sweep (default per backend)")
       ->check(cli::integer_validator(1, cli::MAX_CLI_PHOTON_GRID_SIDE));
   bench->add_option("--methods", bo.methods, "methods to run (default: all)");
-  bench->add_option("--warmup", bo.warmup, "warm-up frames per row (CPU 1, GL 5)");
-  bench->add_option("--frames", bo.frames, "timed frames per row, median reported (CPU 3, GL 50)");
+  bench->add_option("--warmup", bo.warmup, "warm-up frames per row (CPU 1, GL 5; 0: none)")
+      ->check(cli::integer_validator(0, 1000000));
+  bench->add_option("--frames", bo.frames, "timed frames per row, median reported (CPU 3, GL 50)")
+      ->check(cli::integer_validator(1, 1000000));
   bench->add_option("--json", bo.json_path, "write the results as JSON");
   bench->add_option("--chart", bo.chart_path, "write an SVG chart of fps against photons");
   bench->add_option("--cl-platform", bo.engine.cl_platform,

@@ -489,6 +489,15 @@ TEST(CliOutputs, BenchReportsThatCannotBeWrittenAreRefusedBeforeTheBench) {
   Outcome r = run_cli("bench --backend cpu --grids 8 --size 8x8 --methods voxel --frames 1 "
                       "--warmup 0 --json '" + json.string() + "'");
   EXPECT_EQ(r.code, 0) << r.err;
-  EXPECT_NO_THROW(nlohmann::json::parse(read_bytes(json)));
+  nlohmann::json report;
+  ASSERT_NO_THROW(report = nlohmann::json::parse(read_bytes(json)));
+  EXPECT_EQ(report.at("warmup"), 0) << "--warmup 0 is no warm-up, not the backend's default";
   EXPECT_FALSE(fs::exists(json.string() + ".partial"));
+}
+
+TEST(CliOutputs, BenchRefusesZeroTimedFrames) {
+  Outcome r = run_cli("bench --backend cpu --grids 8 --size 8x8 --frames 0");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("--frames"), std::string::npos) << r.err;
 }

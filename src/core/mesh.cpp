@@ -86,10 +86,13 @@ MeshFile load_obj(const std::string& path) {
       uvec3 tri;
       for (unsigned c = 0; c < 3; ++c) {
         const tinyobj::index_t& index = indices[offset + c];
-        const std::string face = "triangle " + std::to_string(faces_read + 1) +
-                                 (shape.name.empty() ? "" : " (group '" + shape.name + "')");
+        // The face's name is made only when it fails, not for each corner read.
+        const auto face = [&] {
+          return "triangle " + std::to_string(faces_read + 1) +
+                 (shape.name.empty() ? "" : " (group '" + shape.name + "')");
+        };
         if (index.vertex_index < 0 || size_t(index.vertex_index) * 3 + 2 >= attrib.vertices.size())
-          fail(path, face + ": vertex index " + std::to_string(index.vertex_index + 1) +
+          fail(path, face() + ": vertex index " + std::to_string(index.vertex_index + 1) +
                          " out of range (" + std::to_string(attrib.vertices.size() / 3) +
                          " vertices)");
         const int normal = use_normals ? index.normal_index : -1;
@@ -113,7 +116,7 @@ MeshFile load_obj(const std::string& path) {
           mesh.positions.push_back(vec3(p[0], p[1], p[2]));
           if (use_normals) {
             if (size_t(normal) * 3 + 2 >= attrib.normals.size())
-              fail(path, face + ": normal index out of range");
+              fail(path, face() + ": normal index out of range");
             const float* n = &attrib.normals[size_t(normal) * 3];
             const vec3 nv(n[0], n[1], n[2]);
             const float len = length(nv);
