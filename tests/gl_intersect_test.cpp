@@ -26,8 +26,9 @@ static_assert(sizeof(RayResult) == 64);
 
 class GlIntersectTest : public testing::GlTest {};
 
-// Camera rays over the image and random rays from inside the room, against the scene.
-void check_scene(const Scene& scene) {
+// Camera rays over the image and random rays from inside the room, against the scene as `gpu`
+// holds it.
+void check_scene(const Scene& scene, GpuScene& gpu) {
   const std::string& name = scene.name;
   RenderSettings settings = default_settings(scene);
   settings.image_width = 32;
@@ -56,7 +57,6 @@ void check_scene(const Scene& scene) {
     rays.push_back(make_ray(centre, d, 0.0f, T_INFINITY));
   }
 
-  GpuScene gpu(scene);
   gpu.set_frame(frame);
   gpu.bind();
   Buffer ray_buffer = Buffer::from_vector(rays);
@@ -91,6 +91,24 @@ void check_scene(const Scene& scene) {
   }
   EXPECT_LE(mismatched, rays.size() / 100) << name;
   EXPECT_GT(hits, rays.size() / 2) << name;
+}
+
+void check_scene(const Scene& scene) {
+  GpuScene gpu(scene);
+  check_scene(scene, gpu);
+}
+
+// The geometry (BVH, vertices) is uploaded again where it changed, and only there: moved blobs
+// refit the BVH, whose boxes the GPU must then have; a still scene is not sent again.
+TEST_F(GlIntersectTest, MovedBlobsReachTheGpuAndAStillSceneStaysThere) {
+  Scene scene = load_scene("metaballs");
+  GpuScene gpu(scene);
+  EXPECT_FALSE(gpu.update(scene)) << "nothing changed, nothing to upload";
+  for (Blob& blob : scene.blobs) blob.center += vec3(0.45f, 0.15f, -0.35f);
+  blobs_moved(scene);
+  EXPECT_TRUE(gpu.update(scene));
+  check_scene(scene, gpu);
+  EXPECT_FALSE(gpu.update(scene));
 }
 
 TEST_F(GlIntersectTest, MatchesCppOnEveryBuiltinScene) {

@@ -365,6 +365,33 @@ TEST(SceneModel, SetPhotonGridRefinalises) {
   EXPECT_THROW(set_photon_grid(s, 65536u, 65536u), InputError);  // 3 * 2^32 photons
 }
 
+// The viewer's cheap refresh after moving blobs leaves the scene as a full finalize_scene would,
+// and says the geometry changed (the GPU copy of the BVH's boxes is stale).
+TEST(SceneModel, BlobsMovedIsWhatFinalizeSceneMakes) {
+  Scene moved = load_scene("metaballs");
+  moved.has_bounds = false;  // the bounds derived from the shapes, so that they move too
+  finalize_scene(moved);
+  for (size_t i = 0; i < moved.blobs.size(); ++i)
+    moved.blobs[i].center += vec3(0.3f, 0.2f * float(i % 3), -0.4f);
+  Scene full = moved;
+  const uint64_t version = moved.geometry_version;
+  blobs_moved(moved);
+  finalize_scene(full);
+  EXPECT_GT(moved.geometry_version, version);
+  ASSERT_EQ(moved.shapes.size(), full.shapes.size());
+  for (size_t i = 0; i < moved.shapes.size(); ++i) {
+    EXPECT_EQ(moved.shapes[i].p0, full.shapes[i].p0) << i;
+    EXPECT_EQ(moved.shapes[i].p1, full.shapes[i].p1) << i;
+  }
+  EXPECT_EQ(moved.bounds_min, full.bounds_min);
+  EXPECT_EQ(moved.bounds_max, full.bounds_max);
+  ASSERT_EQ(moved.nodes.size(), full.nodes.size());
+  for (size_t i = 0; i < moved.nodes.size(); ++i) {
+    EXPECT_EQ(moved.nodes[i].lo, full.nodes[i].lo) << i;
+    EXPECT_EQ(moved.nodes[i].hi, full.nodes[i].hi) << i;
+  }
+}
+
 TEST(SceneModel, FinalizeRejectsWhatTheShadersCannotUse) {
   Scene s = code_scene();
   s.shapes[1].material = 7u;

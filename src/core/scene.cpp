@@ -258,6 +258,7 @@ void refit_hierarchy(Scene& scene) {
   if (scene.nodes.empty()) return;
   const auto start = std::chrono::steady_clock::now();
   refit_bvh(scene.nodes, primitive_boxes(scene, 0));
+  scene.geometry_version++;
   scene.bvh_refit_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
@@ -386,7 +387,7 @@ uint add_mesh(Scene& scene, const TriangleMesh& mesh, uint material) {
     v.normal = mesh.normals.empty() ? vec3(0.0f) : mesh.normals[i];
     scene.vertices.push_back(v);
   }
-  scene.vertices_version++;
+  scene.geometry_version++;
   scene.triangles.reserve(scene.triangles.size() + mesh.triangles.size());
   for (uvec3 t : mesh.triangles)
     scene.triangles.push_back(Primitive{s.first + t.x, s.first + t.y, s.first + t.z, index});
@@ -436,7 +437,7 @@ uint add_water(Scene& scene, WaterSurface surface, const std::vector<Wave>& wave
 void animate_scene(Scene& scene, float time) {
   if (scene.waters.empty()) return;
   for (const WaterSurface& w : scene.waters) place_water(scene, w, time);
-  scene.vertices_version++;
+  scene.geometry_version++;
   // Only what the moved vertices change: their meshes' boxes (and checks), the scene's bounds
   // where derived, the BVH's boxes. The primitives are the same, so no finalize_scene (its
   // hash of every triangle and its checks of every shape) each frame.
@@ -444,6 +445,13 @@ void animate_scene(Scene& scene, float time) {
     for (const WaterSurface& w : scene.waters)
       if (scene.shapes[i].type == SHAPE_MESH && scene.shapes[i].first == w.first_vertex)
         finalize_shape(scene, i);
+  finalize_bounds(scene);
+  refit_hierarchy(scene);
+}
+
+void blobs_moved(Scene& scene) {
+  for (size_t i = 0; i < scene.shapes.size(); ++i)
+    if (scene.shapes[i].type == SHAPE_METABALLS) finalize_shape(scene, i);
   finalize_bounds(scene);
   refit_hierarchy(scene);
 }

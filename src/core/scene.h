@@ -45,9 +45,10 @@ struct Scene {
   // `vertices`, counter-clockwise seen from outside).
   std::vector<Vertex> vertices;
   std::vector<Primitive> triangles;  // not uploaded: the BVH's leaves hold them, in `prims`
-  // Counts the changes to `vertices` (add_mesh, animate_scene; code that moves vertices itself
-  // adds one), so that a GPU copy is uploaded again only when it is stale.
-  uint64_t vertices_version = 0u;
+  // Counts the changes to `vertices` and to the BVH's boxes (add_mesh, animate_scene,
+  // blobs_moved, a refit by finalize_scene; code that moves vertices itself adds one), so that a
+  // GPU copy of the geometry is uploaded again only when it is stale.
+  uint64_t geometry_version = 0u;
 
   // Water surfaces (shared/water.h): meshes whose vertices move with their waves. Not in the
   // scene's uploaded arrays: the GL backend moves the vertices in a pass of its own.
@@ -92,6 +93,11 @@ uint add_water(Scene& scene, WaterSurface surface, const std::vector<Wave>& wave
 // Moves the water surfaces' vertices to where their waves are at `time` (seconds) and refits
 // the BVH: the CPU renderer's frames; the GL backend does the same on the GPU.
 void animate_scene(Scene& scene, float time);
+
+// After code has moved the blobs of metaball shapes (the viewer's animation): their shapes'
+// boxes, the scene's bounds where derived and the BVH's boxes, without finalize_scene's checks
+// of every shape and hash of every triangle.
+void blobs_moved(Scene& scene);
 
 // Fills derived fields (blob inv_radius2, metaball bounding boxes, lights' first_photon, the
 // bounds when not given) and checks what the loader cannot check field by field. Throws

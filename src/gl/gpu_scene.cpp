@@ -13,7 +13,7 @@ GpuScene::GpuScene(const Scene& scene)
     : frame_(sizeof(FrameParams)),
       arrays_{CAUSTICS_SCENE_ARRAYS(CAUSTICS_ARRAY_FROM_SCENE)},
       uploaded_key_(scene.bvh_key),
-      uploaded_version_(scene.vertices_version) {}
+      uploaded_version_(scene.geometry_version) {}
 
 #undef CAUSTICS_ARRAY_FROM_SCENE
 
@@ -35,17 +35,15 @@ bool GpuScene::update(const Scene& scene) {
   upload_array(arrays_.member, scene.member);
   CAUSTICS_SHAPE_ARRAYS(CAUSTICS_ARRAY_UPLOAD)
   // The geometry (a million triangles: tens of MiB) only where it changed: a new hierarchy,
-  // moved vertices, or metaballs whose blobs may have moved their leaves' boxes.
-  bool metaballs = false;
-  for (const Shape& s : scene.shapes) metaballs |= s.type == SHAPE_METABALLS;
-  const bool geometry = scene.bvh_key != uploaded_key_ ||
-                        scene.vertices_version != uploaded_version_ || metaballs;
+  // moved vertices or refitted boxes (moved blobs).
+  const bool geometry =
+      scene.bvh_key != uploaded_key_ || scene.geometry_version != uploaded_version_;
   if (geometry) {
     CAUSTICS_GEOMETRY_ARRAYS(CAUSTICS_ARRAY_UPLOAD)
   }
 #undef CAUSTICS_ARRAY_UPLOAD
   uploaded_key_ = scene.bvh_key;
-  uploaded_version_ = scene.vertices_version;
+  uploaded_version_ = scene.geometry_version;
   return geometry;
 }
 

@@ -43,7 +43,7 @@ void BlobAnimation::apply(float time, Scene& scene) const {
     // s / 2 lies in [-1, 1] and is 0 at time 0.
     scene.blobs[i].center = rest_[i] + 0.5f * amplitude_[i] * s;
   }
-  finalize_scene(scene);
+  blobs_moved(scene);
 }
 
 void freeze_bounds(Scene& scene, float margin) {
