@@ -400,6 +400,35 @@ TEST(MeshFiles, GltfNodeTransformsAndMaterials) {
   }
 }
 
+// One file placed twice (instances), the second time spelt another way: two copies of its
+// triangles where each transform puts them, and its own materials made scene materials once.
+TEST(MeshFiles, InstancesOfOneFileShareItsMaterials) {
+  fs::path dir = temp_dir() / "instances";
+  fs::create_directories(dir / "meshes");
+  tinygltf::TinyGLTF writer;
+  tinygltf::Model model = two_triangle_model();
+  ASSERT_TRUE(writer.WriteGltfSceneToFile(&model, (dir / "meshes" / "two.glb").string(), true,
+                                          true, true, true));
+  write_file(dir / "scene.json", R"({"camera": {"position": [0, 2, 6], "target": [0, 0, 0]},
+  "materials": {"floor": {"type": "diffuse"}},
+  "lights": [{"type": "point", "position": [0, 5, 0], "power": 100, "photons": [8, 8]}],
+  "shapes": [{"type": "plane", "normal": [0, 1, 0], "offset": 0, "material": "floor"},
+    {"type": "mesh", "file": "meshes/two.glb"},
+    {"type": "mesh", "file": "./meshes/../meshes/two.glb", "transform": {"translate": [10, 0, 0]}}]})");
+  const Scene s = load_scene_file((dir / "scene.json").string());
+  const MeshFile once = load_mesh_file((dir / "meshes" / "two.glb").string());
+  ASSERT_EQ(s.shapes.size(), 1u + 2u * once.parts.size());
+  EXPECT_EQ(s.materials.size(), 1u + once.materials.size());  // the floor, then the file's
+  for (size_t k = 0; k < once.parts.size(); ++k) {
+    const Shape& first = s.shapes[1 + k];
+    const Shape& second = s.shapes[1 + once.parts.size() + k];
+    EXPECT_EQ(first.material, second.material) << k;
+    EXPECT_NEAR(second.p0.x - first.p0.x, 10.0f, 1e-5f) << k;
+    EXPECT_EQ(second.count, first.count) << k;
+  }
+  EXPECT_EQ(s.material_names[1], "two.glb:" + once.materials[0].name);
+}
+
 TEST(MeshFiles, SceneFileMeshesRelativeToTheSceneWithErrorsOnTheFileField) {
   fs::path dir = temp_dir() / "scene";
   fs::create_directories(dir / "meshes");

@@ -27,6 +27,7 @@
 #include <initializer_list>
 #include <iterator>
 #include <limits>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
@@ -722,48 +723,88 @@ void shade_mesh(const Reader& r, const Node& n, TriangleMesh& mesh, bool has_fil
   }
 }
 
-// A mesh file's parts as shapes: each of the scene's material where the shape names one, else
-// of the file's own (added to the scene's materials as "file:name").
-void read_mesh(const Reader& r, const Node& n, Scene& scene, const MaterialIds& ids,
-               const std::string& base_dir) {
-  r.object(n, {"type", "file", "material", "transform", "normals", "crease_angle"});
-  Node file_node = r.required(n, "file");
+// The mesh files a scene names, found relative to the scene file, each read once however many
+// shapes place it (instances), with the scene materials its own materials became.
+struct MeshFiles {
+  std::string base_dir;
+  struct Loaded {
+    MeshFile file;
+    std::string name;             // the file's name, for its materials' names
+    std::vector<uint> materials;  // scene material of each of the file's, once one is used
+  };
+  std::map<std::string, Loaded> loaded;  // by the path as resolved
+  double load_ms = 0.0;                  // reading and parsing them
+};
+
+// The mesh file `file_node` names, read on its first use in the scene; an instance after the
+// first is checked for memory with the counts the first read found.
+MeshFiles::Loaded& mesh_file(const Reader& r, const Node& file_node, const Scene& scene,
+                             MeshFiles& files) {
   std::filesystem::path file(r.string(file_node));
-  if (file.is_relative() && !base_dir.empty()) file = std::filesystem::path(base_dir) / file;
-  // A folder reads as nothing, a device (/dev/zero) as an endless file.
+  if (file.is_relative() && !files.base_dir.empty())
+    file = std::filesystem::path(files.base_dir) / file;
   std::error_code ec;
+  const std::filesystem::path resolved = std::filesystem::weakly_canonical(file, ec);
+  const std::string key = ec ? file.lexically_normal().string() : resolved.string();
+  const std::string what = "mesh '" + file.string() + "'";
+  if (auto it = files.loaded.find(key); it != files.loaded.end()) {
+    uint64_t triangles = 0;
+    uint64_t vertices = 0;
+    for (const TriangleMesh& part : it->second.file.parts) {
+      triangles += part.triangles.size();
+      vertices += part.positions.size();
+    }
+    check_geometry_memory(r, file_node, scene, triangles, vertices, what);
+    return it->second;
+  }
+  // A folder reads as nothing, a device (/dev/zero) as an endless file.
   const auto status = std::filesystem::status(file, ec);
   if (!ec && status.type() != std::filesystem::file_type::regular)
-    r.fail(file_node, "mesh '" + file.string() + "' is not a regular file");
+    r.fail(file_node, what + " is not a regular file");
   if (!ec) {
     // A text mesh takes about 30 bytes a triangle, and loading one about 200 more (above).
     const uint64_t size = std::filesystem::file_size(file, ec);
-    if (!ec) check_geometry_memory(r, file_node, scene, size / 30u, size / 60u, "mesh '" + file.string() + "'");
+    if (!ec) check_geometry_memory(r, file_node, scene, size / 30u, size / 60u, what);
   }
-  MeshFile mesh_file;
+  MeshFiles::Loaded loaded;
   try {
     const auto start = std::chrono::steady_clock::now();
-    mesh_file = load_mesh_file(file.string());
-    scene.mesh_load_ms +=
+    loaded.file = load_mesh_file(file.string());
+    files.load_ms +=
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   } catch (const InputError& e) {
     r.fail(file_node, e.what());
   }
+  loaded.name = file.filename().string();
+  loaded.materials.assign(loaded.file.materials.size(), ~0u);
+  return files.loaded.emplace(key, std::move(loaded)).first->second;
+}
+
+// A mesh file's parts as shapes: each of the scene's material where the shape names one, else
+// of the file's own (added to the scene's materials as "file:name", once for all instances).
+void read_mesh(const Reader& r, const Node& n, Scene& scene, const MaterialIds& ids,
+               MeshFiles& files) {
+  r.object(n, {"type", "file", "material", "transform", "normals", "crease_angle"});
+  MeshFiles::Loaded& source = mesh_file(r, r.required(n, "file"), scene, files);
   glm::mat4 transform(1.0f);
   if (auto t = r.optional(n, "transform")) transform = read_transform(r, *t);
   std::optional<Node> material = r.optional(n, "material");
   std::optional<uint> named;
   if (material) named = material_index(r, *material, scene, ids);
-  for (TriangleMesh& part : mesh_file.parts) {
+  for (TriangleMesh part : source.file.parts) {  // a copy: the instance's own triangles
     uint m = 0;
     if (named) {
       m = *named;
-    } else if (part.material >= 0 && size_t(part.material) < mesh_file.materials.size()) {
-      const MeshMaterial& mm = mesh_file.materials[size_t(part.material)];
-      scene.materials.push_back(mm.material);
-      scene.material_names.push_back(file.filename().string() + ":" +
-                                     (mm.name.empty() ? std::to_string(part.material) : mm.name));
-      m = uint(scene.materials.size() - 1);
+    } else if (part.material >= 0 && size_t(part.material) < source.file.materials.size()) {
+      uint& made = source.materials[size_t(part.material)];
+      if (made == ~0u) {
+        const MeshMaterial& mm = source.file.materials[size_t(part.material)];
+        scene.materials.push_back(mm.material);
+        scene.material_names.push_back(
+            source.name + ":" + (mm.name.empty() ? std::to_string(part.material) : mm.name));
+        made = uint(scene.materials.size() - 1);
+      }
+      m = made;
     } else {
       r.fail(n, "missing field 'material' (the mesh file gives none for some triangles)");
     }
@@ -856,12 +897,12 @@ void read_water(const Reader& r, const Node& n, Scene& scene, const MaterialIds&
 }
 
 void read_shape(const Reader& r, const Node& n, Scene& scene, const MaterialIds& ids,
-                const std::string& base_dir) {
+                MeshFiles& mesh_files) {
   if (!n->is_object()) r.fail(n, std::string("expected an object, got ") + json_kind(*n));
   Node type_node = r.required(n, "type");
   std::string type = r.string(type_node);
   Shape s{};
-  if (type == "mesh") return read_mesh(r, n, scene, ids, base_dir);
+  if (type == "mesh") return read_mesh(r, n, scene, ids, mesh_files);
   if (type == "lathe") return read_lathe(r, n, scene, ids);
   if (type == "water") return read_water(r, n, scene, ids);
   if (type == "plane") {
@@ -1071,10 +1112,11 @@ Scene load_scene_json(const std::string& text, const std::string& file_name) {
   r.array(shapes, 0, "an array of shapes", 1);
   MaterialIds ids;
   for (size_t i = 0; i < scene.material_names.size(); ++i) ids.emplace(scene.material_names[i], uint(i));
-  // Mesh files are found relative to the scene file.
-  const std::string base_dir = std::filesystem::path(file_name).parent_path().string();
+  MeshFiles mesh_files;  // found relative to the scene file
+  mesh_files.base_dir = std::filesystem::path(file_name).parent_path().string();
   for (size_t i = 0; i < shapes->size(); ++i)
-    read_shape(r, r.element(shapes, i), scene, ids, base_dir);
+    read_shape(r, r.element(shapes, i), scene, ids, mesh_files);
+  scene.mesh_load_ms = mesh_files.load_ms;
   bool any_finite = false;
   for (const Shape& s : scene.shapes) any_finite = any_finite || s.type != SHAPE_PLANE;
   if (!scene.has_bounds && !any_finite)
