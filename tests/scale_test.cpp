@@ -96,11 +96,14 @@ TEST(Scale, BallLensPutsTheSameIrradianceAtItsFocusFromAnyDistance) {
 }
 
 // The same scene at a hundred times and a hundredth of its size renders the same picture
-// (lengths, eps, bounds and the light's distance scaled; power by the square).
+// (lengths, eps, bounds and the light's distance scaled; power by the square): analytic shapes,
+// a prism, a mirror mesh (the ring) and meshes that touch (the glass of water's interfaces).
 TEST(Scale, TheSameSceneAtAnotherScaleRendersTheSameImage) {
   // (Not rect-light: its shadow rays are jittered by a hash of the shaded point's bits, so at
   // another scale they draw other noise, 0.5% of the mean.)
-  for (const char* name : {"metaballs", "ball-lens", "mirror"}) {
+  for (const char* name : {"metaballs", "ball-lens", "mirror", CAUSTICS_SOURCE_DIR "/scenes/prism.json",
+                           CAUSTICS_SOURCE_DIR "/scenes/ring.json",
+                           CAUSTICS_SOURCE_DIR "/scenes/glass-of-water.json"}) {
     Scene base = load_scene(name);
     set_photon_grid(base, 96, 96);
     RenderSettings settings;

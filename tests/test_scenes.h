@@ -3,6 +3,7 @@
 
 #include <vector>
 
+#include "core/error.h"
 #include "core/mesh.h"
 #include "core/scene.h"
 #include "core/settings.h"
@@ -111,13 +112,21 @@ inline Scene scaled(Scene s, float k) {
       shape.p1 = vec4(vec3(shape.p1) * k, shape.p1.w);
     } else if (shape.type == SHAPE_SPHERE) {
       shape.p0 *= k;
-    }  // metaballs: their box is derived from the blobs by finalize_scene
+    } else if (shape.type == SHAPE_PRISM) {
+      shape.p0 *= k;
+      shape.p1 *= k;
+    }  // metaballs and meshes: their boxes are derived from the blobs and vertices
   }
+  CAUSTICS_CHECK(s.waters.empty());  // a water surface's waves would need scaling too
+  for (Vertex& v : s.vertices) v.position *= k;
   for (Blob& blob : s.blobs) {
     blob.center *= k;
     blob.radius *= k;
   }
-  for (Material& m : s.materials) m.absorption /= k;
+  for (Material& m : s.materials) {
+    m.absorption /= k;
+    m.outside_absorption /= k;
+  }
   for (Light& l : s.lights) {
     l.position *= k;
     l.corner *= k;

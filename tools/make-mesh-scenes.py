@@ -63,6 +63,14 @@ def wine_glass_profile(scale=1.0, bowl_steps=48):
     return r4([(r * scale, y * scale) for r, y in pts])
 
 
+# Glass that stands on the table stands a hair above it: a glass base in the table's plane
+# meets a photon leaving through the base at the same t as the table, so which of the two it
+# hits turns on rounding (and changes with the scene's scale: tests/scale_test.cpp). A gap of
+# 1e-3 (0.1 mm at a tumbler's size) is far above the rays' offsets at any scale and far below
+# what the caustic shows.
+STAND_GAP = {"translate": [0, 0.001, 0]}
+
+
 def dedupe(points):
     out = []
     for p in points:
@@ -121,7 +129,7 @@ def wine_glass():
             {"type": "plane", "normal": [0, 1, 0], "point": [0, 0, 0], "material": "table"},
             {"type": "plane", "normal": [0, 0, 1], "point": [0, 0, -2.5], "material": "wall"},
             {"type": "lathe", "profile": wine_glass_profile(), "segments": 256, "crease_angle": 40,
-             "material": "glass"},
+             "material": "glass", "transform": STAND_GAP},
         ],
         "lights": [{"type": "point", "position": [0.9, 2.6, 1.2], "power": 400,
                     "aim": {"center": [0, 0.7, 0], "size": [1.0, 1.6], "normal": [0.4, 0.5, 0.6]},
@@ -154,9 +162,12 @@ def glass_of_water():
         "shapes": [
             {"type": "plane", "normal": [0, 1, 0], "point": [0, 0, 0], "material": "table"},
             {"type": "plane", "normal": [0, 0, 1], "point": [0, 0, -2.5], "material": "wall"},
-            {"type": "lathe", "profile": glass_air, "segments": 384, "crease_angle": 40, "material": "glass"},
-            {"type": "lathe", "profile": water_glass, "segments": 384, "crease_angle": 40, "material": "water-in-glass"},
-            {"type": "lathe", "profile": water_air, "segments": 384, "crease_angle": 40, "material": "water"},
+            {"type": "lathe", "profile": glass_air, "segments": 384, "crease_angle": 40, "material": "glass",
+             "transform": STAND_GAP},
+            {"type": "lathe", "profile": water_glass, "segments": 384, "crease_angle": 40, "material": "water-in-glass",
+             "transform": STAND_GAP},
+            {"type": "lathe", "profile": water_air, "segments": 384, "crease_angle": 40, "material": "water",
+             "transform": STAND_GAP},
         ],
         "lights": [{"type": "point", "position": [-1.6, 2.4, 0.9], "power": 500,
                     "aim": {"center": [0, 0.8, 0], "size": [1.2, 1.8], "normal": [-0.8, 0.2, 0.45]},
