@@ -148,7 +148,7 @@ int run_render(RenderOptions& o) {
   // Photons the voxel grid left out change the picture, grown cells the speed: say so.
   const float last_eps = passes ? passes->last_radius() : s.eps;
   const std::string warning =
-      s.gather == GATHER_VOXEL ? grid_warning(r.grid, last_eps, r.outside) : "";
+      s.gather == GATHER_VOXEL ? grid_warning(r.grid, last_eps * s.voxel_side, r.outside) : "";
   if (!warning.empty() && !o.quiet)
     std::fprintf(stderr, "caustics: warning: %s\n", warning.c_str());
   write_image(r.image, output, s.exposure);

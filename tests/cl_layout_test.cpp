@@ -35,7 +35,7 @@ namespace {
   M(FrameParams, seed) M(FrameParams, background) M(FrameParams, emitted_photons)                 \
   M(FrameParams, cell) M(FrameParams, scene_scale) M(FrameParams, pixel_offset_x) M(FrameParams, pixel_offset_y)      \
   M(FrameParams, unbounded_count) M(FrameParams, node_count) M(FrameParams, time)                 \
-  M(FrameParams, pad0)                                                                            \
+  M(FrameParams, min_cell)                                                                            \
   S(Primitive) M(Primitive, v0) M(Primitive, v1) M(Primitive, v2) M(Primitive, shape)             \
   S(Vertex) M(Vertex, position) M(Vertex, pad0) M(Vertex, normal) M(Vertex, pad1)                 \
   S(BvhNode) M(BvhNode, lo) M(BvhNode, first) M(BvhNode, hi) M(BvhNode, count)                    \

@@ -215,7 +215,7 @@ TEST(Cli, TooFineAGridOverThePhotonsGrowsItsCellsAndSaysSo) {
                       out.string() + "'");
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("warning: "), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("cells grown from eps 0.001"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("cells grown from 0.001"), std::string::npos) << r.err;
   EXPECT_NE(r.out.find("\"grew\":true"), std::string::npos) << r.out;
   EXPECT_TRUE(fs::exists(out));
 }
@@ -420,6 +420,8 @@ TEST(CliOptions, RefusedAsTheSceneFormatRefusesThem) {
   expect_input_error("render --eps -inf", "--eps: number out of range (got -inf)", out);
   expect_input_error("render --eps 1e-50", "--eps: number out of range (got 1e-50", out);
   expect_input_error("render --eps 0.04x", "--eps: expected a number (got '0.04x')", out);
+  expect_input_error("render --voxel-side 0.5", "--voxel-side: must be in [1, 16] (got 0.5)", out);
+  expect_input_error("render --voxel-side nan", "--voxel-side: must be in [1, 16] (got nan)", out);
   expect_input_error("render --size 65536x65536", "--size: must be in 1..16384 (got 65536x65536)",
                      out);
   expect_input_error("render --size 8x16385", "--size: must be in 1..16384", out);

@@ -303,6 +303,39 @@ TEST(Photons, RouletteAndWeightingCarryTheSamePowerOnAverage) {
 // Pass 4's work counters against what the three gathers must share: each finds exactly the
 // photons within eps (the same count); brute force reads every photon per gather; the voxel
 // gather reads at most 27 voxel entries per gather, and fewer photons than the x-slab.
+// Voxels larger than eps (--voxel-side, or a grid grown to fit the voxel limit): each gather
+// walks only the voxels its box of side 2 eps overlaps, 8 at most from a side of 2 eps on, and
+// finds the same photons within eps as brute force; dense and hashed grids alike.
+TEST(Pass4Work, LargerVoxelsFindTheSamePhotonsInFewerOfThem) {
+  Scene scene = load_scene("metaballs");
+  set_photon_grid(scene, 64, 64);
+  auto work = [&](RenderSettings s) {
+    const cpu::PreparedFrame f = cpu::prepare_frame(scene, s, 2);
+    EXPECT_GE(f.buffers.frame.cell, s.eps * s.voxel_side);
+    return cpu::count_pass4_work(f.buffers, 2);
+  };
+  const Pass4Work brute = work(small_settings(GATHER_BRUTE));
+  ASSERT_GT(brute.within, 50u);
+  for (uint grid : {GRID_PHOTONS, GRID_HASHED, GRID_BOUNDS}) {
+    for (float side : {1.0f, 1.5f, 2.0f, 3.7f}) {
+      RenderSettings s = small_settings(GATHER_VOXEL);
+      s.grid = grid;
+      s.voxel_side = side;
+      const Pass4Work w = work(s);
+      EXPECT_EQ(w.within, brute.within) << grid << " " << side;
+      EXPECT_LE(w.voxel_reads, (side >= 2.0f ? 8u : 27u) * w.gathers) << grid << " " << side;
+    }
+  }
+  // A grid grown to twice eps and more by the voxel limit walks 8 voxels too.
+  RenderSettings grown = small_settings(GATHER_VOXEL);
+  grown.max_voxels = 4000;
+  const cpu::PreparedFrame f = cpu::prepare_frame(scene, grown, 2);
+  ASSERT_GE(f.buffers.frame.cell, 2.0f * grown.eps);
+  const Pass4Work w = cpu::count_pass4_work(f.buffers, 2);
+  EXPECT_EQ(w.within, brute.within);
+  EXPECT_LE(w.voxel_reads, 8u * w.gathers);
+}
+
 TEST(Pass4Work, TheGathersFindTheSamePhotonsWithinEps) {
   Scene scene = load_scene("metaballs");
   set_photon_grid(scene, 64, 64);

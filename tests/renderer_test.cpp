@@ -232,6 +232,29 @@ TEST_P(RendererTest, TheHashedGridGivesTheDenseGridsFrame) {
                     device->make_renderer(scene, narrow_dense, {})->render_frame().image);
 }
 
+TEST_P(RendererTest, LargerVoxelsGiveTheSameFrame) {
+  // Voxels of side 2 eps and 3 eps (each gather walks 2 x 2 x 2 of them), dense and hashed,
+  // and on GL with every gather shared by a work group too: the same photons within eps.
+  const Scene scene = small_scene();
+  const RenderSettings s = small_settings(scene);
+  const Image want = device->make_renderer(scene, s, {})->render_frame().image;
+  for (uint grid : {GRID_PHOTONS, GRID_HASHED}) {
+    for (float side : {2.0f, 3.0f}) {
+      RenderSettings large = s;
+      large.grid = grid;
+      large.voxel_side = side;
+      const FrameResult r = device->make_renderer(scene, large, {})->render_frame();
+      EXPECT_GE(r.grid.cell, side * s.eps);
+      expect_same_frame(r.image, want);
+      if (device->backend() == Backend::gl) {
+        PipelineOptions shared;
+        shared.shared_gather_visits = 0;
+        expect_same_frame(device->make_renderer(scene, large, shared)->render_frame().image, want);
+      }
+    }
+  }
+}
+
 TEST_P(RendererTest, ProgressivePassesConvergeToTheStoredReferences) {
   // tests/data/<scene>-96x54.exr: 4096 passes of 256^2 photons on the CPU reference
   // (tools/make-references.sh). 64 passes of 128^2 photons from another seed come within a few

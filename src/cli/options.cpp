@@ -80,8 +80,16 @@ void add_common_options(CLI::App& cmd, CommonOptions& common, RawOptions& raw) {
 }
 
 void add_settings_options(CLI::App& cmd, RawOptions& raw) {
-  cmd.add_option("--eps,-e", raw.eps, "gather radius = voxel side, scene units (scene default)")
+  cmd.add_option("--eps,-e", raw.eps, "gather radius, scene units (scene default)")
       ->check(number_validator(positive_complaint));
+  cmd.add_option("--voxel-side", raw.voxel_side,
+                 "voxel side in units of eps, 1 to 16 (default 1, the paper's: each gather walks "
+                 "3x3x3 voxels; 2: 2x2x2 voxels of side 2 eps)")
+      ->check(number_validator([](double v, const std::string& shown) -> std::string {
+        if (!(v >= 1.0 && v <= double(MAX_VOXEL_SIDE)))
+          return "must be in [1, " + std::to_string(int(MAX_VOXEL_SIDE)) + "] (got " + shown + ")";
+        return "";
+      }));
   cmd.add_option("--kernel,-k", raw.kernel, "gather kernel: linear (formula 1) or smoothstep (2)")
       ->check(CLI::IsMember(names::kernels.names()));
   cmd.add_option("--depth,-d", raw.depth, "trace depth: ray segments per path (scene default, 5)")
@@ -180,6 +188,7 @@ void resolve(CommonOptions& common, const RawOptions& raw, Scene& scene, RenderS
   if (raw.roulette) s.flags |= FRAME_PHOTON_ROULETTE;
   if (raw.jitter) s.flags |= FRAME_JITTER;
   if (raw.max_voxels > 0) s.max_voxels = raw.max_voxels;
+  if (raw.voxel_side > 0.0f) s.voxel_side = raw.voxel_side;
   if (!raw.grid.empty()) s.grid = names::grid_modes.parse(raw.grid);
 }
 

@@ -28,6 +28,7 @@ struct CommonOptions {
 struct RawOptions {
   std::string photons, size, kernel, gather, depth_text, grid;
   float eps = 0.0f, exposure = 0.0f;
+  float voxel_side = 0.0f;  // 0 = the default (1)
   unsigned depth = 0;
   uint seed = 0;
   float time = 0.0f;
@@ -55,7 +56,8 @@ constexpr uint MAX_CLI_PHOTON_GRID_SIDE = 65536u;
 void add_common_options(CLI::App& cmd, CommonOptions& common, RawOptions& raw);
 // --scene alone.
 void add_scene_option(CLI::App& cmd, CommonOptions& common);
-// --eps, --kernel, --depth, --seed, --time, --store-direct, --roulette, --jitter, --grid, --max-voxels.
+// --eps, --voxel-side, --kernel, --depth, --seed, --time, --store-direct, --roulette, --jitter,
+// --grid, --max-voxels.
 void add_settings_options(CLI::App& cmd, RawOptions& raw);
 // The positional SCENE, --photons, --size, --gather, --exposure (render and view).
 void add_frame_options(CLI::App& cmd, CommonOptions& common, RawOptions& raw);

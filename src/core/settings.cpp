@@ -33,18 +33,18 @@ void check_eps(float eps) {
 }
 }  // namespace
 
-VoxelGrid make_voxel_grid(const Scene& scene, float eps, uint64_t max_voxels) {
-  check_eps(eps);
+VoxelGrid make_voxel_grid(const Scene& scene, float cell, uint64_t max_voxels) {
+  check_eps(cell);
   vec3 size = scene.bounds_max - scene.bounds_min;
   float pad = 1e-3f * std::max({size.x, size.y, size.z, 1e-3f});
   VoxelGrid grid;
   grid.origin = scene.bounds_min - vec3(pad);
-  grid.cell = eps;
+  grid.cell = cell;
   vec3 extent = size + vec3(2.0f * pad);
   double cells = 1.0;
   double sides[3];
   for (int a = 0; a < 3; ++a) {
-    sides[a] = std::max(1.0, std::ceil(double(extent[a]) / double(eps)));
+    sides[a] = std::max(1.0, std::ceil(double(extent[a]) / double(cell)));
     cells *= sides[a];
   }
   if (cells > double(max_voxels) || cells >= double(VOXEL_KEY_INVALID)) {
@@ -62,8 +62,8 @@ VoxelGrid make_voxel_grid(const Scene& scene, float eps, uint64_t max_voxels) {
     std::ostringstream msg;
     msg << "voxel grid of " << count(sides[0]) << " x " << count(sides[1]) << " x "
         << count(sides[2]) << " = " << count(cells) << " cells exceeds the limit of " << max_voxels
-        << " cells (scene bounds " << size.x << " x " << size.y << " x " << size.z << ", eps "
-        << eps << "); raise eps or the voxel limit";
+        << " cells (scene bounds " << size.x << " x " << size.y << " x " << size.z
+        << ", voxel side " << cell << "); raise eps or the voxel limit";
     throw SettingError("max_voxels", msg.str());
   }
   grid.dims = uvec3(uint(sides[0]), uint(sides[1]), uint(sides[2]));  // each < 2^32 here
@@ -86,10 +86,10 @@ VoxelGrid from_fit(const GridFit& g) {
 }
 }  // namespace
 
-VoxelGrid photon_voxel_grid(const Scene& scene, vec3 lo, vec3 hi, float eps,
+VoxelGrid photon_voxel_grid(const Scene& scene, vec3 lo, vec3 hi, float cell,
                             uint64_t max_voxels) {
-  check_eps(eps);
-  return from_fit(photon_grid(lo, hi, scene.bounds_min, scene.bounds_max, eps,
+  check_eps(cell);
+  return from_fit(photon_grid(lo, hi, scene.bounds_min, scene.bounds_max, cell,
                               max_cells_of(max_voxels)));
 }
 
@@ -99,27 +99,33 @@ uint64_t hashed_table_size(uint64_t photons, uint64_t max_voxels) {
   return std::min(wanted, cap);
 }
 
-VoxelGrid hashed_voxel_grid(const Scene& scene, float eps, uint64_t max_voxels) {
-  check_eps(eps);
+VoxelGrid hashed_voxel_grid(const Scene& scene, float cell, uint64_t max_voxels) {
+  check_eps(cell);
   VoxelGrid grid;
   grid.origin = scene.bounds_min;
-  grid.cell = eps;
+  grid.cell = cell;
   grid.dims = uvec3(uint(hashed_table_size(emitted_photon_count(scene), max_voxels)), 1u, 1u);
   grid.fit = GRID_FIT_HASHED;
   return grid;
 }
 
+float min_cell(const RenderSettings& settings) {
+  if (!(settings.voxel_side >= 1.0f && settings.voxel_side <= MAX_VOXEL_SIDE))
+    throw InputError("voxel side must be in [1, " + std::to_string(int(MAX_VOXEL_SIDE)) +
+                     "] x eps (got " + std::to_string(settings.voxel_side) + ")");
+  return settings.eps * settings.voxel_side;
+}
+
 VoxelGrid initial_grid(const Scene& scene, const RenderSettings& settings) {
-  if (settings.grid == GRID_BOUNDS) return make_voxel_grid(scene, settings.eps, settings.max_voxels);
-  if (settings.grid == GRID_HASHED)
-    return hashed_voxel_grid(scene, settings.eps, settings.max_voxels);
-  return photon_voxel_grid(scene, scene.bounds_min, scene.bounds_max, settings.eps,
-                           settings.max_voxels);
+  const float cell = min_cell(settings);
+  if (settings.grid == GRID_BOUNDS) return make_voxel_grid(scene, cell, settings.max_voxels);
+  if (settings.grid == GRID_HASHED) return hashed_voxel_grid(scene, cell, settings.max_voxels);
+  return photon_voxel_grid(scene, scene.bounds_min, scene.bounds_max, cell, settings.max_voxels);
 }
 
 uint64_t voxel_capacity(const Scene& scene, const RenderSettings& settings) {
   if (settings.grid == GRID_BOUNDS)
-    return make_voxel_grid(scene, settings.eps, settings.max_voxels).cell_count();
+    return make_voxel_grid(scene, min_cell(settings), settings.max_voxels).cell_count();
   if (settings.grid == GRID_HASHED)
     return hashed_table_size(emitted_photon_count(scene), settings.max_voxels);
   return uint64_t(max_cells_of(settings.max_voxels));
@@ -142,7 +148,7 @@ GridLoss photons_outside(const std::vector<Photon>& map, const VoxelGrid& grid) 
   return loss;
 }
 
-std::string grid_warning(const VoxelGrid& grid, float eps, const GridLoss& loss) {
+std::string grid_warning(const VoxelGrid& grid, float asked_cell, const GridLoss& loss) {
   if (!grid.grew() && !(loss.power_share > 1e-3)) return "";
   std::ostringstream msg;
   const vec3 extent = vec3(grid.dims) * grid.cell;
@@ -155,8 +161,8 @@ std::string grid_warning(const VoxelGrid& grid, float eps, const GridLoss& loss)
         << extent.z;
   }
   if (grid.grew())
-    msg << ", with cells grown from eps " << eps << " to " << grid.cell << " (" << grid.cell / eps
-        << "x) to fit: the same picture, each gather visiting more photons";
+    msg << ", with cells grown from " << asked_cell << " to " << grid.cell << " ("
+        << grid.cell / asked_cell << "x) to fit: the same picture, each gather visiting more photons";
   if (loss.photons > 0)
     msg << (msg.tellp() > 0 ? "; " : "") << loss.photons << " stored photons ("
         << 100.0 * loss.power_share << "% of their power) lie outside the voxel grid and are "
@@ -183,6 +189,7 @@ FrameParams make_frame_params(const Scene& scene, const RenderSettings& s, const
   f.photon_count = 0;
   f.grid_origin = grid.origin;
   f.eps = s.eps;
+  f.min_cell = min_cell(s);
   f.cell = grid.cell;
   f.grid_dims = grid.dims;
   vec3 size = scene.bounds_max - scene.bounds_min;

@@ -10,6 +10,9 @@
 
 namespace caustics {
 
+// Largest RenderSettings::voxel_side accepted.
+constexpr float MAX_VOXEL_SIDE = 16.0f;
+
 struct RenderSettings {
   uint image_width = 1920u;
   uint image_height = 1080u;
@@ -25,6 +28,9 @@ struct RenderSettings {
   float exposure = 1.0f;
   float time = 0.0f;  // seconds: where animated geometry (water's waves) stands
   uint grid = GRID_PHOTONS;  // GRID_*: where the voxel grid lies (shared/grid.h)
+  // The voxels' side in units of eps (>= 1): 1, the paper's, makes a gather walk 3 x 3 x 3
+  // voxels; 2 makes it walk 2 x 2 x 2 larger ones (fewer voxels, more photons visited).
+  float voxel_side = 1.0f;
   // Largest voxel grid accepted (cells). The paper keeps it at 256^3.
   uint64_t max_voxels = 256ull * 256ull * 256ull;
   bool operator==(const RenderSettings&) const = default;
@@ -32,6 +38,9 @@ struct RenderSettings {
 
 // Settings from the scene's defaults (the CLI then overrides what the user gave).
 RenderSettings default_settings(const Scene& scene);
+
+// The voxel side a frame asks for: eps x voxel_side (its grid may grow the cells from there).
+float min_cell(const RenderSettings& settings);
 
 // A voxel grid: cubic cells of side `cell` (eps, or more where the grid grew to fit the voxel
 // limit) from `origin`, dims cells per axis.
@@ -46,15 +55,16 @@ struct VoxelGrid {
   bool hashed() const { return (fit & GRID_FIT_HASHED) != 0u; }    // slots of a hashed table
 };
 
-// The paper's grid (GRID_BOUNDS): cells of side eps over the scene's bounds, padded by a
-// thousandth of their size so that photons exactly on a wall stay inside. Throws InputError
-// with the numbers when eps is not positive or the grid would exceed max_voxels.
-VoxelGrid make_voxel_grid(const Scene& scene, float eps, uint64_t max_voxels);
+// The paper's grid (GRID_BOUNDS): cells of side `cell` (eps, or min_cell(settings)) over the
+// scene's bounds, padded by a thousandth of their size so that photons exactly on a wall stay
+// inside. Throws InputError with the numbers when the side is not positive or the grid would
+// exceed max_voxels.
+VoxelGrid make_voxel_grid(const Scene& scene, float cell, uint64_t max_voxels);
 
 // A GRID_PHOTONS frame's grid over the stored photons' box [lo, hi] (shared/grid.h's
 // photon_grid, the function the GPU runs): never refused, it grows its cells or cuts the box
 // down instead, and says which in `fit`.
-VoxelGrid photon_voxel_grid(const Scene& scene, vec3 lo, vec3 hi, float eps,
+VoxelGrid photon_voxel_grid(const Scene& scene, vec3 lo, vec3 hi, float cell,
                             uint64_t max_voxels);
 
 // The hashed grid's table (GRID_HASHED): a power of two of at least `photons` slots (4096 at
@@ -62,9 +72,9 @@ VoxelGrid photon_voxel_grid(const Scene& scene, vec3 lo, vec3 hi, float eps,
 // limit (rounded down to a power of two, 64 at least), which caps its memory as it caps a
 // dense grid's (a fuller table is slower, never wrong: cells that share a slot are told apart).
 uint64_t hashed_table_size(uint64_t photons, uint64_t max_voxels);
-// A GRID_HASHED frame's grid: cells of side eps from the scene's bounds' min corner, in a table
-// of hashed_table_size(emitted photons, max_voxels) slots (dims = (table, 1, 1)).
-VoxelGrid hashed_voxel_grid(const Scene& scene, float eps, uint64_t max_voxels);
+// A GRID_HASHED frame's grid: cells of side `cell` from the scene's bounds' min corner, in a
+// table of hashed_table_size(emitted photons, max_voxels) slots (dims = (table, 1, 1)).
+VoxelGrid hashed_voxel_grid(const Scene& scene, float cell, uint64_t max_voxels);
 
 // The grid a frame starts with, before pass 1: the bounds grid (GRID_BOUNDS: InputError over
 // the limit), or for GRID_PHOTONS the grid over the bounds as photon_voxel_grid lays it, which
@@ -86,7 +96,7 @@ GridLoss photons_outside(const std::vector<Photon>& map, const VoxelGrid& grid);
 // The CLI's one-line warning about a voxel frame's grid, or "" where there is nothing worth a
 // warning: the cells grew (the gather is slower), or more than a thousandth of the stored
 // photons' power was left out.
-std::string grid_warning(const VoxelGrid& grid, float eps, const GridLoss& loss);
+std::string grid_warning(const VoxelGrid& grid, float asked_cell, const GridLoss& loss);
 
 // SettingError where passes 2-3 by another engine (the OpenCL one) cannot take a frame: it
 // builds the voxel map only ("sort_engine"), and the rasterised passes are the paper's all-GLSL

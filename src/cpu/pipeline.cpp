@@ -198,7 +198,7 @@ PreparedFrame prepare_frame(const Scene& scene, const RenderSettings& settings, 
   if (settings.grid == GRID_PHOTONS && settings.gather == GATHER_VOXEL) {
     vec3 lo, hi;
     stored_photon_box(map, lo, hi);
-    grid = photon_voxel_grid(scene, lo, hi, settings.eps, settings.max_voxels);
+    grid = photon_voxel_grid(scene, lo, hi, min_cell(settings), settings.max_voxels);
     buffers.frame.grid_origin = grid.origin;
     buffers.frame.cell = grid.cell;
     buffers.frame.grid_dims = grid.dims;

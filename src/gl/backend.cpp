@@ -168,7 +168,7 @@ Renderer::Sizes Renderer::sizes_of(const Scene& scene, const RenderSettings& set
   s.grid_mode = settings.grid;
   s.cells = caustics::voxel_capacity(scene, settings);
   if (settings.grid == GRID_BOUNDS) {
-    const VoxelGrid grid = make_voxel_grid(scene, settings.eps, settings.max_voxels);
+    const VoxelGrid grid = make_voxel_grid(scene, min_cell(settings), settings.max_voxels);
     s.grid_origin = grid.origin;
     s.eps = grid.cell;
     s.grid_dims = grid.dims;

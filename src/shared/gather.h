@@ -47,6 +47,31 @@ struct GatherRuns {
   uint end[GATHER_RUNS];
 };
 
+// The cells a voxel gather at p walks: lo..hi per axis, the cells of p - eps and p + eps, at
+// most 3 per axis (cells of side >= eps; the third only where rounding asks for a fourth); in a
+// dense grid clamped to it (empty where the box misses the grid).
+struct CellSpan {
+  ivec3 lo;
+  ivec3 hi;
+  bool empty;
+};
+INLINE CellSpan gather_cell_span(SCENE_IN vec3 p) {
+  CellSpan span;
+  vec3 reach = vec3(FRAME.eps);
+  span.empty = false;
+  if ((FRAME.flags & FRAME_HASHED_GRID) != 0u) {
+    span.lo = hashed_voxel_coords(p - reach, FRAME.grid_origin, FRAME.cell);
+    span.hi = hashed_voxel_coords(p + reach, FRAME.grid_origin, FRAME.cell);
+  } else {
+    span.lo = max(voxel_coords(p - reach, FRAME.grid_origin, FRAME.cell), ivec3(0));
+    span.hi = min(voxel_coords(p + reach, FRAME.grid_origin, FRAME.cell),
+                  ivec3(FRAME.grid_dims) - ivec3(1));
+    span.empty = span.lo.x > span.hi.x || span.lo.y > span.hi.y || span.lo.z > span.hi.z;
+  }
+  span.hi = min(span.hi, span.lo + ivec3(2));
+  return span;
+}
+
 INLINE GatherRuns gather_runs(SCENE_IN vec3 p) {
   GatherRuns runs;
   for (uint r = 0u; r < GATHER_RUNS; ++r) {
@@ -62,61 +87,49 @@ INLINE GatherRuns gather_runs(SCENE_IN vec3 p) {
     // Formula (3): the contiguous run of photons with x in [p.x - eps, p.x + eps].
     runs.begin[0] = lower_bound_x(SCENE count, p.x - eps);
     runs.end[0] = lower_bound_x(SCENE count, p.x + eps);
-  } else if ((FRAME.flags & FRAME_HASHED_GRID) != 0u) {
-    // The hashed grid: the slots of (x, y, z-1..z+1) are consecutive modulo the table, so each
-    // column is one run of the map read as if it were written twice over, [0, 2 count): a
-    // column whose slots wrap past the table's end runs on into the second copy
-    // (run_photon_contribution folds it back).
-    ivec3 v = hashed_voxel_coords(p, FRAME.grid_origin, FRAME.cell);
-    uint table = FRAME.grid_dims.x;
-    for (int dx = -1; dx <= 1; ++dx) {
-      for (int dy = -1; dy <= 1; ++dy) {
-        uint base = (hashed_row_slot(v.x + dx, v.y + dy, table) + uint(v.z - 1)) & (table - 1u);
-        uint begin = 0u;
-        uint end = 0u;
-        for (uint k = 0u; k < 3u; ++k) {
-          PASS4_COUNT(voxel_reads, 1u);
-          uint slot = base + k;
-          uint offset = 0u;
-          if (slot >= table) {
-            slot -= table;
-            offset = count;
-          }
-          VoxelRange range = VOXEL(slot);
-          if (range.begin == range.end) continue;
-          if (begin == end) begin = range.begin + offset;
-          end = range.end + offset;
-        }
-        uint r = uint((dx + 1) * 3 + dy + 1);
-        runs.begin[r] = begin;
-        runs.end[r] = end;
-      }
-    }
   } else {
-    // Formula (5): the 27 voxels around p's voxel (voxels of side >= eps). The three voxels
-    // (x, y, z-1..z+1) have consecutive keys, so their photons form one run: 9 runs in all.
-    ivec3 v = voxel_coords(p, FRAME.grid_origin, FRAME.cell);
-    ivec3 dims = ivec3(FRAME.grid_dims);
-    int z0 = max(v.z - 1, 0);
-    int z1 = min(v.z + 1, dims.z - 1);
-    if (z0 > z1) return runs;
-    for (int dx = -1; dx <= 1; ++dx) {
-      int x = v.x + dx;
-      if (x < 0 || x >= dims.x) continue;
-      for (int dy = -1; dy <= 1; ++dy) {
-        int y = v.y + dy;
-        if (y < 0 || y >= dims.y) continue;
-        uint base = voxel_index(uvec3(uint(x), uint(y), uint(z0)), FRAME.grid_dims);
+    // Formula (5), for cells of any side >= eps: the cells that the box [p - eps, p + eps]
+    // overlaps hold every photon within eps of p. With the paper's cells of side eps that is
+    // 3 per axis, its 27 voxels; with cells of side >= 2 eps (RenderSettings::voxel_side, or a
+    // grid grown to fit the voxel limit) at most 2, 8 voxels. The cells (x, y, z0..z1) have
+    // consecutive keys, so their photons form one run: a run per column, at most 9.
+    CellSpan span = gather_cell_span(SCENE p);
+    if (span.empty) return runs;
+    for (int x = span.lo.x; x <= span.hi.x; ++x) {
+      for (int y = span.lo.y; y <= span.hi.y; ++y) {
         uint begin = 0u;
         uint end = 0u;
-        for (uint k = 0u; k <= uint(z1 - z0); ++k) {
-          PASS4_COUNT(voxel_reads, 1u);
-          VoxelRange range = VOXEL(base + k);
-          if (range.begin == range.end) continue;
-          if (begin == end) begin = range.begin;
-          end = range.end;
+        if ((FRAME.flags & FRAME_HASHED_GRID) != 0u) {
+          // The hashed grid: the slots of (x, y, z0..z1) are consecutive modulo the table, so
+          // each column is one run of the map read as if it were written twice over,
+          // [0, 2 count): a column whose slots wrap past the table's end runs on into the
+          // second copy (run_photon_contribution folds it back).
+          uint table = FRAME.grid_dims.x;
+          uint base = (hashed_row_slot(x, y, table) + uint(span.lo.z)) & (table - 1u);
+          for (uint k = 0u; k <= uint(span.hi.z - span.lo.z); ++k) {
+            PASS4_COUNT(voxel_reads, 1u);
+            uint slot = base + k;
+            uint offset = 0u;
+            if (slot >= table) {
+              slot -= table;
+              offset = count;
+            }
+            VoxelRange range = VOXEL(slot);
+            if (range.begin == range.end) continue;
+            if (begin == end) begin = range.begin + offset;
+            end = range.end + offset;
+          }
+        } else {
+          uint base = voxel_index(uvec3(uint(x), uint(y), uint(span.lo.z)), FRAME.grid_dims);
+          for (uint k = 0u; k <= uint(span.hi.z - span.lo.z); ++k) {
+            PASS4_COUNT(voxel_reads, 1u);
+            VoxelRange range = VOXEL(base + k);
+            if (range.begin == range.end) continue;
+            if (begin == end) begin = range.begin;
+            end = range.end;
+          }
         }
-        uint r = uint((dx + 1) * 3 + dy + 1);
+        uint r = uint((x - span.lo.x) * 3 + (y - span.lo.y));
         runs.begin[r] = begin;
         runs.end[r] = end;
       }
@@ -144,8 +157,8 @@ INLINE RunColumn run_column(SCENE_IN vec3 p, uint r) {
   c.check = (FRAME.flags & FRAME_HASHED_GRID) != 0u && FRAME.gather == GATHER_VOXEL;
   c.xy = ivec2(0);
   if (c.check) {
-    ivec3 v = hashed_voxel_coords(p, FRAME.grid_origin, FRAME.cell);
-    c.xy = ivec2(v.x + int(r / 3u) - 1, v.y + int(r % 3u) - 1);
+    ivec3 lo = gather_cell_span(SCENE p).lo;
+    c.xy = ivec2(lo.x + int(r / 3u), lo.y + int(r % 3u));
   }
   return c;
 }

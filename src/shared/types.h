@@ -244,8 +244,8 @@ struct FrameParams {
   uint seed;
   VEC3(background);       // radiance of rays that leave the scene
   uint emitted_photons;  // photons emitted per frame (sum of the lights' grids)
-  float cell;            // voxel side: eps, or more where the grid grew to fit the voxel limit
-                         // (the 27 voxels around a point still hold every photon within eps)
+  float cell;            // voxel side: min_cell, or more where the grid grew to fit the voxel
+                         // limit (the gather walks the voxels its box of side 2 eps overlaps)
   float scene_scale;     // longest side of the scene's bounds: the scale of ray offsets
   float pixel_offset_x;  // where in its pixel the camera ray passes, from the pixel's centre in
   float pixel_offset_y;  // pixels, each in [-0.5, 0.5): 0 = the centre (progressive passes
@@ -253,7 +253,7 @@ struct FrameParams {
   uint unbounded_count;  // primitives tested by every ray before the BVH (planes)
   uint node_count;       // BVH nodes (0: no bounded primitive)
   float time;            // seconds: where animated geometry (water's waves) stands
-  uint pad0;
+  float min_cell;        // the voxel side asked for: eps x RenderSettings::voxel_side (>= eps)
 };
 
 // ---- Photon map and voxel array ------------------------------------------------------------------

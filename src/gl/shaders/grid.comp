@@ -21,7 +21,7 @@ void main() {
     lo = vec3(1.0f);  // empty: fit_grid's one cell at the origin
     hi = vec3(0.0f);
   }
-  GridFit g = photon_grid(lo, hi, dispatch.bounds_lo, dispatch.bounds_hi, FRAME.eps,
+  GridFit g = photon_grid(lo, hi, dispatch.bounds_lo, dispatch.bounds_hi, FRAME.min_cell,
                           dispatch.max_cells);
   frame_write.grid_origin = g.origin;
   frame_write.cell = g.cell;
