@@ -38,9 +38,10 @@ INLINE vec3 photon_contribution(Photon photon, vec3 p, uint kernel, float eps) {
 }
 
 // The photons a gather at p visits: GATHER_RUNS runs [begin, end) of the map, each empty where
-// begin == end. The voxel gather has one run per column of its 3 x 3 x 3 voxels (formula 5),
-// the lexicographic gather one (formula 3), brute force one over the whole map. A fixed count,
-// so that loops over the runs unroll and the runs stay in registers.
+// begin == end. The voxel gather has one run per column of the voxels it walks (formula 5: 3 x 3
+// columns of 3 voxels with voxels of side eps, 2 x 2 of 2 from a side of 2 eps on), the
+// lexicographic gather one (formula 3), brute force one over the whole map. A fixed count, so
+// that loops over the runs unroll and the runs stay in registers.
 CONST uint GATHER_RUNS = 9u;
 struct GatherRuns {
   uint begin[GATHER_RUNS];

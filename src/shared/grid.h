@@ -9,9 +9,10 @@ CAUSTICS_BEGIN
 // The grid covers the box where this frame's photons landed (GRID_PHOTONS, the default): pass 1
 // records the stored photons' bounding box, and the grid is laid over it, so that no photon is
 // left out, wherever the light goes (an infinite floor, bounds drawn too tight). Its cells have
-// side eps while the box fits the voxel limit; a larger box first grows the cells, up to
-// GRID_MAX_GROWTH times eps (every photon within eps of a point still lies in the 27 voxels
-// around it, so the picture does not change; each gather visits more photons). A box that
+// the side asked for (eps x RenderSettings::voxel_side) while the box fits the voxel limit; a
+// larger box first grows the cells, up to GRID_MAX_GROWTH times that (the gather walks the
+// cells its box of side 2 eps overlaps, so the picture does not change; each gather visits
+// more photons). A box that
 // needs more (a few photons that left a glass ball almost level and landed hundreds of units
 // away on an open floor) is cut down to its part within a margin of the scene's bounds, the
 // widest margin that fits: the photons beyond are left out of the voxel gather, and reported.

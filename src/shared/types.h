@@ -209,7 +209,7 @@ CONST uint KERNEL_SMOOTHSTEP = 1u;  // formula (2): 1 - smoothstep(0, eps, r)
 
 CONST uint GATHER_BRUTE = 0u;          // every photon of the map
 CONST uint GATHER_LEXICOGRAPHIC = 1u;  // map sorted by (x, y, z); binary search of the x-slab
-CONST uint GATHER_VOXEL = 2u;          // map sorted by voxel; the 27 voxels around the point
+CONST uint GATHER_VOXEL = 2u;          // map sorted by voxel; the voxels around the point
 CONST uint GATHER_NONE = 3u;           // no caustic term (direct light only)
 
 CONST uint FRAME_STORE_DIRECT = 1u;     // store photons at direct diffuse hits too
