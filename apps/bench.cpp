@@ -24,14 +24,23 @@ namespace {
 
 // A bench method: a gather and the pipeline that builds its map. The names are what --methods
 // takes; `reference` marks the CPU reference's default set (its own sorts: the others need the
-// GL backend or name the OpenCL engine); `named_only` keeps a method out of every default set.
+// GL backend or name the OpenCL engine); `named_only` keeps a method out of every default set;
+// `voxel_side`, where not 0, replaces the bench's --voxel-side.
 struct Method {
   const char* name;
   uint gather;
   PipelineOptions pipeline;
   bool reference = false;
   bool named_only = false;
+  float voxel_side = 0.0f;
 };
+
+RenderSettings method_settings(const RenderSettings& settings, const Method& method) {
+  RenderSettings s = settings;
+  s.gather = method.gather;
+  if (method.voxel_side > 0.0f) s.voxel_side = method.voxel_side;
+  return s;
+}
 
 PipelineOptions sorted_by(SortMethod sort, bool fused = true) {
   PipelineOptions p;
@@ -69,6 +78,8 @@ const std::vector<Method>& all_methods() {
       {"voxel/unfused", GATHER_VOXEL, sorted_by(SortMethod::counting, false)},
       // Pass 4's gathers made inside its ray trees, as before the deferred gather (GL).
       {"voxel/inline", GATHER_VOXEL, gathered_inline(), false, true},
+      // Voxels of side 2 eps, each gather walking 2 x 2 x 2 of them (--voxel-side 2).
+      {"voxel/2eps", GATHER_VOXEL, {}, true, true, 2.0f},
       // The paper's structure: passes 1 and 4 as fragment shaders, its bitonic sort.
       {"raster", GATHER_VOXEL, rasterised()},
       // The paper's division: passes 2-3 in OpenCL.
@@ -245,8 +256,7 @@ struct Bench {
       return;
     }
     for (const Method& method : methods) {
-      RenderSettings s = o.settings;
-      s.gather = method.gather;
+      const RenderSettings s = method_settings(o.settings, method);
       if (method.pipeline.sort_engine == SortEngine::opencl) {
         if (variants.empty()) {
           BenchRow row = row_of(grid, method.name);
@@ -289,11 +299,12 @@ struct Bench {
 
   // Pass 4's work for `s` on this grid, counted once per gather: the sorts and engines give the
   // same map, so the same work.
-  std::map<uint, Pass4Work> work_by_gather;  // this grid's
+  std::map<std::pair<uint, float>, Pass4Work> work_by_gather;  // this grid's
   const Pass4Work& work_of(const RenderSettings& s) {
-    auto it = work_by_gather.find(s.gather);
+    const std::pair<uint, float> key(s.gather, s.voxel_side);
+    auto it = work_by_gather.find(key);
     if (it == work_by_gather.end())
-      it = work_by_gather.emplace(s.gather, count_pass4_work(scene, s, o.common.threads)).first;
+      it = work_by_gather.emplace(key, count_pass4_work(scene, s, o.common.threads)).first;
     return it->second;
   }
 };
@@ -314,8 +325,7 @@ int bench(const BenchOptions& o, Device& device) {
   for (unsigned grid : grids) {
     set_photon_grid(b.scene, grid, grid);
     for (const Method& method : methods) {
-      RenderSettings s = o.settings;
-      s.gather = method.gather;
+      const RenderSettings s = method_settings(o.settings, method);
       device.check_memory(b.scene, s);
       if (method.pipeline.sort_engine == SortEngine::opencl) continue;  // rows say why not
       try {

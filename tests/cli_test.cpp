@@ -497,6 +497,24 @@ TEST(CliOutputs, BenchReportsThatCannotBeWrittenAreRefusedBeforeTheBench) {
   EXPECT_FALSE(fs::exists(json.string() + ".partial"));
 }
 
+// The bench's voxel/2eps row is the voxel row with voxels of side 2 eps: the same photons
+// within eps, found with fewer voxel reads.
+TEST(CliOutputs, BenchComparesVoxelSidesInOneTable) {
+  fs::path json = temp_path("bench-sides.json");
+  Outcome r = run_cli("bench --backend cpu --grids 48 --size 64x36 --methods voxel voxel/2eps "
+                      "--work --frames 1 --warmup 0 --json '" + json.string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json report = nlohmann::json::parse(read_bytes(json));
+  const nlohmann::json& rows = report.at("rows");
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[1].at("method"), "voxel/2eps");
+  const nlohmann::json& paper = rows[0].at("pass4_work");
+  const nlohmann::json& large = rows[1].at("pass4_work");
+  EXPECT_GT(paper.at("photons_within_eps").get<uint64_t>(), 0u);
+  EXPECT_EQ(large.at("photons_within_eps"), paper.at("photons_within_eps"));
+  EXPECT_LT(large.at("voxel_reads").get<uint64_t>(), paper.at("voxel_reads").get<uint64_t>() / 2);
+}
+
 TEST(CliOutputs, BenchRefusesZeroTimedFrames) {
   Outcome r = run_cli("bench --backend cpu --grids 8 --size 8x8 --frames 0");
   EXPECT_EQ(r.code, 2) << r.err;

@@ -24,9 +24,9 @@ for v in old pre new; do
   timeout 60 "$bin" bench --backend gl --grids 256 1024 4096 --methods voxel --frames 30 \
     --json "$out/paper_$v.json" > "$out/paper_$v.txt" 2>&1
 done
-# Voxels of side 2 eps (a 2 x 2 x 2 walk) against the paper's 27-voxel walk above.
-time_left && timeout 60 "$new" bench --backend gl --grids 256 1024 4096 --methods voxel \
-  --voxel-side 2 --frames 30 --json "$out/paper_side2.json" > "$out/paper_side2.txt" 2>&1
+# Voxels of side 2 eps (a 2 x 2 x 2 walk) beside the paper's 27-voxel walk, with the counters.
+time_left && timeout 90 "$new" bench --backend gl --grids 256 1024 4096 --methods voxel voxel/2eps \
+  --work --frames 30 --json "$out/paper_side2.json" > "$out/paper_side2.txt" 2>&1
 for s in metaballs glass-sphere empty-room; do
   time_left || break
   timeout 40 "$new" bench --backend gl --scene $s --grids 1024 --methods none voxel/inline voxel \
