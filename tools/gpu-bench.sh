@@ -1,14 +1,18 @@
 #!/usr/bin/env bash
 # The GPU measurements that docs/benchmarks.md still lacks, in one command for the GPU machine
 # (shared/gpu/README.md), most wanted first, each section skipped once the time is nearly up
-# (results so far stay under $OUT): issue 12's frame table against baseline binaries and pass
-# 4's counters on three scenes; issue 14's mesh scenes; the hashed grid; dispersion's cost;
-# issue 13's progressive error against a reference made there. Build the `gpu` preset here,
-# copy build/gpu/apps/caustics to gpu-bin/new/ (and baselines' to gpu-bin/old/ and
-# gpu-bin/pre/, e.g. aa7da13's and f141ece's, the last before the BVH), then on the GPU
-# machine, with .gl and gpu-bin carried:
+# (results so far stay under $OUT): first the bisect of pass 4's regression (docs/benchmarks.md,
+# "The GPU on 2026-12-21"): the paper's scene at 1M photons and the glass sphere without its
+# gather, for every binary under gpu-bin/ in name order; then issue 12's frame table, pass 4's
+# counters on three scenes, issue 14's mesh scenes, the hashed grid, dispersion's cost and
+# issue 13's progressive error. Build the `gpu` preset here, copy build/gpu/apps/caustics to
+# gpu-bin/new/, and the same build of each commit to bisect to gpu-bin/NAME/ (e.g. gpu-bin/a-
+# aa7da13, b-f141ece, the last before the BVH, c-f4c8b25, the BVH); then on the GPU machine,
+# with .gl and gpu-bin carried:
 #   bash tools/gpu-bench.sh [SECONDS]    (results under $OUT; stops starting sections after
 #                                         SECONDS, default 500)
+# The first frame of a build compiles its shaders: over 40 s on NVIDIA for today's, so each
+# binary's first bench has time for it.
 set -uo pipefail
 . .gl/prelude.sh
 new=gpu-bin/new/caustics
@@ -18,10 +22,19 @@ start=$(date +%s)
 mkdir -p "$out"
 time_left() { [ $(( $(date +%s) - start )) -lt "$budget" ]; }
 nvidia-smi --query-gpu=name,driver_version --format=csv > "$out/gpu.txt" 2>&1
-for v in old pre new; do
+for dir in gpu-bin/*/; do
+  v=$(basename "$dir")
+  bin=$dir/caustics
+  [ -x "$bin" ] && time_left || continue
+  timeout 120 "$bin" bench --backend gl --grids 1024 --methods voxel --frames 20 \
+    --json "$out/bisect_$v.json" > "$out/bisect_$v.txt" 2>&1
+  timeout 40 "$bin" bench --backend gl --scene glass-sphere --grids 1024 --methods none \
+    --frames 20 > "$out/bisect_sphere_$v.txt" 2>&1
+done
+for v in old new; do
   bin=gpu-bin/$v/caustics
   [ -x "$bin" ] && time_left || continue
-  timeout 60 "$bin" bench --backend gl --grids 256 1024 4096 --methods voxel --frames 30 \
+  timeout 90 "$bin" bench --backend gl --grids 256 1024 4096 --methods voxel --frames 30 \
     --json "$out/paper_$v.json" > "$out/paper_$v.txt" 2>&1
 done
 # Voxels of side 2 eps (a 2 x 2 x 2 walk) beside the paper's 27-voxel walk, with the counters.
