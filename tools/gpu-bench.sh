@@ -28,7 +28,7 @@ for dir in gpu-bin/*/; do
   [ -x "$bin" ] && time_left || continue
   timeout 120 "$bin" bench --backend gl --grids 1024 --methods voxel --frames 20 \
     --json "$out/bisect_$v.json" > "$out/bisect_$v.txt" 2>&1
-  timeout 40 "$bin" bench --backend gl --scene glass-sphere --grids 1024 --methods none \
+  timeout 40 "$bin" bench --backend gl --scene scenes/glass-sphere.json --grids 1024 --methods none \
     --frames 20 > "$out/bisect_sphere_$v.txt" 2>&1
 done
 for v in old new; do
