@@ -94,10 +94,15 @@ INLINE GatherRuns gather_runs(SCENE_IN vec3 p) {
     // 3 per axis, its 27 voxels; with cells of side >= 2 eps (RenderSettings::voxel_side, or a
     // grid grown to fit the voxel limit) at most 2, 8 voxels. The cells (x, y, z0..z1) have
     // consecutive keys, so their photons form one run: a run per column, at most 9.
+    // (The column loops keep constant bounds, so that they unroll and each run's index is a
+    // constant: the runs stay in registers on the GPU, not in local memory.)
     CellSpan span = gather_cell_span(SCENE p);
     if (span.empty) return runs;
-    for (int x = span.lo.x; x <= span.hi.x; ++x) {
-      for (int y = span.lo.y; y <= span.hi.y; ++y) {
+    for (int dx = 0; dx < 3; ++dx) {
+      for (int dy = 0; dy < 3; ++dy) {
+        int x = span.lo.x + dx;
+        int y = span.lo.y + dy;
+        if (x > span.hi.x || y > span.hi.y) continue;
         uint begin = 0u;
         uint end = 0u;
         if ((FRAME.flags & FRAME_HASHED_GRID) != 0u) {
@@ -130,7 +135,7 @@ INLINE GatherRuns gather_runs(SCENE_IN vec3 p) {
             end = range.end;
           }
         }
-        uint r = uint((x - span.lo.x) * 3 + (y - span.lo.y));
+        uint r = uint(dx * 3 + dy);
         runs.begin[r] = begin;
         runs.end[r] = end;
       }
