@@ -5,10 +5,9 @@
 # "The GPU on 2026-12-21"): the paper's scene at 1M photons and the glass sphere without its
 # gather, for every binary under gpu-bin/ in name order; then issue 12's frame table, pass 4's
 # counters on three scenes, issue 14's mesh scenes, the hashed grid, dispersion's cost and
-# issue 13's progressive error. Build the `gpu` preset here, copy build/gpu/apps/caustics to
-# gpu-bin/new/, and the same build of each commit to bisect to gpu-bin/NAME/ (e.g. gpu-bin/a-
-# aa7da13, b-f141ece, the last before the BVH, c-f4c8b25, the BVH); then on the GPU machine,
-# with .gl and gpu-bin carried:
+# issue 13's progressive error. tools/gpu-binaries.sh builds gpu-bin/new/ (this tree) and the
+# bisect's commits (gpu-bin/a-aa7da13/ ...; a-aa7da13 is also the baseline of the frame table,
+# as gpu-bin/old/ would be). Then on the GPU machine, with .gl and gpu-bin carried:
 #   bash tools/gpu-bench.sh [SECONDS]    (results under $OUT; stops starting sections after
 #                                         SECONDS, default 500)
 # The first frame of a build compiles its shaders: over 40 s on NVIDIA for today's, so each
@@ -31,7 +30,7 @@ for dir in gpu-bin/*/; do
   timeout 40 "$bin" bench --backend gl --scene scenes/glass-sphere.json --grids 1024 --methods none \
     --frames 20 > "$out/bisect_sphere_$v.txt" 2>&1
 done
-for v in old new; do
+for v in old a-aa7da13 new; do
   bin=gpu-bin/$v/caustics
   [ -x "$bin" ] && time_left || continue
   timeout 90 "$bin" bench --backend gl --grids 256 1024 4096 --methods voxel --frames 30 \
