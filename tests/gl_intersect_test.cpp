@@ -111,6 +111,23 @@ TEST_F(GlIntersectTest, MovedBlobsReachTheGpuAndAStillSceneStaysThere) {
   EXPECT_FALSE(gpu.update(scene));
 }
 
+// Another scene of the same shapes, made apart and changed by as many steps (the viewer
+// switching scene files, a posed copy made anew): its geometry is another, and goes up too.
+TEST_F(GlIntersectTest, AnotherSceneOfTheSameShapesIsUploaded) {
+  auto moved = [](vec3 by) {
+    Scene scene = load_scene("metaballs");
+    for (Blob& blob : scene.blobs) blob.center += by;
+    blobs_moved(scene);
+    return scene;
+  };
+  const Scene first = moved(vec3(-0.45f, 0.0f, 0.3f));
+  const Scene second = moved(vec3(0.45f, 0.15f, -0.35f));
+  ASSERT_EQ(first.bvh_key, second.bvh_key);
+  GpuScene gpu(first);
+  EXPECT_TRUE(gpu.update(second));
+  check_scene(second, gpu);
+}
+
 TEST_F(GlIntersectTest, MatchesCppOnEveryBuiltinScene) {
   for (const std::string& name : builtin_scene_names()) check_scene(builtin_scene(name));
 }

@@ -6,6 +6,7 @@
 // so that a scene assembled in code cannot upload something the shaders would misread.
 #include "core/scene.h"
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -253,12 +254,19 @@ std::vector<Aabb> primitive_boxes(const Scene& scene, size_t first) {
   return boxes;
 }
 
+// A geometry version no scene has had: versions count over the whole process, so that two
+// scenes made apart never share one (a GPU copy of one would pass for the other's).
+void new_geometry_version(Scene& scene) {
+  static std::atomic<uint64_t> last{0};
+  scene.geometry_version = ++last;
+}
+
 // The BVH's boxes to where its primitives are now (the same primitives).
 void refit_hierarchy(Scene& scene) {
   if (scene.nodes.empty()) return;
   const auto start = std::chrono::steady_clock::now();
   refit_bvh(scene.nodes, primitive_boxes(scene, 0));
-  scene.geometry_version++;
+  new_geometry_version(scene);
   scene.bvh_refit_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
@@ -303,6 +311,7 @@ void finalize_hierarchy(Scene& scene) {
     scene.bvh_depth = bvh.depth;
   }
   scene.bvh_key = key;
+  new_geometry_version(scene);
   scene.bvh_build_ms = elapsed_ms();
 }
 
@@ -387,7 +396,7 @@ uint add_mesh(Scene& scene, const TriangleMesh& mesh, uint material) {
     v.normal = mesh.normals.empty() ? vec3(0.0f) : mesh.normals[i];
     scene.vertices.push_back(v);
   }
-  scene.geometry_version++;
+  new_geometry_version(scene);
   scene.triangles.reserve(scene.triangles.size() + mesh.triangles.size());
   for (uvec3 t : mesh.triangles)
     scene.triangles.push_back(Primitive{s.first + t.x, s.first + t.y, s.first + t.z, index});
@@ -437,7 +446,7 @@ uint add_water(Scene& scene, WaterSurface surface, const std::vector<Wave>& wave
 void animate_scene(Scene& scene, float time) {
   if (scene.waters.empty()) return;
   for (const WaterSurface& w : scene.waters) place_water(scene, w, time);
-  scene.geometry_version++;
+  new_geometry_version(scene);
   // Only what the moved vertices change: their meshes' boxes (and checks), the scene's bounds
   // where derived, the BVH's boxes. The primitives are the same, so no finalize_scene (its
   // hash of every triangle and its checks of every shape) each frame.

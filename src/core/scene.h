@@ -45,9 +45,10 @@ struct Scene {
   // `vertices`, counter-clockwise seen from outside).
   std::vector<Vertex> vertices;
   std::vector<Primitive> triangles;  // not uploaded: the BVH's leaves hold them, in `prims`
-  // Counts the changes to `vertices` and to the BVH's boxes (add_mesh, animate_scene,
-  // blobs_moved, a refit by finalize_scene; code that moves vertices itself adds one), so that a
-  // GPU copy of the geometry is uploaded again only when it is stale.
+  // Which state of `vertices` and the BVH this is: a number new to the process at each change
+  // (add_mesh, animate_scene, blobs_moved, a build or refit by finalize_scene), so that a GPU
+  // copy of the geometry is uploaded again only when it is another's or stale. Copies of a
+  // scene share it, and their geometry. Code that moves vertices itself calls finalize_scene.
   uint64_t geometry_version = 0u;
 
   // Water surfaces (shared/water.h): meshes whose vertices move with their waves. Not in the

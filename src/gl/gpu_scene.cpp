@@ -12,7 +12,6 @@ namespace caustics::gl {
 GpuScene::GpuScene(const Scene& scene)
     : frame_(sizeof(FrameParams)),
       arrays_{CAUSTICS_SCENE_ARRAYS(CAUSTICS_ARRAY_FROM_SCENE)},
-      uploaded_key_(scene.bvh_key),
       uploaded_version_(scene.geometry_version) {}
 
 #undef CAUSTICS_ARRAY_FROM_SCENE
@@ -34,15 +33,13 @@ bool GpuScene::update(const Scene& scene) {
 #define CAUSTICS_ARRAY_UPLOAD(type, member, Block, array, BINDING_NAME, binding, access) \
   upload_array(arrays_.member, scene.member);
   CAUSTICS_SHAPE_ARRAYS(CAUSTICS_ARRAY_UPLOAD)
-  // The geometry (a million triangles: tens of MiB) only where it changed: a new hierarchy,
-  // moved vertices or refitted boxes (moved blobs).
-  const bool geometry =
-      scene.bvh_key != uploaded_key_ || scene.geometry_version != uploaded_version_;
+  // The geometry (a million triangles: tens of MiB) only where it is another: a new hierarchy,
+  // moved vertices, refitted boxes (moved blobs), another scene (versions are process-wide).
+  const bool geometry = scene.geometry_version != uploaded_version_;
   if (geometry) {
     CAUSTICS_GEOMETRY_ARRAYS(CAUSTICS_ARRAY_UPLOAD)
   }
 #undef CAUSTICS_ARRAY_UPLOAD
-  uploaded_key_ = scene.bvh_key;
   uploaded_version_ = scene.geometry_version;
   return geometry;
 }

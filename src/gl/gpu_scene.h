@@ -31,8 +31,7 @@ class GpuScene {
 
   Buffer frame_;
   Arrays arrays_;
-  uint64_t uploaded_key_ = 0;      // Scene::bvh_key of the geometry in the buffers
-  uint64_t uploaded_version_ = 0;  // Scene::geometry_version of it
+  uint64_t uploaded_version_ = 0;  // Scene::geometry_version of the geometry in the buffers
 };
 
 }  // namespace caustics::gl

@@ -309,7 +309,7 @@ struct Hit {
 // The arrays a scene uploads (Scene's vectors of the same names). They are the scene's
 // geometry: a pass that never intersects it leaves them out (bindings.glsl's WITHOUT_GEOMETRY).
 // The small arrays, uploaded whenever the scene changes (moved blobs and lights, materials),
-// and the geometry, large, uploaded only where it changed (Scene::bvh_key, geometry_version).
+// and the geometry, large, uploaded only where it changed (Scene::geometry_version).
 #define CAUSTICS_SCENE_ARRAYS(X) CAUSTICS_SHAPE_ARRAYS(X) CAUSTICS_GEOMETRY_ARRAYS(X)
 #define CAUSTICS_SHAPE_ARRAYS(X)                                                     \
   X(Shape, shapes, ShapeBlock, shapes_, BINDING_SHAPES, 1u, readonly)                \
