@@ -85,11 +85,7 @@ void add_settings_options(CLI::App& cmd, RawOptions& raw) {
   cmd.add_option("--voxel-side", raw.voxel_side,
                  "voxel side in units of eps, 1 to 16 (default 1, the paper's: each gather walks "
                  "3x3x3 voxels; 2: 2x2x2 voxels of side 2 eps)")
-      ->check(number_validator([](double v, const std::string& shown) -> std::string {
-        if (!(v >= 1.0 && v <= double(MAX_VOXEL_SIDE)))
-          return "must be in [1, " + std::to_string(int(MAX_VOXEL_SIDE)) + "] (got " + shown + ")";
-        return "";
-      }));
+      ->check(number_validator(voxel_side_complaint));
   cmd.add_option("--kernel,-k", raw.kernel, "gather kernel: linear (formula 1) or smoothstep (2)")
       ->check(CLI::IsMember(names::kernels.names()));
   cmd.add_option("--depth,-d", raw.depth, "trace depth: ray segments per path (scene default, 5)")

@@ -30,6 +30,12 @@ std::string non_negative_complaint(double value, const std::string& shown) {
   return "";
 }
 
+std::string voxel_side_complaint(double value, const std::string& shown) {
+  if (!(value >= 1.0 && value <= double(MAX_VOXEL_SIDE)))
+    return "must be in [1, " + std::to_string(int(MAX_VOXEL_SIDE)) + "] (got " + shown + ")";
+  return "";
+}
+
 std::string range_complaint(int64_t value, int64_t lo, int64_t hi, const std::string& shown) {
   if (value < lo || value > hi)
     return "must be in " + std::to_string(lo) + ".." + std::to_string(hi) + " (got " + shown + ")";

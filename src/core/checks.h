@@ -12,6 +12,7 @@ namespace caustics {
 
 constexpr uint32_t MAX_IMAGE_SIDE = 16384u;     // pixels, either side of an image
 constexpr uint32_t MAX_PHOTON_GRID_SIDE = 1u << 30;  // a light's photon grid, either side
+constexpr float MAX_VOXEL_SIDE = 16.0f;  // RenderSettings::voxel_side, in units of eps
 
 // A number stored as a float: within the float range (NaN is left to the checks below). `shown`
 // is the value as the user wrote it.
@@ -20,6 +21,8 @@ std::string float_complaint(double value, const std::string& shown);
 std::string positive_complaint(double value, const std::string& shown);
 // float_complaint, then >= 0.
 std::string non_negative_complaint(double value, const std::string& shown);
+// A voxel side in units of eps: in [1, MAX_VOXEL_SIDE].
+std::string voxel_side_complaint(double value, const std::string& shown);
 // An integer in lo..hi.
 std::string range_complaint(int64_t value, int64_t lo, int64_t hi, const std::string& shown);
 

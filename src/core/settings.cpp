@@ -8,6 +8,7 @@
 #include <iomanip>
 #include <sstream>
 
+#include "core/checks.h"
 #include "core/error.h"
 #include "core/names.h"
 #include "shared/spectrum.h"
@@ -110,9 +111,9 @@ VoxelGrid hashed_voxel_grid(const Scene& scene, float cell, uint64_t max_voxels)
 }
 
 float min_cell(const RenderSettings& settings) {
-  if (!(settings.voxel_side >= 1.0f && settings.voxel_side <= MAX_VOXEL_SIDE))
-    throw InputError("voxel side must be in [1, " + std::to_string(int(MAX_VOXEL_SIDE)) +
-                     "] x eps (got " + std::to_string(settings.voxel_side) + ")");
+  const std::string complaint =
+      voxel_side_complaint(settings.voxel_side, std::to_string(settings.voxel_side));
+  if (!complaint.empty()) throw InputError("voxel side: " + complaint);
   return settings.eps * settings.voxel_side;
 }
 

@@ -10,9 +10,6 @@
 
 namespace caustics {
 
-// Largest RenderSettings::voxel_side accepted.
-constexpr float MAX_VOXEL_SIDE = 16.0f;
-
 struct RenderSettings {
   uint image_width = 1920u;
   uint image_height = 1080u;
@@ -28,8 +25,9 @@ struct RenderSettings {
   float exposure = 1.0f;
   float time = 0.0f;  // seconds: where animated geometry (water's waves) stands
   uint grid = GRID_PHOTONS;  // GRID_*: where the voxel grid lies (shared/grid.h)
-  // The voxels' side in units of eps (>= 1): 1, the paper's, makes a gather walk 3 x 3 x 3
-  // voxels; 2 makes it walk 2 x 2 x 2 larger ones (fewer voxels, more photons visited).
+  // The voxels' side in units of eps (1 to MAX_VOXEL_SIDE, core/checks.h): 1, the paper's, makes
+  // a gather walk 3 x 3 x 3 voxels; 2 makes it walk 2 x 2 x 2 larger ones (fewer voxels, more
+  // photons visited).
   float voxel_side = 1.0f;
   // Largest voxel grid accepted (cells). The paper keeps it at 256^3.
   uint64_t max_voxels = 256ull * 256ull * 256ull;
