@@ -89,34 +89,19 @@ SortedMap sort_by_voxel(const std::vector<Photon>& map, const VoxelGrid& grid, u
       keys[i] = k == VOXEL_KEY_INVALID ? uint(cells) : k;
     }
   });
-  // Only the photons in a voxel are sorted: the rest follow them in slot order, as the stable
-  // sort of all keys would leave them.
-  std::vector<uint> slot;  // the sorted keys' photon slots
-  std::vector<uint> valid_keys;
-  std::vector<uint> rest;
-  slot.reserve(map.size());
-  valid_keys.reserve(map.size());
-  for (size_t i = 0; i < map.size(); ++i) {
-    if (keys[i] == uint(cells)) {
-      rest.push_back(uint(i));
-    } else {
-      slot.push_back(uint(i));
-      valid_keys.push_back(keys[i]);
-    }
-  }
-  const std::vector<uint> order = radix_sort_order(valid_keys, cells, threads);
-  const size_t valid = order.size();
+  std::vector<uint> order = radix_sort_order(keys, cells + 1, threads);
   SortedMap out;
   out.photons.resize(map.size());
   out.keys.resize(map.size());
   parallel_for(map.size(), 8192, threads, [&](size_t b, size_t e) {
     for (size_t i = b; i < e; ++i) {
-      const uint from = i < valid ? slot[order[i]] : rest[i - valid];
-      out.photons[i] = map[from];
-      out.keys[i] = i < valid ? valid_keys[order[i]] : VOXEL_KEY_INVALID;
+      uint k = keys[order[i]];
+      out.photons[i] = map[order[i]];
+      out.keys[i] = k == uint(cells) ? VOXEL_KEY_INVALID : k;
     }
   });
-  out.valid_count = uint(valid);
+  out.valid_count = uint(std::lower_bound(out.keys.begin(), out.keys.end(), VOXEL_KEY_INVALID) -
+                         out.keys.begin());
   return out;
 }
 
