@@ -398,41 +398,26 @@ OUT_OF_LINE bool intersect_metaballs(SCENE_IN Shape shape, Ray ray, OUT(float) t
   // Walk the segments between consecutive support-interval ends.
   for (uint segment = 0u; segment < 2u * MAX_BLOBS_PER_SHAPE + 1u && t_cur < t_end && live != 0u;
        ++segment) {
-    // The segment's end, and the blobs behind the walk from here on dropped.
     float t_next = t_end;
-    uint here = 0u;  // the blobs whose support holds the segment
-    for (uint i = 0u; i < shape.count; ++i) {
-      if ((live & (1u << i)) == 0u) continue;
-      if (blob_t0[i] > t_cur) {
-        t_next = min(t_next, blob_t0[i]);
-      } else if (blob_t1[i] <= t_cur) {
-        live &= ~(1u << i);
-      } else {
-        t_next = min(t_next, blob_t1[i]);
-        here |= 1u << i;
-      }
-    }
-    float len = t_next - t_cur;
-    // An upper bound of the field on the segment: each blob's kernel at its largest there, at
-    // the ray's closest approach to the centre clamped to the segment. Below the threshold
-    // there is no root, and the polynomial and its root search are spared.
-    float bound = 0.0f;
-    for (uint i = 0u; i < shape.count; ++i) {
-      if ((here & (1u << i)) == 0u) continue;
-      Blob blob = BLOB(shape.first + i);
-      vec3 m = ray.origin + t_cur * ray.dir - blob.center;
-      float tau = clamp(-dot(m, ray.dir), 0.0f, len);
-      vec3 nearest = m + tau * ray.dir;
-      float q_max = max(1.0f - dot(nearest, nearest) * blob.inv_radius2, 0.0f);
-      bound += blob.weight * q_max * q_max * q_max;
-    }
-    if (bound < threshold) here = 0u;
     Poly6 field;  // in tau = t - t_cur: coefficients of tau^j
     for (int j = 0; j <= 6; ++j) field.c[j] = 0.0f;
     field.c[0] = -threshold;
+    bool any_support = false;  // some blob contributes here ("active" is reserved in GLSL)
     for (uint i = 0u; i < shape.count; ++i) {
-      if ((here & (1u << i)) == 0u) continue;
+      if ((live & (1u << i)) == 0u) continue;
+      float t0 = blob_t0[i];
+      float t1 = blob_t1[i];
+      if (t0 > t_cur) {
+        t_next = min(t_next, t0);
+        continue;
+      }
+      if (t1 <= t_cur) {
+        live &= ~(1u << i);  // behind the walk from here on
+        continue;
+      }
       Blob blob = BLOB(shape.first + i);
+      t_next = min(t_next, t1);
+      any_support = true;
       // q(tau) = 1 - |m + tau d|^2 / R^2 = q0 + q1 tau + q2 tau^2, with m the offset at t_cur.
       vec3 m = ray.origin + t_cur * ray.dir - blob.center;
       float q0 = 1.0f - dot(m, m) * blob.inv_radius2;
@@ -447,8 +432,9 @@ OUT_OF_LINE bool intersect_metaballs(SCENE_IN Shape shape, Ray ray, OUT(float) t
       field.c[5] += w * 3.0f * q1 * q2 * q2;
       field.c[6] += w * q2 * q2 * q2;
     }
-    if (here != 0u) {
+    if (any_support) {
       // Rescale tau = s * L to s in [0, 1], where the Bernstein bound is taken.
+      float len = t_next - t_cur;
       float scale = 1.0f;
       for (int j = 1; j <= 6; ++j) {
         scale *= len;
