@@ -146,9 +146,10 @@ int run_render(RenderOptions& o) {
     r = renderer->render_frame(true, [&](double f) { bar(f); });
   }
   // Photons the voxel grid left out change the picture, grown cells the speed: say so.
-  const float last_eps = passes ? passes->last_radius() : s.eps;
+  RenderSettings last = s;  // the last pass's radius, whose voxel side the grid was asked for
+  if (passes) last.eps = passes->last_radius();
   const std::string warning =
-      s.gather == GATHER_VOXEL ? grid_warning(r.grid, last_eps * s.voxel_side, r.outside) : "";
+      s.gather == GATHER_VOXEL ? grid_warning(r.grid, min_cell(last), r.outside) : "";
   if (!warning.empty() && !o.quiet)
     std::fprintf(stderr, "caustics: warning: %s\n", warning.c_str());
   write_image(r.image, output, s.exposure);
@@ -212,7 +213,7 @@ int run_render(RenderOptions& o) {
                           {"seconds", passes->seconds()},
                           {"alpha", o.progressive.alpha},
                           {"eps_first", s.eps},
-                          {"eps_last", last_eps},
+                          {"eps_last", last.eps},
                           {"error_estimate", error >= 0.0 ? nlohmann::json(error) : nullptr}};
     }
     if (o.work)
