@@ -7,7 +7,9 @@
 #include "core/scene.h"
 #include "core/settings.h"
 #include "cpu/pipeline.h"
+#include "gl/backend.h"
 #include "gl/gpu_scene.h"
+#include "gl/shaders/layout.h"
 #include "gl/kernel.h"
 #include "gl_testing.h"
 #include "shared/intersect.h"
@@ -27,8 +29,8 @@ static_assert(sizeof(RayResult) == 64);
 class GlIntersectTest : public testing::GlTest {};
 
 // Camera rays over the image and random rays from inside the room, against the scene as `gpu`
-// holds it.
-void check_scene(const Scene& scene, GpuScene& gpu) {
+// holds it, intersected by test_intersect.comp compiled with `defines`.
+void check_scene(const Scene& scene, GpuScene& gpu, const Defines& defines = {}) {
   const std::string& name = scene.name;
   RenderSettings settings = default_settings(scene);
   settings.image_width = 32;
@@ -63,7 +65,7 @@ void check_scene(const Scene& scene, GpuScene& gpu) {
   Buffer result_buffer(rays.size() * sizeof(RayResult));
   ray_buffer.bind_storage(10);  // test_intersect.comp's bindings
   result_buffer.bind_storage(11);
-  ComputeKernel kernel("gl/shaders/test_intersect.comp");
+  ComputeKernel kernel("gl/shaders/test_intersect.comp", defines);
   DispatchParams params{};
   params.count = uint32_t(rays.size());
   kernel.dispatch(params, group_count(rays.size(), 64));
@@ -89,8 +91,9 @@ void check_scene(const Scene& scene, GpuScene& gpu) {
     EXPECT_GT(dot(r.hit.normal, expected.normal), 0.999f) << name << " ray " << i;
     EXPECT_EQ(r.hit.material, expected.material) << name << " ray " << i;
   }
-  EXPECT_LE(mismatched, rays.size() / 100) << name;
-  EXPECT_GT(hits, rays.size() / 2) << name;
+  const std::string how = defines.empty() ? "" : " (" + defines[0].name + ")";
+  EXPECT_LE(mismatched, rays.size() / 100) << name << how;
+  EXPECT_GT(hits, rays.size() / 2) << name << how;
 }
 
 void check_scene(const Scene& scene) {
@@ -128,8 +131,37 @@ TEST_F(GlIntersectTest, AnotherSceneOfTheSameShapesIsUploaded) {
   check_scene(second, gpu);
 }
 
+// Through the BVH, and where the renderer would trace a scene without it (few shapes, no
+// mesh), also with the shapes tested one by one.
 TEST_F(GlIntersectTest, MatchesCppOnEveryBuiltinScene) {
-  for (const std::string& name : builtin_scene_names()) check_scene(builtin_scene(name));
+  for (const std::string& name : builtin_scene_names()) {
+    const Scene scene = builtin_scene(name);
+    GpuScene gpu(scene);
+    check_scene(scene, gpu);
+    if (const int64_t flat = flat_primitive_count(scene); flat >= 0)
+      check_scene(scene, gpu, {{"SCENE_FLAT_PRIMITIVES", std::to_string(flat) + "u"}});
+  }
+}
+
+// Few shapes and no mesh go without the BVH; one shape more, or a mesh, through it.
+TEST_F(GlIntersectTest, OnlyAFewShapesAndNoMeshGoWithoutTheBvh) {
+  Scene scene = load_scene("glass-sphere");
+  const int64_t planes = scene.unbounded_count;
+  Scene many = scene;
+  while (many.prims.size() - many.unbounded_count < MAX_FLAT_PRIMITIVES) {
+    const float x = -3.0f + float(many.shapes.size() % 7);
+    many.shapes.push_back(Shape{SHAPE_SPHERE, 1, 0, 0, vec4(x, 1.0f, 2.0f, 0.3f), vec4(0.0f)});
+    finalize_scene(many);
+  }
+  EXPECT_EQ(flat_primitive_count(many), int64_t(MAX_FLAT_PRIMITIVES));
+  GpuScene gpu(many);
+  check_scene(many, gpu, {{"SCENE_FLAT_PRIMITIVES", std::to_string(MAX_FLAT_PRIMITIVES) + "u"}});
+  many.shapes.push_back(Shape{SHAPE_SPHERE, 1, 0, 0, vec4(3.0f, 1.0f, -2.0f, 0.3f), vec4(0.0f)});
+  finalize_scene(many);
+  EXPECT_EQ(flat_primitive_count(many), -1);
+  EXPECT_EQ(int64_t(many.unbounded_count), planes);
+  EXPECT_EQ(flat_primitive_count(test_scenes::glass_mesh_over_floor(2.0f, 7.0f, 1.0f, 8, 8, 8)),
+            -1);
 }
 
 // Meshes through the BVH: a smooth tessellated sphere over the floor, and the same scene with

@@ -150,6 +150,14 @@ void Renderer::animate(const FrameParams& frame) {
   gpu.animated_time = frame.time;
 }
 
+int64_t flat_primitive_count(const Scene& scene) {
+  for (const Shape& shape : scene.shapes) {
+    if (shape.type == SHAPE_MESH) return -1;
+  }
+  const size_t bounded = scene.prims.size() - scene.unbounded_count;
+  return bounded <= MAX_FLAT_PRIMITIVES ? int64_t(bounded) : -1;
+}
+
 Renderer::Sizes Renderer::sizes_of(const Scene& scene, const RenderSettings& settings) {
   Sizes s;
   s.photons = emitted_photon_count(scene);
@@ -164,6 +172,7 @@ Renderer::Sizes Renderer::sizes_of(const Scene& scene, const RenderSettings& set
   s.nodes = scene.nodes.size();
   for (const Shape& shape : scene.shapes) s.shape_types |= 1u << shape.type;
   for (const Material& material : scene.materials) s.material_types |= 1u << material.type;
+  s.flat_prims = flat_primitive_count(scene);
   s.lights = scene.lights.size();
   s.grid_mode = settings.grid;
   s.cells = caustics::voxel_capacity(scene, settings);
@@ -221,6 +230,8 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings)
 Defines Renderer::scene_defines(Defines defines) const {
   defines.push_back({"SCENE_SHAPE_TYPES", std::to_string(sizes_.shape_types) + "u"});
   defines.push_back({"SCENE_MATERIAL_TYPES", std::to_string(sizes_.material_types) + "u"});
+  if (sizes_.flat_prims >= 0)
+    defines.push_back({"SCENE_FLAT_PRIMITIVES", std::to_string(sizes_.flat_prims) + "u"});
   return defines;
 }
 

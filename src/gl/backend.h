@@ -35,6 +35,11 @@ struct Availability {
 };
 Availability probe();
 
+// The passes that trace a scene of at most MAX_FLAT_PRIMITIVES bounded shapes and no mesh test
+// its shapes one by one, without the BVH (shared/intersect.h's SCENE_FLAT_PRIMITIVES): how
+// many, or -1 where they walk the BVH.
+int64_t flat_primitive_count(const Scene& scene);
+
 struct FrameOptions {
   SortMethod sort = SortMethod::counting;  // voxel gather: any; lexicographic: radix or bitonic
   // GATHER_*, instead of the settings' (same scene and sizes).
@@ -131,6 +136,8 @@ class Renderer {
     // The scene's shape and material types (shared/types.h's SCENE_SHAPE_TYPES and
     // SCENE_MATERIAL_TYPES): the passes that trace are compiled for them.
     uint32_t shape_types = 0, material_types = 0;
+    int64_t flat_prims = -1;  // flat_primitive_count
+
     uint32_t grid_mode = GRID_PHOTONS;
     uint64_t cells = 0;  // voxel capacity
     vec3 grid_origin{0.0f};  // GRID_BOUNDS only: its fixed grid

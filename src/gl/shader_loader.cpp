@@ -1,6 +1,7 @@
 #include "gl/shader_loader.h"
 
 #include <cctype>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <regex>
@@ -84,9 +85,33 @@ ShaderObject compile_stage(GLenum stage, const std::string& path, const Defines&
   return shader;
 }
 
+// CAUSTICS_DUMP_PROGRAMS=DIR: each linked program's driver binary (glGetProgramBinary) goes to
+// DIR/NN-<program>.bin, for looking at what the driver made of a shader: NVIDIA's blob holds
+// its assembly as text, with the registers and local memory each program uses
+// (`strings DIR/*.bin | grep -E 'R-regs|lmem'`). A developer's tool; a failed write is ignored.
+void dump_program_binary(GLuint program, const std::string& what) {
+  const char* dir = std::getenv("CAUSTICS_DUMP_PROGRAMS");
+  if (dir == nullptr || *dir == '\0') return;
+  GLint length = 0;
+  glGetProgramiv(program, GL_PROGRAM_BINARY_LENGTH, &length);
+  if (length <= 0) return;
+  std::string blob(size_t(length), '\0');
+  GLenum format = 0;
+  glGetProgramBinary(program, length, nullptr, &format, blob.data());
+  std::string name;
+  for (char c : what) name += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+  static int dumped = 0;
+  char prefix[16];
+  std::snprintf(prefix, sizeof prefix, "%02d-", dumped++);
+  std::ofstream(std::string(dir) + "/" + prefix + name.substr(0, 150) + ".bin", std::ios::binary)
+      .write(blob.data(), std::streamsize(blob.size()));
+}
+
 Program link(const std::vector<const ShaderObject*>& stages, const std::string& what) {
   Program program(glCreateProgram());
   for (const ShaderObject* s : stages) glAttachShader(program.id(), s->id());
+  if (std::getenv("CAUSTICS_DUMP_PROGRAMS") != nullptr)
+    glProgramParameteri(program.id(), GL_PROGRAM_BINARY_RETRIEVABLE_HINT, GL_TRUE);
   glLinkProgram(program.id());
   for (const ShaderObject* s : stages) glDetachShader(program.id(), s->id());
   GLint ok = GL_FALSE;
@@ -95,6 +120,7 @@ Program link(const std::vector<const ShaderObject*>& stages, const std::string& 
     discard_gl_errors();
     throw RuntimeError("cannot link " + what + ":\n" + info_log(program.id(), true));
   }
+  dump_program_binary(program.id(), what);
   return program;
 }
 

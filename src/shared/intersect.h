@@ -369,6 +369,14 @@ INLINE float metaball_field(SCENE_IN Shape shape, vec3 p, OUT(vec3) gradient) {
   return f;
 }
 
+#ifndef BLOB_INTERVALS_IN_ARRAYS  // see intersect_metaballs
+#if defined(GLSL) || defined(__OPENCL_VERSION__)
+#define BLOB_INTERVALS_IN_ARRAYS 0
+#else
+#define BLOB_INTERVALS_IN_ARRAYS 1
+#endif
+#endif
+
 // The first root t of the field along the ray. The hit's normal is left to
 // project_onto_surface, which takes the gradient once, where the hit point is settled.
 OUT_OF_LINE bool intersect_metaballs(SCENE_IN Shape shape, Ray ray, OUT(float) t) {
@@ -379,20 +387,26 @@ OUT_OF_LINE bool intersect_metaballs(SCENE_IN Shape shape, Ray ray, OUT(float) t
   float t_cur = max(ray.tmin, box_near);
   float t_end = min(ray.tmax, box_far);
   float threshold = shape.p0.w;
-  // Each blob's support interval along the ray, once: the walk below visits it per segment.
-  // `live` marks the blobs whose interval reaches into [t_cur, t_end).
+  // `live` marks the blobs whose support interval along the ray reaches into [t_cur, t_end).
+  // The walk below needs each live blob's interval at every segment. The CPU keeps them in
+  // arrays, taken once per ray (a tenth of pass 1 saved); a GPU takes blob_interval again, the
+  // same floats: there a dynamically indexed array lives in local memory, and these two made
+  // pass 4 slower than the few flops they save (docs/benchmarks.md, "The GPU regression
+  // found").
+#if BLOB_INTERVALS_IN_ARRAYS
   float blob_t0[MAX_BLOBS_PER_SHAPE];
   float blob_t1[MAX_BLOBS_PER_SHAPE];
+#endif
   uint live = 0u;
   for (uint i = 0u; i < shape.count; ++i) {
     float t0;
     float t1;
-    blob_t0[i] = 0.0f;
-    blob_t1[i] = 0.0f;
     if (!blob_interval(BLOB(shape.first + i), ray, t0, t1)) continue;
     if (t1 <= t_cur || t0 >= t_end) continue;
+#if BLOB_INTERVALS_IN_ARRAYS
     blob_t0[i] = t0;
     blob_t1[i] = t1;
+#endif
     live |= 1u << i;
   }
   // Walk the segments between consecutive support-interval ends.
@@ -405,8 +419,15 @@ OUT_OF_LINE bool intersect_metaballs(SCENE_IN Shape shape, Ray ray, OUT(float) t
     bool any_support = false;  // some blob contributes here ("active" is reserved in GLSL)
     for (uint i = 0u; i < shape.count; ++i) {
       if ((live & (1u << i)) == 0u) continue;
+      Blob blob = BLOB(shape.first + i);
+#if BLOB_INTERVALS_IN_ARRAYS
       float t0 = blob_t0[i];
       float t1 = blob_t1[i];
+#else
+      float t0;
+      float t1;
+      blob_interval(blob, ray, t0, t1);  // true: the blob is live
+#endif
       if (t0 > t_cur) {
         t_next = min(t_next, t0);
         continue;
@@ -415,7 +436,6 @@ OUT_OF_LINE bool intersect_metaballs(SCENE_IN Shape shape, Ray ray, OUT(float) t
         live &= ~(1u << i);  // behind the walk from here on
         continue;
       }
-      Blob blob = BLOB(shape.first + i);
       t_next = min(t_next, t1);
       any_support = true;
       // q(tau) = 1 - |m + tau d|^2 / R^2 = q0 + q1 tau + q2 tau^2, with m the offset at t_cur.
@@ -586,12 +606,35 @@ INLINE bool node_interval(BvhNode node, vec3 origin, vec3 inv_dir, float tmin, f
   return t_near <= t_far;
 }
 
+// Primitive p along the ray, where it lies before best_t: best, best_t, best_normal and best_uv
+// become p's hit.
+INLINE_ALWAYS bool closer_primitive(SCENE_IN uint p, Ray ray, INOUT(uint) best,
+                                    INOUT(float) best_t, INOUT(vec3) best_normal,
+                                    INOUT(vec2) best_uv) {
+  float t;
+  vec3 n;
+  vec2 uv;
+  if (!intersect_primitive(SCENE p, make_ray(ray.origin, ray.dir, ray.tmin, best_t), t, n, uv))
+    return false;
+  best = p;
+  best_t = t;
+  best_normal = n;
+  best_uv = uv;
+  return true;
+}
+
 // The scene's primitives along the ray within (tmin, tmax): the closest (any_hit false), or the
 // first found (any_hit: shadow rays). `best` returns the primitive, `best_t` its t, and
 // `best_normal` / `best_uv` what intersect_primitive gave for it. The planes first, then the
 // BVH, nearer child first, a child skipped once the closest hit so far lies before its box.
 // One loop tests every leaf's primitives (one copy of the shape tests: inlined twice, they
 // cost the CPU reference a fifth of pass 4).
+//
+// SCENE_FLAT_PRIMITIVES (GL: a scene of a few analytic shapes, no mesh; gl/backend.cpp): the
+// bounded primitives, that many, are tested one after the other, without the BVH. Not for
+// speed of the walk, which is short either way, but because on the H100 the traversal's code
+// alone, its 64-entry stack in local memory, made every ray of such a scene 2-3 times slower
+// (docs/benchmarks.md, "The GPU regression found").
 INLINE_ALWAYS bool trace_primitives(SCENE_IN Ray ray, bool any_hit, OUT(uint) best,
                                     OUT(float) best_t, OUT(vec3) best_normal, OUT(vec2) best_uv) {
   best = 0u;
@@ -599,6 +642,7 @@ INLINE_ALWAYS bool trace_primitives(SCENE_IN Ray ray, bool any_hit, OUT(uint) be
   best_normal = vec3(0.0f);
   best_uv = vec2(0.0f);
   bool found = false;
+#ifndef SCENE_FLAT_PRIMITIVES
   vec3 inv_dir = vec3(1.0f) / ray.dir;
   uint stack[BVH_STACK_SIZE];
   uint top = 0u;
@@ -606,6 +650,7 @@ INLINE_ALWAYS bool trace_primitives(SCENE_IN Ray ray, bool any_hit, OUT(uint) be
   if (FRAME.node_count > 0u &&
       node_interval(NODE(0u), ray.origin, inv_dir, ray.tmin, best_t, t_root))
     stack[top++] = 0u;
+#endif
   // The unbounded primitives are planes (the only shape without a box), tested inline.
   for (uint i = 0u; i < FRAME.unbounded_count; ++i) {
     float t;
@@ -619,20 +664,20 @@ INLINE_ALWAYS bool trace_primitives(SCENE_IN Ray ray, bool any_hit, OUT(uint) be
       if (any_hit) return true;
     }
   }
+#ifdef SCENE_FLAT_PRIMITIVES
+  for (uint p = FRAME.unbounded_count; p < FRAME.unbounded_count + SCENE_FLAT_PRIMITIVES; ++p) {
+    if (closer_primitive(SCENE p, ray, best, best_t, best_normal, best_uv)) {
+      found = true;
+      if (any_hit) return true;
+    }
+  }
+#else
   uint p = 0u;  // the leaf being tested: primitives [p, end)
   uint end = 0u;
   for (;;) {
     for (; p < end; ++p) {
-      float t;
-      vec3 n;
-      vec2 uv;
-      if (intersect_primitive(SCENE p, make_ray(ray.origin, ray.dir, ray.tmin, best_t), t, n,
-                              uv)) {
+      if (closer_primitive(SCENE p, ray, best, best_t, best_normal, best_uv)) {
         found = true;
-        best = p;
-        best_t = t;
-        best_normal = n;
-        best_uv = uv;
         if (any_hit) return true;
       }
     }
@@ -670,6 +715,7 @@ INLINE_ALWAYS bool trace_primitives(SCENE_IN Ray ray, bool any_hit, OUT(uint) be
     }
     if (!leaf) break;
   }
+#endif
   return found;
 }
 

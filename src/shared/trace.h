@@ -213,12 +213,28 @@ INLINE vec3 diffuse_radiance(SCENE_IN Hit hit, Material m, vec3 wo, bool caustic
 #endif
 CONST float MIN_PATH_WEIGHT = 1e-3f;  // branches weaker than this are not traced
 
-struct PathVertex {
-  Ray ray;
-  vec3 weight;       // product of the Fresnel, reflectance and absorption factors so far
-  uint depth;        // segments traced before this ray
-  float wavelength;  // nm, once the path has met dispersive glass; 0: RGB
+// A pending branch of the ray tree: its ray (from spawn_ray: tmin 0, no tmax), the product of
+// the Fresnel, reflectance and absorption factors so far, the segments traced before it, and its
+// wavelength in nm once the path has met dispersive glass (0: RGB). The stack keeps it in three
+// 16-byte entries, (origin, depth), (dir, wavelength) and the weight: the GPU keeps a
+// dynamically indexed array in local memory, one 16-byte slot per element or member, and a
+// stack of whole Rays and vertices (seven slots an entry) made pass 4 a quarter slower on the
+// H100 (docs/benchmarks.md, "The GPU regression found").
+struct PathStack {
+  vec4 origin_depth[TRACE_STACK_SIZE];
+  vec4 dir_wavelength[TRACE_STACK_SIZE];
+  vec3 weight[TRACE_STACK_SIZE];
 };
+
+// A macro, not a function: GLSL passes an inout argument by copy in and out, the whole stack.
+#define PUSH_BRANCH(stack_, top_, ray_, weight_, depth_, wavelength_)          \
+  {                                                                             \
+    Ray pushed_ = ray_;                                                         \
+    stack_.origin_depth[top_] = vec4(pushed_.origin, float(depth_));            \
+    stack_.dir_wavelength[top_] = vec4(pushed_.dir, wavelength_);               \
+    stack_.weight[top_] = weight_;                                              \
+    top_++;                                                                     \
+  }
 
 // Camera ray through pixel (x, y), y = 0 at the top of the image, `offset` pixels from its
 // centre (x to the right, y down).
@@ -237,74 +253,66 @@ INLINE bool path_weight_matters(vec3 w) { return max(max(w.x, w.y), w.z) >= MIN_
 // `spectral_u` in [0, 1): where in the spectrum a path that meets dispersive glass takes its
 // wavelength.
 INLINE vec3 trace_radiance(SCENE_IN Ray primary, float spectral_u) {
-  PathVertex stack[TRACE_STACK_SIZE];
-  stack[0].ray = primary;
-  stack[0].weight = vec3(1.0f);
-  stack[0].depth = 0u;
-  stack[0].wavelength = 0.0f;
-  int top = 1;
+  PathStack stack;
+  int top = 0;
+  PUSH_BRANCH(stack, top, primary, vec3(1.0f), 0u, 0.0f);
   vec3 radiance = vec3(0.0f);
   while (top > 0) {
     --top;
-    PathVertex vertex = stack[top];
+    Ray ray = make_ray(vec3(stack.origin_depth[top]), vec3(stack.dir_wavelength[top]), 0.0f,
+                       T_INFINITY);
+    vec3 weight = stack.weight[top];
+    uint depth = uint(stack.origin_depth[top].w) + 1u;  // with this ray's segment
+    float wavelength = stack.dir_wavelength[top].w;
     Hit hit;
     PASS4_COUNT(rays, 1u);
-    if (!intersect_scene(SCENE vertex.ray, hit)) {
-      radiance += vertex.weight * FRAME.background;
+    if (!intersect_scene(SCENE ray, hit)) {
+      radiance += weight * FRAME.background;
       continue;
     }
     Material m = MATERIAL(hit.material);
     if (m.type == MATERIAL_DIFFUSE ||
         !(HAS_MATERIAL_TYPE(MATERIAL_MIRROR) || HAS_MATERIAL_TYPE(MATERIAL_GLASS))) {
-      bool deferred = DEFER_GATHER(hit.position, vertex.weight * m.color * (1.0f / PI));
-      radiance += vertex.weight * diffuse_radiance(SCENE hit, m, -vertex.ray.dir, deferred);
+      bool deferred = DEFER_GATHER(hit.position, weight * m.color * (1.0f / PI));
+      radiance += weight * diffuse_radiance(SCENE hit, m, -ray.dir, deferred);
       continue;
     }
-    uint depth = vertex.depth + 1u;
     if (depth >= FRAME.max_depth || top + 2 > TRACE_STACK_SIZE) continue;
     if (HAS_MATERIAL_TYPE(MATERIAL_MIRROR) && m.type == MATERIAL_MIRROR) {
-      vec3 w = vertex.weight * m.color;
+      vec3 w = weight * m.color;
       if (path_weight_matters(w)) {
-        stack[top].ray = spawn_ray(hit.position, hit.normal,
-                                   mirror_dir(vertex.ray.dir, hit.normal, hit.shading),
-                                   FRAME.scene_scale);
-        stack[top].weight = w;
-        stack[top].depth = depth;
-        stack[top].wavelength = vertex.wavelength;
-        top++;
+        PUSH_BRANCH(stack, top,
+                    spawn_ray(hit.position, hit.normal, mirror_dir(ray.dir, hit.normal, hit.shading),
+                              FRAME.scene_scale),
+                    w, depth, wavelength);
       }
       continue;
     }
     if (!HAS_MATERIAL_TYPE(MATERIAL_GLASS)) continue;
-    vec3 w = vertex.weight;
-    float nm = vertex.wavelength;
+    vec3 w = weight;
+    float nm = wavelength;
     if ((FRAME.flags & FRAME_SPECTRAL) != 0u && nm == 0.0f && is_dispersive(m)) {
       // From its first dispersive surface on, the path follows one wavelength, weighted by its
       // colour.
       nm = spectrum_wavelength(spectral_u);
       w *= spectral_rgb_weight(nm);
     }
-    Interface side = glass_interface(vertex.ray.dir, hit.normal, hit.shading, relative_ior(m, nm));
+    Interface side = glass_interface(ray.dir, hit.normal, hit.shading, relative_ior(m, nm));
     w *= beer_lambert(side.entering ? m.outside_absorption : m.absorption, hit.t);
     vec3 refracted;
-    bool can_refract = refract_dir(vertex.ray.dir, side.normal, side.eta, refracted);
+    bool can_refract = refract_dir(ray.dir, side.normal, side.eta, refracted);
     float fresnel = can_refract ? fresnel_dielectric(side.cos_i, side.eta) : 1.0f;
     vec3 w_reflect = w * fresnel;
     if (path_weight_matters(w_reflect)) {
-      stack[top].ray = spawn_ray(hit.position, hit.normal, reflect_dir(vertex.ray.dir, side.normal),
-                                    FRAME.scene_scale);
-      stack[top].weight = w_reflect;
-      stack[top].depth = depth;
-      stack[top].wavelength = nm;
-      top++;
+      PUSH_BRANCH(stack, top,
+                  spawn_ray(hit.position, hit.normal, reflect_dir(ray.dir, side.normal),
+                            FRAME.scene_scale),
+                  w_reflect, depth, nm);
     }
     vec3 w_refract = w * (1.0f - fresnel);
     if (can_refract && path_weight_matters(w_refract)) {
-      stack[top].ray = spawn_ray(hit.position, hit.normal, refracted, FRAME.scene_scale);
-      stack[top].weight = w_refract;
-      stack[top].depth = depth;
-      stack[top].wavelength = nm;
-      top++;
+      PUSH_BRANCH(stack, top, spawn_ray(hit.position, hit.normal, refracted, FRAME.scene_scale),
+                  w_refract, depth, nm);
     }
   }
   return radiance;

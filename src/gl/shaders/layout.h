@@ -39,6 +39,11 @@ CONST uint BINDING_REFIT_ORDER = 30u;  // core/bvh.h's BvhLevels: the nodes, lea
                                        // then by depth, deepest first // deferred gather: SharedGathers, the pixels whose
                                          // gathers a whole work group makes
 
+// A scene of at most this many bounded shapes, and no mesh, is traced without its BVH: the
+// passes that trace are compiled to test them one by one (SCENE_FLAT_PRIMITIVES,
+// shared/intersect.h).
+CONST uint MAX_FLAT_PRIMITIVES = 8u;
+
 // Work-group sizes. All fit llvmpipe's limits (1024 invocations, 32 KiB of shared memory).
 CONST uint PHOTON_GROUP_SIZE = 256u;  // one invocation per photon: pass 1 and the build
 CONST uint RENDER_TILE = 8u;          // pass 4: 8 x 8 pixels per group (neighbouring rays
