@@ -21,6 +21,9 @@
 #include "cpu/pipeline.h"
 #include "render/progressive.h"
 #include "render/renderer.h"
+#ifdef CAUSTICS_HAVE_GL
+#include "gl/backend.h"
+#endif
 #ifdef CAUSTICS_HAVE_OPENCL
 #include "cl/device.h"
 #endif
@@ -451,6 +454,26 @@ TEST_F(GlRendererTest, TheDeferredGatherGivesTheInlineFrameWhicheverGathersAreSh
 // (shared/types.h's SCENE_SHAPE_TYPES): each built-in scene, and the box scene, still renders the
 // CPU reference's image, whatever its types (planes alone, spheres, boxes, metaballs; diffuse
 // alone, mirrors, glass).
+// Pass 4 is compiled with a ray stack for its depth (gl::trace_stack_size: 6, 9 or 17
+// entries): at the depths on either side of each size the glass sphere's frame, whose rays
+// split at every glass surface, is still the CPU reference's (a stack of 17).
+TEST_F(GlRendererTest, EachDepthsRayStackHoldsItsPaths) {
+  for (uint32_t depth = 1; depth <= MAX_TRACE_DEPTH; ++depth)
+    EXPECT_GE(gl::trace_stack_size(depth), depth + 1) << "depth " << depth;
+  Scene scene = load_scene("glass-sphere");
+  set_photon_grid(scene, 32, 32);
+  for (uint32_t depth : {2u, 5u, 6u, 8u, 9u, 16u}) {
+    SCOPED_TRACE("depth " + std::to_string(depth));
+    RenderSettings s = small_settings(scene);
+    s.max_depth = depth;
+    s.gather = GATHER_NONE;
+    const Image image = device->make_renderer(scene, s, {})->render_frame().image;
+    const Diff d = compare(image, cpu::render_frame(scene, s, 2).image, 0.01, 0.001);
+    EXPECT_LT(d.mean_abs, 0.002 * d.mean) << "max " << d.max_abs;
+    EXPECT_LT(d.outside, 0.01);
+  }
+}
+
 TEST_F(GlRendererTest, EachSceneRendersTheCpuReferenceWithItsTypesCompiledIn) {
   std::vector<std::string> names = builtin_scene_names();
   names.push_back(CAUSTICS_SOURCE_DIR "/scenes/box.json");

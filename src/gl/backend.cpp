@@ -158,6 +158,13 @@ int64_t flat_primitive_count(const Scene& scene) {
   return bounded <= MAX_FLAT_PRIMITIVES ? int64_t(bounded) : -1;
 }
 
+uint32_t trace_stack_size(uint32_t max_depth) {
+  for (uint32_t size : {6u, 9u}) {
+    if (max_depth + 1 <= size) return size;
+  }
+  return MAX_TRACE_DEPTH + 1;
+}
+
 Renderer::Sizes Renderer::sizes_of(const Scene& scene, const RenderSettings& settings) {
   Sizes s;
   s.photons = emitted_photon_count(scene);
@@ -173,6 +180,7 @@ Renderer::Sizes Renderer::sizes_of(const Scene& scene, const RenderSettings& set
   for (const Shape& shape : scene.shapes) s.shape_types |= 1u << shape.type;
   for (const Material& material : scene.materials) s.material_types |= 1u << material.type;
   s.flat_prims = flat_primitive_count(scene);
+  s.trace_stack = trace_stack_size(settings.max_depth);
   s.lights = scene.lights.size();
   s.grid_mode = settings.grid;
   s.cells = caustics::voxel_capacity(scene, settings);
@@ -230,6 +238,7 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings)
 Defines Renderer::scene_defines(Defines defines) const {
   defines.push_back({"SCENE_SHAPE_TYPES", std::to_string(sizes_.shape_types) + "u"});
   defines.push_back({"SCENE_MATERIAL_TYPES", std::to_string(sizes_.material_types) + "u"});
+  defines.push_back({"TRACE_STACK_SIZE", std::to_string(sizes_.trace_stack)});
   if (sizes_.flat_prims >= 0)
     defines.push_back({"SCENE_FLAT_PRIMITIVES", std::to_string(sizes_.flat_prims) + "u"});
   return defines;

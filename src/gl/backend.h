@@ -40,6 +40,12 @@ Availability probe();
 // many, or -1 where they walk the BVH.
 int64_t flat_primitive_count(const Scene& scene);
 
+// The ray stack pass 4 is compiled with for paths of `max_depth` segments (shared/trace.h's
+// TRACE_STACK_SIZE, which needs max_depth + 1): 6, 9 or 17 entries, so that a depth within one
+// of those needs no new compile. The stack lives in local memory, and its size, used or not,
+// sets pass 4's speed: 17 entries at depth 5 made the room with the vase's pass 4 twice as slow.
+uint32_t trace_stack_size(uint32_t max_depth);
+
 struct FrameOptions {
   SortMethod sort = SortMethod::counting;  // voxel gather: any; lexicographic: radix or bitonic
   // GATHER_*, instead of the settings' (same scene and sizes).
@@ -137,6 +143,7 @@ class Renderer {
     // SCENE_MATERIAL_TYPES): the passes that trace are compiled for them.
     uint32_t shape_types = 0, material_types = 0;
     int64_t flat_prims = -1;  // flat_primitive_count
+    uint32_t trace_stack = 0;  // trace_stack_size: pass 4's TRACE_STACK_SIZE
 
     uint32_t grid_mode = GRID_PHOTONS;
     uint64_t cells = 0;  // voxel capacity

@@ -632,9 +632,23 @@ INLINE_ALWAYS bool closer_primitive(SCENE_IN uint p, Ray ray, INOUT(uint) best,
 //
 // SCENE_FLAT_PRIMITIVES (GL: a scene of a few analytic shapes, no mesh; gl/backend.cpp): the
 // bounded primitives, that many, are tested one after the other, without the BVH. Not for
-// speed of the walk, which is short either way, but because on the H100 the traversal's code
-// alone, its 64-entry stack in local memory, made every ray of such a scene 2-3 times slower
+// speed of the walk, which is short either way, but because on the GPU the traversal's code
+// alone made every ray of such a scene several times slower, even with the stack below
 // (docs/benchmarks.md, "The GPU regression found").
+//
+// The traversal's stack, BVH_STACK(i): on the CPU an array of each call. In GLSL one array of
+// the invocation's, which every inlined copy of the traversal shares (pass 4 has three: the
+// closest hit and two kinds of shadow ray; they never nest), four entries to a uvec4: a GPU
+// keeps a dynamically indexed array in local memory, a 16-byte slot per element, and three
+// stacks of 64 uints there made pass 4 of the room with the vase 3.5 times slower.
+#ifdef GLSL
+uvec4 bvh_stack_[BVH_STACK_SIZE / 4u];
+#define BVH_STACK_DECLARE
+#define BVH_STACK(i) bvh_stack_[(i) >> 2u][(i) & 3u]
+#else
+#define BVH_STACK_DECLARE uint bvh_stack_[BVH_STACK_SIZE];
+#define BVH_STACK(i) bvh_stack_[i]
+#endif
 INLINE_ALWAYS bool trace_primitives(SCENE_IN Ray ray, bool any_hit, OUT(uint) best,
                                     OUT(float) best_t, OUT(vec3) best_normal, OUT(vec2) best_uv) {
   best = 0u;
@@ -644,12 +658,14 @@ INLINE_ALWAYS bool trace_primitives(SCENE_IN Ray ray, bool any_hit, OUT(uint) be
   bool found = false;
 #ifndef SCENE_FLAT_PRIMITIVES
   vec3 inv_dir = vec3(1.0f) / ray.dir;
-  uint stack[BVH_STACK_SIZE];
+  BVH_STACK_DECLARE
   uint top = 0u;
   float t_root;
   if (FRAME.node_count > 0u &&
-      node_interval(NODE(0u), ray.origin, inv_dir, ray.tmin, best_t, t_root))
-    stack[top++] = 0u;
+      node_interval(NODE(0u), ray.origin, inv_dir, ray.tmin, best_t, t_root)) {
+    BVH_STACK(top) = 0u;  // (BVH_STACK names its index twice: no side effects in it)
+    top++;
+  }
 #endif
   // The unbounded primitives are planes (the only shape without a box), tested inline.
   for (uint i = 0u; i < FRAME.unbounded_count; ++i) {
@@ -684,7 +700,8 @@ INLINE_ALWAYS bool trace_primitives(SCENE_IN Ray ray, bool any_hit, OUT(uint) be
     // The next leaf the ray enters before best_t, or the end.
     bool leaf = false;
     while (!leaf && top > 0u) {
-      uint index = stack[--top];
+      --top;
+      uint index = BVH_STACK(top);
       BvhNode node = NODE(index);
       while (node.count == 0u) {
         uint near_child = index + 1u;
@@ -700,7 +717,10 @@ INLINE_ALWAYS bool trace_primitives(SCENE_IN Ray ray, bool any_hit, OUT(uint) be
             near_child = far_child;
             far_child = swap;
           }
-          if (top < BVH_STACK_SIZE) stack[top++] = far_child;
+          if (top < BVH_STACK_SIZE) {
+            BVH_STACK(top) = far_child;
+            top++;
+          }
         } else if (hit_far) {
           near_child = far_child;
         }
