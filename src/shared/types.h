@@ -120,7 +120,9 @@ struct BvhNode {
   uint count;
 };
 
-CONST uint BVH_STACK_SIZE = 64u;  // the traversal's stack; the builder keeps depth below it
+CONST uint BVH_STACK_SIZE = 32u;  // the traversal's stack; the builder keeps depth below it
+                                  // (32 on 2026-12-21: pass 4 of the room with the vase 20% faster
+                                  // on the GPU than with 64; 1M triangles take a depth of 23)
 
 // ---- Water: a heightfield mesh that moves (shared/water.h) -----------------------------------
 // One train of waves: height amplitude sin(k (dir . (x, z)) - omega t + phase).
