@@ -1,0 +1,363 @@
+#!/usr/bin/env python3
+"""Shader variants of pass 4 for the GPU machine, as measured in docs/benchmarks.md ("The GPU
+regression found", 2026-12-21): each a copy of one commit's shader sources (src/shared and
+src/gl/shaders) with one edit, for a binary to load through CAUSTICS_SHADER_DIR. A variant is
+measured without building on the GPU machine:
+
+  tools/pass4-variants.py --base cba000a --out gpu-bin/var base loop noblob
+  # then there, with .gl and gpu-bin carried (the binary: tools/gpu-binaries.sh, see below):
+  CAUSTICS_SHADER_DIR=gpu-bin/var/loop gpu-bin/NAME/caustics bench --backend gl ...
+  CAUSTICS_DUMP_PROGRAMS=DIR ...   # and `strings DIR/*render*.bin | grep 'TEMP lmem'`
+
+Each variant names the commit whose sources it edits (an edit checks that its text is there).
+The binary each was measured with (its host code must match the sources' layouts; a newer one
+may pass defines the sources then obey, such as TRACE_STACK_SIZE):
+  cba000a/*, 60f69b8/*, ff0e6a2/base and ff0e6a2/ts6: 60f69b8's binary (no TRACE_STACK_SIZE
+    from the host: the ray stack has 17 entries unless the variant says);
+  ff0e6a2/p32 and ff0e6a2/u32: ff0e6a2's binary.
+"""
+import argparse
+import io
+import pathlib
+import shutil
+import subprocess
+import sys
+import tarfile
+
+
+def sub(text, old, new):
+    if text.count(old) != 1:
+        sys.exit(f"pass4-variants: the edit's text is not in the base ({old[:60]!r}...)")
+    return text.replace(old, new)
+
+
+# ---- The edits: each takes {path: text} and changes it in place ---------------------------------
+
+def flat_loop(files):
+    """The BVH traversal replaced by a loop over every bounded primitive (bit for bit the same
+    image on scenes of a few shapes)."""
+    p = "shared/intersect.h"
+    s = files[p]
+    a = s.index("  uint p = 0u;  // the leaf being tested")
+    b = s.index("  return found;\n}\n\n// The box of primitive")
+    files[p] = s[:a] + """  uint count = uint(prims_.length());
+  for (uint p = FRAME.unbounded_count; p < count; ++p) {
+      float t;
+      vec3 n;
+      vec2 uv;
+      if (intersect_primitive(SCENE p, make_ray(ray.origin, ray.dir, ray.tmin, best_t), t, n,
+                              uv)) {
+        found = true;
+        best = p;
+        best_t = t;
+        best_normal = n;
+        best_uv = uv;
+        if (any_hit) return true;
+      }
+  }
+""" + s[b:]
+
+
+def one_shadow_site(files):
+    """direct_irradiance with one call of occluded() for both kinds of light."""
+    p = "shared/trace.h"
+    s = files[p]
+    a = s.index("INLINE vec3 direct_irradiance(SCENE_IN vec3 p, vec3 n) {")
+    b = s.index("// Outgoing radiance of a diffuse hit")
+    files[p] = s[:a] + """INLINE vec3 direct_irradiance(SCENE_IN vec3 p, vec3 n) {
+  vec3 irradiance = vec3(0.0f);
+  for (uint l = 0u; l < FRAME.light_count; ++l) {
+    Light light = LIGHT(l);
+    bool rect = light.type == LIGHT_RECT;
+    uint s = rect ? max(light.shadow_samples, 1u) : 1u;
+    vec3 ln = rect ? normalize(cross(light.edge_u, light.edge_v)) : vec3(0.0f);
+    uint h = 0u;
+    if (rect)
+      h = hash_u32(floatBitsToUint(p.x) ^ hash_u32(floatBitsToUint(p.y) ^
+                                                   hash_u32(floatBitsToUint(p.z) ^ FRAME.seed)));
+    for (uint k = 0u; k < s * s; ++k) {
+      vec3 target = light.position;
+      float cos_light = 1.0f;
+      if (rect) {
+        uint a = k / s;
+        uint b = k % s;
+        h = hash_u32(h);
+        float u = (float(a) + u01(h)) / float(s);
+        float v = (float(b) + u01(hash_u32(h + 1u))) / float(s);
+        target = light.corner + u * light.edge_u + v * light.edge_v;
+      }
+      vec3 to = target - p;
+      float dist2 = dot(to, to);
+      vec3 dir = to * inversesqrt(dist2);
+      float cos_surface = dot(n, dir);
+      if (rect) cos_light = -dot(ln, dir);
+      if (cos_surface <= 0.0f || cos_light <= 0.0f) continue;
+      PASS4_COUNT(shadow_rays, 1u);
+      if (occluded(SCENE shadow_ray(p, n, target, FRAME.scene_scale))) continue;
+      if (rect) {
+        irradiance += light.power * (cos_surface * cos_light / (PI * float(s * s) * dist2));
+      } else {
+        irradiance += light.power * (cos_surface / (4.0f * PI * dist2));
+      }
+    }
+  }
+  return irradiance;
+}
+
+""" + s[b:]
+
+
+def no_blob_arrays(files):
+    """The metaball walk takes each live blob's interval per segment, without the two arrays."""
+    p = "shared/intersect.h"
+    s = files[p]
+    s = sub(s, """  float blob_t0[MAX_BLOBS_PER_SHAPE];
+  float blob_t1[MAX_BLOBS_PER_SHAPE];
+  uint live = 0u;""", "  uint live = 0u;")
+    s = sub(s, """    blob_t0[i] = 0.0f;
+    blob_t1[i] = 0.0f;
+    if (!blob_interval(BLOB(shape.first + i), ray, t0, t1)) continue;
+    if (t1 <= t_cur || t0 >= t_end) continue;
+    blob_t0[i] = t0;
+    blob_t1[i] = t1;
+    live |= 1u << i;""", """    if (!blob_interval(BLOB(shape.first + i), ray, t0, t1)) continue;
+    if (t1 <= t_cur || t0 >= t_end) continue;
+    live |= 1u << i;""")
+    s = sub(s, """      float t0 = blob_t0[i];
+      float t1 = blob_t1[i];
+      if (t0 > t_cur) {""", """      Blob blob = BLOB(shape.first + i);
+      float t0;
+      float t1;
+      blob_interval(blob, ray, t0, t1);
+      if (t0 > t_cur) {""")
+    s = sub(s, """      Blob blob = BLOB(shape.first + i);
+      t_next = min(t_next, t1);""", "      t_next = min(t_next, t1);")
+    files[p] = s
+
+
+def packed_ray_stack(files):
+    """The ray tree's pending branches in three 16-byte entries each, not a PathVertex of
+    seven."""
+    p = "shared/trace.h"
+    s = files[p]
+    a = s.index("  PathVertex stack[TRACE_STACK_SIZE];")
+    b = s.index("    Hit hit;\n    PASS4_COUNT(rays, 1u);")
+    s = s[:a] + """  vec4 stack_a[TRACE_STACK_SIZE];  // origin, depth (bits)
+  vec4 stack_b[TRACE_STACK_SIZE];  // dir, wavelength
+  vec3 stack_w[TRACE_STACK_SIZE];  // weight
+  stack_a[0] = vec4(primary.origin, uintBitsToFloat(0u));
+  stack_b[0] = vec4(primary.dir, 0.0f);
+  stack_w[0] = vec3(1.0f);
+  int top = 1;
+  vec3 radiance = vec3(0.0f);
+  while (top > 0) {
+    --top;
+    PathVertex vertex;
+    vertex.ray = make_ray(stack_a[top].xyz, stack_b[top].xyz, 0.0f, T_INFINITY);
+    vertex.depth = floatBitsToUint(stack_a[top].w);
+    vertex.wavelength = stack_b[top].w;
+    vertex.weight = stack_w[top];
+""" + s[b:]
+    s = sub(s, """        stack[top].ray = spawn_ray(hit.position, hit.normal,
+                                   mirror_dir(vertex.ray.dir, hit.normal, hit.shading),
+                                   FRAME.scene_scale);
+        stack[top].weight = w;
+        stack[top].depth = depth;
+        stack[top].wavelength = vertex.wavelength;
+        top++;""", """        PUSH(spawn_ray(hit.position, hit.normal,
+                                   mirror_dir(vertex.ray.dir, hit.normal, hit.shading),
+                                   FRAME.scene_scale), w, depth, vertex.wavelength);""")
+    s = sub(s, """      stack[top].ray = spawn_ray(hit.position, hit.normal, reflect_dir(vertex.ray.dir, side.normal),
+                                    FRAME.scene_scale);
+      stack[top].weight = w_reflect;
+      stack[top].depth = depth;
+      stack[top].wavelength = nm;
+      top++;""", """      PUSH(spawn_ray(hit.position, hit.normal, reflect_dir(vertex.ray.dir, side.normal),
+                                    FRAME.scene_scale), w_reflect, depth, nm);""")
+    s = sub(s, """      stack[top].ray = spawn_ray(hit.position, hit.normal, refracted, FRAME.scene_scale);
+      stack[top].weight = w_refract;
+      stack[top].depth = depth;
+      stack[top].wavelength = nm;
+      top++;""", """      PUSH(spawn_ray(hit.position, hit.normal, refracted, FRAME.scene_scale), w_refract, depth, nm);""")
+    s = sub(s, "INLINE vec3 trace_radiance(", """#define PUSH(r, w, d, nm) { Ray pushed = r; stack_a[top] = vec4(pushed.origin, uintBitsToFloat(d)); stack_b[top] = vec4(pushed.dir, nm); stack_w[top] = w; top++; }
+INLINE vec3 trace_radiance(""")
+    files[p] = s
+
+
+def single_leaf_skip(files):
+    """A BVH of one leaf tested without pushing its root (the traversal's code stays)."""
+    p = "shared/intersect.h"
+    s = files[p]
+    s = sub(s, """  if (FRAME.node_count > 0u &&
+      node_interval(NODE(0u), ray.origin, inv_dir, ray.tmin, best_t, t_root))
+    stack[top++] = 0u;""", """  uint p = 0u;  // the leaf being tested: primitives [p, end)
+  uint end = 0u;
+  if (FRAME.node_count == 1u) {
+    p = NODE(0u).first;
+    end = p + NODE(0u).count;
+  } else if (FRAME.node_count > 0u &&
+      node_interval(NODE(0u), ray.origin, inv_dir, ray.tmin, best_t, t_root))
+    stack[top++] = 0u;""")
+    s = sub(s, """  uint p = 0u;  // the leaf being tested: primitives [p, end)
+  uint end = 0u;
+  for (;;) {""", "  for (;;) {")
+    files[p] = s
+
+
+def bvh_stack_size(size):
+    def edit(files):
+        """BVH_STACK_SIZE in the shaders (the binary's builder keeps its own)."""
+        p = "shared/types.h"
+        s = files[p]
+        for old in ("CONST uint BVH_STACK_SIZE = 64u;", "CONST uint BVH_STACK_SIZE = 32u;"):
+            if old in s:
+                files[p] = s.replace(old, f"CONST uint BVH_STACK_SIZE = {size}u;")
+                return
+        sys.exit("pass4-variants: no BVH_STACK_SIZE in the base")
+    return edit
+
+
+def unordered(files):
+    """The BVH walk always takes the first child first, the second pushed."""
+    p = "shared/intersect.h"
+    files[p] = sub(files[p], """        if (hit_near && hit_far) {
+          if (t_far < t_near) {
+            uint swap = near_child;
+            near_child = far_child;
+            far_child = swap;
+          }
+          if (top < BVH_STACK_SIZE) stack[top++] = far_child;""", """        if (hit_near && hit_far) {
+          if (top < BVH_STACK_SIZE) stack[top++] = far_child;""")
+
+
+def no_shadows(files):
+    """A diagnosis, not an image: no shadow ray is traced (occluded() is false)."""
+    p = "shared/intersect.h"
+    files[p] = sub(files[p], "INLINE bool occluded(SCENE_IN Ray ray) {",
+                   "INLINE bool occluded(SCENE_IN Ray ray) {\n  return false;")
+
+
+def shared_bvh_stack(files):
+    """One BVH stack of the invocation's (a global array in GLSL), shared by every inlined
+    traversal."""
+    p = "shared/intersect.h"
+    s = files[p]
+    s = sub(s, "INLINE_ALWAYS bool trace_primitives(",
+            "uint bvh_stack[BVH_STACK_SIZE];  // one per invocation: the traversals never nest\n"
+            "INLINE_ALWAYS bool trace_primitives(")
+    s = sub(s, "  uint stack[BVH_STACK_SIZE];\n  uint top = 0u;", "  uint top = 0u;")
+    a = s.index("INLINE_ALWAYS bool trace_primitives(")
+    b = s.index("// The box of primitive")
+    files[p] = s[:a] + s[a:b].replace("stack[", "bvh_stack[") + s[b:]
+
+
+def shared_packed_bvh_stack(files):
+    """The shared BVH stack with four entries to a uvec4."""
+    p = "shared/intersect.h"
+    s = files[p]
+    s = sub(s, "INLINE_ALWAYS bool trace_primitives(",
+            "uvec4 bvh_stack4[BVH_STACK_SIZE / 4u];\n"
+            "#define STACK_GET(i) bvh_stack4[(i) >> 2u][(i) & 3u]\n"
+            "INLINE_ALWAYS bool trace_primitives(")
+    s = sub(s, "  uint stack[BVH_STACK_SIZE];\n  uint top = 0u;", "  uint top = 0u;")
+    s = sub(s, "    stack[top++] = 0u;", "    { STACK_GET(top) = 0u; top++; }")
+    s = sub(s, "      uint index = stack[--top];", "      --top;\n      uint index = STACK_GET(top);")
+    s = sub(s, "          if (top < BVH_STACK_SIZE) stack[top++] = far_child;",
+            "          if (top < BVH_STACK_SIZE) { STACK_GET(top) = far_child; top++; }")
+    files[p] = s
+
+
+def unpacked_shared_bvh_stack(files):
+    """ff0e6a2's shared stack, one uint per entry instead of four to a uvec4."""
+    p = "shared/intersect.h"
+    files[p] = sub(files[p], """uvec4 bvh_stack_[BVH_STACK_SIZE / 4u];
+#define BVH_STACK_DECLARE
+#define BVH_STACK(i) bvh_stack_[(i) >> 2u][(i) & 3u]""", """uint bvh_stack_[BVH_STACK_SIZE];
+#define BVH_STACK_DECLARE
+#define BVH_STACK(i) bvh_stack_[i]""")
+
+
+def ray_stack_6(files):
+    """Pass 4's ray stack of 6 entries (depth 5) where the binary does not say."""
+    p = "gl/shaders/render.comp"
+    files[p] = sub(files[p], '#include "bindings.glsl"',
+                   '#define TRACE_STACK_SIZE 6\n#include "bindings.glsl"')
+
+
+def chain(*edits):
+    def edit(files):
+        for e in edits:
+            e(files)
+    return edit
+
+
+def none(files):
+    """The base commit's sources as they are."""
+
+
+# name -> (the commit whose sources it edits, edit)
+VARIANTS = {
+    # The first diagnosis (runs of 2026-12-21 on H200; metaballs and glass sphere).
+    "cba000a/base": none,
+    "cba000a/loop": flat_loop,
+    "cba000a/shadow1": one_shadow_site,
+    "cba000a/noblob": no_blob_arrays,
+    "cba000a/packed": packed_ray_stack,
+    "cba000a/leaf1": single_leaf_skip,
+    "cba000a/combo": chain(no_blob_arrays, packed_ray_stack, single_leaf_skip),
+    # The BVH's stacks (room with the vase).
+    "60f69b8/base": none,
+    "60f69b8/stack32": bvh_stack_size(32),
+    "60f69b8/shadow1": one_shadow_site,
+    "60f69b8/unordered": unordered,
+    "60f69b8/noshadow": no_shadows,
+    "60f69b8/g64": shared_bvh_stack,
+    "60f69b8/g32": chain(shared_bvh_stack, bvh_stack_size(32)),
+    "60f69b8/g24": chain(shared_bvh_stack, bvh_stack_size(24)),
+    "60f69b8/g32pack": chain(shared_packed_bvh_stack, bvh_stack_size(32)),
+    "60f69b8/g32s1": chain(shared_bvh_stack, bvh_stack_size(32), one_shadow_site),
+    "ff0e6a2/base": none,
+    "ff0e6a2/ts6": ray_stack_6,
+    "ff0e6a2/p32": bvh_stack_size(32),
+    "ff0e6a2/u32": chain(unpacked_shared_bvh_stack, bvh_stack_size(32)),
+}
+
+
+def sources(commit):
+    data = subprocess.run(["git", "archive", "--format=tar", commit, "src/shared", "src/gl/shaders"],
+                          check=True, capture_output=True).stdout
+    files = {}
+    with tarfile.open(fileobj=io.BytesIO(data)) as tar:
+        for member in tar.getmembers():
+            if member.isfile():
+                files[member.name[len("src/"):]] = tar.extractfile(member).read().decode()
+    return files
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--base", required=True, help="commit whose sources the variants edit")
+    parser.add_argument("--out", required=True, help="folder that gets one folder per variant")
+    parser.add_argument("names", nargs="*", help="variants (default: all of the base's)")
+    args = parser.parse_args()
+    commit = subprocess.run(["git", "rev-parse", "--short=7", args.base], check=True,
+                            capture_output=True, text=True).stdout.strip()
+    known = {k.split("/")[1]: v for k, v in VARIANTS.items() if k.split("/")[0] == commit}
+    if not known:
+        sys.exit(f"pass4-variants: no variants on {commit} (there are: "
+                 f"{', '.join(sorted({k.split('/')[0] for k in VARIANTS}))})")
+    for name in args.names or sorted(known):
+        if name not in known:
+            sys.exit(f"pass4-variants: no variant '{name}' on {commit} ({', '.join(sorted(known))})")
+        files = sources(commit)
+        known[name](files)
+        root = pathlib.Path(args.out) / name
+        shutil.rmtree(root, ignore_errors=True)
+        for path, text in files.items():
+            (root / path).parent.mkdir(parents=True, exist_ok=True)
+            (root / path).write_text(text)
+        print(f"{root}: {commit} {name}")
+
+
+if __name__ == "__main__":
+    main()
