@@ -127,6 +127,8 @@ nlohmann::json work_json(const Pass4Work& w, double render_ms) {
                         {"p50", w.visited_p50},
                         {"p99", w.visited_p99},
                         {"max", w.visited_max}}},
+                      {"late_gathers", w.late_gathers},
+                      {"late_visited_max", w.late_visited_max},
                       {"within_fraction", per(w.within, w.visited)}};
   if (seconds > 0) {
     j["gather_gb_per_s"] = double(w.gather_bytes()) / seconds * 1e-9;

@@ -278,6 +278,35 @@ TEST_F(GlPipelineTest, SharedGathersBeyondTheListAreMadeOneInvocationEach) {
   EXPECT_GT(d.mean, 0.0);
 }
 
+// A pixel's diffuse points past GATHER_SLOTS go to the overflow, chained, and reach gather.comp
+// and gather_shared.comp like the others (the glass sphere's pixels that see the floor through
+// it meet three or more); past the overflow's places they are gathered in the ray trees. Each
+// way, the inline frame.
+TEST_F(GlPipelineTest, GatherPointsPastTheSlotsGoToTheOverflowOrAreGatheredInline) {
+  Scene scene = load_scene("glass-sphere");
+  set_photon_grid(scene, 64, 64);
+  Renderer renderer(scene, small_settings(scene, GATHER_VOXEL, 64, 36));
+  FrameOptions inline_gather;
+  inline_gather.deferred_gather = false;
+  const Image reference = renderer.render_frame(inline_gather).image;
+  EXPECT_EQ(renderer.read_gather_overflow(), 0u);
+  uint32_t overflowed = 0;
+  for (uint32_t capacity : {UINT32_MAX, 3u, 0u}) {
+    for (uint32_t shared : {UINT32_MAX, 0u}) {
+      SCOPED_TRACE("overflow " + std::to_string(capacity) + ", shared above " +
+                   std::to_string(shared));
+      FrameOptions deferred;
+      deferred.gather_overflow = capacity;
+      deferred.shared_gather_visits = shared;
+      const Image image = renderer.render_frame(deferred).image;
+      const ImageDiff d = compare(image, reference, 1e-4, 1e-6);
+      EXPECT_EQ(d.outside_fraction, 0.0) << "max " << d.max_abs;
+      if (capacity == UINT32_MAX) overflowed = renderer.read_gather_overflow();
+    }
+  }
+  EXPECT_GT(overflowed, 3u) << "pixels with more points than the slots";
+}
+
 TEST_F(GlPipelineTest, RefusesAPhotonMapBeyondTheLimitsBeforeAllocating) {
   Scene scene = small_scene(8192);  // 64M photons: 2 GiB of map
   RenderSettings settings = small_settings(scene, GATHER_VOXEL);

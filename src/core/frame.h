@@ -48,6 +48,11 @@ struct Pass4Work {
   // Photons visited per gather: the median, the 99th percentile and the most.
   double visited_p50 = 0, visited_p99 = 0;
   uint64_t visited_max = 0;
+  // Gathers past a pixel's second (its third diffuse point and on), which the GL backend's
+  // deferred gather keeps in its overflow (gl/shaders/layout.h's GatherPoint), and the photons
+  // the heaviest of them visits.
+  uint64_t late_gathers = 0;
+  uint64_t late_visited_max = 0;
 
   // Bytes the gathers read, as laid out (32-byte Photon, 8-byte VoxelRange): the traffic a
   // perfect cache would leave, not what a GPU's caches actually move.

@@ -25,11 +25,23 @@ struct Counting {
   uint64_t gather_visits = 0;  // the current gather's
   bool in_gather = false;
   std::vector<uint32_t> per_gather;
+  uint32_t pixel_gathers = 0;  // the current pixel's, this one included
+  uint32_t pixel_gather = 0;   // which of the pixel's gathers the current one is
 
   void end_gather() {
-    if (in_gather) per_gather.push_back(uint32_t(std::min<uint64_t>(gather_visits, UINT32_MAX)));
+    if (in_gather) {
+      per_gather.push_back(uint32_t(std::min<uint64_t>(gather_visits, UINT32_MAX)));
+      if (pixel_gather >= 2) {
+        ++work.late_gathers;
+        work.late_visited_max = std::max(work.late_visited_max, gather_visits);
+      }
+    }
     in_gather = false;
     gather_visits = 0;
+  }
+  void start_pixel() {
+    end_gather();
+    pixel_gathers = 0;
   }
 };
 thread_local Counting* counting = nullptr;
@@ -42,6 +54,7 @@ inline void count_shadow_rays(uint n) {
 }
 inline void count_gathers(uint n) {
   counting->end_gather();
+  counting->pixel_gather = counting->pixel_gathers++;
   counting->work.gathers += n;
   counting->in_gather = true;
 }
@@ -85,7 +98,10 @@ Pass4Work count_pass4_work(const SceneBuffers& scene, unsigned threads) {
     Counting c;
     counting = &c;
     for (size_t y = b; y < e; ++y)
-      for (uint x = 0; x < w; ++x) counted::shade_pixel(scene, uvec2(x, uint(y)));
+      for (uint x = 0; x < w; ++x) {
+        c.start_pixel();
+        counted::shade_pixel(scene, uvec2(x, uint(y)));
+      }
     c.end_gather();
     counting = nullptr;
     std::lock_guard<std::mutex> lock(mutex);
@@ -96,6 +112,8 @@ Pass4Work count_pass4_work(const SceneBuffers& scene, unsigned threads) {
     total.within += c.work.within;
     total.voxel_reads += c.work.voxel_reads;
     total.search_reads += c.work.search_reads;
+    total.late_gathers += c.work.late_gathers;
+    total.late_visited_max = std::max(total.late_visited_max, c.work.late_visited_max);
     per_gather.insert(per_gather.end(), c.per_gather.begin(), c.per_gather.end());
   });
   total.pixels = uint64_t(w) * h;

@@ -40,7 +40,8 @@ Availability probe() {
 
 uint64_t Renderer::memory_bytes(uint32_t photons, uint64_t cells, uint32_t width, uint32_t height) {
   // The image (rgba32f) and the deferred gather's points, counts and list of shared gathers.
-  const uint64_t per_pixel = 16 + GATHER_SLOTS * sizeof(GatherPoint) + 2 * sizeof(uint32_t);
+  const uint64_t per_pixel =
+      16 + (GATHER_SLOTS + GATHER_OVERFLOW_PLANES) * sizeof(GatherPoint) + 2 * sizeof(uint32_t);
   return uint64_t(photons) * sizeof(Photon) + uint64_t(width) * height * per_pixel +
          MapBuilder::memory_bytes(photons, cells);
 }
@@ -342,7 +343,8 @@ void Renderer::prepare_deferred_gather() {
   }
   const size_t pixels = size_t(frame_.image_size.x) * frame_.image_size.y;
   if (gpu.gather_counts.size() < pixels * sizeof(uint32_t)) {
-    gpu.gather_points = Buffer(GATHER_SLOTS * pixels * sizeof(GatherPoint));
+    gpu.gather_points =
+        Buffer((GATHER_SLOTS + GATHER_OVERFLOW_PLANES) * pixels * sizeof(GatherPoint));
     gpu.gather_counts = Buffer(pixels * sizeof(uint32_t));
     gpu.shared_gathers = Buffer(sizeof(SharedGathersHeader) + pixels * sizeof(uint32_t));
   }
@@ -437,8 +439,8 @@ void Renderer::submit_frame(const FrameOptions& options) {
   if (options.raster) prepare_raster();
   // The deferred gather's points in one storage block: a device whose blocks cannot hold them
   // all (llvmpipe's 128 MiB, beyond 1080p) gathers inside the ray trees.
-  const uint64_t point_bytes =
-      uint64_t(GATHER_SLOTS) * frame.image_size.x * frame.image_size.y * sizeof(GatherPoint);
+  const uint64_t point_bytes = uint64_t(GATHER_SLOTS + GATHER_OVERFLOW_PLANES) *
+                               frame.image_size.x * frame.image_size.y * sizeof(GatherPoint);
   const bool deferred = !options.raster && options.deferred_gather &&
                         frame.gather != GATHER_NONE &&
                         point_bytes <= uint64_t(device_.max_storage_block_size);
@@ -528,8 +530,11 @@ void Renderer::submit_frame(const FrameOptions& options) {
       gpu.gather_points.bind_storage(BINDING_GATHER_POINTS);
       gpu.gather_counts.bind_storage(BINDING_GATHER_COUNTS);
       gpu.shared_gathers.bind_storage(BINDING_SHARED_GATHERS);
-      // An empty list: no group in x, one in y and z, no pixel wanted.
-      const SharedGathersHeader empty{0u, 1u, 1u, 0u};
+      // An empty list: no group in x, one in y and z, no pixel wanted; an empty overflow.
+      const uint32_t pixels = frame.image_size.x * frame.image_size.y;
+      const SharedGathersHeader empty{
+          0u, 1u, 1u, 0u, 0u, std::min(GATHER_OVERFLOW_PLANES * pixels, options.gather_overflow),
+          0u, 0u};
       gpu.shared_gathers.upload(&empty, sizeof empty);
       gpu.render_deferred.dispatch(tiles_x, tiles_y);
       shader_write_barrier();
@@ -555,6 +560,11 @@ void Renderer::submit_frame(const FrameOptions& options) {
 
 // ---- Readback
 // ---------------------------------------------------------------------------------------
+
+uint32_t Renderer::read_gather_overflow() const {
+  if (!gpu_->shared_gathers) return 0;
+  return gpu_->shared_gathers.read<SharedGathersHeader>(1)[0].overflow_wanted;
+}
 
 std::vector<Photon> Renderer::read_traced_photons() const {
   const Buffer& map = last_external_ ? last_external_->traced_photons() : gpu_->photons;

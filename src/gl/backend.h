@@ -68,6 +68,10 @@ struct FrameOptions {
   // At most this many pixels listed for shared gathers, the rest gathered by one invocation
   // each (0: the device's limit on work groups, which is what a frame needs). For tests.
   uint32_t shared_gather_list = 0;
+  // At most this many gather points in the overflow (a pixel's points past GATHER_SLOTS), the
+  // rest gathered inside the ray trees (the default: GATHER_OVERFLOW_PLANES per pixel). For
+  // tests.
+  uint32_t gather_overflow = UINT32_MAX;
 };
 
 // FrameResult (core/frame.h): its image is empty unless FrameOptions::read_image, and with an
@@ -109,6 +113,10 @@ class Renderer {
   // Readback of the last frame's buffers (synchronising; for tests).
   std::vector<Photon> read_traced_photons() const;  // pass 1's map, in emission order
   std::vector<Photon> read_gather_map() const;      // the map pass 4 read, in its order
+  // The last deferred gather's points past its pixels' GATHER_SLOTS that asked for a place in
+  // the overflow (those past FrameOptions::gather_overflow gathered in the ray trees); 0 where
+  // no frame deferred its gathers.
+  uint32_t read_gather_overflow() const;
   std::vector<VoxelRange> read_voxels() const;      // the voxel array over frame_grid()
   Image read_image() const;
 

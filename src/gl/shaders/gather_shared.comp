@@ -10,12 +10,7 @@
 
 layout(local_size_x = SHARED_GATHER_SIZE) in;
 layout(rgba32f, binding = BINDING_IMAGE) uniform image2D image;
-layout(std430, binding = BINDING_GATHER_POINTS) readonly buffer GatherPointBlock {
-  GatherPoint gather_points[];
-};
-layout(std430, binding = BINDING_GATHER_COUNTS) readonly buffer GatherCountBlock {
-  uint gather_counts[];
-};
+#include "gather_points.glsl"
 layout(std430, binding = BINDING_SHARED_GATHERS) buffer SharedGatherBlock {
   SharedGathersHeader shared_header;
   uint shared_pixels[];
@@ -30,8 +25,10 @@ void main() {
   uint index = shared_pixels[gl_WorkGroupID.x];
   uint n = gather_counts[index];
   vec3 total = vec3(0.0f);
+  uint point_at = index;  // point 0, in plane 0
   for (uint j = 0u; j < n; ++j) {
-    GatherPoint point = gather_points[j * pixels + index];
+    GatherPoint point = gather_points[point_at];
+    point_at = next_gather_point(j, index, pixels, point);
     GatherRuns runs = gather_runs(point.position);
     vec3 sum = vec3(0.0f);
     for (uint r = 0u; r < GATHER_RUNS; ++r) {

@@ -58,6 +58,7 @@ CONST uint SCAN_BLOCK = SCAN_GROUP_SIZE * SCAN_ITEMS;  // elements one group sca
 // threshold: then a group of SHARED_GATHER_SIZE invocations, one group per such pixel, shares
 // each of its gathers.
 CONST uint GATHER_SLOTS = 2u;
+CONST uint GATHER_OVERFLOW_PLANES = 1u;  // places for further points: this many per pixel
 CONST uint SHARED_GATHER_SIZE = 256u;
 
 // Counting sort: the voxels are grouped in buckets of BUCKET_CELLS consecutive keys. Only the
@@ -91,10 +92,16 @@ struct BuildCounters {
 };
 
 // A diffuse point of pass 4's ray tree whose gather is deferred: the caustic irradiance at
-// `position` adds to its pixel times `weight` (the path's weight times albedo / pi).
+// `position` adds to its pixel times `weight` (the path's weight times albedo / pi). A pixel's
+// first GATHER_SLOTS points are in planes of one point per pixel; its further points go to the
+// overflow after the planes (GATHER_OVERFLOW_PLANES x W x H places, taken in the order the ray
+// trees ask), each linked from the one before by `next`: the ray tree of a pixel that sees a
+// focused caustic through glass may meet it as its third or fourth diffuse point, and that
+// gather, of 100,000 photons in the glass sphere, must reach the work groups of
+// gather_shared.comp too (docs/benchmarks.md, "The GPU regression found").
 struct GatherPoint {
   VEC3(position);
-  uint pad0;
+  uint next;  // where this is the pixel's last slot or in the overflow: its next point's index
   VEC3(weight);
   uint pad1;
 };
@@ -108,6 +115,10 @@ struct SharedGathersHeader {
   uint groups_y;  // 1
   uint groups_z;  // 1
   uint wanted;    // pixels that asked for a place
+  uint overflow_wanted;    // gather points that asked for a place in the overflow (render.comp)
+  uint overflow_capacity;  // its places: a point beyond them is gathered where it is met
+  uint pad0;
+  uint pad1;
 };
 
 // What pass 1 counts as it traces, and how the frame's grid was laid (grid.comp).
@@ -151,7 +162,7 @@ CAUSTICS_END
 namespace caustics {
 static_assert(sizeof(BuildCounters) == 32 && sizeof(FrameStats) == 32);
 static_assert(sizeof(GatherPoint) == 32 && offsetof(GatherPoint, weight) == 16);
-static_assert(sizeof(SharedGathersHeader) == 16);
+static_assert(sizeof(SharedGathersHeader) == 32);
 static_assert(sizeof(DispatchParams) == 64 && offsetof(DispatchParams, bounds_lo) == 16 &&
               offsetof(DispatchParams, bounds_hi) == 32 &&
               offsetof(DispatchParams, raster_width) == 48);

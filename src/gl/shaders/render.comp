@@ -9,21 +9,31 @@
 #include "layout.h"
 
 #ifdef DEFERRED_GATHER
-layout(std430, binding = BINDING_GATHER_POINTS) writeonly buffer GatherPointBlock {
-  GatherPoint gather_points[];
-};
-layout(std430, binding = BINDING_GATHER_COUNTS) writeonly buffer GatherCountBlock {
-  uint gather_counts[];
+#define GATHER_POINTS_ACCESS writeonly
+#include "gather_points.glsl"
+layout(std430, binding = BINDING_SHARED_GATHERS) buffer SharedGatherBlock {
+  SharedGathersHeader shared_header;
+  uint shared_pixels[];
 };
 
 uint deferred_pixel = 0u;   // this invocation's pixel, y * width + x
 uint deferred_points = 0u;  // points it recorded so far
+uint deferred_last = 0u;    // the index of the last of them
 
 bool defer_gather(vec3 p, vec3 weight) {
-  if (deferred_points >= GATHER_SLOTS) return false;  // gathered where it is met
-  uint slot = deferred_points * FRAME.image_size.x * FRAME.image_size.y + deferred_pixel;
-  gather_points[slot].position = p;
-  gather_points[slot].weight = weight;
+  uint pixels = FRAME.image_size.x * FRAME.image_size.y;
+  uint at;
+  if (deferred_points < GATHER_SLOTS) {
+    at = deferred_points * pixels + deferred_pixel;
+  } else {
+    uint place = atomicAdd(shared_header.overflow_wanted, 1u);
+    if (place >= shared_header.overflow_capacity) return false;  // gathered where it is met
+    at = GATHER_SLOTS * pixels + place;
+    gather_points[deferred_last].next = at;
+  }
+  gather_points[at].position = p;
+  gather_points[at].weight = weight;
+  deferred_last = at;
   deferred_points++;
   return true;
 }
