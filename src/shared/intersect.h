@@ -638,13 +638,19 @@ INLINE_ALWAYS bool closer_primitive(SCENE_IN uint p, Ray ray, INOUT(uint) best,
 //
 // The traversal's stack, BVH_STACK(i): on the CPU an array of each call. In GLSL one array of
 // the invocation's, which every inlined copy of the traversal shares (pass 4 has three: the
-// closest hit and two kinds of shadow ray; they never nest), four entries to a uvec4: a GPU
-// keeps a dynamically indexed array in local memory, a 16-byte slot per element, and three
-// stacks of 64 uints there made pass 4 of the room with the vase 3.5 times slower.
-#ifdef GLSL
+// closest hit and two kinds of shadow ray; they never nest): a GPU keeps a dynamically indexed
+// array in local memory, a 16-byte slot per element, and three stacks of 64 uints there made
+// pass 4 of the room with the vase 3.5 times slower. Pass 4 (BVH_STACK_PACKED) keeps four
+// entries to a uvec4, which made it faster again; pass 1, with one traversal, is faster with
+// one entry a slot (H200: 11.8 against 13.7 ms for the room with the vase; docs/benchmarks.md).
+#if defined(GLSL) && defined(BVH_STACK_PACKED)
 uvec4 bvh_stack_[BVH_STACK_SIZE / 4u];
 #define BVH_STACK_DECLARE
 #define BVH_STACK(i) bvh_stack_[(i) >> 2u][(i) & 3u]
+#elif defined(GLSL)
+uint bvh_stack_[BVH_STACK_SIZE];
+#define BVH_STACK_DECLARE
+#define BVH_STACK(i) bvh_stack_[i]
 #else
 #define BVH_STACK_DECLARE uint bvh_stack_[BVH_STACK_SIZE];
 #define BVH_STACK(i) bvh_stack_[i]

@@ -5,6 +5,7 @@
 // instead of gathering there, and gather.comp makes those gathers after this pass, each
 // invocation one pixel's: the gathers then run side by side, not wherever a ray tree happens to
 // meet a diffuse surface, and the heaviest can be shared by a work group.
+#define BVH_STACK_PACKED  // shared/intersect.h: three traversals share the stack
 #include "bindings.glsl"
 #include "layout.h"
 

@@ -1,6 +1,7 @@
 // Pass 4 as the paper ran it: a W x H rectangle, one fragment per pixel, with the same
 // shade_pixel() as render.comp. Row r of the target holds image row r (y = 0 at the top), as
 // the compute pass writes it.
+#define BVH_STACK_PACKED  // shared/intersect.h: three traversals share the stack
 #include "bindings.glsl"
 #include "shared/trace.h"
 
