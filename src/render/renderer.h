@@ -81,7 +81,9 @@ class Renderer {
 
   // Whether update() can take these without a new Renderer: the allocations follow the photon
   // grids, the voxel capacity, the grid mode, the scene's array lengths and the pipeline's
-  // engine.
+  // engine; on GL the tracing passes are compiled for the scene's shape and material types, for
+  // a scene of a few shapes without its BVH, and for a ray stack that holds the depth's paths
+  // (depths 1-5, 6-8, 9-16: gl::trace_stack_size).
   virtual bool accepts(const Scene& scene, const RenderSettings& settings,
                        const PipelineOptions& pipeline) const = 0;
   // The next frames' scene (moved blobs, lights, camera, materials), settings (image size,
