@@ -91,7 +91,7 @@ struct Renderer::Gpu {
   // The deferred gather (made on first use): the ray trees that record their diffuse points,
   // the gathers one pixel per invocation, those a work group shares; and their buffers.
   ComputeKernel render_deferred, gather, gather_shared;
-  Buffer gather_points;   // GatherPoint, GATHER_SLOTS x W x H
+  Buffer gather_points;   // GatherPoint, (GATHER_SLOTS + GATHER_OVERFLOW_PLANES) x W x H
   Buffer gather_counts;   // uint per pixel
   Buffer shared_gathers;  // SharedGathersHeader, then a pixel index per pixel at most
   // Pass-boundary stamps of the last kTimedFrames frames, a ring indexed by frame number, so
