@@ -45,6 +45,10 @@ struct Pass4Work {
   uint64_t within = 0;        // of those, within eps: the ones that add to the sum
   uint64_t voxel_reads = 0;   // VoxelRange entries read (voxel gather)
   uint64_t search_reads = 0;  // photons read by the binary searches (lexicographic gather)
+  // The traversals of camera and shadow rays: BVH node boxes tested, and primitives (shapes,
+  // triangles; not the planes, tested before the BVH) tested.
+  uint64_t node_tests = 0;
+  uint64_t primitive_tests = 0;
   // Photons visited per gather: the median, the 99th percentile and the most.
   double visited_p50 = 0, visited_p99 = 0;
   uint64_t visited_max = 0;

@@ -71,6 +71,12 @@ inline void count_voxel_reads(uint n) {
 inline void count_search_reads(uint n) {
   counting->work.search_reads += n;
 }
+inline void count_node_tests(uint n) {
+  counting->work.node_tests += n;
+}
+inline void count_primitive_tests(uint n) {
+  counting->work.primitive_tests += n;
+}
 
 }  // namespace
 }  // namespace caustics::cpu
@@ -112,6 +118,8 @@ Pass4Work count_pass4_work(const SceneBuffers& scene, unsigned threads) {
     total.within += c.work.within;
     total.voxel_reads += c.work.voxel_reads;
     total.search_reads += c.work.search_reads;
+    total.node_tests += c.work.node_tests;
+    total.primitive_tests += c.work.primitive_tests;
     total.late_gathers += c.work.late_gathers;
     total.late_visited_max = std::max(total.late_visited_max, c.work.late_visited_max);
     per_gather.insert(per_gather.end(), c.per_gather.begin(), c.per_gather.end());

@@ -614,6 +614,7 @@ INLINE_ALWAYS bool closer_primitive(SCENE_IN uint p, Ray ray, INOUT(uint) best,
   float t;
   vec3 n;
   vec2 uv;
+  PASS4_COUNT(primitive_tests, 1u);
   if (!intersect_primitive(SCENE p, make_ray(ray.origin, ray.dir, ray.tmin, best_t), t, n, uv))
     return false;
   best = p;
@@ -667,6 +668,7 @@ INLINE_ALWAYS bool trace_primitives(SCENE_IN Ray ray, bool any_hit, OUT(uint) be
   BVH_STACK_DECLARE
   uint top = 0u;
   float t_root;
+  PASS4_COUNT(node_tests, FRAME.node_count > 0u ? 1u : 0u);
   if (FRAME.node_count > 0u &&
       node_interval(NODE(0u), ray.origin, inv_dir, ray.tmin, best_t, t_root)) {
     BVH_STACK(top) = 0u;  // (BVH_STACK names its index twice: no side effects in it)
@@ -714,6 +716,7 @@ INLINE_ALWAYS bool trace_primitives(SCENE_IN Ray ray, bool any_hit, OUT(uint) be
         uint far_child = node.first;
         float t_near;
         float t_far;
+        PASS4_COUNT(node_tests, 2u);
         bool hit_near = node_interval(NODE(near_child), ray.origin, inv_dir, ray.tmin, best_t, t_near);
         bool hit_far = node_interval(NODE(far_child), ray.origin, inv_dir, ray.tmin, best_t, t_far);
         if (!hit_near && !hit_far) break;
