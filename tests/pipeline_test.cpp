@@ -369,3 +369,27 @@ TEST(Pass4Work, TheGathersFindTheSamePhotonsWithinEps) {
   EXPECT_EQ(none.rays, voxel.rays);
   EXPECT_EQ(voxel.gather_bytes(), voxel.visited * 32u + voxel.voxel_reads * 8u);
 }
+
+// The traversals' counts: the paper's scene is one leaf, so each camera or shadow ray tests the
+// root's box once; a mesh's rays go down the tree, testing boxes two at a time, and triangles.
+// The late gathers (a pixel's third and on) are among the gathers.
+TEST(Pass4Work, EachRayCountsTheBoxesAndPrimitivesItTests) {
+  Scene scene = load_scene("metaballs");
+  set_photon_grid(scene, 64, 64);
+  const cpu::PreparedFrame f = cpu::prepare_frame(scene, small_settings(GATHER_VOXEL), 2);
+  const Pass4Work w = cpu::count_pass4_work(f.buffers, 2);
+  EXPECT_EQ(w.node_tests, w.rays + w.shadow_rays);
+  EXPECT_GT(w.primitive_tests, 0u);
+  EXPECT_LE(w.primitive_tests, w.rays + w.shadow_rays);  // one shape in the leaf
+  EXPECT_LE(w.late_gathers, w.gathers);
+
+  Scene mesh = test_scenes::glass_mesh_over_floor(2.0f, 7.0f, 1.0f, 8, 32, 48);
+  RenderSettings s = small_settings(GATHER_VOXEL);
+  const cpu::PreparedFrame g = cpu::prepare_frame(mesh, s, 2);
+  const Pass4Work m = cpu::count_pass4_work(g.buffers, 2);
+  const uint64_t traversals = m.rays + m.shadow_rays;
+  EXPECT_GT(m.node_tests, traversals);
+  EXPECT_EQ((m.node_tests - traversals) % 2u, 0u) << "the root once, then children in pairs";
+  EXPECT_GT(m.primitive_tests, 0u);
+  EXPECT_GT(m.late_gathers, 0u) << "pixels that see the floor through the glass and beside it";
+}
