@@ -39,48 +39,45 @@ uint Builder::split(uint begin, uint end, const Aabb& bounds, const Aabb& centre
   const uint n = end - begin;
   const uint bins = std::clamp(options.bins, 2u, kMaxBins);
   const vec3 extent = centre_bounds.hi - centre_bounds.lo;
-  const int longest = extent.x >= extent.y && extent.x >= extent.z ? 0 : (extent.y >= extent.z ? 1 : 2);
-  if (!(extent[longest] > 0.0f)) {  // every centre in one place: halve by count, or keep a small leaf
+  // Binned along the centres' longest axis only (Wald 2007): a third of the work of all three,
+  // for trees whose SAH cost differs by a few percent.
+  const int a = extent.x >= extent.y && extent.x >= extent.z ? 0 : (extent.y >= extent.z ? 1 : 2);
+  if (!(extent[a] > 0.0f)) {  // every centre in one place: halve by count, or keep a small leaf
     return n <= options.max_leaf_size ? begin : begin + n / 2u;
   }
-  // Variant: binned along all three axes, the best split of the three.
+  std::array<uint, kMaxBins> counts{};
+  std::array<Aabb, kMaxBins> bin_boxes{};
+  const float scale = float(bins) * (1.0f - 1e-6f) / extent[a];
+  const float lo = centre_bounds.lo[a];
+  auto bin_of = [&](uint p) { return std::min(bins - 1u, uint((centres[p][a] - lo) * scale)); };
+  for (uint i = begin; i < end; ++i) {
+    const uint p = order[i];
+    const uint b = bin_of(p);
+    counts[b]++;
+    bin_boxes[b].grow(boxes[p]);
+  }
+  std::array<float, kMaxBins> right_area{};
+  std::array<uint, kMaxBins> right_count{};
+  Aabb acc;
+  uint count = 0u;
+  for (uint b = bins - 1u; b > 0u; --b) {  // right side of a split before bin b
+    acc.grow(bin_boxes[b]);
+    count += counts[b];
+    right_area[b] = acc.half_area();
+    right_count[b] = count;
+  }
   float best_cost = std::numeric_limits<float>::infinity();
   uint best_bin = 0u;
-  int best_axis = longest;
-  for (int a = 0; a < 3; ++a) {
-    if (!(extent[a] > 0.0f)) continue;
-    std::array<uint, kMaxBins> counts{};
-    std::array<Aabb, kMaxBins> bin_boxes{};
-    const float scale = float(bins) * (1.0f - 1e-6f) / extent[a];
-    const float lo = centre_bounds.lo[a];
-    for (uint i = begin; i < end; ++i) {
-      const uint p = order[i];
-      const uint b = std::min(bins - 1u, uint((centres[p][a] - lo) * scale));
-      counts[b]++;
-      bin_boxes[b].grow(boxes[p]);
-    }
-    std::array<float, kMaxBins> right_area{};
-    std::array<uint, kMaxBins> right_count{};
-    Aabb acc;
-    uint count = 0u;
-    for (uint b = bins - 1u; b > 0u; --b) {
-      acc.grow(bin_boxes[b]);
-      count += counts[b];
-      right_area[b] = acc.half_area();
-      right_count[b] = count;
-    }
-    acc = Aabb{};
-    count = 0u;
-    for (uint b = 1u; b < bins; ++b) {
-      acc.grow(bin_boxes[b - 1u]);
-      count += counts[b - 1u];
-      if (count == 0u || right_count[b] == 0u) continue;
-      const float cost = float(count) * acc.half_area() + float(right_count[b]) * right_area[b];
-      if (cost < best_cost) {
-        best_cost = cost;
-        best_bin = b;
-        best_axis = a;
-      }
+  acc = Aabb{};
+  count = 0u;
+  for (uint b = 1u; b < bins; ++b) {
+    acc.grow(bin_boxes[b - 1u]);
+    count += counts[b - 1u];
+    if (count == 0u || right_count[b] == 0u) continue;
+    const float cost = float(count) * acc.half_area() + float(right_count[b]) * right_area[b];
+    if (cost < best_cost) {
+      best_cost = cost;
+      best_bin = b;
     }
   }
   const float area = bounds.half_area();
@@ -88,10 +85,8 @@ uint Builder::split(uint begin, uint end, const Aabb& bounds, const Aabb& centre
   const float split_cost = kTraversalCost * area + best_cost;
   const float leaf_cost = float(n) * area;
   if (n <= options.max_leaf_size && leaf_cost <= split_cost) return begin;
-  const int a = best_axis;
-  const float scale = float(bins) * (1.0f - 1e-6f) / extent[a];
-  const float lo = centre_bounds.lo[a];
-  auto bin_of = [&](uint p) { return std::min(bins - 1u, uint((centres[p][a] - lo) * scale)); };
+  // (Growing the halves' boxes inside the partition, to spare the children their pass over
+  // the range, measured slower: 626 ms against 550 for a million triangles.)
   uint* mid = std::partition(order.data() + begin, order.data() + end,
                              [&](uint p) { return bin_of(p) < best_bin; });
   const uint m = uint(mid - order.data());
