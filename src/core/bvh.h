@@ -31,7 +31,7 @@ struct Aabb {
 };
 
 struct BvhBuildOptions {
-  uint max_leaf_size = 2u;  // a leaf is split above this many primitives
+  uint max_leaf_size = 4u;  // a leaf is split above this many primitives
   uint bins = 16u;          // SAH candidates per axis
   uint threads = 0u;        // 0: the machine's cores
 };
