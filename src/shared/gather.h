@@ -46,6 +46,8 @@ CONST uint GATHER_RUNS = 9u;
 struct GatherRuns {
   uint begin[GATHER_RUNS];
   uint end[GATHER_RUNS];
+  ivec2 column0;  // voxel gather: the cells (x, y) of run 0's column; run r's is
+                  // column0 + (r / 3, r % 3)
 };
 
 // The cells a voxel gather at p walks: lo..hi per axis, the cells of p - eps and p + eps, at
@@ -79,6 +81,7 @@ INLINE GatherRuns gather_runs(SCENE_IN vec3 p) {
     runs.begin[r] = 0u;
     runs.end[r] = 0u;
   }
+  runs.column0 = ivec2(0);
   uint count = FRAME.photon_count;
   float eps = FRAME.eps;
   if (count == 0u || FRAME.gather == GATHER_NONE) return runs;
@@ -98,6 +101,7 @@ INLINE GatherRuns gather_runs(SCENE_IN vec3 p) {
     // constant: the runs stay in registers on the GPU, not in local memory.)
     CellSpan span = gather_cell_span(SCENE p);
     if (span.empty) return runs;
+    runs.column0 = ivec2(span.lo.x, span.lo.y);
     for (int dx = 0; dx < 3; ++dx) {
       for (int dy = 0; dy < 3; ++dy) {
         int x = span.lo.x + dx;
@@ -158,14 +162,10 @@ struct RunColumn {
   bool check;
   ivec2 xy;
 };
-INLINE RunColumn run_column(SCENE_IN vec3 p, uint r) {
+INLINE RunColumn run_column(SCENE_IN GatherRuns runs, uint r) {
   RunColumn c;
   c.check = (FRAME.flags & FRAME_HASHED_GRID) != 0u && FRAME.gather == GATHER_VOXEL;
-  c.xy = ivec2(0);
-  if (c.check) {
-    ivec3 lo = gather_cell_span(SCENE p).lo;
-    c.xy = ivec2(lo.x + int(r / 3u), lo.y + int(r % 3u));
-  }
+  c.xy = runs.column0 + ivec2(int(r / 3u), int(r % 3u));
   return c;
 }
 
@@ -182,11 +182,10 @@ INLINE vec3 run_photon_contribution(SCENE_IN uint i, RunColumn column, vec3 p) {
   return photon_contribution(photon, p, FRAME.gather_kernel, FRAME.eps);
 }
 
-// Sum of power * profile over the photons [begin, end) of run r at p.
-INLINE vec3 gather_run(SCENE_IN uint begin, uint end, uint r, vec3 p) {
+// Sum of power * profile over the photons [begin, end) of a run (its column's) at p.
+INLINE vec3 gather_run(SCENE_IN uint begin, uint end, RunColumn column, vec3 p) {
   vec3 sum = vec3(0.0f);
   PASS4_COUNT(visited, end - begin);
-  RunColumn column = run_column(SCENE p, r);
   for (uint i = begin; i < end; ++i) sum += run_photon_contribution(SCENE i, column, p);
   return sum;
 }
@@ -196,7 +195,8 @@ INLINE vec3 gather_run(SCENE_IN uint begin, uint end, uint r, vec3 p) {
 INLINE vec3 caustic_irradiance_of(SCENE_IN GatherRuns runs, vec3 p) {
   vec3 sum = vec3(0.0f);
   for (uint r = 0u; r < GATHER_RUNS; ++r) {
-    if (runs.begin[r] < runs.end[r]) sum += gather_run(SCENE runs.begin[r], runs.end[r], r, p);
+    if (runs.begin[r] < runs.end[r])
+      sum += gather_run(SCENE runs.begin[r], runs.end[r], run_column(SCENE runs, r), p);
   }
   return sum * kernel_normalization(FRAME.gather_kernel, FRAME.eps);
 }

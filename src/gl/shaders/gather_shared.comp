@@ -32,7 +32,7 @@ void main() {
     GatherRuns runs = gather_runs(point.position);
     vec3 sum = vec3(0.0f);
     for (uint r = 0u; r < GATHER_RUNS; ++r) {
-      RunColumn column = run_column(point.position, r);
+      RunColumn column = run_column(runs, r);
       for (uint i = runs.begin[r] + lane; i < runs.end[r]; i += SHARED_GATHER_SIZE)
         sum += run_photon_contribution(i, column, point.position);
     }
