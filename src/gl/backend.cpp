@@ -38,12 +38,18 @@ Availability probe() {
 
 // ---- Limits ------------------------------------------------------------------------------------
 
+namespace {
+// The deferred gather's points for an image of `pixels`: its planes, then the overflow.
+uint64_t gather_point_bytes(uint64_t pixels) {
+  return (GATHER_SLOTS + GATHER_OVERFLOW_PLANES) * pixels * sizeof(GatherPoint);
+}
+}  // namespace
+
 uint64_t Renderer::memory_bytes(uint32_t photons, uint64_t cells, uint32_t width, uint32_t height) {
   // The image (rgba32f) and the deferred gather's points, counts and list of shared gathers.
-  const uint64_t per_pixel =
-      16 + (GATHER_SLOTS + GATHER_OVERFLOW_PLANES) * sizeof(GatherPoint) + 2 * sizeof(uint32_t);
-  return uint64_t(photons) * sizeof(Photon) + uint64_t(width) * height * per_pixel +
-         MapBuilder::memory_bytes(photons, cells);
+  const uint64_t pixels = uint64_t(width) * height;
+  return uint64_t(photons) * sizeof(Photon) + pixels * (16 + 2 * sizeof(uint32_t)) +
+         gather_point_bytes(pixels) + MapBuilder::memory_bytes(photons, cells);
 }
 
 void Renderer::check_limits(const DeviceInfo& device, uint32_t photons, uint64_t cells,
@@ -343,8 +349,7 @@ void Renderer::prepare_deferred_gather() {
   }
   const size_t pixels = size_t(frame_.image_size.x) * frame_.image_size.y;
   if (gpu.gather_counts.size() < pixels * sizeof(uint32_t)) {
-    gpu.gather_points =
-        Buffer((GATHER_SLOTS + GATHER_OVERFLOW_PLANES) * pixels * sizeof(GatherPoint));
+    gpu.gather_points = Buffer(gather_point_bytes(pixels));
     gpu.gather_counts = Buffer(pixels * sizeof(uint32_t));
     gpu.shared_gathers = Buffer(sizeof(SharedGathersHeader) + pixels * sizeof(uint32_t));
   }
@@ -439,8 +444,7 @@ void Renderer::submit_frame(const FrameOptions& options) {
   if (options.raster) prepare_raster();
   // The deferred gather's points in one storage block: a device whose blocks cannot hold them
   // all (llvmpipe's 128 MiB, beyond 1080p) gathers inside the ray trees.
-  const uint64_t point_bytes = uint64_t(GATHER_SLOTS + GATHER_OVERFLOW_PLANES) *
-                               frame.image_size.x * frame.image_size.y * sizeof(GatherPoint);
+  const uint64_t point_bytes = gather_point_bytes(uint64_t(frame.image_size.x) * frame.image_size.y);
   const bool deferred = !options.raster && options.deferred_gather &&
                         frame.gather != GATHER_NONE &&
                         point_bytes <= uint64_t(device_.max_storage_block_size);

@@ -150,9 +150,8 @@ class Renderer {
     // The scene's shape and material types (shared/types.h's SCENE_SHAPE_TYPES and
     // SCENE_MATERIAL_TYPES): the passes that trace are compiled for them.
     uint32_t shape_types = 0, material_types = 0;
-    int64_t flat_prims = -1;  // flat_primitive_count
+    int64_t flat_prims = -1;   // flat_primitive_count
     uint32_t trace_stack = 0;  // trace_stack_size: pass 4's TRACE_STACK_SIZE
-
     uint32_t grid_mode = GRID_PHOTONS;
     uint64_t cells = 0;  // voxel capacity
     vec3 grid_origin{0.0f};  // GRID_BOUNDS only: its fixed grid
