@@ -27,6 +27,12 @@ const char* shader_dir() {
   return dir != nullptr && *dir != '\0' ? dir : nullptr;
 }
 
+// CAUSTICS_DUMP_PROGRAMS=DIR: see dump_program_binary.
+const char* dump_dir() {
+  const char* dir = std::getenv("CAUSTICS_DUMP_PROGRAMS");
+  return dir != nullptr && *dir != '\0' ? dir : nullptr;
+}
+
 const std::string_view* find_embedded(const std::string& path) {
   for (unsigned i = 0; i < detail::embedded_sources_count; ++i) {
     if (detail::embedded_sources[i].first == path) return &detail::embedded_sources[i].second;
@@ -87,11 +93,11 @@ ShaderObject compile_stage(GLenum stage, const std::string& path, const Defines&
 
 // CAUSTICS_DUMP_PROGRAMS=DIR: each linked program's driver binary (glGetProgramBinary) goes to
 // DIR/NN-<program>.bin, for looking at what the driver made of a shader: NVIDIA's blob holds
-// its assembly as text, with the registers and local memory each program uses
-// (`strings DIR/*.bin | grep -E 'R-regs|lmem'`). A developer's tool; a failed write is ignored.
+// its assembly as text, with the local memory each program declares (`strings DIR/*.bin | grep
+// 'TEMP lmem'`: 16-byte slots). A developer's tool; a failed write is ignored.
 void dump_program_binary(GLuint program, const std::string& what) {
-  const char* dir = std::getenv("CAUSTICS_DUMP_PROGRAMS");
-  if (dir == nullptr || *dir == '\0') return;
+  const char* dir = dump_dir();
+  if (dir == nullptr) return;
   GLint length = 0;
   glGetProgramiv(program, GL_PROGRAM_BINARY_LENGTH, &length);
   if (length <= 0) return;
@@ -110,7 +116,7 @@ void dump_program_binary(GLuint program, const std::string& what) {
 Program link(const std::vector<const ShaderObject*>& stages, const std::string& what) {
   Program program(glCreateProgram());
   for (const ShaderObject* s : stages) glAttachShader(program.id(), s->id());
-  if (std::getenv("CAUSTICS_DUMP_PROGRAMS") != nullptr)
+  if (dump_dir() != nullptr)
     glProgramParameteri(program.id(), GL_PROGRAM_BINARY_RETRIEVABLE_HINT, GL_TRUE);
   glLinkProgram(program.id());
   for (const ShaderObject* s : stages) glDetachShader(program.id(), s->id());

@@ -217,9 +217,9 @@ CONST float MIN_PATH_WEIGHT = 1e-3f;  // branches weaker than this are not trace
 // the Fresnel, reflectance and absorption factors so far, the segments traced before it, and its
 // wavelength in nm once the path has met dispersive glass (0: RGB). The stack keeps it in three
 // 16-byte entries, (origin, depth), (dir, wavelength) and the weight: the GPU keeps a
-// dynamically indexed array in local memory, one 16-byte slot per element or member, and a
-// stack of whole Rays and vertices (seven slots an entry) made pass 4 a quarter slower on the
-// H100 (docs/benchmarks.md, "The GPU regression found").
+// dynamically indexed array in local memory, one 16-byte slot per element or member: with a
+// stack of whole Rays and vertices (seven slots an entry) the glass sphere's pass 4 took 5.62
+// ms on the H200, with this 4.21 ms (docs/benchmarks.md, "The GPU regression found").
 struct PathStack {
   vec4 origin_depth[TRACE_STACK_SIZE];
   vec4 dir_wavelength[TRACE_STACK_SIZE];

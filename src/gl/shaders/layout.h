@@ -30,14 +30,14 @@ CONST uint BINDING_FRAME_WRITE = 23u;    // the frame block as a storage block: 
                                          // the frame's grid in it
 CONST uint BINDING_DISPATCH = 24u;       // uniform block: DispatchParams
 CONST uint BINDING_GATHER_POINTS = 25u;  // deferred gather: the diffuse points pass 4's ray
-                                         // trees met, GATHER_SLOTS planes of one per pixel
+                                         // trees met (GatherPoint: its planes, its overflow)
 CONST uint BINDING_GATHER_COUNTS = 26u;  // deferred gather: points recorded per pixel
-CONST uint BINDING_SHARED_GATHERS = 27u;
+CONST uint BINDING_SHARED_GATHERS = 27u;  // deferred gather: SharedGathersHeader, then the
+                                          // pixels whose gathers a whole work group makes
 CONST uint BINDING_WATERS = 28u;       // animated geometry: the scene's WaterSurface entries
 CONST uint BINDING_WAVES = 29u;        // ... and their Wave entries
 CONST uint BINDING_REFIT_ORDER = 30u;  // core/bvh.h's BvhLevels: the nodes, leaves first and
-                                       // then by depth, deepest first // deferred gather: SharedGathers, the pixels whose
-                                         // gathers a whole work group makes
+                                       // then by depth, deepest first
 
 // A scene of at most this many bounded shapes, and no mesh, is traced without its BVH: the
 // passes that trace are compiled to test them one by one (SCENE_FLAT_PRIMITIVES,
