@@ -455,8 +455,11 @@ TEST_F(GlRendererTest, TheDeferredGatherGivesTheInlineFrameWhicheverGathersAreSh
 // CPU reference's image, whatever its types (planes alone, spheres, boxes, metaballs; diffuse
 // alone, mirrors, glass).
 // Pass 4 is compiled with a ray stack for its depth (gl::trace_stack_size: 6, 9 or 17
-// entries): at the depths on either side of each size the glass sphere's frame, whose rays
-// split at every glass surface, is still the CPU reference's (a stack of 17).
+// entries). A depth-first tree of `depth` levels holds at most depth + 1 pending branches (one
+// sibling per level above, two children at the deepest), which the first loop checks; the
+// frames check that each size compiles and renders the CPU reference's frame (a stack of 17)
+// at the depths on either side of it. (The glass sphere's trees are shallow: its frames would
+// not see a stack a few entries short, only one that drops the refraction through the ball.)
 TEST_F(GlRendererTest, EachDepthsRayStackHoldsItsPaths) {
   for (uint32_t depth = 1; depth <= MAX_TRACE_DEPTH; ++depth)
     EXPECT_GE(gl::trace_stack_size(depth), depth + 1) << "depth " << depth;
