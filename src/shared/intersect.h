@@ -389,7 +389,8 @@ OUT_OF_LINE bool intersect_metaballs(SCENE_IN Shape shape, Ray ray, OUT(float) t
   float threshold = shape.p0.w;
   // `live` marks the blobs whose support interval along the ray reaches into [t_cur, t_end).
   // The walk below needs each live blob's interval at every segment. The CPU keeps them in
-  // arrays, taken once per ray (a tenth of pass 1 saved); a GPU takes blob_interval again, the
+  // arrays, taken once per ray (a tenth of pass 1 saved, docs/benchmarks.md: a build with
+  // -DBLOB_INTERVALS_IN_ARRAYS=0 compares); a GPU takes blob_interval again, the
   // same floats: there a dynamically indexed array lives in local memory, and these two made
   // pass 4 slower than the few flops they save (docs/benchmarks.md, "The GPU regression
   // found").
