@@ -207,6 +207,8 @@ int run_render(RenderOptions& o) {
                           {"gather", r.gather_ms},
                           {"total", r.total_ms}}},
                         {"output", o.output}};
+    if (std::optional<TileGatherCounts> t = renderer->tile_gathers())
+      j["tile_gather"] = {{"tiled_slots", t->tiled}, {"walked_slots", t->walked}};
     if (passes) {
       const double error = passes->accumulator().relative_error();
       j["progressive"] = {{"passes", passes->passes()},
@@ -279,7 +281,7 @@ int run(int argc, char** argv) {
                        " (auto: every path that runs here)")
       ->check(CLI::IsMember(names::handovers.names()))
       ->capture_default_str();
-  cli::add_shared_gather_option(*bench, bo.shared_gather_visits);
+  cli::add_deferred_gather_options(*bench, bo.shared_gather_visits, bo.tile_gather_visits);
   bench->add_flag("--work", bo.work,
                   "count pass 4's work per row (rays, photons visited, bytes read; on the CPU "
                   "reference's frame) and the bandwidth its time implies");

@@ -307,6 +307,41 @@ TEST_F(GlPipelineTest, GatherPointsPastTheSlotsGoToTheOverflowOrAreGatheredInlin
   EXPECT_GT(overflowed, 3u) << "pixels with more points than the slots";
 }
 
+// The tiled gather (gather.comp) makes the same sums as each pixel walking its own cells: each
+// invocation adds the box's columns in its own walk's order, and photons outside its cells add
+// exactly zero. On the paper's scene (smooth caustics on the floor) and the glass sphere
+// (points through the glass, a focused caustic), with voxels of side eps and 2 eps, the tiles
+// gathering most slots; with a photon limit of 1 nearly every slot falls back.
+TEST_F(GlPipelineTest, TiledGatherMakesThePerPixelSums) {
+  for (const char* name : {"metaballs", "glass-sphere"}) {
+    for (float side : {1.0f, 2.0f}) {
+      SCOPED_TRACE(std::string(name) + ", voxel side " + std::to_string(side));
+      Scene scene = load_scene(name);
+      set_photon_grid(scene, 128, 128);
+      RenderSettings settings = small_settings(scene, GATHER_VOXEL, 96, 54);
+      settings.voxel_side = side;
+      settings.eps *= 6.0f;  // cells about as wide as a tile's view, as at 1920 x 1080
+      Renderer renderer(scene, settings);
+      FrameOptions per_pixel;
+      per_pixel.tile_gather_visits = 0;
+      const Image reference = renderer.render_frame(per_pixel).image;
+      EXPECT_EQ(renderer.read_tile_gathers()->tiled + renderer.read_tile_gathers()->walked, 0u);
+      const Image tiled = renderer.render_frame(FrameOptions{}).image;
+      const TileGatherCounts counts = renderer.read_tile_gathers().value();
+      EXPECT_GT(counts.tiled, 20u) << counts.walked << " walked";
+      ImageDiff d = compare(tiled, reference, 1e-6, 1e-7);
+      EXPECT_EQ(d.outside_fraction, 0.0) << "max " << d.max_abs;
+      EXPECT_GT(d.mean, 0.0);
+      FrameOptions full;
+      full.tile_gather_visits = 1;
+      d = compare(renderer.render_frame(full).image, reference, 1e-6, 1e-7);
+      EXPECT_EQ(d.outside_fraction, 0.0) << "max " << d.max_abs;
+      // (a box of one photon is still tiled)
+      EXPECT_GT(renderer.read_tile_gathers()->walked, counts.walked + counts.tiled / 2u);
+    }
+  }
+}
+
 TEST_F(GlPipelineTest, RefusesAPhotonMapBeyondTheLimitsBeforeAllocating) {
   Scene scene = small_scene(8192);  // 64M photons: 2 GiB of map
   RenderSettings settings = small_settings(scene, GATHER_VOXEL);

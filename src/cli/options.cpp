@@ -133,13 +133,17 @@ void add_pass_options(CLI::App& cmd, RawOptions& raw) {
   cmd.add_flag("--inline-gather", raw.inline_gather,
                "GL: make each gather inside pass 4's ray trees, where the diffuse point is met, "
                "instead of in passes of its own");
-  add_shared_gather_option(cmd, raw.shared_gather_visits);
+  add_deferred_gather_options(cmd, raw.shared_gather_visits, raw.tile_gather_visits);
 }
 
-void add_shared_gather_option(CLI::App& cmd, uint32_t& visits) {
-  cmd.add_option("--shared-gather", visits,
+void add_deferred_gather_options(CLI::App& cmd, uint32_t& shared_visits, uint32_t& tile_visits) {
+  cmd.add_option("--shared-gather", shared_visits,
                  "GL: a gather that visits more than this many photons is shared by a work "
                  "group (0: every gather)")
+      ->capture_default_str();
+  cmd.add_option("--tile-gather", tile_visits,
+                 "GL voxel gather: an 8 x 8 tile of pixels whose gathers walk a few cells "
+                 "holding at most this many photons reads them once for all (0: never)")
       ->capture_default_str();
 }
 
@@ -194,6 +198,7 @@ PipelineOptions resolve_pipeline(const RawOptions& raw, const SortEngineOptions&
   p.raster = raw.raster;
   p.deferred_gather = !raw.inline_gather;
   p.shared_gather_visits = raw.shared_gather_visits;
+  p.tile_gather_visits = raw.tile_gather_visits;
   p.sort_engine = names::sort_engines.parse(engine.engine);
   p.opencl_platform = engine.cl_platform;
   p.opencl_device = engine.cl_device;

@@ -38,6 +38,7 @@ struct RawOptions {
   bool raster = false;  // GL: passes 1 and 4 as fragment shaders
   bool inline_gather = false;           // GL: the gathers inside pass 4's ray trees
   uint32_t shared_gather_visits = 1024;  // GL: a deferred gather over this many is shared
+  uint32_t tile_gather_visits = 16384;   // GL: a tile's gathers over at most this many are tiled
 };
 
 // "256x256" or "256" (square) into a grid; "1920x1080" into an image size. False when malformed.
@@ -61,11 +62,11 @@ void add_scene_option(CLI::App& cmd, CommonOptions& common);
 void add_settings_options(CLI::App& cmd, RawOptions& raw);
 // The positional SCENE, --photons, --size, --gather, --exposure (render and view).
 void add_frame_options(CLI::App& cmd, CommonOptions& common, RawOptions& raw);
-// --sort, --raster, --inline-gather and --shared-gather, the GL pipeline's choices (render and
-// view).
+// --sort, --raster, --inline-gather, --shared-gather and --tile-gather, the GL pipeline's
+// choices (render and view).
 void add_pass_options(CLI::App& cmd, RawOptions& raw);
-// --shared-gather alone (the bench, whose methods make the other choices).
-void add_shared_gather_option(CLI::App& cmd, uint32_t& visits);
+// --shared-gather and --tile-gather alone (the bench, whose methods make the other choices).
+void add_deferred_gather_options(CLI::App& cmd, uint32_t& shared_visits, uint32_t& tile_visits);
 
 // Progressive passes (render/progressive.h), as render and bench take them: until `passes` or
 // `seconds`, whichever comes first (0: no such limit), with the radius schedule's alpha.

@@ -32,6 +32,14 @@ struct FrameResult : PassTimes {
   GridLoss outside;          // the stored photons that grid left out
 };
 
+// The GL backend's tiled gather in the last frame: the tiles' slots (a tile's points of one of
+// the GATHER_SLOTS, one per pixel) whose box of cells held photons that the tile gathered at
+// once, and the slots whose pixels each walked their own cells (the box too large or too full).
+struct TileGatherCounts {
+  uint32_t tiled = 0;
+  uint32_t walked = 0;
+};
+
 // The work of pass 4, counted by the CPU reference on its own frame of the same scene and
 // settings (cpu::count_pass4_work): what the algorithm asks of any backend, to set beside a
 // backend's pass-4 time (bytes per second against the memory's bandwidth, photons visited per

@@ -449,6 +449,7 @@ void Renderer::submit_frame(const FrameOptions& options) {
                         frame.gather != GATHER_NONE &&
                         point_bytes <= uint64_t(device_.max_storage_block_size);
   if (deferred) prepare_deferred_gather();
+  last_deferred_ = deferred;
   if (fused && !gpu.trace_counting) {
     gpu.trace_counting = ComputeKernel("gl/shaders/trace.comp", scene_defines({{"COUNT_PHOTONS"}}));
   }
@@ -538,13 +539,14 @@ void Renderer::submit_frame(const FrameOptions& options) {
       const uint32_t pixels = frame.image_size.x * frame.image_size.y;
       const SharedGathersHeader empty{
           0u, 1u, 1u, 0u, 0u, std::min(GATHER_OVERFLOW_PLANES * pixels, options.gather_overflow),
-          0u, 0u};
+          0u, 0u};  // no tile slot counted yet
       gpu.shared_gathers.upload(&empty, sizeof empty);
       gpu.render_deferred.dispatch(tiles_x, tiles_y);
       shader_write_barrier();
       stamp(6);
       DispatchParams params{};
       params.shared_visits = options.shared_gather_visits;
+      params.tile_visits = options.tile_gather_visits;
       params.count = uint32_t(std::min<uint64_t>(uint64_t(frame.image_size.x) * frame.image_size.y,
                                                  uint64_t(device_.max_group_count[0])));
       if (options.shared_gather_list > 0)
@@ -568,6 +570,12 @@ void Renderer::submit_frame(const FrameOptions& options) {
 uint32_t Renderer::read_gather_overflow() const {
   if (!gpu_->shared_gathers) return 0;
   return gpu_->shared_gathers.read<SharedGathersHeader>(1)[0].overflow_wanted;
+}
+
+std::optional<TileGatherCounts> Renderer::read_tile_gathers() const {
+  if (!last_deferred_ || last_gather_ != GATHER_VOXEL) return std::nullopt;
+  const SharedGathersHeader h = gpu_->shared_gathers.read<SharedGathersHeader>(1)[0];
+  return TileGatherCounts{h.tiled_slots, h.walked_slots};
 }
 
 std::vector<Photon> Renderer::read_traced_photons() const {

@@ -65,6 +65,10 @@ struct FrameOptions {
   // where its ray tree meets the diffuse surface, in the ray-tree pass.
   bool deferred_gather = true;
   uint32_t shared_gather_visits = 1024;
+  // The voxel gather of a dense grid: a tile's gathers of one slot are made by its whole group,
+  // the photons of the cells they walk read once into shared memory, where those cells are few
+  // and hold at most this many photons (gather.comp; 0: never, each pixel walks its own).
+  uint32_t tile_gather_visits = 16384;
   // At most this many pixels listed for shared gathers, the rest gathered by one invocation
   // each (0: the device's limit on work groups, which is what a frame needs). For tests.
   uint32_t shared_gather_list = 0;
@@ -117,6 +121,8 @@ class Renderer {
   // the overflow (those past FrameOptions::gather_overflow gathered in the ray trees); 0 where
   // no frame deferred its gathers.
   uint32_t read_gather_overflow() const;
+  // The last frame's tiled gather (TileGatherCounts); empty where it deferred no voxel gather.
+  std::optional<TileGatherCounts> read_tile_gathers() const;
   std::vector<VoxelRange> read_voxels() const;      // the voxel array over frame_grid()
   Image read_image() const;
 
@@ -177,6 +183,7 @@ class Renderer {
   uint64_t unpolled_ = 0;       // the first frame whose times poll_times() has not returned
   uint32_t last_gather_ = GATHER_NONE;
   ExternalBuilder* last_external_ = nullptr;  // the last frame's, for read_gather_map/voxels
+  bool last_deferred_ = false;                // the last frame deferred its gathers
   FrameParams frame_{};
   std::unique_ptr<Gpu> gpu_;
 };

@@ -91,6 +91,7 @@ class GlRenderer : public Renderer {
     return std::nullopt;
 #endif
   }
+  std::optional<TileGatherCounts> tile_gathers() override { return renderer_.read_tile_gathers(); }
   uint64_t count_voxels_used() override {
     if (!builder_) return voxels_used_;
     uint64_t used = 0;  // the external build counts no voxels: count them here
@@ -123,6 +124,7 @@ class GlRenderer : public Renderer {
     o.raster = pipeline_.raster;
     o.deferred_gather = pipeline_.deferred_gather;
     o.shared_gather_visits = pipeline_.shared_gather_visits;
+    o.tile_gather_visits = pipeline_.tile_gather_visits;
     o.external = builder_.get();
     return o;
   }

@@ -44,6 +44,9 @@ struct PipelineOptions {
   // where its ray tree meets the diffuse surface (the CPU reference's way; it takes neither).
   bool deferred_gather = true;
   uint32_t shared_gather_visits = 1024;
+  // GL deferred voxel gather: a tile of pixels whose gathers walk a small box of cells holding
+  // at most this many photons reads them once for all its gathers (0: each pixel walks its own).
+  uint32_t tile_gather_visits = 16384;
   SortEngine sort_engine = SortEngine::native;  // who runs passes 2 and 3
   // The OpenCL engine's device (index or part of the name; "": the first GPU, else the first
   // device), and with the GL backend how the map passes between the two APIs.
@@ -97,6 +100,8 @@ class Renderer {
   virtual std::string sort_description() const = 0;
   // Passes 2-3 by the OpenCL engine: what the last frame did there (may wait for it).
   virtual std::optional<EngineReport> engine_report() { return std::nullopt; }
+  // The GL deferred voxel gather's tiles in the last frame (synchronising); empty elsewhere.
+  virtual std::optional<TileGatherCounts> tile_gathers() { return std::nullopt; }
   // The last frame's voxels holding photons, counted (synchronising; where a frame's result
   // could not count them: the OpenCL engine's builds).
   virtual uint64_t count_voxels_used() = 0;

@@ -1,12 +1,26 @@
-// Pass 4's deferred gather (render.comp's DEFERRED_GATHER): one invocation per pixel adds the
-// caustic of the diffuse points its ray tree recorded to the image. A pixel one of whose gathers
-// would visit more than dispatch.shared_visits photons is left to gather_shared.comp, where a
-// work group shares each gather: one invocation walking 100,000 photons (a focused caustic)
-// would hold its whole tile, and the pass, for as long. (Where the list of such pixels is full,
-// at the device's limit on work groups, the pixel's gathers are made here after all.)
+// Pass 4's deferred gather (render.comp's DEFERRED_GATHER): adds the caustic of the diffuse
+// points pass 4's ray trees recorded to the image, one invocation per pixel, an 8 x 8 tile of
+// pixels per work group. Two ways:
+// - tiled (the voxel gather of a dense grid, a pixel's first GATHER_SLOTS points): the tile's
+//   points of one slot find the box of cells that all their gathers walk; where it is small
+//   (TILE_GATHER_COLUMNS columns, TILE_GATHER_CELLS cells) and holds at most
+//   dispatch.tile_visits photons, the group reads its photons once, a chunk at a time into
+//   shared memory, and each invocation tests them all against its own point. Neighbouring
+//   pixels' gathers walk mostly the same cells: 64 gathers of 27 cells each read the box's 50
+//   or so once, instead of 1,728 times. Each invocation sums the box's columns in the order its
+//   own gather walks them, and photons outside its cells add exactly zero: the same sums as
+//   the walk below, bit for bit (up to a photon within eps in a cell the walk's clamp leaves
+//   out);
+// - per pixel, elsewhere: each invocation walks its own gathers' runs. A pixel one of whose
+//   gathers would visit more than dispatch.shared_visits photons is left to
+//   gather_shared.comp, where a work group shares each gather: one invocation walking 100,000
+//   photons (a focused caustic) would hold its whole tile, and the pass, for as long. (Where
+//   the list of such pixels is full, at the device's limit on work groups, the pixel's gathers
+//   are made here after all.)
 #define WITHOUT_GEOMETRY
 #include "bindings.glsl"
 #include "dispatch.glsl"
+#include "group_sync.glsl"
 #include "layout.h"
 #include "shared/gather.h"
 
@@ -18,6 +32,15 @@ layout(std430, binding = BINDING_SHARED_GATHERS) buffer SharedGatherBlock {
   uint shared_pixels[];
 };
 
+const uint TILE_SIZE = RENDER_TILE * RENDER_TILE;
+shared uint tile_rounds;  // the most points a pixel of the tile has
+shared int tile_box[6];   // the cells the slot's gathers walk: lo.xyz, hi.xyz
+shared uint tile_photons;
+shared uint column_begin[TILE_GATHER_COLUMNS];
+shared uint column_end[TILE_GATHER_COLUMNS];
+shared vec4 chunk_position[TILE_GATHER_CHUNK];
+shared vec4 chunk_power[TILE_GATHER_CHUNK];
+
 // Lists the pixel for gather_shared.comp; false where the list is full.
 bool list_shared(uint index) {
   uint place = atomicAdd(shared_header.wanted, 1u);
@@ -27,23 +50,132 @@ bool list_shared(uint index) {
   return true;
 }
 
+// The tiled gather of one slot: every invocation of the group calls it, in uniform control
+// flow; `has` says whether this one has a point `p` in the slot. True where the tile made the
+// slot's gathers (`irradiance` is then this invocation's), false where the box is too large or
+// too full: the caller then walks each gather itself.
+bool tile_gather(bool has, vec3 p, out vec3 irradiance) {
+  uint lane = gl_LocalInvocationIndex;
+  irradiance = vec3(0.0f);
+  group_sync();  // the previous slot's box and counts are read by all before they are reset
+  if (lane == 0u) {
+    for (uint a = 0u; a < 3u; ++a) {
+      tile_box[a] = 2147483647;
+      tile_box[a + 3u] = -2147483647;
+    }
+    tile_photons = 0u;
+  }
+  group_sync();
+  CellSpan span;
+  span.empty = true;
+  if (has) span = gather_cell_span(p);
+  bool walks = has && !span.empty;
+  if (walks) {
+    for (uint a = 0u; a < 3u; ++a) {
+      atomicMin(tile_box[a], span.lo[a]);
+      atomicMax(tile_box[a + 3u], span.hi[a]);
+    }
+  }
+  group_sync();
+  ivec3 lo = ivec3(tile_box[0], tile_box[1], tile_box[2]);
+  ivec3 hi = ivec3(tile_box[3], tile_box[4], tile_box[5]);
+  if (lo.x > hi.x) return true;  // no point of the slot has a cell: every gather is zero
+  uvec3 dims = uvec3(hi - lo + ivec3(1));
+  uint columns = dims.x * dims.y;
+  if (columns > TILE_GATHER_COLUMNS || columns * dims.z > TILE_GATHER_CELLS) {
+    if (lane == 0u) atomicAdd(shared_header.walked_slots, 1u);
+    return false;
+  }
+  // The box's columns (x, y, lo.z .. hi.z), x-major as gather_runs orders its runs: each one run
+  // of the map (the dense grid's keys are consecutive along z).
+  for (uint c = lane; c < columns; c += TILE_SIZE) {
+    uvec3 cell = uvec3(lo) + uvec3(c / dims.y, c % dims.y, 0u);
+    uint base = voxel_index(cell, FRAME.grid_dims);
+    uint begin = 0u;
+    uint end = 0u;
+    for (uint k = 0u; k < dims.z; ++k) {
+      VoxelRange range = VOXEL(base + k);
+      if (range.begin == range.end) continue;
+      if (begin == end) begin = range.begin;
+      end = range.end;
+    }
+    column_begin[c] = begin;
+    column_end[c] = end;
+    atomicAdd(tile_photons, end - begin);
+  }
+  group_sync();
+  if (tile_photons > dispatch.tile_visits) {
+    if (lane == 0u) atomicAdd(shared_header.walked_slots, 1u);
+    return false;
+  }
+  if (lane == 0u && tile_photons > 0u) atomicAdd(shared_header.tiled_slots, 1u);
+  for (uint c = 0u; c < columns; ++c) {
+    uint begin = column_begin[c];
+    uint end = column_end[c];
+    vec3 column_sum = vec3(0.0f);
+    for (uint first = begin; first < end; first += TILE_GATHER_CHUNK) {
+      group_sync();  // the previous chunk is consumed
+      for (uint k = lane; k < TILE_GATHER_CHUNK && first + k < end; k += TILE_SIZE) {
+        Photon photon = PHOTON(first + k);
+        chunk_position[k] = vec4(photon.position, 0.0f);
+        chunk_power[k] = vec4(photon.power, 0.0f);
+      }
+      group_sync();
+      if (walks) {
+        uint m = min(TILE_GATHER_CHUNK, end - first);
+        for (uint k = 0u; k < m; ++k) {
+          vec3 d = p - chunk_position[k].xyz;
+          float r2 = dot(d, d);
+          if (r2 < FRAME.eps * FRAME.eps)
+            column_sum += chunk_power[k].xyz * kernel_profile(FRAME.gather_kernel, sqrt(r2),
+                                                              FRAME.eps);
+        }
+      }
+    }
+    irradiance += column_sum;
+  }
+  irradiance *= kernel_normalization(FRAME.gather_kernel, FRAME.eps);
+  return true;
+}
+
 void main() {
   uvec2 pixel = gl_GlobalInvocationID.xy;
-  if (pixel.x >= FRAME.image_size.x || pixel.y >= FRAME.image_size.y) return;
+  bool inside = pixel.x < FRAME.image_size.x && pixel.y < FRAME.image_size.y;
   uint pixels = FRAME.image_size.x * FRAME.image_size.y;
   uint index = pixel.y * FRAME.image_size.x + pixel.x;
-  uint n = gather_counts[index];
-  if (n == 0u) return;
+  uint n = inside ? gather_counts[index] : 0u;
+  // The tiled slots first, in uniform control flow (the whole group runs each; loops of a
+  // constant count: llvmpipe miscomputed the walk below after barriers in a loop of the pixels'
+  // own count), then each pixel's points in order, the tiled ones added, the others walked.
+  bool tiles = dispatch.tile_visits > 0u && FRAME.gather == GATHER_VOXEL &&
+               (FRAME.flags & FRAME_HASHED_GRID) == 0u && FRAME.photon_count > 0u;
+  bool tiled[GATHER_SLOTS];
+  vec3 tiled_irradiance[GATHER_SLOTS];
+  for (uint j = 0u; j < GATHER_SLOTS; ++j) {
+    tiled[j] = false;
+    tiled_irradiance[j] = vec3(0.0f);
+    if (!tiles) continue;
+    bool has = j < n;
+    vec3 p = has ? gather_points[j * pixels + index].position : vec3(0.0f);
+    tiled[j] = tile_gather(has, p, tiled_irradiance[j]);
+  }
   vec3 sum = vec3(0.0f);
+  bool listed = false;
   uint point_at = index;  // point 0, in plane 0
-  for (uint j = 0u; j < n; ++j) {
+  for (uint j = 0u; j < n && !listed; ++j) {
     GatherPoint point = gather_points[point_at];
     point_at = next_gather_point(j, index, pixels, point);
+    if (j < GATHER_SLOTS && tiled[j]) {
+      sum += point.weight * tiled_irradiance[j];
+      continue;
+    }
     GatherRuns runs = gather_runs(point.position);
     if (gather_visits(runs) > dispatch.shared_visits && list_shared(index))
-      return;  // all of this pixel's gathers are made there
-    sum += point.weight * caustic_irradiance_of(runs, point.position);
+      listed = true;  // all of this pixel's gathers are made there
+    else
+      sum += point.weight * caustic_irradiance_of(runs, point.position);
   }
+  if (!inside || n == 0u || listed) return;
   ivec2 at = ivec2(pixel);
   imageStore(image, at, imageLoad(image, at) + vec4(sum, 0.0f));
 }

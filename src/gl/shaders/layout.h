@@ -60,6 +60,13 @@ CONST uint SCAN_BLOCK = SCAN_GROUP_SIZE * SCAN_ITEMS;  // elements one group sca
 CONST uint GATHER_SLOTS = 2u;
 CONST uint GATHER_OVERFLOW_PLANES = 1u;  // places for further points: this many per pixel
 CONST uint SHARED_GATHER_SIZE = 256u;
+// The tiled gather (gather.comp): a tile's slot is gathered by the whole group where its box of
+// cells has at most TILE_GATHER_COLUMNS columns (x, y) and TILE_GATHER_CELLS cells (and holds
+// at most DispatchParams::tile_visits photons); the group reads the photons TILE_GATHER_CHUNK
+// at a time into shared memory (32 bytes each).
+CONST uint TILE_GATHER_COLUMNS = 64u;  // RENDER_TILE^2: one invocation per column
+CONST uint TILE_GATHER_CELLS = 192u;
+CONST uint TILE_GATHER_CHUNK = 128u;
 
 // Counting sort: the voxels are grouped in buckets of BUCKET_CELLS consecutive keys. Only the
 // buckets that photons fall in are scanned, so that the cost follows the photons, not the grid.
@@ -117,8 +124,8 @@ struct SharedGathersHeader {
   uint wanted;    // pixels that asked for a place
   uint overflow_wanted;    // gather points that asked for a place in the overflow (render.comp)
   uint overflow_capacity;  // its places: a point beyond them is gathered where it is met
-  uint pad0;
-  uint pad1;
+  uint tiled_slots;   // gather.comp: tiles' slots with cells to walk that the tile gathered
+  uint walked_slots;  // ... and those whose gathers each pixel walked (box too large or full)
 };
 
 // What pass 1 counts as it traces, and how the frame's grid was laid (grid.comp).
@@ -154,6 +161,11 @@ struct DispatchParams {
   float keep;         // accumulate.comp: factor on the running sum before the image is added
   uint first;         // water.comp: the water surface; refit.comp: the level's first entry in
                       // the refit order
+  uint tile_visits;   // gather.comp: a tile's slot whose box of cells holds more photons than
+                      // this is gathered per pixel (0: every slot is)
+  uint pad0;
+  uint pad1;
+  uint pad2;
 };
 
 CAUSTICS_END
@@ -163,7 +175,7 @@ namespace caustics {
 static_assert(sizeof(BuildCounters) == 32 && sizeof(FrameStats) == 32);
 static_assert(sizeof(GatherPoint) == 32 && offsetof(GatherPoint, weight) == 16);
 static_assert(sizeof(SharedGathersHeader) == 32);
-static_assert(sizeof(DispatchParams) == 64 && offsetof(DispatchParams, bounds_lo) == 16 &&
+static_assert(sizeof(DispatchParams) == 80 && offsetof(DispatchParams, bounds_lo) == 16 &&
               offsetof(DispatchParams, bounds_hi) == 32 &&
               offsetof(DispatchParams, raster_width) == 48);
 static_assert(BUCKET_CELLS == SCAN_BLOCK && RADIX_DIGITS == (1u << RADIX_BITS));
