@@ -5,12 +5,12 @@
 //   points of one slot find the box of cells that all their gathers walk; where it is small
 //   (TILE_GATHER_COLUMNS columns, TILE_GATHER_CELLS cells) and holds at most
 //   dispatch.tile_visits photons, the group reads its photons once, a chunk at a time into
-//   shared memory, and each invocation tests them all against its own point. Neighbouring
-//   pixels' gathers walk mostly the same cells: 64 gathers of 27 cells each read the box's 50
-//   or so once, instead of 1,728 times. Each invocation sums the box's columns in the order its
-//   own gather walks them, and photons outside its cells add exactly zero: the same sums as
-//   the walk below, bit for bit (up to a photon within eps in a cell the walk's clamp leaves
-//   out);
+//   shared memory, and each invocation sums the photons of its own gather's runs there.
+//   Neighbouring pixels' gathers walk mostly the same cells: 64 gathers of 27 cells each read
+//   the box's 50 or so once, instead of 1,728 times. Each invocation reads its runs in the
+//   order the walk below does, from the same cells: the same sums, bit for bit. (Testing every
+//   photon of the box instead, the first version, was slower where the caustic is dense: the
+//   ring's pass 4 2.2 ms against 1.3 ms walking, docs/benchmarks.md);
 // - per pixel, elsewhere: each invocation walks its own gathers' runs. A pixel one of whose
 //   gathers would visit more than dispatch.shared_visits photons is left to
 //   gather_shared.comp, where a work group shares each gather: one invocation walking 100,000
@@ -36,8 +36,10 @@ const uint TILE_SIZE = RENDER_TILE * RENDER_TILE;
 shared uint tile_rounds;  // the most points a pixel of the tile has
 shared int tile_box[6];   // the cells the slot's gathers walk: lo.xyz, hi.xyz
 shared uint tile_photons;
-shared uint column_begin[TILE_GATHER_COLUMNS];
+shared uint column_begin[TILE_GATHER_COLUMNS];  // the box's columns' runs
 shared uint column_end[TILE_GATHER_COLUMNS];
+shared uint cell_begin[TILE_GATHER_CELLS];  // its cells' runs, column after column
+shared uint cell_end[TILE_GATHER_CELLS];
 shared vec4 chunk_position[TILE_GATHER_CHUNK];
 shared vec4 chunk_power[TILE_GATHER_CHUNK];
 
@@ -87,7 +89,7 @@ bool tile_gather(bool has, vec3 p, out vec3 irradiance) {
     return false;
   }
   // The box's columns (x, y, lo.z .. hi.z), x-major as gather_runs orders its runs: each one run
-  // of the map (the dense grid's keys are consecutive along z).
+  // of the map (the dense grid's keys are consecutive along z), and its cells' runs.
   for (uint c = lane; c < columns; c += TILE_SIZE) {
     uvec3 cell = uvec3(lo) + uvec3(c / dims.y, c % dims.y, 0u);
     uint base = voxel_index(cell, FRAME.grid_dims);
@@ -95,6 +97,8 @@ bool tile_gather(bool has, vec3 p, out vec3 irradiance) {
     uint end = 0u;
     for (uint k = 0u; k < dims.z; ++k) {
       VoxelRange range = VOXEL(base + k);
+      cell_begin[c * dims.z + k] = range.begin;
+      cell_end[c * dims.z + k] = range.end;
       if (range.begin == range.end) continue;
       if (begin == end) begin = range.begin;
       end = range.end;
@@ -110,26 +114,35 @@ bool tile_gather(bool has, vec3 p, out vec3 irradiance) {
   }
   if (lane == 0u && tile_photons > 0u) atomicAdd(shared_header.tiled_slots, 1u);
   for (uint c = 0u; c < columns; ++c) {
-    uint begin = column_begin[c];
-    uint end = column_end[c];
+    // This invocation's own run of the column, as gather_runs lays it (empty where the column
+    // is not one of its gather's): it reads those photons alone.
+    ivec2 xy = lo.xy + ivec2(int(c / dims.y), int(c % dims.y));
+    uint run_begin = 0u;
+    uint run_end = 0u;
+    if (walks && all(greaterThanEqual(xy, span.lo.xy)) && all(lessThanEqual(xy, span.hi.xy))) {
+      for (int z = span.lo.z; z <= span.hi.z; ++z) {
+        uint at = c * dims.z + uint(z - lo.z);
+        if (cell_begin[at] == cell_end[at]) continue;
+        if (run_begin == run_end) run_begin = cell_begin[at];
+        run_end = cell_end[at];
+      }
+    }
     vec3 column_sum = vec3(0.0f);
-    for (uint first = begin; first < end; first += TILE_GATHER_CHUNK) {
+    for (uint first = column_begin[c]; first < column_end[c]; first += TILE_GATHER_CHUNK) {
       group_sync();  // the previous chunk is consumed
-      for (uint k = lane; k < TILE_GATHER_CHUNK && first + k < end; k += TILE_SIZE) {
-        Photon photon = PHOTON(first + k);
-        chunk_position[k] = vec4(photon.position, 0.0f);
-        chunk_power[k] = vec4(photon.power, 0.0f);
+      uint last = min(first + TILE_GATHER_CHUNK, column_end[c]);
+      for (uint i = first + lane; i < last; i += TILE_SIZE) {
+        Photon photon = PHOTON(i);
+        chunk_position[i - first] = vec4(photon.position, 0.0f);
+        chunk_power[i - first] = vec4(photon.power, 0.0f);
       }
       group_sync();
-      if (walks) {
-        uint m = min(TILE_GATHER_CHUNK, end - first);
-        for (uint k = 0u; k < m; ++k) {
-          vec3 d = p - chunk_position[k].xyz;
-          float r2 = dot(d, d);
-          if (r2 < FRAME.eps * FRAME.eps)
-            column_sum += chunk_power[k].xyz * kernel_profile(FRAME.gather_kernel, sqrt(r2),
-                                                              FRAME.eps);
-        }
+      for (uint i = max(run_begin, first); i < min(run_end, last); ++i) {
+        vec3 d = p - chunk_position[i - first].xyz;
+        float r2 = dot(d, d);
+        if (r2 < FRAME.eps * FRAME.eps)
+          column_sum += chunk_power[i - first].xyz *
+                        kernel_profile(FRAME.gather_kernel, sqrt(r2), FRAME.eps);
       }
     }
     irradiance += column_sum;

@@ -63,7 +63,7 @@ CONST uint SHARED_GATHER_SIZE = 256u;
 // The tiled gather (gather.comp): a tile's slot is gathered by the whole group where its box of
 // cells has at most TILE_GATHER_COLUMNS columns (x, y) and TILE_GATHER_CELLS cells (and holds
 // at most DispatchParams::tile_visits photons); the group reads the photons TILE_GATHER_CHUNK
-// at a time into shared memory (32 bytes each).
+// at a time into shared memory (32 bytes each), and the cells' runs (8 bytes each).
 CONST uint TILE_GATHER_COLUMNS = 64u;  // RENDER_TILE^2: one invocation per column
 CONST uint TILE_GATHER_CELLS = 192u;
 CONST uint TILE_GATHER_CHUNK = 128u;
