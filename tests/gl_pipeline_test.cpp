@@ -159,7 +159,14 @@ TEST_F(GlPipelineTest, GathersAndSortsAgree) {
       {GATHER_VOXEL, SortMethod::bitonic, true},
   };
   Renderer renderer(scene, small_settings(scene, GATHER_NONE));
-  Image direct = renderer.render_frame().image;
+  Image direct = renderer.render_frame().image;  // render.comp without gather code
+  {
+    FrameOptions raster;  // render.frag: the gather code, skipped for GATHER_NONE
+    raster.raster = true;
+    raster.sort = SortMethod::bitonic;
+    const ImageDiff d = compare(renderer.render_frame(raster).image, direct, 1e-5, 1e-6);
+    EXPECT_EQ(d.outside_fraction, 0.0) << "max " << d.max_abs;
+  }
   Image reference;
   for (const Variant& v : variants) {
     SCOPED_TRACE(std::string(names::gathers.name(v.gather)) + " / " + name_of(v.sort) +

@@ -94,6 +94,7 @@ struct Renderer::Gpu {
   ComputeKernel trace_counting;  // with the histogram fused (compiled on first use)
   ComputeKernel grid;            // lays a GRID_PHOTONS frame's grid (compiled on first use)
   ComputeKernel render;
+  ComputeKernel render_plain;  // --gather none: without gather code (compiled on first use)
   // The deferred gather (made on first use): the ray trees that record their diffuse points,
   // the gathers one pixel per invocation, those a work group shares; and their buffers.
   ComputeKernel render_deferred, gather, gather_shared;
@@ -450,6 +451,10 @@ void Renderer::submit_frame(const FrameOptions& options) {
                         point_bytes <= uint64_t(device_.max_storage_block_size);
   if (deferred) prepare_deferred_gather();
   last_deferred_ = deferred;
+  const bool plain = !options.raster && frame.gather == GATHER_NONE;
+  if (plain && !gpu.render_plain)
+    gpu.render_plain =
+        ComputeKernel("gl/shaders/render.comp", scene_defines({{"WITHOUT_CAUSTIC"}}));
   if (fused && !gpu.trace_counting) {
     gpu.trace_counting = ComputeKernel("gl/shaders/trace.comp", scene_defines({{"COUNT_PHOTONS"}}));
   }
@@ -555,7 +560,7 @@ void Renderer::submit_frame(const FrameOptions& options) {
       shader_write_barrier();
       gpu.gather_shared.dispatch_indirect(gpu.shared_gathers, 0);
     } else {
-      gpu.render.dispatch(tiles_x, tiles_y);
+      (plain ? gpu.render_plain : gpu.render).dispatch(tiles_x, tiles_y);
     }
   }
   shader_write_barrier();

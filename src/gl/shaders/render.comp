@@ -5,6 +5,9 @@
 // instead of gathering there, and gather.comp makes those gathers after this pass, each
 // invocation one pixel's: the gathers then run side by side, not wherever a ray tree happens to
 // meet a diffuse surface, and the heaviest can be shared by a work group.
+//
+// WITHOUT_CAUSTIC: the frames of --gather none, compiled without any gather code (a gather
+// that the frame's FRAME.gather merely skips still takes its registers and local memory).
 #define BVH_STACK_PACKED  // shared/intersect.h: three traversals share the stack
 #include "bindings.glsl"
 #include "layout.h"
@@ -39,6 +42,8 @@ bool defer_gather(vec3 p, vec3 weight) {
   return true;
 }
 #define DEFER_GATHER(p, weight) defer_gather(p, weight)
+#elif defined(WITHOUT_CAUSTIC)
+#define DEFER_GATHER(p, weight) true  // no caustic: nothing to gather, here or later
 #endif
 
 #include "shared/trace.h"
