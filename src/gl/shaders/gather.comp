@@ -4,13 +4,14 @@
 // - tiled (the voxel gather of a dense grid, a pixel's first GATHER_SLOTS points): the tile's
 //   points of one slot find the box of cells that all their gathers walk; where it is small
 //   (TILE_GATHER_COLUMNS columns, TILE_GATHER_CELLS cells) and holds at most
-//   dispatch.tile_visits photons, the group reads its photons once, a chunk at a time into
-//   shared memory, and each invocation sums the photons of its own gather's runs there.
-//   Neighbouring pixels' gathers walk mostly the same cells: 64 gathers of 27 cells each read
-//   the box's 50 or so once, instead of 1,728 times. Each invocation reads its runs in the
-//   order the walk below does, from the same cells: the same sums, bit for bit. (Testing every
-//   photon of the box instead, the first version, was slower where the caustic is dense: the
-//   ring's pass 4 2.2 ms against 1.3 ms walking, docs/benchmarks.md);
+//   dispatch.tile_visits photons, the group reads its photons once into shared memory, the
+//   box's columns end to end, TILE_GATHER_CHUNK photons at a time (a window: one or two hold
+//   the whole box at 1M photons), and each invocation sums the photons of its own gather's
+//   runs there. Neighbouring pixels' gathers walk mostly the same cells: 64 gathers of 27 cells
+//   each read the box's 50 or so once, instead of 1,728 times. Each invocation reads its runs
+//   in the order the walk below does, from the same cells: the same sums, bit for bit.
+//   (docs/benchmarks.md, "The tiled gather", has the versions measured: testing every photon
+//   of the box against each point, and windows of one column at a time, were slower);
 // - per pixel, elsewhere: each invocation walks its own gathers' runs. A pixel one of whose
 //   gathers would visit more than dispatch.shared_visits photons is left to
 //   gather_shared.comp, where a work group shares each gather: one invocation walking 100,000
@@ -36,8 +37,12 @@ const uint TILE_SIZE = RENDER_TILE * RENDER_TILE;
 shared uint tile_rounds;  // the most points a pixel of the tile has
 shared int tile_box[6];   // the cells the slot's gathers walk: lo.xyz, hi.xyz
 shared uint tile_photons;
-shared uint column_begin[TILE_GATHER_COLUMNS];  // the box's columns' runs
-shared uint column_end[TILE_GATHER_COLUMNS];
+shared uint column_begin[TILE_GATHER_COLUMNS];  // the box's columns: their runs' first photon
+shared uint column_place[TILE_GATHER_COLUMNS];  // and its place in the box's sequence
+shared uint tile_filled;                        // the columns holding photons, in the sequence:
+shared uint filled_place[TILE_GATHER_COLUMNS];  // their places [place, end) and first photon
+shared uint filled_end[TILE_GATHER_COLUMNS];
+shared uint filled_begin[TILE_GATHER_COLUMNS];
 shared uint cell_begin[TILE_GATHER_CELLS];  // its cells' runs, column after column
 shared uint cell_end[TILE_GATHER_CELLS];
 shared vec4 chunk_position[TILE_GATHER_CHUNK];
@@ -66,6 +71,7 @@ bool tile_gather(bool has, vec3 p, out vec3 irradiance) {
       tile_box[a + 3u] = -2147483647;
     }
     tile_photons = 0u;
+    tile_filled = 0u;
   }
   group_sync();
   CellSpan span;
@@ -88,8 +94,9 @@ bool tile_gather(bool has, vec3 p, out vec3 irradiance) {
     if (lane == 0u) atomicAdd(shared_header.walked_slots, 1u);
     return false;
   }
-  // The box's columns (x, y, lo.z .. hi.z), x-major as gather_runs orders its runs: each one run
-  // of the map (the dense grid's keys are consecutive along z), and its cells' runs.
+  // The box's columns (x, y, lo.z .. hi.z): each one run of the map (the dense grid's keys are
+  // consecutive along z). Those holding photons are laid end to end, in the order their
+  // invocations reach the atomic, as the box's sequence that the group reads a window at a time.
   for (uint c = lane; c < columns; c += TILE_SIZE) {
     uvec3 cell = uvec3(lo) + uvec3(c / dims.y, c % dims.y, 0u);
     uint base = voxel_index(cell, FRAME.grid_dims);
@@ -104,49 +111,69 @@ bool tile_gather(bool has, vec3 p, out vec3 irradiance) {
       end = range.end;
     }
     column_begin[c] = begin;
-    column_end[c] = end;
-    atomicAdd(tile_photons, end - begin);
+    column_place[c] = 0u;
+    if (begin == end) continue;
+    uint place = atomicAdd(tile_photons, end - begin);
+    column_place[c] = place;
+    uint k = atomicAdd(tile_filled, 1u);
+    filled_place[k] = place;
+    filled_end[k] = place + (end - begin);
+    filled_begin[k] = begin;
   }
   group_sync();
-  if (tile_photons > dispatch.tile_visits) {
+  uint total = tile_photons;
+  if (total > dispatch.tile_visits) {
     if (lane == 0u) atomicAdd(shared_header.walked_slots, 1u);
     return false;
   }
-  if (lane == 0u && tile_photons > 0u) atomicAdd(shared_header.tiled_slots, 1u);
-  for (uint c = 0u; c < columns; ++c) {
-    // This invocation's own run of the column, as gather_runs lays it (empty where the column
-    // is not one of its gather's): it reads those photons alone.
-    ivec2 xy = lo.xy + ivec2(int(c / dims.y), int(c % dims.y));
-    uint run_begin = 0u;
-    uint run_end = 0u;
-    if (walks && all(greaterThanEqual(xy, span.lo.xy)) && all(lessThanEqual(xy, span.hi.xy))) {
-      for (int z = span.lo.z; z <= span.hi.z; ++z) {
-        uint at = c * dims.z + uint(z - lo.z);
-        if (cell_begin[at] == cell_end[at]) continue;
-        if (run_begin == run_end) run_begin = cell_begin[at];
-        run_end = cell_end[at];
-      }
+  if (lane == 0u && total > 0u) atomicAdd(shared_header.tiled_slots, 1u);
+  // This invocation's own runs, as gather_runs lays them (x-major, each from the first to the
+  // last of its cells that hold photons), as places in the box's sequence.
+  uint run_begin[GATHER_RUNS];
+  uint run_end[GATHER_RUNS];
+  vec3 run_sum[GATHER_RUNS];
+  for (uint r = 0u; r < GATHER_RUNS; ++r) {
+    run_begin[r] = 0u;
+    run_end[r] = 0u;
+    run_sum[r] = vec3(0.0f);
+    ivec2 xy = span.lo.xy + ivec2(int(r / 3u), int(r % 3u));
+    if (!walks || xy.x > span.hi.x || xy.y > span.hi.y) continue;
+    uint c = uint(xy.x - lo.x) * dims.y + uint(xy.y - lo.y);
+    uint begin = 0u;
+    uint end = 0u;
+    for (int z = span.lo.z; z <= span.hi.z; ++z) {
+      uint at = c * dims.z + uint(z - lo.z);
+      if (cell_begin[at] == cell_end[at]) continue;
+      if (begin == end) begin = cell_begin[at];
+      end = cell_end[at];
     }
-    vec3 column_sum = vec3(0.0f);
-    for (uint first = column_begin[c]; first < column_end[c]; first += TILE_GATHER_CHUNK) {
-      group_sync();  // the previous chunk is consumed
-      uint last = min(first + TILE_GATHER_CHUNK, column_end[c]);
-      for (uint i = first + lane; i < last; i += TILE_SIZE) {
-        Photon photon = PHOTON(i);
-        chunk_position[i - first] = vec4(photon.position, 0.0f);
-        chunk_power[i - first] = vec4(photon.power, 0.0f);
-      }
-      group_sync();
-      for (uint i = max(run_begin, first); i < min(run_end, last); ++i) {
-        vec3 d = p - chunk_position[i - first].xyz;
+    run_begin[r] = column_place[c] + (begin - column_begin[c]);
+    run_end[r] = run_begin[r] + (end - begin);
+  }
+  uint filled = tile_filled;
+  for (uint first = 0u; first < total; first += TILE_GATHER_CHUNK) {
+    group_sync();  // the previous window is consumed
+    uint last = min(first + TILE_GATHER_CHUNK, total);
+    for (uint place = first + lane; place < last; place += TILE_SIZE) {
+      uint k = 0u;
+      while (k + 1u < filled && (place < filled_place[k] || place >= filled_end[k])) ++k;
+      Photon photon = PHOTON(filled_begin[k] + (place - filled_place[k]));
+      chunk_position[place - first] = vec4(photon.position, 0.0f);
+      chunk_power[place - first] = vec4(photon.power, 0.0f);
+    }
+    group_sync();
+    for (uint r = 0u; r < GATHER_RUNS; ++r) {
+      for (uint place = max(run_begin[r], first); place < min(run_end[r], last); ++place) {
+        vec3 d = p - chunk_position[place - first].xyz;
         float r2 = dot(d, d);
         if (r2 < FRAME.eps * FRAME.eps)
-          column_sum += chunk_power[i - first].xyz *
+          run_sum[r] += chunk_power[place - first].xyz *
                         kernel_profile(FRAME.gather_kernel, sqrt(r2), FRAME.eps);
       }
     }
-    irradiance += column_sum;
   }
+  // The runs' sums in the walk's order: the walk's sum, bit for bit.
+  for (uint r = 0u; r < GATHER_RUNS; ++r) irradiance += run_sum[r];
   irradiance *= kernel_normalization(FRAME.gather_kernel, FRAME.eps);
   return true;
 }
