@@ -11,7 +11,7 @@
 # timed after compiling came out slow, up to 5 times, on 2026-12-21 (docs/benchmarks.md).
 # Sections: every binary under gpu-bin/ on the paper's scene at 1M photons and the glass sphere
 # without its gather (the cross-build table); issue 12's frame table with voxels of side eps and
-# 2 eps; pass 4's counters; the built-in scenes; issue 14's mesh scenes; the hashed grid;
+# 2 eps, and the tiled gather beside each pixel walking its own cells (voxel/pixel); pass 4's counters; the built-in scenes; issue 14's mesh scenes; the hashed grid;
 # dispersion; issue 13's progressive error.
 set -uo pipefail
 . .gl/prelude.sh
@@ -46,15 +46,16 @@ for dir in gpu-bin/*/; do
   bench "sphere-none-$v" 60 "$dir/caustics" --scene scenes/glass-sphere.json --grids 1024 \
     --methods none --frames 20
 done
-bench paper 150 "$new" --grids 256 1024 4096 --methods none voxel voxel/2eps --frames 20
+bench paper 150 "$new" --grids 256 1024 4096 --methods none voxel voxel/pixel voxel/2eps --frames 20
 bench paper-work 90 "$new" --grids 1024 --methods voxel --work --frames 20
 for s in glass-sphere empty-room; do
-  bench "$s" 60 "$new" --scene $s --grids 1024 --methods none voxel voxel/2eps --frames 20
+  bench "$s" 60 "$new" --scene $s --grids 1024 --methods none voxel voxel/pixel voxel/2eps --frames 20
 done
 # Issue 14: the million-triangle glass in the paper's room, the pool's 524K-triangle water moving
 # (its move and refit in the row's note), the ring.
 for s in room-vase pool ring; do
-  bench "$s" 90 "$new" --scene scenes/$s.json --grids 1024 --methods none voxel --depth 5 --frames 20
+  bench "$s" 90 "$new" --scene scenes/$s.json --grids 1024 --methods none voxel voxel/pixel --depth 5 \
+    --frames 20
 done
 bench hashed 60 "$new" --grids 1024 4096 --methods voxel --grid hashed --frames 20
 for s in metaballs dispersive-metaballs; do
