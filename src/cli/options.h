@@ -38,7 +38,7 @@ struct RawOptions {
   bool raster = false;  // GL: passes 1 and 4 as fragment shaders
   bool inline_gather = false;           // GL: the gathers inside pass 4's ray trees
   uint32_t shared_gather_visits = 1024;  // GL: a deferred gather over this many is shared
-  uint32_t tile_gather_visits = 16384;   // GL: a tile's gathers over at most this many are tiled
+  uint32_t tile_gather_visits = PipelineOptions{}.tile_gather_visits;  // GL: tiled up to this many
 };
 
 // "256x256" or "256" (square) into a grid; "1920x1080" into an image size. False when malformed.

@@ -68,7 +68,7 @@ struct FrameOptions {
   // The voxel gather of a dense grid: a tile's gathers of one slot are made by its whole group,
   // the photons of the cells they walk read once into shared memory, where those cells are few
   // and hold at most this many photons (gather.comp; 0: never, each pixel walks its own).
-  uint32_t tile_gather_visits = 16384;
+  uint32_t tile_gather_visits = 8192;  // (PipelineOptions' default: llvmpipe's loop limit)
   // At most this many pixels listed for shared gathers, the rest gathered by one invocation
   // each (0: the device's limit on work groups, which is what a frame needs). For tests.
   uint32_t shared_gather_list = 0;
