@@ -28,13 +28,25 @@ INLINE uint lower_bound_x(SCENE_IN uint count, float x) {
   return lo;
 }
 
-// Power times the kernel's profile of one photon at p (0 beyond eps). Unnormalised.
-INLINE vec3 photon_contribution(Photon photon, vec3 p, uint kernel, float eps) {
-  vec3 d = p - photon.position;
+// Power times the kernel's profile of a photon at `position` with `power`, at p (0 beyond
+// eps). Unnormalised.
+INLINE vec3 power_within_eps(vec3 position, vec3 power, vec3 p, uint kernel, float eps) {
+  vec3 d = p - position;
   float r2 = dot(d, d);
   if (r2 >= eps * eps) return vec3(0.0f);
   PASS4_COUNT(within, 1u);
-  return photon.power * kernel_profile(kernel, sqrt(r2), eps);
+  return power * kernel_profile(kernel, sqrt(r2), eps);
+}
+INLINE vec3 photon_contribution(Photon photon, vec3 p, uint kernel, float eps) {
+  return power_within_eps(photon.position, photon.power, p, kernel, eps);
+}
+
+// Extends the run [begin, end) of consecutive cells by the next cell's photons `range`: a run
+// reaches from the first of its cells that holds photons to the last (empty cells leave it).
+INLINE void extend_run(VoxelRange range, INOUT(uint) begin, INOUT(uint) end) {
+  if (range.begin == range.end) return;
+  if (begin == end) begin = range.begin;
+  end = range.end;
 }
 
 // The photons a gather at p visits: GATHER_RUNS runs [begin, end) of the map, each empty where
@@ -125,18 +137,15 @@ INLINE GatherRuns gather_runs(SCENE_IN vec3 p) {
               offset = count;
             }
             VoxelRange range = VOXEL(slot);
-            if (range.begin == range.end) continue;
-            if (begin == end) begin = range.begin + offset;
-            end = range.end + offset;
+            range.begin += offset;
+            range.end += offset;
+            extend_run(range, begin, end);
           }
         } else {
           uint base = voxel_index(uvec3(uint(x), uint(y), uint(span.lo.z)), FRAME.grid_dims);
           for (uint k = 0u; k <= uint(span.hi.z - span.lo.z); ++k) {
             PASS4_COUNT(voxel_reads, 1u);
-            VoxelRange range = VOXEL(base + k);
-            if (range.begin == range.end) continue;
-            if (begin == end) begin = range.begin;
-            end = range.end;
+            extend_run(VOXEL(base + k), begin, end);
           }
         }
         uint r = uint(dx * 3 + dy);

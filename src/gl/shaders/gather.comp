@@ -34,7 +34,6 @@ layout(std430, binding = BINDING_SHARED_GATHERS) buffer SharedGatherBlock {
 };
 
 const uint TILE_SIZE = RENDER_TILE * RENDER_TILE;
-shared uint tile_rounds;  // the most points a pixel of the tile has
 shared int tile_box[6];   // the cells the slot's gathers walk: lo.xyz, hi.xyz
 shared uint tile_photons;
 shared uint column_begin[TILE_GATHER_COLUMNS];  // the box's columns: their runs' first photon
@@ -106,9 +105,7 @@ bool tile_gather(bool has, vec3 p, out vec3 irradiance) {
       VoxelRange range = VOXEL(base + k);
       cell_begin[c * dims.z + k] = range.begin;
       cell_end[c * dims.z + k] = range.end;
-      if (range.begin == range.end) continue;
-      if (begin == end) begin = range.begin;
-      end = range.end;
+      extend_run(range, begin, end);
     }
     column_begin[c] = begin;
     column_place[c] = 0u;
@@ -143,9 +140,7 @@ bool tile_gather(bool has, vec3 p, out vec3 irradiance) {
     uint end = 0u;
     for (int z = span.lo.z; z <= span.hi.z; ++z) {
       uint at = c * dims.z + uint(z - lo.z);
-      if (cell_begin[at] == cell_end[at]) continue;
-      if (begin == end) begin = cell_begin[at];
-      end = cell_end[at];
+      extend_run(VoxelRange(cell_begin[at], cell_end[at]), begin, end);
     }
     run_begin[r] = column_place[c] + (begin - column_begin[c]);
     run_end[r] = run_begin[r] + (end - begin);
@@ -163,13 +158,10 @@ bool tile_gather(bool has, vec3 p, out vec3 irradiance) {
     }
     group_sync();
     for (uint r = 0u; r < GATHER_RUNS; ++r) {
-      for (uint place = max(run_begin[r], first); place < min(run_end[r], last); ++place) {
-        vec3 d = p - chunk_position[place - first].xyz;
-        float r2 = dot(d, d);
-        if (r2 < FRAME.eps * FRAME.eps)
-          run_sum[r] += chunk_power[place - first].xyz *
-                        kernel_profile(FRAME.gather_kernel, sqrt(r2), FRAME.eps);
-      }
+      for (uint place = max(run_begin[r], first); place < min(run_end[r], last); ++place)
+        run_sum[r] += power_within_eps(chunk_position[place - first].xyz,
+                                       chunk_power[place - first].xyz, p, FRAME.gather_kernel,
+                                       FRAME.eps);
     }
   }
   // The runs' sums in the walk's order: the walk's sum, bit for bit.
