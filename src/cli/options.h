@@ -37,8 +37,10 @@ struct RawOptions {
   std::string sort;     // names::sorts ("" = the gather's default)
   bool raster = false;  // GL: passes 1 and 4 as fragment shaders
   bool inline_gather = false;           // GL: the gathers inside pass 4's ray trees
-  uint32_t shared_gather_visits = 1024;  // GL: a deferred gather over this many is shared
-  uint32_t tile_gather_visits = PipelineOptions{}.tile_gather_visits;  // GL: tiled up to this many
+  // GL: a deferred gather over this many photons is shared; a tile's gathers up to this many
+  // are tiled (PipelineOptions' defaults)
+  uint32_t shared_gather_visits = PipelineOptions{}.shared_gather_visits;
+  uint32_t tile_gather_visits = PipelineOptions{}.tile_gather_visits;
 };
 
 // "256x256" or "256" (square) into a grid; "1920x1080" into an image size. False when malformed.
