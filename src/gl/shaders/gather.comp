@@ -5,13 +5,14 @@
 //   points of one slot find the box of cells that all their gathers walk; where it is small
 //   (TILE_GATHER_COLUMNS columns, TILE_GATHER_CELLS cells) and holds at most
 //   dispatch.tile_visits photons, the group reads its photons once into shared memory, the
-//   box's columns end to end, TILE_GATHER_CHUNK photons at a time (a window: one or two hold
-//   the whole box at 1M photons), and each invocation sums the photons of its own gather's
-//   runs there. Neighbouring pixels' gathers walk mostly the same cells: 64 gathers of 27 cells
-//   each read the box's 50 or so once, instead of 1,728 times. Each invocation reads its runs
-//   in the order the walk below does, from the same cells: the same sums, bit for bit.
-//   (docs/benchmarks.md, "The tiled gather", has the versions measured: testing every photon
-//   of the box against each point, and windows of one column at a time, were slower);
+//   box's columns end to end, TILE_GATHER_CHUNK photons at a time (a window), and each
+//   invocation sums the photons of its own gather's runs there. Neighbouring pixels' gathers
+//   walk mostly the same cells: for a box of 4 x 4 x 3 cells, the tile reads 48 voxel entries
+//   and their photons once, where 64 walks read 64 x 27 = 1,728 entries and each its photons.
+//   Each invocation reads its runs in the order the walk below does, from the same cells: the
+//   same sums, bit for bit. (docs/benchmarks.md, "The tiled gather": the first version, each
+//   invocation testing every photon of the box, was slower than the walk on the ring's dense
+//   caustic; this one is not yet timed on a GPU);
 // - per pixel, elsewhere: each invocation walks its own gathers' runs. A pixel one of whose
 //   gathers would visit more than dispatch.shared_visits photons is left to
 //   gather_shared.comp, where a work group shares each gather: one invocation walking 100,000
