@@ -215,6 +215,43 @@ TEST(Gather, ThreeMethodsAgreeOnTheDefaultScene) {
   EXPECT_GT(caustic, 1.0);  // the caustic term is there to agree on
 }
 
+TEST(Gather, AWorkspaceKeptFromFrameToFrameGivesEachFramesOwnImage) {
+  // A renderer keeps its buffers (map, sort, voxel array, image) between frames and empties
+  // only the last frame's voxels: every frame must still be the one a fresh frame gives, bit for
+  // bit, when the grid, the gather, the photon count and the image size change in between.
+  Scene scene = load_scene("metaballs");
+  set_photon_grid(scene, 96, 96);
+  Scene fewer = scene;
+  set_photon_grid(fewer, 64, 48);
+  RenderSettings dense = small_settings(GATHER_VOXEL, 96, 54);
+  RenderSettings wide = dense;
+  wide.eps = 0.09f;  // another grid: other cells, another cell count
+  RenderSettings hashed = dense;
+  hashed.grid = GRID_HASHED;
+  RenderSettings bounds = dense;
+  bounds.grid = GRID_BOUNDS;  // one grid for both photon counts: the cells change, not the array
+  RenderSettings lexicographic = small_settings(GATHER_LEXICOGRAPHIC, 64, 36);
+  cpu::FrameWorkspace workspace;
+  const std::pair<const Scene*, RenderSettings> frames[] = {
+      {&scene, dense},  {&scene, wide},   {&fewer, dense},  {&scene, hashed},
+      {&scene, bounds}, {&fewer, bounds}, {&scene, bounds}, {&fewer, wide},
+      {&scene, lexicographic}, {&scene, dense}};
+  for (size_t f = 0; f < std::size(frames); ++f) {
+    const auto& [frame_scene, settings] = frames[f];
+    const FrameResult kept = cpu::render_frame(*frame_scene, settings, 2, {}, {}, workspace);
+    const FrameResult fresh = cpu::render_frame(*frame_scene, settings, 2);
+    EXPECT_TRUE(kept.image.pixels.empty());  // the image is the workspace's
+    EXPECT_EQ(kept.stored, fresh.stored) << "frame " << f;
+    EXPECT_EQ(kept.voxels_used, fresh.voxels_used) << "frame " << f;
+    ASSERT_EQ(workspace.image.width, fresh.image.width);
+    ASSERT_EQ(workspace.image.height, fresh.image.height);
+    size_t differ = 0;
+    for (size_t i = 0; i < fresh.image.pixels.size(); ++i)
+      differ += workspace.image.pixels[i] != fresh.image.pixels[i];
+    EXPECT_EQ(differ, 0u) << "frame " << f;
+  }
+}
+
 TEST(Gather, TheHashedGridGivesTheDenseGridsImageThroughItsCollisions) {
   // 96^2 photons in a table of 16384 slots, cells of side eps: cells share slots (counted
   // below), columns wrap past the table's end, and still every photon counts once.

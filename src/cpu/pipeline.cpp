@@ -17,27 +17,31 @@ double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
-// Stable LSD radix sort of `keys` (values below `key_limit`), returning the permutation.
-// Each pass sorts RADIX_BITS bits with per-thread histograms, so it stays stable in parallel.
-std::vector<uint> radix_sort_order(const std::vector<uint>& keys, uint64_t key_limit,
-                                   unsigned threads) {
-  constexpr uint RADIX_BITS = 11;
-  constexpr uint BUCKETS = 1u << RADIX_BITS;
+// Stable LSD radix sort of `keys` (values below `key_limit`) carrying `order` along: on return
+// order[i] is the payload of the i-th smallest key, equal keys in their input order. Each pass
+// sorts one digit with per-thread histograms, so it stays stable in parallel; the digits are as
+// few as 12 bits each allow (two passes for a 256^3 grid's 24-bit keys).
+void radix_sort(std::vector<uint>& keys, std::vector<uint>& order, std::vector<uint>& next_keys,
+                std::vector<uint>& next, uint64_t key_limit, unsigned threads) {
   size_t n = keys.size();
-  std::vector<uint> order(n), next(n), cur_keys(keys), next_keys(n);
-  std::iota(order.begin(), order.end(), 0u);
   uint bits = 0;
   while (bits < 32 && (uint64_t(1) << bits) < key_limit) ++bits;
+  if (n < 2 || bits == 0) return;
+  const uint passes = (bits + 11) / 12;
+  const uint digit_bits = (bits + passes - 1) / passes;
+  const uint buckets = 1u << digit_bits;
+  next.resize(n);
+  next_keys.resize(n);
   unsigned parts = unsigned(std::clamp<size_t>(n / 65536, 1, resolve_threads(threads)));
-  std::vector<std::vector<size_t>> offsets(parts, std::vector<size_t>(BUCKETS));
-  for (uint shift = 0; shift < bits; shift += RADIX_BITS) {
+  std::vector<std::vector<size_t>> offsets(parts, std::vector<size_t>(buckets));
+  for (uint shift = 0; shift < bits; shift += digit_bits) {
     parallel_parts(n, parts, [&](unsigned p, size_t b, size_t e) {
       auto& h = offsets[p];
       std::fill(h.begin(), h.end(), 0);
-      for (size_t i = b; i < e; ++i) h[(cur_keys[i] >> shift) & (BUCKETS - 1)]++;
+      for (size_t i = b; i < e; ++i) h[(keys[i] >> shift) & (buckets - 1)]++;
     });
     size_t running = 0;
-    for (uint d = 0; d < BUCKETS; ++d)
+    for (uint d = 0; d < buckets; ++d)
       for (unsigned p = 0; p < parts; ++p) {
         size_t c = offsets[p][d];
         offsets[p][d] = running;
@@ -46,15 +50,14 @@ std::vector<uint> radix_sort_order(const std::vector<uint>& keys, uint64_t key_l
     parallel_parts(n, parts, [&](unsigned p, size_t b, size_t e) {
       auto& o = offsets[p];
       for (size_t i = b; i < e; ++i) {
-        size_t dst = o[(cur_keys[i] >> shift) & (BUCKETS - 1)]++;
+        size_t dst = o[(keys[i] >> shift) & (buckets - 1)]++;
         next[dst] = order[i];
-        next_keys[dst] = cur_keys[i];
+        next_keys[dst] = keys[i];
       }
     });
     order.swap(next);
-    cur_keys.swap(next_keys);
+    keys.swap(next_keys);
   }
-  return order;
 }
 
 }  // namespace
@@ -70,39 +73,77 @@ SceneBuffers scene_buffers(const Scene& scene, const FrameParams& frame) {
 }
 
 std::vector<Photon> trace_photons(const SceneBuffers& scene, unsigned threads) {
-  std::vector<Photon> map(scene.frame.emitted_photons);
-  parallel_for(map.size(), 1024, threads, [&](size_t b, size_t e) {
-    for (size_t i = b; i < e; ++i) map[i] = trace_photon(scene, uint(i));
-  });
+  std::vector<Photon> map;
+  trace_photons(scene, threads, map);
   return map;
 }
 
+void trace_photons(const SceneBuffers& scene, unsigned threads, std::vector<Photon>& map) {
+  map.resize(scene.frame.emitted_photons);
+  parallel_for(map.size(), 1024, threads, [&](size_t b, size_t e) {
+    for (size_t i = b; i < e; ++i) map[i] = trace_photon(scene, uint(i));
+  });
+}
+
 SortedMap sort_by_voxel(const std::vector<Photon>& map, const VoxelGrid& grid, unsigned threads) {
-  // Keys of formula (4); invalid photons get key cell_count, one past every voxel, and so sort
-  // last (VOXEL_KEY_INVALID itself would need all 32 bits of passes).
-  uint64_t cells = grid.cell_count();
-  std::vector<uint> keys(map.size());
-  parallel_for(map.size(), 8192, threads, [&](size_t b, size_t e) {
+  SortedMap out;
+  SortScratch scratch;
+  sort_by_voxel(map, grid, threads, out, scratch);
+  return out;
+}
+
+void sort_by_voxel(const std::vector<Photon>& map, const VoxelGrid& grid, unsigned threads,
+                   SortedMap& out, SortScratch& scratch) {
+  // Keys of formula (4). Only the photons with a voxel are sorted (a quarter of the map in the
+  // paper's scene: most photons leave it or never meet glass). Each part of the map lists its
+  // keyed photons and the others, in order; the parts' lists laid end to end keep the map's
+  // order.
+  const size_t n = map.size();
+  const unsigned parts = unsigned(std::clamp<size_t>(n / 65536, 1, resolve_threads(threads)));
+  scratch.part_keys.resize(parts);
+  scratch.part_index.resize(parts);
+  scratch.part_unkeyed.resize(parts);
+  parallel_parts(n, parts, [&](unsigned p, size_t b, size_t e) {
+    auto& keys = scratch.part_keys[p];
+    auto& index = scratch.part_index[p];
+    auto& unkeyed = scratch.part_unkeyed[p];
+    keys.clear();
+    index.clear();
+    unkeyed.clear();
     for (size_t i = b; i < e; ++i) {
       uint k = photon_voxel_key(map[i].position, map[i].flags, grid.origin, grid.cell, grid.dims,
                                 grid.hashed());
-      keys[i] = k == VOXEL_KEY_INVALID ? uint(cells) : k;
+      if (k == VOXEL_KEY_INVALID) {
+        unkeyed.push_back(uint(i));
+        continue;
+      }
+      keys.push_back(k);
+      index.push_back(uint(i));
     }
   });
-  std::vector<uint> order = radix_sort_order(keys, cells + 1, threads);
-  SortedMap out;
-  out.photons.resize(map.size());
-  out.keys.resize(map.size());
-  parallel_for(map.size(), 8192, threads, [&](size_t b, size_t e) {
+  std::vector<uint>& keys = scratch.keys;
+  std::vector<uint>& order = scratch.order;
+  keys.clear();
+  order.clear();
+  for (unsigned p = 0; p < parts; ++p) {
+    keys.insert(keys.end(), scratch.part_keys[p].begin(), scratch.part_keys[p].end());
+    order.insert(order.end(), scratch.part_index[p].begin(), scratch.part_index[p].end());
+  }
+  const size_t keyed = keys.size();
+  radix_sort(keys, order, scratch.next_keys, scratch.next_order, grid.cell_count(), threads);
+  // The photons without a voxel last, in the map's order (where a stable sort of every key
+  // would leave them).
+  for (unsigned p = 0; p < parts; ++p)
+    order.insert(order.end(), scratch.part_unkeyed[p].begin(), scratch.part_unkeyed[p].end());
+  out.valid_count = uint(keyed);
+  out.photons.resize(n);
+  out.keys.resize(n);
+  parallel_for(n, 8192, threads, [&](size_t b, size_t e) {
     for (size_t i = b; i < e; ++i) {
-      uint k = keys[order[i]];
       out.photons[i] = map[order[i]];
-      out.keys[i] = k == uint(cells) ? VOXEL_KEY_INVALID : k;
+      out.keys[i] = i < keyed ? keys[i] : VOXEL_KEY_INVALID;
     }
   });
-  out.valid_count = uint(std::lower_bound(out.keys.begin(), out.keys.end(), VOXEL_KEY_INVALID) -
-                         out.keys.begin());
-  return out;
 }
 
 void stored_photon_box(const std::vector<Photon>& map, vec3& lo, vec3& hi) {
@@ -144,6 +185,11 @@ SortedMap sort_lexicographic(const std::vector<Photon>& map, unsigned threads) {
 VoxelArray build_voxel_array(const std::vector<uint>& keys, uint64_t cell_count,
                              unsigned threads) {
   VoxelArray voxels(cell_count);
+  fill_voxel_array(keys, threads, voxels);
+  return voxels;
+}
+
+void fill_voxel_array(const std::vector<uint>& keys, unsigned threads, VoxelArray& voxels) {
   uint n = uint(keys.size());
   parallel_for(keys.size(), 16384, threads, [&](size_t b, size_t e) {
     for (size_t s = b; s < e; ++s) {
@@ -153,13 +199,19 @@ VoxelArray build_voxel_array(const std::vector<uint>& keys, uint64_t cell_count,
       if (voxel_run_last(i, n, key, i + 1 < n ? keys[i + 1] : key)) voxels[key].end = i + 1;
     }
   });
-  return voxels;
 }
 
 Image render(const SceneBuffers& scene, unsigned threads,
              const std::function<void(double)>& progress) {
+  Image image;
+  render(scene, threads, progress, image);
+  return image;
+}
+
+void render(const SceneBuffers& scene, unsigned threads,
+            const std::function<void(double)>& progress, Image& image) {
   uint w = scene.frame.image_size.x, h = scene.frame.image_size.y;
-  Image image(w, h);
+  if (image.width != w || image.height != h) image = Image(w, h);
   std::atomic<size_t> rows_done{0};
   std::mutex progress_mutex;
   auto last_report = Clock::now();
@@ -180,12 +232,19 @@ Image render(const SceneBuffers& scene, unsigned threads,
       }
     }
   });
-  return image;
 }
 
 PreparedFrame prepare_frame(const Scene& scene, const RenderSettings& settings, unsigned threads,
                             const VoxelBuilder& builder) {
   PreparedFrame f;
+  prepare_frame(scene, settings, threads, builder, f);
+  return f;
+}
+
+void prepare_frame(const Scene& scene, const RenderSettings& settings, unsigned threads,
+                   const VoxelBuilder& builder, PreparedFrame& f) {
+  f.result = FrameResult{};
+  f.external = VoxelBuild{};
   FrameResult& r = f.result;
   VoxelGrid grid = initial_grid(scene, settings);  // GRID_BOUNDS: refused over the limit here
   FrameParams frame = make_frame_params(scene, settings, grid);
@@ -193,7 +252,7 @@ PreparedFrame prepare_frame(const Scene& scene, const RenderSettings& settings, 
   buffers = scene_buffers(scene, frame);
 
   auto t0 = Clock::now();
-  f.map = trace_photons(buffers, threads);
+  trace_photons(buffers, threads, f.map);
   const std::vector<Photon>& map = f.map;
   if (settings.grid == GRID_PHOTONS && settings.gather == GATHER_VOXEL) {
     vec3 lo, hi;
@@ -219,10 +278,14 @@ PreparedFrame prepare_frame(const Scene& scene, const RenderSettings& settings, 
     buffers.voxels = external.voxels.data();
     buffers.frame.photon_count = external.valid_count;
   } else if (settings.gather == GATHER_VOXEL) {
-    f.sorted = sort_by_voxel(map, grid, threads);
+    if (f.voxels_from_sorted) f.voxels.clear(f.sorted.keys);  // the last frame's runs
+    f.voxels_from_sorted = false;
+    sort_by_voxel(map, grid, threads, f.sorted, f.sort_scratch);
     r.sort_ms = ms_since(t0);
     t0 = Clock::now();
-    f.voxels = build_voxel_array(f.sorted.keys, grid.cell_count(), threads);
+    if (f.voxels.size() != grid.cell_count()) f.voxels = VoxelArray(grid.cell_count());
+    fill_voxel_array(f.sorted.keys, threads, f.voxels);
+    f.voxels_from_sorted = true;
     r.build_ms = ms_since(t0);
     for (uint i = 0; i < f.sorted.valid_count; ++i)
       r.voxels_used += voxel_run_first(i, f.sorted.keys[i], i > 0 ? f.sorted.keys[i - 1] : 0u);
@@ -230,6 +293,8 @@ PreparedFrame prepare_frame(const Scene& scene, const RenderSettings& settings, 
     buffers.voxels = f.voxels.data();
     buffers.frame.photon_count = f.sorted.valid_count;
   } else if (settings.gather == GATHER_LEXICOGRAPHIC) {
+    if (f.voxels_from_sorted) f.voxels.clear(f.sorted.keys);
+    f.voxels_from_sorted = false;
     f.sorted = sort_lexicographic(map, threads);
     r.sort_ms = ms_since(t0);
     buffers.photons = f.sorted.photons.data();
@@ -245,16 +310,25 @@ PreparedFrame prepare_frame(const Scene& scene, const RenderSettings& settings, 
   // does the map need another pass, for the power they carry (as the GL renderer does).
   if (settings.gather == GATHER_VOXEL && buffers.frame.photon_count < r.stored)
     r.outside = photons_outside(map, grid);
-  return f;
 }
 
 FrameResult render_frame(const Scene& scene, const RenderSettings& settings, unsigned threads,
                          const std::function<void(double)>& progress, const VoxelBuilder& builder) {
+  FrameWorkspace workspace;
+  FrameResult r = render_frame(scene, settings, threads, progress, builder, workspace);
+  r.image = std::move(workspace.image);
+  return r;
+}
+
+FrameResult render_frame(const Scene& scene, const RenderSettings& settings, unsigned threads,
+                         const std::function<void(double)>& progress, const VoxelBuilder& builder,
+                         FrameWorkspace& workspace) {
   auto t_frame = Clock::now();
-  PreparedFrame f = prepare_frame(scene, settings, threads, builder);
-  FrameResult r = std::move(f.result);
+  PreparedFrame& f = workspace.frame;
+  prepare_frame(scene, settings, threads, builder, f);
+  FrameResult r = f.result;
   auto t0 = Clock::now();
-  r.image = render(f.buffers, threads, progress);
+  render(f.buffers, threads, progress, workspace.image);
   r.render_ms = ms_since(t0);
   r.total_ms = ms_since(t_frame);
   return r;

@@ -24,6 +24,8 @@ SceneBuffers scene_buffers(const Scene& scene, const FrameParams& frame);
 // Pass 1: one entry per emitted photon (frame.emitted_photons), invalid where the photon left
 // the scene, was absorbed, or never met a specular surface (unless FRAME_STORE_DIRECT).
 std::vector<Photon> trace_photons(const SceneBuffers& scene, unsigned threads);
+// The same into `map`, whose memory a renderer keeps from frame to frame.
+void trace_photons(const SceneBuffers& scene, unsigned threads, std::vector<Photon>& map);
 
 // A photon map in gather order: the valid photons first, sorted, then the invalid ones.
 struct SortedMap {
@@ -32,8 +34,16 @@ struct SortedMap {
   uint valid_count = 0;
 };
 
-// Pass 2: sort by voxel key (formula 4), a stable LSD radix sort.
+// Pass 2: sort by voxel key (formula 4), a stable LSD radix sort of the photons that have a
+// voxel; the others follow in the map's order.
 SortedMap sort_by_voxel(const std::vector<Photon>& map, const VoxelGrid& grid, unsigned threads);
+// The same into `out`, reusing its memory (and the scratch vectors') from the last frame.
+struct SortScratch {
+  std::vector<std::vector<uint>> part_keys, part_index, part_unkeyed;
+  std::vector<uint> keys, order, next_keys, next_order;
+};
+void sort_by_voxel(const std::vector<Photon>& map, const VoxelGrid& grid, unsigned threads,
+                   SortedMap& out, SortScratch& scratch);
 // The lexicographic alternative: sort by (x, y, z).
 SortedMap sort_lexicographic(const std::vector<Photon>& map, unsigned threads);
 
@@ -54,6 +64,13 @@ class VoxelArray {
   const VoxelRange& operator[](uint64_t i) const { return cells_.get()[i]; }
   const VoxelRange* begin() const { return data(); }
   const VoxelRange* end() const { return data() + size_; }
+  // Empties the cells of `keys` (VOXEL_KEY_INVALID and keys past the end skipped): what a
+  // frame's build set, so that the next frame's build starts from an empty array without
+  // touching the pages no photon's voxel falls in.
+  void clear(const std::vector<uint>& keys) {
+    for (uint k : keys)
+      if (k < size_) cells_.get()[k] = VoxelRange{0u, 0u};
+  }
 
  private:
   struct Free {
@@ -67,11 +84,16 @@ class VoxelArray {
 // element looks at its neighbours' keys.
 VoxelArray build_voxel_array(const std::vector<uint>& sorted_keys, uint64_t cell_count,
                              unsigned threads);
+// The same into `voxels`, whose cells must be empty but for those of sorted_keys.
+void fill_voxel_array(const std::vector<uint>& sorted_keys, unsigned threads, VoxelArray& voxels);
 
 // Pass 4: ray trace the image, gathering the caustic at diffuse hits. `progress` (may be empty)
 // is called with the fraction done.
 Image render(const SceneBuffers& scene, unsigned threads,
              const std::function<void(double)>& progress = {});
+// The same into `image` (resized to the frame's size where it differs; every pixel written).
+void render(const SceneBuffers& scene, unsigned threads,
+            const std::function<void(double)>& progress, Image& image);
 
 // Passes 2 and 3 done by another engine (the OpenCL one: `--sort-engine opencl`): the traced
 // map and the grid in; the map in voxel order, its keys and its voxel array out, in the CPU
@@ -96,12 +118,20 @@ struct PreparedFrame {
   SceneBuffers buffers;
   std::vector<Photon> map;  // pass 1's, in emission order
   SortedMap sorted;
+  SortScratch sort_scratch;
   VoxelArray voxels{0};
+  bool voxels_from_sorted = false;  // voxels holds the runs of sorted.keys (to clear them)
   VoxelBuild external;  // passes 2-3 by the builder
   FrameResult result;
 };
 PreparedFrame prepare_frame(const Scene& scene, const RenderSettings& settings, unsigned threads,
                             const VoxelBuilder& builder = {});
+// The same into `f`, reusing the memory of its last frame: the map, the sort's arrays and the
+// voxel array (whose last frame's cells are emptied, not the whole array): fresh memory costs
+// a page fault at its first touch, and a new voxel array of the paper's 251^3 cells is 126 MB
+// (docs/benchmarks.md, "The CPU frame").
+void prepare_frame(const Scene& scene, const RenderSettings& settings, unsigned threads,
+                   const VoxelBuilder& builder, PreparedFrame& f);
 
 // Pass 4's work on a prepared frame (src/cpu/pass4_work.cpp): pass 4 again, counting what it
 // reads instead of shading. Slower than pass 4 itself.
@@ -112,5 +142,15 @@ Pass4Work count_pass4_work(const SceneBuffers& scene, unsigned threads);
 FrameResult render_frame(const Scene& scene, const RenderSettings& settings, unsigned threads,
                          const std::function<void(double)>& progress = {},
                          const VoxelBuilder& builder = {});
+
+// What a renderer keeps from frame to frame: the prepared frame's buffers and the image.
+struct FrameWorkspace {
+  PreparedFrame frame;
+  Image image;
+};
+// The whole frame in `workspace`: the result without its image, which is workspace.image.
+FrameResult render_frame(const Scene& scene, const RenderSettings& settings, unsigned threads,
+                         const std::function<void(double)>& progress, const VoxelBuilder& builder,
+                         FrameWorkspace& workspace);
 
 }  // namespace caustics::cpu

@@ -80,7 +80,7 @@ class CpuRenderer : public Renderer {
   FrameResult render_frame(bool read_image, const std::function<void(double)>& progress) override {
     run(progress);
     FrameResult r = last_;  // without the image: a bench frame copies none
-    if (read_image) r.image = image_;
+    if (read_image) r.image = workspace_.image;
     return r;
   }
   void submit_frame() override {
@@ -88,10 +88,10 @@ class CpuRenderer : public Renderer {
     unpolled_ = static_cast<const PassTimes&>(last_);
   }
   std::optional<PassTimes> poll_times() override { return std::exchange(unpolled_, std::nullopt); }
-  Image read_image() const override { return image_; }
+  Image read_image() const override { return workspace_.image; }
 
   bool accepts(const Scene&, const RenderSettings&, const PipelineOptions&) const override {
-    return true;  // every frame allocates what it needs
+    return true;  // every frame sizes its buffers to what it needs
   }
   void update(const Scene& scene, const RenderSettings& settings,
               const PipelineOptions& pipeline) override {
@@ -134,10 +134,9 @@ class CpuRenderer : public Renderer {
       animate_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     }
     last_ = cpu::render_frame(scene_, settings_, threads_, progress,
-                              engine_ ? engine_->build : cpu::VoxelBuilder{});
+                              engine_ ? engine_->build : cpu::VoxelBuilder{}, workspace_);
     last_.animate_ms = animate_ms;
     last_.total_ms += animate_ms;
-    image_ = std::move(last_.image);
   }
 
   unsigned threads_;
@@ -146,8 +145,8 @@ class CpuRenderer : public Renderer {
   RenderSettings settings_;
   PipelineOptions pipeline_;
   std::unique_ptr<CpuEngine> engine_;  // passes 2-3 by OpenCL, where the pipeline says so
-  FrameResult last_;  // its image moved to image_
-  Image image_;
+  FrameResult last_;         // without its image, which is workspace_.image
+  cpu::FrameWorkspace workspace_;  // the buffers and the image, kept from frame to frame
   std::optional<PassTimes> unpolled_;
 };
 
