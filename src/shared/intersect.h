@@ -277,8 +277,12 @@ INLINE int bernstein_sign_changes(Poly6 b) {
   return changes;
 }
 
+CONST float POLISH_TOLERANCE = 1e-7f;  // in s over [0, 1]: a couple of float ulps near 1
+
 // The single root of `power` in [lo, hi], where it changes sign: Newton steps kept inside a
-// shrinking bracket, bisection when a step leaves it.
+// shrinking bracket, bisection when a step leaves it; done when the bracket or a Newton step
+// is below POLISH_TOLERANCE. (Newton closes in on a root from one side, so the bracket alone
+// seldom shrinks that far: each polish then took all 40 iterations.)
 INLINE float poly6_polish_root(Poly6 power, float lo, float hi) {
   float f_lo = poly6_eval(power, lo);
   float s = 0.5f * (lo + hi);
@@ -291,10 +295,14 @@ INLINE float poly6_polish_root(Poly6 power, float lo, float hi) {
     } else {
       hi = s;
     }
-    if (hi - lo < 1e-7f) break;
+    if (hi - lo < POLISH_TOLERANCE) break;
     float df = poly6_derivative(power, s);
     float next = df != 0.0f ? s - f / df : 0.5f * (lo + hi);
-    if (!(next > lo && next < hi)) next = 0.5f * (lo + hi);
+    if (!(next > lo && next < hi)) {
+      next = 0.5f * (lo + hi);
+    } else if (abs(next - s) < POLISH_TOLERANCE) {
+      return next;
+    }
     s = next;
   }
   return 0.5f * (lo + hi);
@@ -398,18 +406,32 @@ OUT_OF_LINE bool intersect_metaballs(SCENE_IN Shape shape, Ray ray, OUT(float) t
   float blob_t0[MAX_BLOBS_PER_SHAPE];
   float blob_t1[MAX_BLOBS_PER_SHAPE];
 #endif
+  // The field's bound along the ray: each blob's kernel at its peak, the point of its support
+  // within [t_cur, t_end) nearest its centre. Their sum below the threshold: no root anywhere
+  // (the weights are positive), and no segment to walk; a margin of 1e-3 of the threshold
+  // keeps the rounding of far rays (a light 10^3 units away) from turning away a grazing hit.
+  // In the paper's scene this turns away 55% of the rays that reach the metaballs' box. (The
+  // same bound per segment, tried on the CPU, turned away 30% of the segments left and saved
+  // no time: they were the ones whose Bernstein bound is settled at once.)
+  float ray_peak = 0.0f;
   uint live = 0u;
   for (uint i = 0u; i < shape.count; ++i) {
     float t0;
     float t1;
-    if (!blob_interval(BLOB(shape.first + i), ray, t0, t1)) continue;
+    Blob blob = BLOB(shape.first + i);
+    if (!blob_interval(blob, ray, t0, t1)) continue;
     if (t1 <= t_cur || t0 >= t_end) continue;
+    vec3 f = ray.origin - blob.center;
+    vec3 m = f + clamp(-dot(f, ray.dir), max(t0, t_cur), min(t1, t_end)) * ray.dir;
+    float q = max(1.0f - dot(m, m) * blob.inv_radius2, 0.0f);
+    ray_peak += blob.weight * q * q * q;
 #if BLOB_INTERVALS_IN_ARRAYS
     blob_t0[i] = t0;
     blob_t1[i] = t1;
 #endif
     live |= 1u << i;
   }
+  if (ray_peak < 0.999f * threshold) return false;
   // Walk the segments between consecutive support-interval ends.
   for (uint segment = 0u; segment < 2u * MAX_BLOBS_PER_SHAPE + 1u && t_cur < t_end && live != 0u;
        ++segment) {
