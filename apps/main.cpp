@@ -193,6 +193,8 @@ int run_render(RenderOptions& o) {
                         {"geometry",
                          {{"triangles", scene.triangles.size()},
                           {"bvh_nodes", scene.nodes.size()},
+                          {"bvh_entries", scene.prims.size() - scene.unbounded_count},
+                          {"bvh_pieces", scene.pieces.size()},
                           {"bvh_depth", scene.bvh_depth},
                           {"bvh_build_ms", scene.bvh_build_ms},
                           {"bvh_refit_ms", scene.bvh_refit_ms},

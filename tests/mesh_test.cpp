@@ -4,6 +4,7 @@
 // transmission, glass/water interfaces.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -125,6 +126,69 @@ TEST(Bvh, RefitFollowsMovedPrimitivesAndLevelsOrderChildrenFirst) {
   }
 }
 
+// A long thin triangle is entered as pieces: each piece's box lies in the triangle's, every
+// point of the triangle lies in some piece's box, and the regions, clipped again after the
+// corners move, still cover the moved triangle.
+TEST(Bvh, TrianglePiecesCoverTheTriangleBeforeAndAfterItMoves) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  auto point = [&](vec3 a, vec3 b, vec3 c) {
+    float r1 = u(rng), r2 = u(rng);
+    if (r1 + r2 > 1.0f) {
+      r1 = 1.0f - r1;
+      r2 = 1.0f - r2;
+    }
+    return a + r1 * (b - a) + r2 * (c - a);
+  };
+  auto inside = [](vec3 p, const Aabb& b) {
+    const float slack = 1e-5f;
+    return p.x >= b.lo.x - slack && p.y >= b.lo.y - slack && p.z >= b.lo.z - slack &&
+           p.x <= b.hi.x + slack && p.y <= b.hi.y + slack && p.z <= b.hi.z + slack;
+  };
+  size_t split = 0;
+  for (int t = 0; t < 200; ++t) {
+    // Slivers (a fan's: from a centre to two close points 1-3 units away) and random triangles.
+    const vec3 a(u(rng), u(rng), u(rng));
+    const vec3 dir = normalize(vec3(u(rng), u(rng), u(rng)) - 0.5f);
+    const vec3 b = t % 2 ? a + (1.0f + 2.0f * u(rng)) * dir : vec3(u(rng), u(rng), u(rng)) * 3.0f;
+    const vec3 c = b + 0.01f * (vec3(u(rng), u(rng), u(rng)) - 0.5f);
+    std::vector<TrianglePiece> pieces;
+    split_triangle(a, b, c, 0.1f, 8, pieces);
+    ASSERT_FALSE(pieces.empty());
+    split += pieces.size() > 1;
+    Aabb whole;
+    whole.grow(a);
+    whole.grow(b);
+    whole.grow(c);
+    for (const TrianglePiece& piece : pieces) {
+      EXPECT_TRUE(inside(piece.box.lo, whole) && inside(piece.box.hi, whole));
+      const vec3 d = piece.box.hi - piece.box.lo;
+      EXPECT_LE(std::max(d.x, std::max(d.y, d.z)), 0.1f + 1e-5f);  // 8 cuts halve 3 units enough
+      const Aabb again = clipped_triangle_bounds(a, b, c, piece.region);
+      EXPECT_TRUE(inside(again.lo, piece.box) && inside(again.hi, piece.box));
+    }
+    for (int k = 0; k < 200; ++k) {
+      const vec3 p = point(a, b, c);
+      EXPECT_TRUE(std::any_of(pieces.begin(), pieces.end(),
+                              [&](const TrianglePiece& piece) { return inside(p, piece.box); }))
+          << "triangle " << t;
+    }
+    // The corners move (a refit): the regions' clipped boxes still hold the whole triangle.
+    const vec3 shift(0.7f, -0.4f, 0.2f);
+    const vec3 ma = a + shift, mb = b * 1.1f + shift, mc = c - 0.05f * dir;
+    std::vector<Aabb> moved;
+    for (const TrianglePiece& piece : pieces)
+      moved.push_back(clipped_triangle_bounds(ma, mb, mc, piece.region));
+    for (int k = 0; k < 200; ++k) {
+      const vec3 p = point(ma, mb, mc);
+      EXPECT_TRUE(std::any_of(moved.begin(), moved.end(),
+                              [&](const Aabb& box) { return inside(p, box); }))
+          << "moved triangle " << t;
+    }
+  }
+  EXPECT_GT(split, 100u);  // the slivers, at least, were cut
+}
+
 // ---- Traversal against brute force ----------------------------------------------------------------
 
 // A scene of analytic shapes and meshes: a room's planes, spheres, a box, a prism, metaballs,
@@ -192,6 +256,56 @@ TEST(BvhTraversal, SameHitsAsEveryPrimitiveInTurn) {
     EXPECT_GE(dot(hit.shading, hit.normal), 0.0f);
   }
   EXPECT_GT(hits, 15000u);  // the rest leave through the open top
+}
+
+// A fan of slivers (a lathe's disk from its axis) among short triangles: the slivers enter the
+// BVH as pieces, and the traversal still finds what a loop over the triangles finds, before
+// and after the vertices move and the BVH is refitted.
+TEST(BvhTraversal, SplitTrianglesGiveTheSameHitsBeforeAndAfterARefit) {
+  Scene scene = test_scenes::glass_over_floor(SHAPE_SPHERE, 2.0f, 7.0f, 1.0f, 8);
+  add_mesh(scene, lathe_mesh({vec2(0.0f, 1.0f), vec2(2.0f, 1.0f)}, 128, 30.0f), 0u);  // the fan
+  add_mesh(scene, test_scenes::lathe_sphere(vec3(0.0f, 3.0f, 0.0f), 1.0f, 24, 32), 1u);
+  finalize_scene(scene);
+  ASSERT_FALSE(scene.pieces.empty());
+  const size_t triangles = scene.triangles.size();
+  EXPECT_GT(scene.prims.size(), scene.unbounded_count + triangles);  // pieces share triangles
+  auto check = [&](const char* when) {
+    RenderSettings settings = default_settings(scene);
+    FrameParams frame = make_frame_params(scene, settings, make_voxel_grid(scene, 0.1f, 1u << 20));
+    SceneBuffers b = cpu::scene_buffers(scene, frame);
+    std::mt19937 rng(9);
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    size_t fan_hits = 0;
+    for (int i = 0; i < 6000; ++i) {
+      // From above and below the disk, towards it.
+      const vec3 o(4.0f * u(rng) - 2.0f, i % 2 ? 2.5f : 0.3f, 4.0f * u(rng) - 2.0f);
+      const vec3 target(3.0f * u(rng) - 1.5f, 1.0f, 3.0f * u(rng) - 1.5f);
+      const Ray ray = make_ray(o, normalize(target - o), 0.0f, T_INFINITY);
+      float best_t = ray.tmax;
+      uint best_shape = ~0u;
+      for (uint p = 0; p < uint(scene.prims.size()); ++p) {
+        float t;
+        vec3 n;
+        vec2 uv;
+        if (intersect_primitive(b, p, make_ray(ray.origin, ray.dir, ray.tmin, best_t), t, n, uv)) {
+          best_t = t;
+          best_shape = scene.prims[p].shape;
+        }
+      }
+      Hit hit;
+      ASSERT_EQ(intersect_scene(b, ray, hit), best_shape != ~0u) << when << " ray " << i;
+      if (best_shape == ~0u) continue;
+      EXPECT_EQ(hit.shape, best_shape) << when << " ray " << i;
+      EXPECT_NEAR(hit.t, best_t, 1e-5f * std::max(1.0f, best_t)) << when << " ray " << i;
+      fan_hits += hit.shape == scene.shapes.size() - 2;
+    }
+    EXPECT_GT(fan_hits, 1500u) << when;
+  };
+  check("built");
+  for (Vertex& v : scene.vertices) v.position += vec3(0.3f * v.position.z, 0.2f, -0.1f);  // shear
+  finalize_scene(scene);  // the same primitives: a refit
+  EXPECT_FALSE(scene.pieces.empty());
+  check("refitted");
 }
 
 // A closed mesh does not leak: rays from inside a tessellated sphere all meet it, from the

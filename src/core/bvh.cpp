@@ -5,6 +5,7 @@
 #include <atomic>
 #include <cmath>
 #include <future>
+#include <limits>
 #include <thread>
 
 #include "core/error.h"
@@ -151,6 +152,97 @@ Bvh build_bvh(const std::vector<Aabb>& boxes, const BvhBuildOptions& options) {
   builder.build(bvh.nodes, 0u, uint(boxes.size()), 0u);
   bvh.depth = builder.depth.load();
   return bvh;
+}
+
+namespace {
+
+constexpr uint kMaxClipVertices = 3u + 2u * 16u;  // a convex polygon gains a corner per cut
+
+struct Polygon {
+  std::array<vec3, kMaxClipVertices> v;
+  uint n = 0u;
+  Aabb bounds() const {
+    Aabb box;
+    for (uint i = 0; i < n; ++i) box.grow(v[i]);
+    return box;
+  }
+};
+
+// The part of `p` on the side of the plane x[axis] = at that `keep_below` names
+// (Sutherland-Hodgman against one plane).
+Polygon clip(const Polygon& p, int axis, float at, bool keep_below) {
+  Polygon out;
+  for (uint i = 0; i < p.n; ++i) {
+    const vec3 a = p.v[i];
+    const vec3 b = p.v[(i + 1u) % p.n];
+    const float da = keep_below ? at - a[axis] : a[axis] - at;
+    const float db = keep_below ? at - b[axis] : b[axis] - at;
+    if (da >= 0.0f && out.n < kMaxClipVertices) out.v[out.n++] = a;
+    if ((da < 0.0f) != (db < 0.0f) && out.n < kMaxClipVertices) {
+      vec3 x = a + (da / (da - db)) * (b - a);
+      x[axis] = at;  // on the plane exactly: the halves' boxes meet there
+      out.v[out.n++] = x;
+    }
+  }
+  return out;
+}
+
+Polygon triangle(vec3 a, vec3 b, vec3 c) {
+  Polygon p;
+  p.v[0] = a;
+  p.v[1] = b;
+  p.v[2] = c;
+  p.n = 3u;
+  return p;
+}
+
+void split_polygon(const Polygon& p, const Aabb& region, float max_extent, uint depth,
+                   std::vector<TrianglePiece>& out) {
+  if (p.n < 3u) return;
+  const Aabb box = p.bounds();
+  const vec3 d = box.hi - box.lo;
+  const int axis = d.x >= d.y && d.x >= d.z ? 0 : (d.y >= d.z ? 1 : 2);
+  if (depth == 0u || !(d[axis] > max_extent)) {
+    out.push_back(TrianglePiece{box, region});
+    return;
+  }
+  const float at = box.lo[axis] + 0.5f * d[axis];
+  Aabb below = region;
+  below.hi[axis] = at;
+  Aabb above = region;
+  above.lo[axis] = at;
+  split_polygon(clip(p, axis, at, true), below, max_extent, depth - 1u, out);
+  split_polygon(clip(p, axis, at, false), above, max_extent, depth - 1u, out);
+}
+
+}  // namespace
+
+void split_triangle(vec3 a, vec3 b, vec3 c, float max_extent, uint max_depth,
+                    std::vector<TrianglePiece>& out) {
+  constexpr float kUnbounded = std::numeric_limits<float>::infinity();
+  Aabb everywhere;
+  everywhere.lo = vec3(-kUnbounded);
+  everywhere.hi = vec3(kUnbounded);
+  const size_t before = out.size();
+  split_polygon(triangle(a, b, c), everywhere, max_extent, std::min(max_depth, 16u), out);
+  if (out.size() == before) {  // degenerate (no corner off a line): its box as it is
+    Aabb box;
+    box.grow(a);
+    box.grow(b);
+    box.grow(c);
+    out.push_back(TrianglePiece{box, everywhere});
+  }
+}
+
+Aabb clipped_triangle_bounds(vec3 a, vec3 b, vec3 c, const Aabb& region) {
+  Polygon p = triangle(a, b, c);
+  for (int axis = 0; axis < 3 && p.n > 0u; ++axis) {
+    if (region.lo[axis] > -std::numeric_limits<float>::infinity())
+      p = clip(p, axis, region.lo[axis], false);
+    if (region.hi[axis] < std::numeric_limits<float>::infinity() && p.n > 0u)
+      p = clip(p, axis, region.hi[axis], true);
+  }
+  return p.bounds();
 }
 
 void refit_bvh(std::vector<BvhNode>& nodes, const std::vector<Aabb>& leaf_prim_boxes) {

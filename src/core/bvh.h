@@ -46,6 +46,24 @@ struct Bvh {
 // BVH_STACK_SIZE: a branch that would grow deeper ends in a leaf.
 Bvh build_bvh(const std::vector<Aabb>& boxes, const BvhBuildOptions& options = {});
 
+// Early split clipping (Ernst and Greiner, "Early Split Clipping for Bounding Volume
+// Hierarchies", 2007): the triangle (a, b, c) cut in halves along its box's longest axis while
+// that axis is longer than `max_extent` (at most 2^max_depth pieces). A long thin triangle
+// across its box (a fan's sliver, a cylinder's cap) then enters the hierarchy as several small
+// boxes, all naming the same triangle, instead of one box that most rays near it would test.
+// Each piece has the box of the part of the triangle in its `region`; the regions are cells of
+// the cuts (unbounded where no cut bounds them), so they cover all of space whatever the
+// triangle does: a refit after its corners move clips it to each region again
+// (clipped_triangle_bounds), and every part of it stays in some piece's box.
+struct TrianglePiece {
+  Aabb box;
+  Aabb region;
+};
+void split_triangle(vec3 a, vec3 b, vec3 c, float max_extent, uint max_depth,
+                    std::vector<TrianglePiece>& out);
+// The box of the part of triangle (a, b, c) inside `region` (empty where none is).
+Aabb clipped_triangle_bounds(vec3 a, vec3 b, vec3 c, const Aabb& region);
+
 // Recomputes every node's box from its leaves' primitive boxes (`boxes`, indexed as the
 // primitives of the leaves' ranges), children before parents.
 void refit_bvh(std::vector<BvhNode>& nodes, const std::vector<Aabb>& leaf_prim_boxes);

@@ -9,6 +9,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <algorithm>
 #include <cstdint>
 #include <limits>
 #include <string>
@@ -23,6 +24,8 @@
 namespace caustics {
 
 namespace {
+
+constexpr uint kMaxTrianglePieceDepth = 8u;  // a triangle enters the BVH as at most 256 boxes
 
 std::string scene_label(const Scene& scene) {
   return "scene '" + (scene.name.empty() ? std::string("(unnamed)") : scene.name) + "'";
@@ -254,6 +257,66 @@ std::vector<Aabb> primitive_boxes(const Scene& scene, size_t first) {
   return boxes;
 }
 
+// The boxes the BVH is built over: the bounded analytic shapes' (`shapes`), then each
+// triangle's, but a triangle whose box's longest side is over twice the median triangle's (a
+// fan's sliver, a long thin strip) is entered as pieces no longer than that (split_triangle).
+// `reference` gets the bounded primitive (shapes, then triangles) of each box; `pieces` the
+// boxes that are pieces, with their regions.
+// (The boxes are reserved with room for the pieces: capacity costs nothing until it is touched,
+// while a million boxes copied into fresh memory cost their page faults, 66 ms on the 2-core
+// machine; for the same reason the triangles are read where they are, not copied.)
+std::vector<Aabb> build_boxes(const Scene& scene, const std::vector<Primitive>& shapes,
+                              std::vector<uint>& reference, std::vector<PieceRegion>& pieces) {
+  const uint first_triangle = uint(shapes.size());
+  const uint count = first_triangle + uint(scene.triangles.size());
+  std::vector<Aabb> boxes;
+  boxes.reserve(size_t(count) * 5 / 4);
+  boxes.resize(count);
+  for (uint i = 0; i < first_triangle; ++i)
+    shape_bounds(scene.shapes[shapes[i].shape], boxes[i].lo, boxes[i].hi);
+  auto corner = [&](uint i, int k) {
+    const Primitive& p = scene.triangles[i - first_triangle];
+    return scene.vertices[k == 0 ? p.v0 : (k == 1 ? p.v1 : p.v2)].position;
+  };
+  auto longest = [](const Aabb& b) {
+    const vec3 d = b.hi - b.lo;
+    return std::max(d.x, std::max(d.y, d.z));
+  };
+  std::vector<float> extents(count - first_triangle);
+  for (uint i = first_triangle; i < count; ++i) {
+    const vec3 a = corner(i, 0), b = corner(i, 1), c = corner(i, 2);
+    boxes[i].lo = min(min(a, b), c);
+    boxes[i].hi = max(max(a, b), c);
+    extents[i - first_triangle] = longest(boxes[i]);
+  }
+  reference.reserve(boxes.capacity());
+  reference.resize(count);
+  for (uint i = 0; i < count; ++i) reference[i] = i;
+  pieces.clear();
+  if (extents.empty()) return boxes;
+  std::nth_element(extents.begin(), extents.begin() + extents.size() / 2, extents.end());
+  const float max_extent = 2.0f * extents[extents.size() / 2];
+  if (!(max_extent > 0.0f)) return boxes;
+  std::vector<TrianglePiece> split;
+  for (uint i = first_triangle; i < count; ++i) {
+    if (!(longest(boxes[i]) > max_extent)) continue;
+    split.clear();
+    split_triangle(corner(i, 0), corner(i, 1), corner(i, 2), max_extent, kMaxTrianglePieceDepth,
+                   split);
+    for (size_t k = 0; k < split.size(); ++k) {
+      const uint box = k == 0 ? i : uint(boxes.size());
+      pieces.push_back(PieceRegion{box, split[k].region});
+      if (k == 0) {
+        boxes[i] = split[k].box;
+      } else {
+        boxes.push_back(split[k].box);
+        reference.push_back(i);
+      }
+    }
+  }
+  return boxes;
+}
+
 // A geometry version no scene has had: versions count over the whole process, so that two
 // scenes made apart never share one (a GPU copy of one would pass for the other's).
 void new_geometry_version(Scene& scene) {
@@ -265,7 +328,14 @@ void new_geometry_version(Scene& scene) {
 void refit_hierarchy(Scene& scene) {
   if (scene.nodes.empty()) return;
   const auto start = std::chrono::steady_clock::now();
-  refit_bvh(scene.nodes, primitive_boxes(scene, 0));
+  std::vector<Aabb> boxes = primitive_boxes(scene, 0);
+  for (const PieceRegion& piece : scene.pieces) {  // the pieces of split triangles
+    const Primitive& p = scene.prims[piece.entry];
+    boxes[piece.entry] =
+        clipped_triangle_bounds(scene.vertices[p.v0].position, scene.vertices[p.v1].position,
+                                scene.vertices[p.v2].position, piece.region);
+  }
+  refit_bvh(scene.nodes, boxes);
   new_geometry_version(scene);
   scene.bvh_refit_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
@@ -284,7 +354,7 @@ void finalize_hierarchy(Scene& scene) {
     return;
   }
   std::vector<Primitive> unbounded;
-  std::vector<Primitive> bounded;
+  std::vector<Primitive> shapes;  // the bounded analytic shapes; the triangles follow them
   for (uint i = 0; i < uint(scene.shapes.size()); ++i) {
     const Shape& s = scene.shapes[i];
     if (s.type == SHAPE_MESH) continue;  // its triangles are the primitives
@@ -292,19 +362,29 @@ void finalize_hierarchy(Scene& scene) {
     vec3 hi;
     const bool has_box = shape_bounds(s, lo, hi);
     CAUSTICS_CHECK(has_box || s.type == SHAPE_PLANE);  // the traversal tests unbounded ones as planes
-    (has_box ? bounded : unbounded).push_back(Primitive{PRIM_SHAPE, 0u, 0u, i});
+    (has_box ? shapes : unbounded).push_back(Primitive{PRIM_SHAPE, 0u, 0u, i});
   }
-  bounded.insert(bounded.end(), scene.triangles.begin(), scene.triangles.end());
   scene.unbounded_count = uint(unbounded.size());
   scene.prims = unbounded;
+  scene.pieces.clear();
   scene.nodes.clear();
   scene.bvh_depth = 0u;
-  if (!bounded.empty()) {
-    scene.prims.insert(scene.prims.end(), bounded.begin(), bounded.end());
-    std::vector<Aabb> boxes = primitive_boxes(scene, scene.unbounded_count);
-    Bvh bvh = build_bvh(boxes);
-    for (size_t i = 0; i < bvh.order.size(); ++i)
-      scene.prims[scene.unbounded_count + i] = bounded[bvh.order[i]];
+  if (!shapes.empty() || !scene.triangles.empty()) {
+    std::vector<uint> reference;  // the bounded primitive of each box
+    Bvh bvh = build_bvh(build_boxes(scene, shapes, reference, scene.pieces));
+    const uint first_triangle = uint(shapes.size());
+    scene.prims.resize(scene.unbounded_count + bvh.order.size());
+    for (size_t i = 0; i < bvh.order.size(); ++i) {
+      const uint r = reference[bvh.order[i]];
+      scene.prims[scene.unbounded_count + i] =
+          r < first_triangle ? shapes[r] : scene.triangles[r - first_triangle];
+    }
+    if (!scene.pieces.empty()) {  // the pieces' boxes to their entries in leaf order
+      std::vector<uint> entry(bvh.order.size());
+      for (size_t i = 0; i < bvh.order.size(); ++i)
+        entry[bvh.order[i]] = scene.unbounded_count + uint(i);
+      for (PieceRegion& piece : scene.pieces) piece.entry = entry[piece.entry];
+    }
     for (BvhNode& node : bvh.nodes)
       if (node.count > 0u) node.first += scene.unbounded_count;
     scene.nodes = std::move(bvh.nodes);

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "core/bvh.h"
 #include "shared/types.h"
 
 namespace caustics {
@@ -26,6 +27,12 @@ struct RenderDefaults {
   uint image_width = 1920u;
   uint image_height = 1080u;
   float exposure = 1.0f;  // linear scale before tone mapping
+};
+
+// An entry of Scene::prims that is a piece of a split triangle, and the piece's region.
+struct PieceRegion {
+  uint entry;
+  Aabb region;
 };
 
 struct Scene {
@@ -59,8 +66,11 @@ struct Scene {
   // The hierarchy rays meet the scene through, made by finalize_scene (core/bvh.h): `prims`
   // holds the unbounded shapes first (unbounded_count of them), then the bounded shapes and
   // the triangles in leaf order; `nodes` the BVH over the latter. Rebuilt when the primitives
-  // change, refitted when only their places do (moved blobs).
+  // change, refitted when only their places do (moved blobs). A long thin triangle may appear
+  // several times, as pieces (core/bvh.h's split_triangle): `pieces` names those entries of
+  // `prims` and the regions a refit clips their triangles to.
   std::vector<Primitive> prims;
+  std::vector<PieceRegion> pieces;
   std::vector<BvhNode> nodes;
   uint unbounded_count = 0u;
   uint bvh_depth = 0u;
