@@ -283,9 +283,9 @@ CONST float POLISH_TOLERANCE = 1e-7f;  // in s over [0, 1]: a couple of float ul
 // shrinking bracket, bisection when a step leaves it; done when the bracket or a Newton step
 // is below POLISH_TOLERANCE. (Newton closes in on a root from one side, so the bracket alone
 // seldom shrinks that far: each polish then took all 40 iterations.)
-INLINE float poly6_polish_root(Poly6 power, float lo, float hi) {
+INLINE float poly6_polish_root(Poly6 power, float lo, float hi, float start) {
   float f_lo = poly6_eval(power, lo);
-  float s = 0.5f * (lo + hi);
+  float s = start > lo && start < hi ? start : 0.5f * (lo + hi);
   for (int it = 0; it < 40; ++it) {
     float f = poly6_eval(power, s);
     if (f == 0.0f) return s;
@@ -342,9 +342,12 @@ INLINE float poly6_first_root(Poly6 power) {
     }
     if (b.c[0] == 0.0f) return lo;
     bool ends_differ = (b.c[0] > 0.0f) != (b.c[6] > 0.0f) && b.c[6] != 0.0f;
-    if (ends_differ && bernstein_sign_changes(b) == 1) return poly6_polish_root(power, lo, hi);
+    // The polish starts where the chord between the ends crosses zero (false position).
+    float start = lo + (hi - lo) * (b.c[0] / (b.c[0] - b.c[6]));
+    if (ends_differ && bernstein_sign_changes(b) == 1)
+      return poly6_polish_root(power, lo, hi, start);
     if (level == BERNSTEIN_MAX_LEVEL) {
-      if (ends_differ) return poly6_polish_root(power, lo, hi);
+      if (ends_differ) return poly6_polish_root(power, lo, hi, start);
       if (b.c[6] == 0.0f) return hi;
       return 0.5f * (lo + hi);  // tangent contact: the interval has shrunk to the touching point
     }
