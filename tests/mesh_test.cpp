@@ -225,6 +225,23 @@ std::vector<Ray> random_rays(const Scene& scene, size_t n, uint seed) {
   return rays;
 }
 
+// The shape of the closest hit along the ray over every primitive in turn (~0u: none), and its t.
+uint closest_by_brute_force(const Scene& scene, const SceneBuffers& b, const Ray& ray,
+                            float& best_t) {
+  best_t = ray.tmax;
+  uint best_shape = ~0u;
+  for (uint p = 0; p < uint(scene.prims.size()); ++p) {
+    float t;
+    vec3 n;
+    vec2 uv;
+    if (intersect_primitive(b, p, make_ray(ray.origin, ray.dir, ray.tmin, best_t), t, n, uv)) {
+      best_t = t;
+      best_shape = scene.prims[p].shape;
+    }
+  }
+  return best_shape;
+}
+
 TEST(BvhTraversal, SameHitsAsEveryPrimitiveInTurn) {
   Scene scene = mixed_scene();
   ASSERT_GT(scene.nodes.size(), 100u);
@@ -233,17 +250,8 @@ TEST(BvhTraversal, SameHitsAsEveryPrimitiveInTurn) {
   SceneBuffers b = cpu::scene_buffers(scene, frame);
   size_t hits = 0;
   for (const Ray& ray : random_rays(scene, 20000, 3u)) {
-    float best_t = ray.tmax;
-    uint best_shape = ~0u;
-    for (uint p = 0; p < uint(scene.prims.size()); ++p) {
-      float t;
-      vec3 n;
-      vec2 uv;
-      if (intersect_primitive(b, p, make_ray(ray.origin, ray.dir, ray.tmin, best_t), t, n, uv)) {
-        best_t = t;
-        best_shape = scene.prims[p].shape;
-      }
-    }
+    float best_t;
+    const uint best_shape = closest_by_brute_force(scene, b, ray, best_t);
     Hit hit;
     const bool found = intersect_scene(b, ray, hit);
     ASSERT_EQ(found, best_shape != ~0u);
@@ -281,17 +289,8 @@ TEST(BvhTraversal, SplitTrianglesGiveTheSameHitsBeforeAndAfterARefit) {
       const vec3 o(4.0f * u(rng) - 2.0f, i % 2 ? 2.5f : 0.3f, 4.0f * u(rng) - 2.0f);
       const vec3 target(3.0f * u(rng) - 1.5f, 1.0f, 3.0f * u(rng) - 1.5f);
       const Ray ray = make_ray(o, normalize(target - o), 0.0f, T_INFINITY);
-      float best_t = ray.tmax;
-      uint best_shape = ~0u;
-      for (uint p = 0; p < uint(scene.prims.size()); ++p) {
-        float t;
-        vec3 n;
-        vec2 uv;
-        if (intersect_primitive(b, p, make_ray(ray.origin, ray.dir, ray.tmin, best_t), t, n, uv)) {
-          best_t = t;
-          best_shape = scene.prims[p].shape;
-        }
-      }
+      float best_t;
+      const uint best_shape = closest_by_brute_force(scene, b, ray, best_t);
       Hit hit;
       ASSERT_EQ(intersect_scene(b, ray, hit), best_shape != ~0u) << when << " ray " << i;
       if (best_shape == ~0u) continue;
