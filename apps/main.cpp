@@ -15,6 +15,7 @@
 
 #include "apps/bench_report.h"
 #include "apps/commands.h"
+#include "core/allocator.h"
 #include "core/checks.h"
 #include "core/error.h"
 #include "core/image.h"
@@ -373,5 +374,6 @@ int run(int argc, char** argv) {
 }  // namespace caustics::app
 
 int main(int argc, char** argv) {
+  caustics::keep_freed_memory();
   return caustics::app::run(argc, argv);
 }

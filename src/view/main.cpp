@@ -18,6 +18,7 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
+#include "core/allocator.h"
 #include "cli/options.h"
 #include "core/error.h"
 #include "gl/context.h"
@@ -235,6 +236,7 @@ int run(Options& o) {
 
 int main(int argc, char** argv) {
   using namespace caustics;
+  keep_freed_memory();
   CLI::App app{"caustics view: real-time caustics in a window (the GPU pipeline every frame)"};
   view::Options o;
   cli::add_scene_option(app, o.common);
