@@ -32,6 +32,15 @@ struct FrameResult : PassTimes {
   GridLoss outside;          // the stored photons that grid left out
 };
 
+// The GL pass 4's gather thresholds by default, for PipelineOptions and gl::FrameOptions alike:
+// a gather visiting more photons than the first is shared by a work group; a tile of pixels
+// whose cells hold at most the second reads them once for all its gathers. The second keeps a
+// tile's loops within llvmpipe's limit on the iterations of all the loops of an invocation
+// (65,535: beyond it every loop ends at once, and the image is wrong): a tiled slot loops about
+// twice per photon of its box.
+inline constexpr uint32_t kDefaultSharedGatherVisits = 1024;
+inline constexpr uint32_t kDefaultTileGatherVisits = 8192;
+
 // The GL backend's tiled gather in the last frame: the tiles' slots (a tile's points of one of
 // the GATHER_SLOTS, one per pixel) whose box of cells held photons that the tile gathered at
 // once, and the slots whose pixels each walked their own cells (the box too large or too full).

@@ -64,11 +64,11 @@ struct FrameOptions {
   // shared by a work group (0: every gather is; UINT32_MAX: none). False: each gather is made
   // where its ray tree meets the diffuse surface, in the ray-tree pass.
   bool deferred_gather = true;
-  uint32_t shared_gather_visits = 1024;
+  uint32_t shared_gather_visits = kDefaultSharedGatherVisits;
   // The voxel gather of a dense grid: a tile's gathers of one slot are made by its whole group,
   // the photons of the cells they walk read once into shared memory, where those cells are few
   // and hold at most this many photons (gather.comp; 0: never, each pixel walks its own).
-  uint32_t tile_gather_visits = 8192;  // (PipelineOptions' default: llvmpipe's loop limit)
+  uint32_t tile_gather_visits = kDefaultTileGatherVisits;
   // At most this many pixels listed for shared gathers, the rest gathered by one invocation
   // each (0: the device's limit on work groups, which is what a frame needs). For tests.
   uint32_t shared_gather_list = 0;

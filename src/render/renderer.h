@@ -43,13 +43,11 @@ struct PipelineOptions {
   // visits more than `shared_gather_visits` photons shared by a work group; false: each made
   // where its ray tree meets the diffuse surface (the CPU reference's way; it takes neither).
   bool deferred_gather = true;
-  uint32_t shared_gather_visits = 1024;
+  uint32_t shared_gather_visits = kDefaultSharedGatherVisits;
   // GL deferred voxel gather: a tile of pixels whose gathers walk a small box of cells holding
-  // at most this many photons reads them once for all its gathers (0: each pixel walks its own).
-  // The default keeps a tile's loops within llvmpipe's limit on the iterations of all the loops
-  // of an invocation (65,535: beyond it every loop ends at once, and the image is wrong): a
-  // tiled slot loops about twice per photon of its box.
-  uint32_t tile_gather_visits = 8192;
+  // at most this many photons reads them once for all its gathers (0: each pixel walks its own;
+  // the default: core/frame.h).
+  uint32_t tile_gather_visits = kDefaultTileGatherVisits;
   SortEngine sort_engine = SortEngine::native;  // who runs passes 2 and 3
   // The OpenCL engine's device (index or part of the name; "": the first GPU, else the first
   // device), and with the GL backend how the map passes between the two APIs.
