@@ -332,7 +332,7 @@ TEST_F(GlPipelineTest, TiledGatherMakesThePerPixelSums) {
       FrameOptions per_pixel;
       per_pixel.tile_gather_visits = 0;
       const Image reference = renderer.render_frame(per_pixel).image;
-      EXPECT_EQ(renderer.read_tile_gathers()->tiled + renderer.read_tile_gathers()->walked, 0u);
+      EXPECT_FALSE(renderer.read_tile_gathers().has_value());  // no tiles at all
       const Image tiled = renderer.render_frame(FrameOptions{}).image;
       const TileGatherCounts counts = renderer.read_tile_gathers().value();
       EXPECT_GT(counts.tiled, 20u) << counts.walked << " walked";

@@ -451,6 +451,9 @@ void Renderer::submit_frame(const FrameOptions& options) {
                         point_bytes <= uint64_t(device_.max_storage_block_size);
   if (deferred) prepare_deferred_gather();
   last_deferred_ = deferred;
+  // gather.comp's tiles: the dense grid's voxel gather, where they may take photons at all.
+  last_tiled_ = deferred && voxel && options.tile_gather_visits > 0 &&
+                (frame.flags & FRAME_HASHED_GRID) == 0u;
   const bool plain = !options.raster && frame.gather == GATHER_NONE;
   if (plain && !gpu.render_plain)
     gpu.render_plain =
@@ -578,7 +581,7 @@ uint32_t Renderer::read_gather_overflow() const {
 }
 
 std::optional<TileGatherCounts> Renderer::read_tile_gathers() const {
-  if (!last_deferred_ || last_gather_ != GATHER_VOXEL) return std::nullopt;
+  if (!last_tiled_) return std::nullopt;
   const SharedGathersHeader h = gpu_->shared_gathers.read<SharedGathersHeader>(1)[0];
   return TileGatherCounts{h.tiled_slots, h.walked_slots};
 }

@@ -121,7 +121,8 @@ class Renderer {
   // the overflow (those past FrameOptions::gather_overflow gathered in the ray trees); 0 where
   // no frame deferred its gathers.
   uint32_t read_gather_overflow() const;
-  // The last frame's tiled gather (TileGatherCounts); empty where it deferred no voxel gather.
+  // The last frame's tiled gather (TileGatherCounts); empty where it had no tiles: no deferred
+  // voxel gather, a hashed grid, or FrameOptions::tile_gather_visits 0.
   std::optional<TileGatherCounts> read_tile_gathers() const;
   std::vector<VoxelRange> read_voxels() const;      // the voxel array over frame_grid()
   Image read_image() const;
@@ -184,6 +185,7 @@ class Renderer {
   uint32_t last_gather_ = GATHER_NONE;
   ExternalBuilder* last_external_ = nullptr;  // the last frame's, for read_gather_map/voxels
   bool last_deferred_ = false;                // the last frame deferred its gathers
+  bool last_tiled_ = false;                   // and its tiles could gather them
   FrameParams frame_{};
   std::unique_ptr<Gpu> gpu_;
 };
