@@ -307,6 +307,45 @@ TEST(BvhTraversal, SplitTrianglesGiveTheSameHitsBeforeAndAfterARefit) {
   check("refitted");
 }
 
+// Pieces stay within their budget (one more a triangle in all): a mesh of short triangles and a
+// third as many slivers 2000 times longer, each of which would make 256 pieces at the median's
+// length, is cut coarser, and rays still find what a loop over the primitives finds.
+TEST(BvhTraversal, SplitTrianglesStayWithinTheirBudget) {
+  Scene scene = test_scenes::glass_over_floor(SHAPE_SPHERE, 2.0f, 7.0f, 1.0f, 8);
+  TriangleMesh mesh;
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  const uint n = 3000;
+  for (uint i = 0; i < n + n / 3u; ++i) {
+    const vec3 a(4.0f * u(rng) - 2.0f, 0.5f + 2.0f * u(rng), 4.0f * u(rng) - 2.0f);
+    const vec3 d = normalize(vec3(u(rng), u(rng), u(rng)) - 0.5f);
+    const float length = i < n ? 0.002f : 4.0f;
+    for (const vec3& p : {a, a + length * d, a + length * d + vec3(0.0f, 0.001f, 0.0f)})
+      mesh.positions.push_back(p);
+    mesh.triangles.push_back(uvec3(3 * i, 3 * i + 1, 3 * i + 2));
+  }
+  add_mesh(scene, mesh, 0u);
+  finalize_scene(scene);
+  ASSERT_FALSE(scene.pieces.empty());
+  const size_t bounded = scene.prims.size() - scene.unbounded_count;
+  EXPECT_LE(bounded - 1u, 2u * scene.triangles.size());  // the sphere, the triangles, the pieces
+  RenderSettings settings = default_settings(scene);
+  FrameParams frame = make_frame_params(scene, settings, make_voxel_grid(scene, 0.1f, 1u << 20));
+  SceneBuffers b = cpu::scene_buffers(scene, frame);
+  size_t hits = 0;
+  for (const Ray& ray : random_rays(scene, 3000, 5u)) {
+    float best_t;
+    const uint best_shape = closest_by_brute_force(scene, b, ray, best_t);
+    Hit hit;
+    ASSERT_EQ(intersect_scene(b, ray, hit), best_shape != ~0u);
+    if (best_shape == ~0u) continue;
+    ++hits;
+    EXPECT_EQ(hit.shape, best_shape);
+    EXPECT_NEAR(hit.t, best_t, 1e-5f * std::max(1.0f, best_t));
+  }
+  EXPECT_GT(hits, 1000u);
+}
+
 // A closed mesh does not leak: rays from inside a tessellated sphere all meet it, from the
 // inside (the geometric normal faces away from them).
 TEST(BvhTraversal, ClosedMeshHasNoCracks) {

@@ -259,7 +259,8 @@ std::vector<Aabb> primitive_boxes(const Scene& scene, size_t first) {
 
 // The boxes the BVH is built over: the bounded analytic shapes' (`shapes`), then each
 // triangle's, but a triangle whose box's longest side is over twice the median triangle's (a
-// fan's sliver, a long thin strip) is entered as pieces no longer than that (split_triangle).
+// fan's sliver, a long thin strip) is entered as pieces no longer than that (split_triangle),
+// within a budget of one piece more a triangle in all.
 // `reference` gets the bounded primitive (shapes, then triangles) of each box; `pieces` the
 // boxes that are pieces, with their regions.
 // (The boxes are reserved with room for the pieces: capacity costs nothing until it is touched,
@@ -295,23 +296,43 @@ std::vector<Aabb> build_boxes(const Scene& scene, const std::vector<Primitive>& 
   pieces.clear();
   if (extents.empty()) return boxes;
   std::nth_element(extents.begin(), extents.begin() + extents.size() / 2, extents.end());
-  const float max_extent = 2.0f * extents[extents.size() / 2];
+  float max_extent = 2.0f * extents[extents.size() / 2];
   if (!(max_extent > 0.0f)) return boxes;
+  // The pieces, a triangle's after another's (`cut` names each piece's triangle). At most one
+  // piece more than there are triangles (the entries at most double): a mesh whose long
+  // triangles would make more is cut at twice the length, and so on.
+  const size_t budget = count - first_triangle;
+  std::vector<uint> long_triangles;
+  for (uint i = first_triangle; i < count; ++i)
+    if (longest(boxes[i]) > max_extent) long_triangles.push_back(i);
   std::vector<TrianglePiece> split;
-  for (uint i = first_triangle; i < count; ++i) {
-    if (!(longest(boxes[i]) > max_extent)) continue;
+  std::vector<uint> cut;
+  for (bool fits = false; !fits; max_extent *= 2.0f) {
     split.clear();
-    split_triangle(corner(i, 0), corner(i, 1), corner(i, 2), max_extent, kMaxTrianglePieceDepth,
-                   split);
-    for (size_t k = 0; k < split.size(); ++k) {
-      const uint box = k == 0 ? i : uint(boxes.size());
-      pieces.push_back(PieceRegion{box, split[k].region});
-      if (k == 0) {
-        boxes[i] = split[k].box;
-      } else {
-        boxes.push_back(split[k].box);
-        reference.push_back(i);
+    cut.clear();
+    fits = true;
+    size_t split_triangles = 0;
+    for (uint i : long_triangles) {
+      if (!(longest(boxes[i]) > max_extent)) continue;
+      split_triangle(corner(i, 0), corner(i, 1), corner(i, 2), max_extent, kMaxTrianglePieceDepth,
+                     split);
+      cut.resize(split.size(), i);
+      if (split.size() - ++split_triangles > budget) {  // the boxes beyond one a triangle
+        fits = false;
+        break;
       }
+    }
+  }
+  for (size_t k = 0; k < split.size(); ++k) {
+    const uint i = cut[k];
+    const bool first_piece = k == 0 || cut[k - 1] != i;
+    const uint box = first_piece ? i : uint(boxes.size());
+    pieces.push_back(PieceRegion{box, split[k].region});
+    if (first_piece) {
+      boxes[i] = split[k].box;
+    } else {
+      boxes.push_back(split[k].box);
+      reference.push_back(i);
     }
   }
   return boxes;
