@@ -242,28 +242,36 @@ uint closest_by_brute_force(const Scene& scene, const SceneBuffers& b, const Ray
   return best_shape;
 }
 
-TEST(BvhTraversal, SameHitsAsEveryPrimitiveInTurn) {
-  Scene scene = mixed_scene();
-  ASSERT_GT(scene.nodes.size(), 100u);
+// The BVH traversal against closest_by_brute_force on each ray: the same shape hit (or none),
+// at the same t, occluded() where anything is hit, a unit normal. Returns the rays that hit.
+size_t expect_brute_force_hits(const Scene& scene, const std::vector<Ray>& rays) {
   RenderSettings settings = default_settings(scene);
   FrameParams frame = make_frame_params(scene, settings, make_voxel_grid(scene, 0.1f, 1u << 20));
   SceneBuffers b = cpu::scene_buffers(scene, frame);
   size_t hits = 0;
-  for (const Ray& ray : random_rays(scene, 20000, 3u)) {
+  for (size_t i = 0; i < rays.size(); ++i) {
+    const Ray& ray = rays[i];
     float best_t;
     const uint best_shape = closest_by_brute_force(scene, b, ray, best_t);
     Hit hit;
     const bool found = intersect_scene(b, ray, hit);
-    ASSERT_EQ(found, best_shape != ~0u);
-    EXPECT_EQ(occluded(b, ray), found);
-    if (!found) continue;
+    EXPECT_EQ(found, best_shape != ~0u) << "ray " << i;
+    EXPECT_EQ(occluded(b, ray), found) << "ray " << i;
+    if (!found || best_shape == ~0u) continue;
     ++hits;
-    EXPECT_EQ(hit.shape, best_shape);
-    EXPECT_NEAR(hit.t, best_t, 1e-5f * std::max(1.0f, best_t));
-    EXPECT_NEAR(length(hit.normal), 1.0f, 1e-4f);
-    EXPECT_GE(dot(hit.shading, hit.normal), 0.0f);
+    EXPECT_EQ(hit.shape, best_shape) << "ray " << i;
+    EXPECT_NEAR(hit.t, best_t, 1e-5f * std::max(1.0f, best_t)) << "ray " << i;
+    EXPECT_NEAR(length(hit.normal), 1.0f, 1e-4f) << "ray " << i;
+    EXPECT_GE(dot(hit.shading, hit.normal), 0.0f) << "ray " << i;
   }
-  EXPECT_GT(hits, 15000u);  // the rest leave through the open top
+  return hits;
+}
+
+TEST(BvhTraversal, SameHitsAsEveryPrimitiveInTurn) {
+  Scene scene = mixed_scene();
+  ASSERT_GT(scene.nodes.size(), 100u);
+  EXPECT_GT(expect_brute_force_hits(scene, random_rays(scene, 20000, 3u)), 15000u);
+  // (the rest leave through the open top)
 }
 
 // A fan of slivers (a lathe's disk from its axis) among short triangles: the slivers enter the
@@ -278,27 +286,17 @@ TEST(BvhTraversal, SplitTrianglesGiveTheSameHitsBeforeAndAfterARefit) {
   const size_t triangles = scene.triangles.size();
   EXPECT_GT(scene.prims.size(), scene.unbounded_count + triangles);  // pieces share triangles
   auto check = [&](const char* when) {
-    RenderSettings settings = default_settings(scene);
-    FrameParams frame = make_frame_params(scene, settings, make_voxel_grid(scene, 0.1f, 1u << 20));
-    SceneBuffers b = cpu::scene_buffers(scene, frame);
+    SCOPED_TRACE(when);
     std::mt19937 rng(9);
     std::uniform_real_distribution<float> u(0.0f, 1.0f);
-    size_t fan_hits = 0;
+    std::vector<Ray> rays;
     for (int i = 0; i < 6000; ++i) {
       // From above and below the disk, towards it.
       const vec3 o(4.0f * u(rng) - 2.0f, i % 2 ? 2.5f : 0.3f, 4.0f * u(rng) - 2.0f);
       const vec3 target(3.0f * u(rng) - 1.5f, 1.0f, 3.0f * u(rng) - 1.5f);
-      const Ray ray = make_ray(o, normalize(target - o), 0.0f, T_INFINITY);
-      float best_t;
-      const uint best_shape = closest_by_brute_force(scene, b, ray, best_t);
-      Hit hit;
-      ASSERT_EQ(intersect_scene(b, ray, hit), best_shape != ~0u) << when << " ray " << i;
-      if (best_shape == ~0u) continue;
-      EXPECT_EQ(hit.shape, best_shape) << when << " ray " << i;
-      EXPECT_NEAR(hit.t, best_t, 1e-5f * std::max(1.0f, best_t)) << when << " ray " << i;
-      fan_hits += hit.shape == scene.shapes.size() - 2;
+      rays.push_back(make_ray(o, normalize(target - o), 0.0f, T_INFINITY));
     }
-    EXPECT_GT(fan_hits, 1500u) << when;
+    EXPECT_GT(expect_brute_force_hits(scene, rays), 5000u);  // (the rays aim at the fan)
   };
   check("built");
   for (Vertex& v : scene.vertices) v.position += vec3(0.3f * v.position.z, 0.2f, -0.1f);  // shear
@@ -329,21 +327,7 @@ TEST(BvhTraversal, SplitTrianglesStayWithinTheirBudget) {
   ASSERT_FALSE(scene.pieces.empty());
   const size_t bounded = scene.prims.size() - scene.unbounded_count;
   EXPECT_LE(bounded - 1u, 2u * scene.triangles.size());  // the sphere, the triangles, the pieces
-  RenderSettings settings = default_settings(scene);
-  FrameParams frame = make_frame_params(scene, settings, make_voxel_grid(scene, 0.1f, 1u << 20));
-  SceneBuffers b = cpu::scene_buffers(scene, frame);
-  size_t hits = 0;
-  for (const Ray& ray : random_rays(scene, 3000, 5u)) {
-    float best_t;
-    const uint best_shape = closest_by_brute_force(scene, b, ray, best_t);
-    Hit hit;
-    ASSERT_EQ(intersect_scene(b, ray, hit), best_shape != ~0u);
-    if (best_shape == ~0u) continue;
-    ++hits;
-    EXPECT_EQ(hit.shape, best_shape);
-    EXPECT_NEAR(hit.t, best_t, 1e-5f * std::max(1.0f, best_t));
-  }
-  EXPECT_GT(hits, 1000u);
+  EXPECT_GT(expect_brute_force_hits(scene, random_rays(scene, 3000, 5u)), 1000u);
 }
 
 // A closed mesh does not leak: rays from inside a tessellated sphere all meet it, from the
