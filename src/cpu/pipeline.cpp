@@ -267,6 +267,13 @@ void prepare_frame(const Scene& scene, const RenderSettings& settings, unsigned 
   if (settings.gather == GATHER_VOXEL) r.grid = grid;
 
   t0 = Clock::now();
+  // A sort here replaces f.sorted: first the voxel array loses the runs of its keys.
+  const bool sorts_here = (settings.gather == GATHER_VOXEL && !builder) ||
+                          settings.gather == GATHER_LEXICOGRAPHIC;
+  if (sorts_here && f.voxels_from_sorted) {
+    f.voxels.clear(f.sorted.keys);
+    f.voxels_from_sorted = false;
+  }
   if (settings.gather == GATHER_VOXEL && builder) {
     VoxelBuild& external = f.external;
     external = builder(map, grid);
@@ -278,8 +285,6 @@ void prepare_frame(const Scene& scene, const RenderSettings& settings, unsigned 
     buffers.voxels = external.voxels.data();
     buffers.frame.photon_count = external.valid_count;
   } else if (settings.gather == GATHER_VOXEL) {
-    if (f.voxels_from_sorted) f.voxels.clear(f.sorted.keys);  // the last frame's runs
-    f.voxels_from_sorted = false;
     sort_by_voxel(map, grid, threads, f.sorted, f.sort_scratch);
     r.sort_ms = ms_since(t0);
     t0 = Clock::now();
@@ -293,8 +298,6 @@ void prepare_frame(const Scene& scene, const RenderSettings& settings, unsigned 
     buffers.voxels = f.voxels.data();
     buffers.frame.photon_count = f.sorted.valid_count;
   } else if (settings.gather == GATHER_LEXICOGRAPHIC) {
-    if (f.voxels_from_sorted) f.voxels.clear(f.sorted.keys);
-    f.voxels_from_sorted = false;
     f.sorted = sort_lexicographic(map, threads);
     r.sort_ms = ms_since(t0);
     buffers.photons = f.sorted.photons.data();
