@@ -342,12 +342,11 @@ INLINE float poly6_first_root(Poly6 power) {
     }
     if (b.c[0] == 0.0f) return lo;
     bool ends_differ = (b.c[0] > 0.0f) != (b.c[6] > 0.0f) && b.c[6] != 0.0f;
-    // The polish starts where the chord between the ends crosses zero (false position).
-    float start = lo + (hi - lo) * (b.c[0] / (b.c[0] - b.c[6]));
-    if (ends_differ && bernstein_sign_changes(b) == 1)
-      return poly6_polish_root(power, lo, hi, start);
+    if (ends_differ && (level == BERNSTEIN_MAX_LEVEL || bernstein_sign_changes(b) == 1)) {
+      // The polish starts where the chord between the ends crosses zero (false position).
+      return poly6_polish_root(power, lo, hi, lo + (hi - lo) * (b.c[0] / (b.c[0] - b.c[6])));
+    }
     if (level == BERNSTEIN_MAX_LEVEL) {
-      if (ends_differ) return poly6_polish_root(power, lo, hi, start);
       if (b.c[6] == 0.0f) return hi;
       return 0.5f * (lo + hi);  // tangent contact: the interval has shrunk to the touching point
     }
