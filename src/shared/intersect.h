@@ -423,9 +423,12 @@ OUT_OF_LINE bool intersect_metaballs(SCENE_IN Shape shape, Ray ray, OUT(float) t
     Blob blob = BLOB(shape.first + i);
     if (!blob_interval(blob, ray, t0, t1)) continue;
     if (t1 <= t_cur || t0 >= t_end) continue;
-    vec3 f = ray.origin - blob.center;
-    vec3 m = f + clamp(-dot(f, ray.dir), max(t0, t_cur), min(t1, t_end)) * ray.dir;
-    float q = max(1.0f - dot(m, m) * blob.inv_radius2, 0.0f);
+    // From the interval alone: the line's closest approach lies at its middle, and there
+    // 1 - r^2 / R^2 = (half its length)^2 / R^2, less the square of the peak's offset from it.
+    float middle = 0.5f * (t0 + t1);
+    float half_length = 0.5f * (t1 - t0);
+    float offset = clamp(middle, max(t0, t_cur), min(t1, t_end)) - middle;
+    float q = max((half_length * half_length - offset * offset) * blob.inv_radius2, 0.0f);
     ray_peak += blob.weight * q * q * q;
 #if BLOB_INTERVALS_IN_ARRAYS
     blob_t0[i] = t0;
