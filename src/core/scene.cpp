@@ -307,22 +307,21 @@ std::vector<Aabb> build_boxes(const Scene& scene, const std::vector<Primitive>& 
     if (longest(boxes[i]) > max_extent) long_triangles.push_back(i);
   std::vector<TrianglePiece> split;
   std::vector<uint> cut;
-  for (bool fits = false; !fits; max_extent *= 2.0f) {
+  // Cuts the long triangles at max_extent into split; false once past the budget.
+  auto cut_within_budget = [&] {
     split.clear();
     cut.clear();
-    fits = true;
     size_t split_triangles = 0;
     for (uint i : long_triangles) {
       if (!(longest(boxes[i]) > max_extent)) continue;
       split_triangle(corner(i, 0), corner(i, 1), corner(i, 2), max_extent, kMaxTrianglePieceDepth,
                      split);
       cut.resize(split.size(), i);
-      if (split.size() - ++split_triangles > budget) {  // the boxes beyond one a triangle
-        fits = false;
-        break;
-      }
+      if (split.size() - ++split_triangles > budget) return false;  // boxes beyond one each
     }
-  }
+    return true;
+  };
+  while (!cut_within_budget()) max_extent *= 2.0f;
   for (size_t k = 0; k < split.size(); ++k) {
     const uint i = cut[k];
     const bool first_piece = k == 0 || cut[k - 1] != i;
