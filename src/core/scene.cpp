@@ -264,8 +264,9 @@ std::vector<Aabb> primitive_boxes(const Scene& scene, size_t first) {
 // `reference` gets the bounded primitive (shapes, then triangles) of each box; `pieces` the
 // boxes that are pieces, with their regions.
 // (The boxes are reserved with room for the pieces: capacity costs nothing until it is touched,
-// while a million boxes copied into fresh memory cost their page faults, 66 ms on the 2-core
-// machine; for the same reason the triangles are read where they are, not copied.)
+// while a million boxes copied into fresh memory cost their page faults; for the same reason
+// the triangles are read where they are, not copied. docs/benchmarks.md, "Long thin triangles
+// split".)
 std::vector<Aabb> build_boxes(const Scene& scene, const std::vector<Primitive>& shapes,
                               std::vector<uint>& reference, std::vector<PieceRegion>& pieces) {
   const uint first_triangle = uint(shapes.size());
