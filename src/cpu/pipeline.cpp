@@ -271,7 +271,7 @@ void prepare_frame(const Scene& scene, const RenderSettings& settings, unsigned 
   const bool sorts_here = (settings.gather == GATHER_VOXEL && !builder) ||
                           settings.gather == GATHER_LEXICOGRAPHIC;
   if (sorts_here && f.voxels_from_sorted) {
-    f.voxels.clear(f.sorted.keys);
+    f.voxels.clear(f.sorted.keys, f.sorted.valid_count);
     f.voxels_from_sorted = false;
   }
   if (settings.gather == GATHER_VOXEL && builder) {

@@ -64,12 +64,12 @@ class VoxelArray {
   const VoxelRange& operator[](uint64_t i) const { return cells_.get()[i]; }
   const VoxelRange* begin() const { return data(); }
   const VoxelRange* end() const { return data() + size_; }
-  // Empties the cells of `keys` (VOXEL_KEY_INVALID and keys past the end skipped): what a
-  // frame's build set, so that the next frame's build starts from an empty array without
-  // touching the pages no photon's voxel falls in.
-  void clear(const std::vector<uint>& keys) {
-    for (uint k : keys)
-      if (k < size_) cells_.get()[k] = VoxelRange{0u, 0u};
+  // Empties the cells of the first `count` of `keys` (keys past the end skipped): what a
+  // frame's build set from its sorted map's valid photons, so that the next frame's build starts
+  // from an empty array without touching the pages no photon's voxel falls in.
+  void clear(const std::vector<uint>& keys, size_t count) {
+    for (size_t i = 0; i < count && i < keys.size(); ++i)
+      if (keys[i] < size_) cells_.get()[keys[i]] = VoxelRange{0u, 0u};
   }
 
  private:
