@@ -21,8 +21,8 @@ namespace {
   M(Material, pad0)                                                                               \
   S(Shape) M(Shape, type) M(Shape, material) M(Shape, first) M(Shape, count)            \
   M(Shape, p0) M(Shape, p1)                                                                       \
-  S(Blob) M(Blob, center) M(Blob, radius) M(Blob, weight) M(Blob, inv_radius2) M(Blob, pad0)      \
-  M(Blob, pad1)                                                                                   \
+  S(Blob) M(Blob, center) M(Blob, radius) M(Blob, weight) M(Blob, inv_radius2)                   \
+  M(Blob, iso_radius) M(Blob, pad1)                                                               \
   S(Light) M(Light, type) M(Light, grid_x) M(Light, grid_y) M(Light, first_photon)                \
   M(Light, position) M(Light, shadow_samples) M(Light, power) M(Light, pad0) M(Light, corner)     \
   M(Light, pad1) M(Light, edge_u) M(Light, pad2) M(Light, edge_v) M(Light, pad3)                  \

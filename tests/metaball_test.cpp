@@ -5,6 +5,7 @@
 #include <random>
 #include <vector>
 
+#include "core/scene.h"
 #include "shared/intersect.h"
 
 using namespace caustics;
@@ -19,7 +20,7 @@ struct BlobScene {
   BlobScene(std::vector<Blob> b, float threshold) : blobs(std::move(b)) {
     vec3 lo(1e30f), hi(-1e30f);
     for (Blob& blob : blobs) {
-      blob.inv_radius2 = 1.0f / (blob.radius * blob.radius);
+      derive_blob(blob, threshold);
       lo = min(lo, blob.center - vec3(blob.radius));
       hi = max(hi, blob.center + vec3(blob.radius));
     }
@@ -176,6 +177,38 @@ TEST(Metaballs, ThinNeckIsFound) {
   EXPECT_NEAR(t, t_ref, 1e-4);
   EXPECT_GT(3.0f - t, 0.0f);
   EXPECT_LT(3.0f - t, 0.05f);  // the neck is thin
+}
+
+// A segment of the ray where one blob alone contributes is solved as a sphere, its iso_radius
+// (derive_blob). A blob weaker than the threshold has none: alone it makes no surface, beside
+// another it still bulges their common one. Rays across both, against the march.
+TEST(Metaballs, ABlobWeakerThanTheThresholdOnlyAddsToItsNeighbour) {
+  BlobScene s({{vec3(0.0f), 1.0f, 1.0f, 0, 0, 0}, {vec3(1.2f, 0.0f, 0.0f), 1.0f, 0.2f, 0, 0, 0}},
+              0.25f);
+  EXPECT_EQ(s.blobs[1].iso_radius, 0.0f);
+  float q = 1.0f - s.blobs[0].iso_radius * s.blobs[0].iso_radius;  // the strong blob's sphere
+  EXPECT_NEAR(q * q * q, 0.25f, 1e-6f);
+  int hits = 0;
+  for (int i = 0; i <= 40; ++i) {
+    float x = -1.0f + 3.2f * float(i) / 40.0f;  // the weak blob alone from x = 1.0 on
+    for (float z : {0.0f, 0.3f}) {
+      Ray ray = make_ray(vec3(x, 3.0f, z), vec3(0.0f, -1.0f, 0.0f), 0.0f, 1e30f);
+      float t;
+      bool hit = intersect_metaballs(s.buffers, s.shape, ray, t);
+      double t_ref, peak;
+      bool ref = s.march(ray, 1e-4, t_ref, peak);
+      if (hit != ref && std::abs(peak) < 1e-4) continue;  // grazing: either answer
+      ASSERT_EQ(hit, ref) << "x " << x << " z " << z;
+      if (hit) {
+        EXPECT_NEAR(t, t_ref, 1e-4) << "x " << x << " z " << z;
+      }
+      if (x > 1.05f) {
+        EXPECT_FALSE(hit) << "x " << x;
+      }
+      hits += hit;
+    }
+  }
+  EXPECT_GT(hits, 20);
 }
 
 TEST(Metaballs, RayStartingInsideFindsTheExit) {

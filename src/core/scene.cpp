@@ -143,7 +143,7 @@ void finalize_shape(Scene& scene, size_t i) {
           fail(scene, label + ": radius must be > 0 (got " + std::to_string(blob.radius) + ")");
         if (!(blob.weight > 0.0f) || !std::isfinite(blob.weight))
           fail(scene, label + ": weight must be > 0 (got " + std::to_string(blob.weight) + ")");
-        blob.inv_radius2 = 1.0f / (blob.radius * blob.radius);
+        derive_blob(blob, threshold);
         // The field is zero outside every blob's support sphere, so the union of the supports'
         // boxes bounds the surface; the intersector clips rays to it before root finding.
         lo = min(lo, blob.center - vec3(blob.radius));
@@ -446,6 +446,14 @@ void finalize_lights(Scene& scene) {
 }
 
 }  // namespace
+
+void derive_blob(Blob& blob, float threshold) {
+  blob.inv_radius2 = 1.0f / (blob.radius * blob.radius);
+  // w (1 - r^2 / R^2)^3 = T where r^2 = R^2 (1 - (T / w)^(1/3)): in double, for the one root.
+  double ratio = double(threshold) / double(blob.weight);
+  blob.iso_radius =
+      ratio < 1.0 ? float(double(blob.radius) * std::sqrt(1.0 - std::cbrt(ratio))) : 0.0f;
+}
 
 void finalize_scene(Scene& scene) {
   check_materials(scene);

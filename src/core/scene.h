@@ -110,7 +110,11 @@ void animate_scene(Scene& scene, float time);
 // of every shape and hash of every triangle.
 void blobs_moved(Scene& scene);
 
-// Fills derived fields (blob inv_radius2, metaball bounding boxes, lights' first_photon, the
+// A blob's fields that follow from its radius and weight and its shape's threshold: inv_radius2
+// and iso_radius.
+void derive_blob(Blob& blob, float threshold);
+
+// Fills derived fields (derive_blob's, metaball bounding boxes, lights' first_photon, the
 // bounds when not given) and checks what the loader cannot check field by field. Throws
 // InputError. Idempotent: call again after changing the lights' grids.
 void finalize_scene(Scene& scene);

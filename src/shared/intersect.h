@@ -444,7 +444,8 @@ OUT_OF_LINE bool intersect_metaballs(SCENE_IN Shape shape, Ray ray, OUT(float) t
     Poly6 field;  // in tau = t - t_cur: coefficients of tau^j
     for (int j = 0; j <= 6; ++j) field.c[j] = 0.0f;
     field.c[0] = -threshold;
-    bool any_support = false;  // some blob contributes here ("active" is reserved in GLSL)
+    uint supports = 0u;  // blobs contributing here ("active" is reserved in GLSL)
+    uint lone = 0u;      // one of them: the only one where supports == 1
     for (uint i = 0u; i < shape.count; ++i) {
       if ((live & (1u << i)) == 0u) continue;
       Blob blob = BLOB(shape.first + i);
@@ -465,7 +466,8 @@ OUT_OF_LINE bool intersect_metaballs(SCENE_IN Shape shape, Ray ray, OUT(float) t
         continue;
       }
       t_next = min(t_next, t1);
-      any_support = true;
+      supports += 1u;
+      lone = i;
       // q(tau) = 1 - |m + tau d|^2 / R^2 = q0 + q1 tau + q2 tau^2, with m the offset at t_cur.
       vec3 m = ray.origin + t_cur * ray.dir - blob.center;
       float q0 = 1.0f - dot(m, m) * blob.inv_radius2;
@@ -480,7 +482,21 @@ OUT_OF_LINE bool intersect_metaballs(SCENE_IN Shape shape, Ray ray, OUT(float) t
       field.c[5] += w * 3.0f * q1 * q2 * q2;
       field.c[6] += w * q2 * q2 * q2;
     }
-    if (any_support) {
+    if (supports == 1u) {
+      // One blob alone: the field reaches the threshold on its iso_radius sphere, whose first
+      // root from t_cur on is the segment's (a quarter of the paper's segments; the polynomial
+      // and its Bernstein search cost several times a sphere's roots).
+      Blob blob = BLOB(shape.first + lone);
+      float r0;
+      float r1;
+      if (blob.iso_radius > 0.0f && sphere_roots(blob.center, blob.iso_radius, ray, r0, r1)) {
+        float root = r0 >= t_cur ? r0 : r1;
+        if (root >= t_cur && root < t_next) {
+          t = root;
+          return t > ray.tmin && t < ray.tmax;
+        }
+      }
+    } else if (supports > 1u) {
       // Rescale tau = s * L to s in [0, 1], where the Bernstein bound is taken.
       float len = t_next - t_cur;
       float scale = 1.0f;

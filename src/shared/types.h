@@ -82,8 +82,9 @@ struct Blob {
   VEC3(center);
   float radius;       // support radius (> 0)
   float weight;       // field strength at the centre (> 0)
-  float inv_radius2;  // 1 / radius^2, filled by the scene builder
-  float pad0;
+  float inv_radius2;  // 1 / radius^2, filled by the scene builder (derive_blob, core/scene.h)
+  float iso_radius;   // where this blob's kernel alone equals its shape's threshold (0: nowhere,
+                      // its weight <= the threshold), filled by the scene builder too
   float pad1;
 };
 
