@@ -131,6 +131,13 @@ nlohmann::json work_json(const Pass4Work& w, double render_ms) {
                         {"p50", w.visited_p50},
                         {"p99", w.visited_p99},
                         {"max", w.visited_max}}},
+                      {"metaballs",
+                       {{"tests", w.metaball_tests},
+                        {"culled", w.metaball_culled},
+                        {"segments", w.metaball_segments},
+                        {"sphere_segments", w.sphere_segments},
+                        {"bernstein_steps", w.bernstein_steps},
+                        {"polish_steps", w.polish_steps}}},
                       {"late_gathers", w.late_gathers},
                       {"late_visited_max", w.late_visited_max},
                       {"within_fraction", per(w.within, w.visited)}};

@@ -419,6 +419,16 @@ TEST(Pass4Work, EachRayCountsTheBoxesAndPrimitivesItTests) {
   EXPECT_GT(w.primitive_tests, 0u);
   EXPECT_LE(w.primitive_tests, w.rays + w.shadow_rays);  // one shape in the leaf
   EXPECT_LE(w.late_gathers, w.gathers);
+  // The metaball walk: a test per ray that reaches the blobs' box, at most one; the bound
+  // turns some away, the others walk segments, some of them one blob's alone.
+  EXPECT_GT(w.metaball_tests, 0u);
+  EXPECT_LE(w.metaball_tests, w.primitive_tests);
+  EXPECT_GT(w.metaball_culled, 0u);
+  EXPECT_LT(w.metaball_culled, w.metaball_tests);
+  EXPECT_GT(w.sphere_segments, 0u);
+  EXPECT_LT(w.sphere_segments, w.metaball_segments);
+  EXPECT_GE(w.bernstein_steps, w.metaball_segments - w.sphere_segments);
+  EXPECT_GT(w.polish_steps, 0u);
 
   Scene mesh = test_scenes::glass_mesh_over_floor(2.0f, 7.0f, 1.0f, 8, 32, 48);
   RenderSettings s = small_settings(GATHER_VOXEL);

@@ -66,6 +66,16 @@ struct Pass4Work {
   // triangles; not the planes, tested before the BVH) tested.
   uint64_t node_tests = 0;
   uint64_t primitive_tests = 0;
+  // The metaball walk (shared/intersect.h's intersect_metaballs) of those rays: the rays that
+  // reach a metaball shape's box, those of them its peak bound turns away, the segments walked
+  // where some blob contributes, those of them with one blob alone (solved as its iso sphere),
+  // the Bernstein steps of the others' root searches, and the iterations of their root polish.
+  uint64_t metaball_tests = 0;
+  uint64_t metaball_culled = 0;
+  uint64_t metaball_segments = 0;
+  uint64_t sphere_segments = 0;
+  uint64_t bernstein_steps = 0;
+  uint64_t polish_steps = 0;
   // Photons visited per gather: the median, the 99th percentile and the most.
   double visited_p50 = 0, visited_p99 = 0;
   uint64_t visited_max = 0;

@@ -77,6 +77,24 @@ inline void count_node_tests(uint n) {
 inline void count_primitive_tests(uint n) {
   counting->work.primitive_tests += n;
 }
+inline void count_metaball_tests(uint n) {
+  counting->work.metaball_tests += n;
+}
+inline void count_metaball_culled(uint n) {
+  counting->work.metaball_culled += n;
+}
+inline void count_metaball_segments(uint n) {
+  counting->work.metaball_segments += n;
+}
+inline void count_sphere_segments(uint n) {
+  counting->work.sphere_segments += n;
+}
+inline void count_bernstein_steps(uint n) {
+  counting->work.bernstein_steps += n;
+}
+inline void count_polish_steps(uint n) {
+  counting->work.polish_steps += n;
+}
 
 }  // namespace
 }  // namespace caustics::cpu
@@ -120,6 +138,12 @@ Pass4Work count_pass4_work(const SceneBuffers& scene, unsigned threads) {
     total.search_reads += c.work.search_reads;
     total.node_tests += c.work.node_tests;
     total.primitive_tests += c.work.primitive_tests;
+    total.metaball_tests += c.work.metaball_tests;
+    total.metaball_culled += c.work.metaball_culled;
+    total.metaball_segments += c.work.metaball_segments;
+    total.sphere_segments += c.work.sphere_segments;
+    total.bernstein_steps += c.work.bernstein_steps;
+    total.polish_steps += c.work.polish_steps;
     total.late_gathers += c.work.late_gathers;
     total.late_visited_max = std::max(total.late_visited_max, c.work.late_visited_max);
     per_gather.insert(per_gather.end(), c.per_gather.begin(), c.per_gather.end());

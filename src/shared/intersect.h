@@ -287,6 +287,7 @@ INLINE float poly6_polish_root(Poly6 power, float lo, float hi, float start) {
   float f_lo = poly6_eval(power, lo);
   float s = start > lo && start < hi ? start : 0.5f * (lo + hi);
   for (int it = 0; it < 40; ++it) {
+    PASS4_COUNT(polish_steps, 1u);
     float f = poly6_eval(power, s);
     if (f == 0.0f) return s;
     if ((f > 0.0f) == (f_lo > 0.0f)) {
@@ -320,6 +321,7 @@ INLINE float poly6_first_root(Poly6 power) {
   uint level = 0u;
   uint index = 0u;
   for (uint step = 0u; step < 4096u; ++step) {
+    PASS4_COUNT(bernstein_steps, 1u);
     float width = 1.0f / float(1u << level);
     float lo = float(index) * width;
     float hi = lo + width;
@@ -397,6 +399,7 @@ OUT_OF_LINE bool intersect_metaballs(SCENE_IN Shape shape, Ray ray, OUT(float) t
   float t_cur = max(ray.tmin, box_near);
   float t_end = min(ray.tmax, box_far);
   float threshold = shape.p0.w;
+  PASS4_COUNT(metaball_tests, 1u);
   // `live` marks the blobs whose support interval along the ray reaches into [t_cur, t_end).
   // The walk below needs each live blob's interval at every segment. The CPU keeps them in
   // arrays, taken once per ray (a tenth of pass 1 saved, docs/benchmarks.md: a build with
@@ -436,7 +439,10 @@ OUT_OF_LINE bool intersect_metaballs(SCENE_IN Shape shape, Ray ray, OUT(float) t
 #endif
     live |= 1u << i;
   }
-  if (ray_peak < 0.999f * threshold) return false;
+  if (ray_peak < 0.999f * threshold) {
+    PASS4_COUNT(metaball_culled, 1u);
+    return false;
+  }
   // Walk the segments between consecutive support-interval ends.
   for (uint segment = 0u; segment < 2u * MAX_BLOBS_PER_SHAPE + 1u && t_cur < t_end && live != 0u;
        ++segment) {
@@ -482,10 +488,13 @@ OUT_OF_LINE bool intersect_metaballs(SCENE_IN Shape shape, Ray ray, OUT(float) t
       field.c[5] += w * 3.0f * q1 * q2 * q2;
       field.c[6] += w * q2 * q2 * q2;
     }
+    PASS4_COUNT(metaball_segments, supports > 0u ? 1u : 0u);
     if (supports == 1u) {
+      PASS4_COUNT(sphere_segments, 1u);
       // One blob alone: the field reaches the threshold on its iso_radius sphere, whose first
-      // root from t_cur on is the segment's (a quarter of the paper's segments; the polynomial
-      // and its Bernstein search cost several times a sphere's roots).
+      // root from t_cur on is the segment's. A quarter of pass 4's segments in the paper's scene
+      // (`render --stats --work`: metaballs.sphere_segments), each of which would otherwise
+      // make the polynomial's Bernstein form and search it.
       Blob blob = BLOB(shape.first + lone);
       float r0;
       float r1;
