@@ -195,6 +195,13 @@ INLINE vec3 run_photon_contribution(SCENE_IN uint i, RunColumn column, vec3 p) {
 INLINE vec3 gather_run(SCENE_IN uint begin, uint end, RunColumn column, vec3 p) {
   vec3 sum = vec3(0.0f);
   PASS4_COUNT(visited, end - begin);
+  if (!column.check && FRAME.gather != GATHER_BRUTE) {
+    // The dense grid's and the lexicographic runs: every photon counts, in place.
+    uint kernel = FRAME.gather_kernel;
+    float eps = FRAME.eps;
+    for (uint i = begin; i < end; ++i) sum += photon_contribution(PHOTON(i), p, kernel, eps);
+    return sum;
+  }
   for (uint i = begin; i < end; ++i) sum += run_photon_contribution(SCENE i, column, p);
   return sum;
 }
