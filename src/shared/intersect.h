@@ -494,13 +494,16 @@ OUT_OF_LINE bool intersect_metaballs(SCENE_IN Shape shape, Ray ray, OUT(float) t
       // One blob alone: the field reaches the threshold on its iso_radius sphere, whose first
       // root from t_cur on is the segment's. A quarter of pass 4's segments in the paper's scene
       // (`render --stats --work`: metaballs.sphere_segments), each of which would otherwise
-      // make the polynomial's Bernstein form and search it.
+      // make the polynomial's Bernstein form and search it. The field's sign at t_cur (the
+      // polynomial's constant term) says which root comes first: the sphere's exit from inside,
+      // else its entry, where rounding may put it a little before t_cur.
       Blob blob = BLOB(shape.first + lone);
       float r0;
       float r1;
-      if (blob.iso_radius > 0.0f && sphere_roots(blob.center, blob.iso_radius, ray, r0, r1)) {
-        float root = r0 >= t_cur ? r0 : r1;
-        if (root >= t_cur && root < t_next) {
+      if (blob.iso_radius > 0.0f && sphere_roots(blob.center, blob.iso_radius, ray, r0, r1) &&
+          r1 >= t_cur) {
+        float root = field.c[0] > 0.0f ? r1 : max(r0, t_cur);
+        if (root < t_next) {
           t = root;
           return t > ray.tmin && t < ray.tmax;
         }
