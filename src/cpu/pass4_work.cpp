@@ -46,12 +46,16 @@ struct Counting {
 };
 thread_local Counting* counting = nullptr;
 
-inline void count_rays(uint n) {
-  counting->work.rays += n;
-}
-inline void count_shadow_rays(uint n) {
-  counting->work.shadow_rays += n;
-}
+// The counters that only add up, each a hook of its own name; gathers and visited also mark
+// where a gather starts and what it visits.
+#define CAUSTICS_SUMMED_COUNTERS(X)                                                       \
+  X(rays) X(shadow_rays) X(within) X(voxel_reads) X(search_reads) X(node_tests)          \
+  X(primitive_tests) X(metaball_tests) X(metaball_culled) X(metaball_segments)           \
+  X(sphere_segments) X(bernstein_steps) X(polish_steps)
+#define CAUSTICS_COUNT_HOOK(name) \
+  inline void count_##name(uint n) { counting->work.name += n; }
+CAUSTICS_SUMMED_COUNTERS(CAUSTICS_COUNT_HOOK)
+#undef CAUSTICS_COUNT_HOOK
 inline void count_gathers(uint n) {
   counting->end_gather();
   counting->pixel_gather = counting->pixel_gathers++;
@@ -61,39 +65,6 @@ inline void count_gathers(uint n) {
 inline void count_visited(uint n) {
   counting->work.visited += n;
   counting->gather_visits += n;
-}
-inline void count_within(uint n) {
-  counting->work.within += n;
-}
-inline void count_voxel_reads(uint n) {
-  counting->work.voxel_reads += n;
-}
-inline void count_search_reads(uint n) {
-  counting->work.search_reads += n;
-}
-inline void count_node_tests(uint n) {
-  counting->work.node_tests += n;
-}
-inline void count_primitive_tests(uint n) {
-  counting->work.primitive_tests += n;
-}
-inline void count_metaball_tests(uint n) {
-  counting->work.metaball_tests += n;
-}
-inline void count_metaball_culled(uint n) {
-  counting->work.metaball_culled += n;
-}
-inline void count_metaball_segments(uint n) {
-  counting->work.metaball_segments += n;
-}
-inline void count_sphere_segments(uint n) {
-  counting->work.sphere_segments += n;
-}
-inline void count_bernstein_steps(uint n) {
-  counting->work.bernstein_steps += n;
-}
-inline void count_polish_steps(uint n) {
-  counting->work.polish_steps += n;
 }
 
 }  // namespace
@@ -129,21 +100,11 @@ Pass4Work count_pass4_work(const SceneBuffers& scene, unsigned threads) {
     c.end_gather();
     counting = nullptr;
     std::lock_guard<std::mutex> lock(mutex);
-    total.rays += c.work.rays;
-    total.shadow_rays += c.work.shadow_rays;
+#define CAUSTICS_ADD_COUNT(name) total.name += c.work.name;
+    CAUSTICS_SUMMED_COUNTERS(CAUSTICS_ADD_COUNT)
+#undef CAUSTICS_ADD_COUNT
     total.gathers += c.work.gathers;
     total.visited += c.work.visited;
-    total.within += c.work.within;
-    total.voxel_reads += c.work.voxel_reads;
-    total.search_reads += c.work.search_reads;
-    total.node_tests += c.work.node_tests;
-    total.primitive_tests += c.work.primitive_tests;
-    total.metaball_tests += c.work.metaball_tests;
-    total.metaball_culled += c.work.metaball_culled;
-    total.metaball_segments += c.work.metaball_segments;
-    total.sphere_segments += c.work.sphere_segments;
-    total.bernstein_steps += c.work.bernstein_steps;
-    total.polish_steps += c.work.polish_steps;
     total.late_gathers += c.work.late_gathers;
     total.late_visited_max = std::max(total.late_visited_max, c.work.late_visited_max);
     per_gather.insert(per_gather.end(), c.per_gather.begin(), c.per_gather.end());
