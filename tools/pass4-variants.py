@@ -14,7 +14,8 @@ The binary each was measured with (its host code must match the sources' layouts
 may pass defines the sources then obey, such as TRACE_STACK_SIZE):
   cba000a/*, 60f69b8/*, ff0e6a2/base and ff0e6a2/ts6: 60f69b8's binary (no TRACE_STACK_SIZE
     from the host: the ray stack has 17 entries unless the variant says);
-  ff0e6a2/p32 and ff0e6a2/u32: ff0e6a2's binary.
+  ff0e6a2/p32 and ff0e6a2/u32: ff0e6a2's binary;
+  956128a/*: 956128a's binary (or a later one whose layouts are the same).
 """
 import argparse
 import io
@@ -284,6 +285,25 @@ def ray_stack_6(files):
                    '#define TRACE_STACK_SIZE 6\n#include "bindings.glsl"')
 
 
+def intersect_of(commit):
+    """The base's sources with shared/intersect.h as it was at `commit` (a binary whose Blob
+    and Shape layouts that file reads the same way)."""
+    def edit(files):
+        files["shared/intersect.h"] = subprocess.run(
+            ["git", "show", f"{commit}:src/shared/intersect.h"], check=True, capture_output=True,
+            text=True).stdout
+    edit.__doc__ = f"shared/intersect.h of {commit}"
+    return edit
+
+
+def no_peak_bound(files):
+    """The metaball walk without its per-ray peak bound (a213d40): every ray that reaches the
+    blobs' box walks its segments."""
+    p = "shared/intersect.h"
+    files[p] = sub(files[p], "  if (ray_peak < 0.999f * threshold) {\n",
+                   "  if (false && ray_peak < 0.999f * threshold) {\n")
+
+
 def chain(*edits):
     def edit(files):
         for e in edits:
@@ -320,6 +340,15 @@ VARIANTS = {
     "ff0e6a2/ts6": ray_stack_6,
     "ff0e6a2/p32": bvh_stack_size(32),
     "ff0e6a2/u32": chain(unpacked_shared_bvh_stack, bvh_stack_size(32)),
+    # The voxel pass's ray trees on the H100, 2026-12-22: 0.5 ms slower than at 2974085 while
+    # the `none` kernel and pass 1 are not. The metaball walk of each commit between, and the
+    # peak bound alone, with 956128a's binary.
+    "956128a/base": none,
+    "956128a/i2974085": intersect_of("2974085"),
+    "956128a/ia213d40": intersect_of("a213d40"),
+    "956128a/idf6a23e": intersect_of("df6a23e"),
+    "956128a/i4ebeab7": intersect_of("4ebeab7"),
+    "956128a/nopeak": no_peak_bound,
 }
 
 
