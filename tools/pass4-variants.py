@@ -285,14 +285,13 @@ def ray_stack_6(files):
                    '#define TRACE_STACK_SIZE 6\n#include "bindings.glsl"')
 
 
-def intersect_of(commit):
-    """The base's sources with shared/intersect.h as it was at `commit` (a binary whose Blob
-    and Shape layouts that file reads the same way)."""
+def file_of(path, commit):
+    """The base's sources with one file (under src/) as it was at `commit`, for a binary whose
+    layouts that file reads the same way."""
     def edit(files):
-        files["shared/intersect.h"] = subprocess.run(
-            ["git", "show", f"{commit}:src/shared/intersect.h"], check=True, capture_output=True,
-            text=True).stdout
-    edit.__doc__ = f"shared/intersect.h of {commit}"
+        files[path] = subprocess.run(["git", "show", f"{commit}:src/{path}"], check=True,
+                                     capture_output=True, text=True).stdout
+    edit.__doc__ = f"{path} of {commit}"
     return edit
 
 
@@ -342,13 +341,14 @@ VARIANTS = {
     "ff0e6a2/u32": chain(unpacked_shared_bvh_stack, bvh_stack_size(32)),
     # The voxel pass's ray trees on the H100, 2026-12-22: 0.5 ms slower than at 2974085 while
     # the `none` kernel and pass 1 are not. The metaball walk of each commit between, and the
-    # peak bound alone, with 956128a's binary.
+    # peak bound alone, with 956128a's binary; and the gather loop of 4ebeab7 (55dde37 undone).
     "956128a/base": none,
-    "956128a/i2974085": intersect_of("2974085"),
-    "956128a/ia213d40": intersect_of("a213d40"),
-    "956128a/idf6a23e": intersect_of("df6a23e"),
-    "956128a/i4ebeab7": intersect_of("4ebeab7"),
+    "956128a/i2974085": file_of("shared/intersect.h", "2974085"),
+    "956128a/ia213d40": file_of("shared/intersect.h", "a213d40"),
+    "956128a/idf6a23e": file_of("shared/intersect.h", "df6a23e"),
+    "956128a/i4ebeab7": file_of("shared/intersect.h", "4ebeab7"),
     "956128a/nopeak": no_peak_bound,
+    "956128a/g4ebeab7": file_of("shared/gather.h", "4ebeab7"),
 }
 
 
