@@ -415,9 +415,10 @@ OUT_OF_LINE bool intersect_metaballs(SCENE_IN Shape shape, Ray ray, OUT(float) t
   // within [t_cur, t_end) nearest its centre. Their sum below the threshold: no root anywhere
   // (the weights are positive), and no segment to walk; a margin of 1e-3 of the threshold
   // keeps the rounding of far rays (a light 10^3 units away) from turning away a grazing hit.
-  // In the paper's scene it turns away most of the rays that reach the metaballs' box. (The same
-  // bound per segment saved no time: the segments it skips are those whose Bernstein bound is
-  // settled at once; docs/benchmarks.md, "The CPU frame".)
+  // In the paper's scene it turns away 44% of pass 4's rays that reach the metaballs' box
+  // (`render --stats --work`: metaballs.culled of metaballs.tests). The same bound per segment
+  // saved no time: the segments it skips are those whose Bernstein bound is settled at once
+  // (docs/benchmarks.md, "The CPU frame").
   float ray_peak = 0.0f;
   uint live = 0u;
   for (uint i = 0u; i < shape.count; ++i) {
