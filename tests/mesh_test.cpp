@@ -243,8 +243,10 @@ uint closest_by_brute_force(const Scene& scene, const SceneBuffers& b, const Ray
 }
 
 // The BVH traversal against closest_by_brute_force on each ray: the same shape hit (or none),
-// at the same t, occluded() where anything is hit, a unit normal. Returns the rays that hit.
-size_t expect_brute_force_hits(const Scene& scene, const std::vector<Ray>& rays) {
+// at the same t, occluded() where anything is hit, a unit normal. Returns the rays that hit
+// (that hit shape `counted`, where given).
+size_t expect_brute_force_hits(const Scene& scene, const std::vector<Ray>& rays,
+                               uint counted = ~0u) {
   RenderSettings settings = default_settings(scene);
   FrameParams frame = make_frame_params(scene, settings, make_voxel_grid(scene, 0.1f, 1u << 20));
   SceneBuffers b = cpu::scene_buffers(scene, frame);
@@ -258,7 +260,7 @@ size_t expect_brute_force_hits(const Scene& scene, const std::vector<Ray>& rays)
     EXPECT_EQ(found, best_shape != ~0u) << "ray " << i;
     EXPECT_EQ(occluded(b, ray), found) << "ray " << i;
     if (!found || best_shape == ~0u) continue;
-    ++hits;
+    hits += counted == ~0u || hit.shape == counted;
     EXPECT_EQ(hit.shape, best_shape) << "ray " << i;
     EXPECT_NEAR(hit.t, best_t, 1e-5f * std::max(1.0f, best_t)) << "ray " << i;
     EXPECT_NEAR(length(hit.normal), 1.0f, 1e-4f) << "ray " << i;
@@ -296,7 +298,8 @@ TEST(BvhTraversal, SplitTrianglesGiveTheSameHitsBeforeAndAfterARefit) {
       const vec3 target(3.0f * u(rng) - 1.5f, 1.0f, 3.0f * u(rng) - 1.5f);
       rays.push_back(make_ray(o, normalize(target - o), 0.0f, T_INFINITY));
     }
-    EXPECT_GT(expect_brute_force_hits(scene, rays), 5000u);  // (the rays aim at the fan)
+    const uint fan = uint(scene.shapes.size() - 2);
+    EXPECT_GT(expect_brute_force_hits(scene, rays, fan), 1500u);  // the rays aim at the fan
   };
   check("built");
   for (Vertex& v : scene.vertices) v.position += vec3(0.3f * v.position.z, 0.2f, -0.1f);  // shear
