@@ -15,3 +15,11 @@ find_path(TINYEXR_INCLUDE_DIR tinyexr.h REQUIRED)
 find_library(ZLIB_STATIC_LIBRARY NAMES libz.a z REQUIRED)
 target_include_directories(caustics_core SYSTEM PRIVATE ${TINYEXR_INCLUDE_DIR})
 target_link_libraries(caustics_core PRIVATE ${ZLIB_STATIC_LIBRARY})
+# The fuzz build (preset fuzz): the BVH builder without libFuzzer's comparison tracing. Its
+# comparisons are of coordinates, which steer no parsing, and tracing each of them took the
+# shipped wine glass (29K pieces, 39 ms in a release build) to 10.4 s of its 10 s limit an input.
+# Its edges are still covered, and ASan and UBSan still check it.
+if(CAUSTICS_FUZZ)
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/bvh.cpp PROPERTIES
+                              COMPILE_OPTIONS -fno-sanitize-coverage=trace-cmp)
+endif()
