@@ -22,6 +22,7 @@ import io
 import pathlib
 import shutil
 import subprocess
+import tempfile
 import sys
 import tarfile
 
@@ -303,6 +304,58 @@ def no_peak_bound(files):
                    "  if (false && ray_peak < 0.999f * threshold) {\n")
 
 
+def no_tree_gather(files):
+    """A diagnosis, not an image: the deferred kernel never gathers in its ray trees (a point
+    past the overflow's capacity is dropped), so none of the gather's code is compiled into it."""
+    p = "gl/shaders/render.comp"
+    files[p] = sub(files[p], "#define DEFER_GATHER(p, weight) defer_gather(p, weight)\n",
+                   "#define DEFER_GATHER(p, weight) (defer_gather(p, weight) || true)\n")
+
+
+def plain_tree_runs(files):
+    """The deferred kernel's in-tree gather (past the overflow's capacity) sums its runs with
+    the general loop only, without gather_run's loop for dense runs (55dde37)."""
+    p = "shared/gather.h"
+    files[p] = sub(files[p], "  if (!column.check && FRAME.gather != GATHER_BRUTE) {\n",
+                   "#ifndef DEFERRED_GATHER\n  if (!column.check && FRAME.gather != GATHER_BRUTE) {\n")
+    files[p] = sub(files[p], "    return sum;\n  }\n  for (uint i = begin; i < end; ++i) sum += run_photon",
+                   "    return sum;\n  }\n#endif\n  for (uint i = begin; i < end; ++i) sum += run_photon")
+
+
+def nv_option(option):
+    """NVIDIA's compiler option (#pragma optionNV, which other compilers ignore) for pass 4."""
+    def edit(files):
+        p = "gl/shaders/render.comp"
+        files[p] = sub(files[p], "#define BVH_STACK_PACKED", f"#pragma optionNV({option})\n#define BVH_STACK_PACKED")
+    edit.__doc__ = f"#pragma optionNV({option}) in render.comp"
+    return edit
+
+
+def undo(commit, path="shared/intersect.h"):
+    """The base's file (under src/) with one earlier commit's change to it reversed (git apply
+    -R of that commit's diff; the file's lines it touched must be as that commit left them)."""
+    def edit(files):
+        diff = subprocess.run(["git", "show", "--format=", commit, "--", f"src/{path}"],
+                              check=True, capture_output=True, text=True).stdout
+        with tempfile.TemporaryDirectory() as tmp:
+            target = pathlib.Path(tmp) / "src" / path
+            target.parent.mkdir(parents=True)
+            target.write_text(files[path])
+            subprocess.run(["git", "apply", "-R", "--unsafe-paths", f"--directory=", "-"],
+                           input=diff, text=True, check=True, cwd=tmp)
+            files[path] = target.read_text()
+    edit.__doc__ = f"{path} with {commit}'s change undone"
+    return edit
+
+
+def midpoint_polish(files):
+    """The root polish starts at the bracket's midpoint, as before df6a23e (its start argument,
+    the false-position point, left unused)."""
+    p = "shared/intersect.h"
+    files[p] = sub(files[p], "  float s = start > lo && start < hi ? start : 0.5f * (lo + hi);\n",
+                   "  float s = 0.5f * (lo + hi);\n")
+
+
 def chain(*edits):
     def edit(files):
         for e in edits:
@@ -349,6 +402,26 @@ VARIANTS = {
     "956128a/i4ebeab7": file_of("shared/intersect.h", "4ebeab7"),
     "956128a/nopeak": no_peak_bound,
     "956128a/g4ebeab7": file_of("shared/gather.h", "4ebeab7"),
+    # Every shader source as it was at 2974085 (the three files that changed since): for the
+    # newer binary, against 2974085's own (a host-side cause of the voxel pass's regression).
+    "956128a/s2974085": chain(file_of("shared/intersect.h", "2974085"),
+                              file_of("shared/gather.h", "2974085"),
+                              file_of("shared/types.h", "2974085")),
+    "956128a/notree": no_tree_gather,
+    "956128a/notree-i2974085": chain(no_tree_gather, file_of("shared/intersect.h", "2974085")),
+    "956128a/plaintree": plain_tree_runs,
+    "956128a/plaintree-i2974085": chain(plain_tree_runs, file_of("shared/intersect.h", "2974085")),
+    "956128a/plaintree-ia213d40": chain(plain_tree_runs, file_of("shared/intersect.h", "a213d40")),
+    "956128a/plaintree-i4ebeab7": chain(plain_tree_runs, file_of("shared/intersect.h", "4ebeab7")),
+    "956128a/plaintree-nopeak": chain(plain_tree_runs, no_peak_bound),
+    # Which of the metaball changes after a213d40 makes the voxel pass's ray trees slow.
+    "956128a/plaintree-u3000bb4": chain(plain_tree_runs, undo("3000bb4")),
+    "956128a/plaintree-udf6a23e": chain(plain_tree_runs, undo("84bc874"), midpoint_polish),
+    "956128a/plaintree-u84bc874": chain(plain_tree_runs, undo("84bc874")),
+    "956128a/u3000bb4": undo("3000bb4"),
+    "956128a/udf6a23e": chain(undo("84bc874"), midpoint_polish),
+    "956128a/nounroll": nv_option("unroll none"),
+    "956128a/inlineall": nv_option("inline all"),
 }
 
 
