@@ -175,6 +175,7 @@ struct Bench {
     FrameSamples samples;
     std::vector<double> engine_ms;
     std::vector<double> animate_ms;
+    const size_t built_before = renderer.program_builds().value_or(std::vector<ProgramBuild>{}).size();
     for (unsigned f = 0; f < warmup + frames; ++f) {
       if (!scene.waters.empty()) {
         RenderSettings moved = s;
@@ -190,6 +191,8 @@ struct Bench {
         engine_ms.push_back(e->passes_ms);
     }
     samples.fill(row);
+    if (std::optional<std::vector<ProgramBuild>> built = renderer.program_builds())
+      row.programs.assign(built->begin() + std::ptrdiff_t(built_before), built->end());
     if (!scene.waters.empty()) {
       char text[96];
       std::snprintf(text, sizeof text, "water moved and BVH refitted: %.3f ms", median(animate_ms));
@@ -213,8 +216,16 @@ struct Bench {
                   work_summary(*row.work, row.render_ms);
     }
     rows.push_back(row);
-    std::fprintf(stderr, "  %u photons, %s: %.3f ms\n", row.photons, row.method.c_str(),
-                 row.frame_ms);
+    double built_ms = 0.0;
+    for (const ProgramBuild& b : row.programs) built_ms += b.ms;
+    if (row.programs.empty()) {
+      std::fprintf(stderr, "  %u photons, %s: %.3f ms\n", row.photons, row.method.c_str(),
+                   row.frame_ms);
+    } else {
+      std::fprintf(stderr, "  %u photons, %s: %.3f ms (its warm-up compiled %zu GL programs in %.1f s)\n",
+                   row.photons, row.method.c_str(), row.frame_ms, row.programs.size(),
+                   built_ms / 1000.0);
+    }
   }
 
   // Brute force only where it finishes: every pixel visits every photon, so the time grows with

@@ -102,10 +102,24 @@ void write_bench_json(const std::string& path, const BenchHeader& h,
                    {"frame", r.frame_ms}};
       row["fps"] = r.fps;
       if (r.work) row["pass4_work"] = work_json(*r.work, r.render_ms);
+      if (!r.programs.empty()) row["gl_programs"] = program_builds_json(r.programs);
     }
     j["rows"].push_back(row);
   }
   write_file(path, j.dump(2) + "\n");
+}
+
+nlohmann::json program_builds_json(const std::vector<ProgramBuild>& builds) {
+  double ms = 0.0;
+  const ProgramBuild* slowest = nullptr;
+  for (const ProgramBuild& b : builds) {
+    ms += b.ms;
+    if (slowest == nullptr || b.ms > slowest->ms) slowest = &b;
+  }
+  return {{"count", builds.size()},
+          {"build_ms", ms},
+          {"slowest", slowest ? nlohmann::json(slowest->what) : nlohmann::json(nullptr)},
+          {"slowest_ms", slowest ? slowest->ms : 0.0}};
 }
 
 nlohmann::json work_json(const Pass4Work& w, double render_ms) {

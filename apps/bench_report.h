@@ -24,7 +24,14 @@ struct BenchRow {
   bool skipped = false;
   std::string note;          // why skipped, or anything the reader should know
   std::optional<Pass4Work> work;  // bench --work: pass 4's work, counted by the CPU reference
+  // GL: the programs compiled while the row's frames ran (its warm-up's, where its method
+  // needed a kernel that the rows before it had not)
+  std::vector<ProgramBuild> programs;
 };
+
+// Program builds as JSON: count, build_ms (in all), slowest and slowest_ms (render --stats'
+// gl_programs, the bench's rows).
+nlohmann::json program_builds_json(const std::vector<ProgramBuild>& builds);
 
 // Pass 4's work as JSON, with the rates it implies at `render_ms` a pass: per pixel and per
 // gather, and the gathers' bytes and photon visits per second (render --stats --work and the

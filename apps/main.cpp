@@ -212,6 +212,8 @@ int run_render(RenderOptions& o) {
                         {"output", o.output}};
     if (std::optional<TileGatherCounts> t = renderer->tile_gathers())
       j["tile_gather"] = {{"tiled_slots", t->tiled}, {"walked_slots", t->walked}};
+    if (std::optional<std::vector<ProgramBuild>> b = renderer->program_builds())
+      j["gl_programs"] = program_builds_json(*b);
     if (passes) {
       const double error = passes->accumulator().relative_error();
       j["progressive"] = {{"passes", passes->passes()},

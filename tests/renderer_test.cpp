@@ -450,6 +450,55 @@ TEST_F(GlRendererTest, TheDeferredGatherGivesTheInlineFrameWhicheverGathersAreSh
   }
 }
 
+// Each GL program is compiled on the first frame that runs it, and the renderer lists it with
+// its time: a default frame (the deferred gather) builds no pass 4 with its gathers inside the
+// ray trees, the largest program; a frame with --inline-gather builds it then, once.
+TEST_F(GlRendererTest, ProgramsAreBuiltByTheFramesThatRunThem) {
+  const Scene scene = small_scene();
+  const RenderSettings s = small_settings(scene);
+  std::unique_ptr<Renderer> renderer = device->make_renderer(scene, s, {});
+  auto render_kernels = [&](const char* with) {
+    int n = 0;
+    const std::vector<ProgramBuild> builds = renderer->program_builds().value();
+    for (const ProgramBuild& b : builds) {
+      EXPECT_GE(b.ms, 0.0) << b.what;
+      if (b.what.rfind("gl/shaders/render.comp", 0) != 0) continue;
+      const bool deferred = b.what.find("DEFERRED_GATHER") != std::string::npos;
+      const bool plain = b.what.find("WITHOUT_CAUSTIC") != std::string::npos;
+      if ((std::string(with) == "DEFERRED_GATHER" && deferred) ||
+          (std::string(with) == "WITHOUT_CAUSTIC" && plain) ||
+          (std::string(with) == "" && !deferred && !plain))
+        n++;
+    }
+    return n;
+  };
+  ASSERT_TRUE(renderer->program_builds().has_value());
+  EXPECT_EQ(render_kernels("DEFERRED_GATHER"), 0) << "nothing of pass 4 before a frame";
+  renderer->render_frame();
+  const size_t built = renderer->program_builds()->size();
+  EXPECT_GT(built, 3u) << "pass 1, pass 4, the sort and the gather";
+  EXPECT_EQ(render_kernels("DEFERRED_GATHER"), 1);
+  EXPECT_EQ(render_kernels(""), 0) << "the ray trees with their gathers inside are not run";
+  EXPECT_EQ(render_kernels("WITHOUT_CAUSTIC"), 0);
+  renderer->render_frame();
+  EXPECT_EQ(renderer->program_builds()->size(), built) << "a second frame compiles nothing";
+  PipelineOptions inline_gather;
+  inline_gather.deferred_gather = false;
+  renderer->update(scene, s, inline_gather);
+  renderer->render_frame();
+  EXPECT_EQ(render_kernels(""), 1);
+  renderer->update(scene, small_settings(scene, GATHER_NONE), {});
+  renderer->render_frame();
+  EXPECT_EQ(render_kernels("WITHOUT_CAUSTIC"), 1);
+  EXPECT_EQ(render_kernels("DEFERRED_GATHER"), 1);
+}
+
+TEST(CpuRenderer, BuildsNoPrograms) {
+  const Scene scene = small_scene();
+  std::unique_ptr<Device> cpu = open_device({.backend = Backend::cpu, .threads = 2});
+  EXPECT_FALSE(cpu->make_renderer(scene, small_settings(scene), {})->program_builds().has_value());
+}
+
 // The GL backend compiles its tracing passes for the scene's shape and material types
 // (shared/types.h's SCENE_SHAPE_TYPES): each built-in scene, and the box scene, still renders the
 // CPU reference's image, whatever its types (planes alone, spheres, boxes, metaballs; diffuse

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 
 #include "core/image.h"
 #include "core/settings.h"
@@ -47,6 +48,14 @@ inline constexpr uint32_t kDefaultTileGatherVisits = 8192;
 struct TileGatherCounts {
   uint32_t tiled = 0;
   uint32_t walked = 0;
+};
+
+// A GL program compiled and linked (gl/shader_loader.h): its source (the path, or both stages',
+// and the defines) and the wall time of the compile and link calls, to the link status. A
+// driver that keeps a shader cache (NVIDIA's) answers from it on later runs.
+struct ProgramBuild {
+  std::string what;
+  double ms = 0.0;
 };
 
 // The work of pass 4, counted by the CPU reference on its own frame of the same scene and

@@ -93,6 +93,9 @@ struct Renderer::Gpu {
   ComputeKernel trace;
   ComputeKernel trace_counting;  // with the histogram fused (compiled on first use)
   ComputeKernel grid;            // lays a GRID_PHOTONS frame's grid (compiled on first use)
+  // Pass 4 with each gather made in its ray tree (--inline-gather, or a device whose storage
+  // blocks cannot hold the deferred gather's points), compiled on first use: the largest
+  // program, which the default frame does not run.
   ComputeKernel render;
   ComputeKernel render_plain;  // --gather none: without gather code (compiled on first use)
   // The deferred gather (made on first use): the ray trees that record their diffuse points,
@@ -239,7 +242,6 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings)
     }
   }
   gpu_->trace = ComputeKernel("gl/shaders/trace.comp", scene_defines());
-  gpu_->render = ComputeKernel("gl/shaders/render.comp", scene_defines());
   throw_gl_errors("creating the GL renderer");
 }
 
@@ -458,6 +460,8 @@ void Renderer::submit_frame(const FrameOptions& options) {
   if (plain && !gpu.render_plain)
     gpu.render_plain =
         ComputeKernel("gl/shaders/render.comp", scene_defines({{"WITHOUT_CAUSTIC"}}));
+  if (!plain && !deferred && !options.raster && !gpu.render)
+    gpu.render = ComputeKernel("gl/shaders/render.comp", scene_defines());
   if (fused && !gpu.trace_counting) {
     gpu.trace_counting = ComputeKernel("gl/shaders/trace.comp", scene_defines({{"COUNT_PHOTONS"}}));
   }

@@ -1,6 +1,7 @@
 #include "gl/shader_loader.h"
 
 #include <cctype>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -113,6 +114,21 @@ void dump_program_binary(GLuint program, const std::string& what) {
       .write(blob.data(), std::streamsize(blob.size()));
 }
 
+std::vector<ProgramBuild>& builds() {
+  static std::vector<ProgramBuild> list;
+  return list;
+}
+
+// Runs `build` (compile and link), recording its wall time as `what`'s.
+template <class Build>
+Program timed_build(const std::string& what, const Build& build) {
+  const auto start = std::chrono::steady_clock::now();
+  Program program = build();
+  const std::chrono::duration<double, std::milli> ms = std::chrono::steady_clock::now() - start;
+  builds().push_back(ProgramBuild{what, ms.count()});
+  return program;
+}
+
 Program link(const std::vector<const ShaderObject*>& stages, const std::string& what) {
   Program program(glCreateProgram());
   for (const ShaderObject* s : stages) glAttachShader(program.id(), s->id());
@@ -187,16 +203,24 @@ std::string rewrite_shader_log(const std::string& log, const std::vector<std::st
   return out;
 }
 
+const std::vector<ProgramBuild>& program_builds() { return builds(); }
+
 Program compile_compute(const std::string& path, const Defines& defines) {
-  const ShaderObject shader = compile_stage(GL_COMPUTE_SHADER, path, defines);
-  return link({&shader}, path + defines_note(defines));
+  const std::string what = path + defines_note(defines);
+  return timed_build(what, [&] {
+    const ShaderObject shader = compile_stage(GL_COMPUTE_SHADER, path, defines);
+    return link({&shader}, what);
+  });
 }
 
 Program compile_graphics(const std::string& vertex_path, const std::string& fragment_path,
                          const Defines& defines) {
-  const ShaderObject vs = compile_stage(GL_VERTEX_SHADER, vertex_path, defines);
-  const ShaderObject fs = compile_stage(GL_FRAGMENT_SHADER, fragment_path, defines);
-  return link({&vs, &fs}, vertex_path + " + " + fragment_path + defines_note(defines));
+  const std::string what = vertex_path + " + " + fragment_path + defines_note(defines);
+  return timed_build(what, [&] {
+    const ShaderObject vs = compile_stage(GL_VERTEX_SHADER, vertex_path, defines);
+    const ShaderObject fs = compile_stage(GL_FRAGMENT_SHADER, fragment_path, defines);
+    return link({&vs, &fs}, what);
+  });
 }
 
 }  // namespace caustics::gl

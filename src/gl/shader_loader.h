@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "core/frame.h"
 #include "gl/objects.h"
 
 namespace caustics::gl {
@@ -43,6 +44,10 @@ ShaderSource preprocess_shader(const std::string& path, const Defines& defines =
 // Rewrites the locations in a compile log, "0:12(5): error" (Mesa) or "0(12) : error" (NVIDIA),
 // to "path:12:5: error" / "path:12: error". Lines it does not recognise pass unchanged.
 std::string rewrite_shader_log(const std::string& log, const std::vector<std::string>& files);
+
+// Every program this process has compiled and linked, in order (GL calls come from one
+// thread): the time of each, which on NVIDIA is many seconds for pass 4's first compile.
+const std::vector<ProgramBuild>& program_builds();
 
 // Compiles and links a compute program. Throws RuntimeError with the rewritten log on failure.
 Program compile_compute(const std::string& path, const Defines& defines = {});

@@ -7,6 +7,7 @@
 #include "gl/accumulator.h"
 #include "gl/backend.h"
 #include "gl/context.h"
+#include "gl/shader_loader.h"
 #include "render/backends.h"
 #ifdef CAUSTICS_HAVE_INTEROP
 #include "interop/handover.h"
@@ -92,6 +93,10 @@ class GlRenderer : public Renderer {
 #endif
   }
   std::optional<TileGatherCounts> tile_gathers() override { return renderer_.read_tile_gathers(); }
+  std::optional<std::vector<ProgramBuild>> program_builds() const override {
+    const std::vector<ProgramBuild>& all = gl::program_builds();
+    return std::vector<ProgramBuild>(all.begin() + std::ptrdiff_t(first_build_), all.end());
+  }
   uint64_t count_voxels_used() override {
     if (!builder_) return voxels_used_;
     uint64_t used = 0;  // the external build counts no voxels: count them here
@@ -142,7 +147,8 @@ class GlRenderer : public Renderer {
 #endif
   }
 
-  gl::Renderer renderer_;
+  size_t first_build_ = gl::program_builds().size();  // this renderer's, from here on
+  gl::Renderer renderer_;                             // (after first_build_: it compiles)
   RenderSettings settings_;
   PipelineOptions pipeline_;
   std::unique_ptr<gl::ExternalBuilder> builder_;  // passes 2-3 by OpenCL; after renderer_
