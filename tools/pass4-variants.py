@@ -9,6 +9,9 @@ measured without building on the GPU machine:
   CAUSTICS_SHADER_DIR=gpu-bin/var/loop gpu-bin/NAME/caustics bench --backend gl ...
   CAUSTICS_DUMP_PROGRAMS=DIR ...   # and `strings DIR/*render*.bin | grep 'TEMP lmem'`
 
+tools/gpu-variants.sh runs a list of them in rounds and keeps the bench JSON; --summary JSON.tar
+then splits each row's pass 4 into the ray trees and the gathers.
+
 Each variant names the commit whose sources it edits (an edit checks that its text is there).
 The binary each was measured with (its host code must match the sources' layouts; a newer one
 may pass defines the sources then obey, such as TRACE_STACK_SIZE):
@@ -19,6 +22,7 @@ may pass defines the sources then obey, such as TRACE_STACK_SIZE):
 """
 import argparse
 import io
+import json
 import pathlib
 import shutil
 import subprocess
@@ -436,12 +440,47 @@ def sources(commit):
     return files
 
 
+def summary(path):
+    """The bench JSON of tools/gpu-variants.sh (a tar, or a folder, of VARIANT.rN.json): each
+    row's pass 4 split into the ray trees and the gathers (the deferred gather's passes)."""
+    files = {}
+    p = pathlib.Path(path)
+    if p.is_dir():
+        for f in sorted(p.glob("*.json")):
+            files[f.name] = f.read_text()
+    else:
+        with tarfile.open(p) as tar:
+            for member in tar.getmembers():
+                if member.isfile() and member.name.endswith(".json"):
+                    files[pathlib.Path(member.name).name] = tar.extractfile(member).read().decode()
+    print("variant round photons method: pass 1, pass 4 = ray trees + gathers, frame (ms); "
+          "programs compiled (s)")
+    for name in sorted(files):
+        stem = name[:-len(".json")]
+        variant, _, round_ = stem.rpartition(".")
+        for row in json.loads(files[name])["rows"]:
+            if row.get("skipped"):
+                continue
+            ms = row["ms"]
+            built = row.get("gl_programs", {}).get("build_ms", 0.0) / 1000.0
+            print(f"{variant} {round_} {row['photons']} {row['method']}: {ms['trace']:.3f}, "
+                  f"{ms['render']:.3f} = {ms['render'] - ms['gather']:.3f} + {ms['gather']:.3f}, "
+                  f"{ms['frame']:.3f}; {built:.2f}")
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--base", required=True, help="commit whose sources the variants edit")
-    parser.add_argument("--out", required=True, help="folder that gets one folder per variant")
+    parser.add_argument("--base", help="commit whose sources the variants edit")
+    parser.add_argument("--out", help="folder that gets one folder per variant")
+    parser.add_argument("--summary", metavar="JSON", help="instead: tabulate tools/gpu-variants.sh's "
+                        "json.tar (or a folder of its files)")
     parser.add_argument("names", nargs="*", help="variants (default: all of the base's)")
     args = parser.parse_args()
+    if args.summary:
+        summary(args.summary)
+        return
+    if not args.base or not args.out:
+        parser.error("--base and --out make variants (or --summary JSON)")
     commit = subprocess.run(["git", "rev-parse", "--short=7", args.base], check=True,
                             capture_output=True, text=True).stdout.strip()
     known = {k.split("/")[1]: v for k, v in VARIANTS.items() if k.split("/")[0] == commit}
