@@ -103,8 +103,9 @@ class Renderer {
   virtual std::optional<EngineReport> engine_report() { return std::nullopt; }
   // The GL deferred voxel gather's tiles in the last frame (synchronising); empty elsewhere.
   virtual std::optional<TileGatherCounts> tile_gathers() { return std::nullopt; }
-  // The GL programs this renderer has compiled so far (each kernel on the first frame that runs
-  // it); empty for the CPU.
+  // The GL programs built since this renderer was made, in order: its own (pass 1's when it was
+  // made, each other kernel on the first frame that runs it) and any other made on the context
+  // meanwhile; empty for the CPU.
   virtual std::optional<std::vector<ProgramBuild>> program_builds() const { return std::nullopt; }
   // The last frame's voxels holding photons, counted (synchronising; where a frame's result
   // could not count them: the OpenCL engine's builds).
