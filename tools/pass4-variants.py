@@ -422,6 +422,9 @@ VARIANTS = {
     "956128a/plaintree-u3000bb4": chain(plain_tree_runs, undo("3000bb4")),
     "956128a/plaintree-udf6a23e": chain(plain_tree_runs, undo("84bc874"), midpoint_polish),
     "956128a/plaintree-u84bc874": chain(plain_tree_runs, undo("84bc874")),
+    # All three undone, the single-blob segments (8d0eabc) kept: the shape of the fix.
+    "956128a/plaintree-u3": chain(plain_tree_runs, undo("3000bb4"), undo("84bc874"),
+                                  midpoint_polish),
     "956128a/u3000bb4": undo("3000bb4"),
     "956128a/udf6a23e": chain(undo("84bc874"), midpoint_polish),
     "956128a/nounroll": nv_option("unroll none"),
