@@ -281,7 +281,7 @@ TEST(BvhTraversal, SameHitsAsEveryPrimitiveInTurn) {
 // and after the vertices move and the BVH is refitted.
 TEST(BvhTraversal, SplitTrianglesGiveTheSameHitsBeforeAndAfterARefit) {
   Scene scene = test_scenes::glass_over_floor(SHAPE_SPHERE, 2.0f, 7.0f, 1.0f, 8);
-  add_mesh(scene, lathe_mesh({vec2(0.0f, 1.0f), vec2(2.0f, 1.0f)}, 128, 30.0f), 0u);  // the fan
+  const uint fan = add_mesh(scene, lathe_mesh({vec2(0.0f, 1.0f), vec2(2.0f, 1.0f)}, 128, 30.0f), 0u);
   add_mesh(scene, test_scenes::lathe_sphere(vec3(0.0f, 3.0f, 0.0f), 1.0f, 24, 32), 1u);
   finalize_scene(scene);
   ASSERT_FALSE(scene.pieces.empty());
@@ -298,7 +298,6 @@ TEST(BvhTraversal, SplitTrianglesGiveTheSameHitsBeforeAndAfterARefit) {
       const vec3 target(3.0f * u(rng) - 1.5f, 1.0f, 3.0f * u(rng) - 1.5f);
       rays.push_back(make_ray(o, normalize(target - o), 0.0f, T_INFINITY));
     }
-    const uint fan = uint(scene.shapes.size() - 2);
     EXPECT_GT(expect_brute_force_hits(scene, rays, fan), 1500u);  // the rays aim at the fan
   };
   check("built");
