@@ -457,40 +457,38 @@ TEST_F(GlRendererTest, ProgramsAreBuiltByTheFramesThatRunThem) {
   const Scene scene = small_scene();
   const RenderSettings s = small_settings(scene);
   std::unique_ptr<Renderer> renderer = device->make_renderer(scene, s, {});
-  auto render_kernels = [&](const char* with) {
+  // The pass-4 programs built so far of one kind: "deferred" (the default's ray trees),
+  // "plain" (--gather none) or "inline" (the gathers inside the ray trees).
+  auto render_kernels = [&](const std::string& kind) {
     int n = 0;
-    const std::vector<ProgramBuild> builds = renderer->program_builds().value();
-    for (const ProgramBuild& b : builds) {
-      EXPECT_GE(b.ms, 0.0) << b.what;
+    for (const ProgramBuild& b : renderer->program_builds().value_or(std::vector<ProgramBuild>{})) {
+      EXPECT_GT(b.ms, 0.0) << b.what << ": its time recorded";
       if (b.what.rfind("gl/shaders/render.comp", 0) != 0) continue;
       const bool deferred = b.what.find("DEFERRED_GATHER") != std::string::npos;
       const bool plain = b.what.find("WITHOUT_CAUSTIC") != std::string::npos;
-      if ((std::string(with) == "DEFERRED_GATHER" && deferred) ||
-          (std::string(with) == "WITHOUT_CAUSTIC" && plain) ||
-          (std::string(with) == "" && !deferred && !plain))
-        n++;
+      n += kind == (deferred ? "deferred" : plain ? "plain" : "inline");
     }
     return n;
   };
   ASSERT_TRUE(renderer->program_builds().has_value());
-  EXPECT_EQ(render_kernels("DEFERRED_GATHER"), 0) << "nothing of pass 4 before a frame";
+  EXPECT_EQ(render_kernels("deferred"), 0) << "nothing of pass 4 before a frame";
   renderer->render_frame();
   const size_t built = renderer->program_builds()->size();
   EXPECT_GT(built, 3u) << "pass 1, pass 4, the sort and the gather";
-  EXPECT_EQ(render_kernels("DEFERRED_GATHER"), 1);
-  EXPECT_EQ(render_kernels(""), 0) << "the ray trees with their gathers inside are not run";
-  EXPECT_EQ(render_kernels("WITHOUT_CAUSTIC"), 0);
+  EXPECT_EQ(render_kernels("deferred"), 1);
+  EXPECT_EQ(render_kernels("inline"), 0) << "the ray trees with their gathers inside are not run";
+  EXPECT_EQ(render_kernels("plain"), 0);
   renderer->render_frame();
   EXPECT_EQ(renderer->program_builds()->size(), built) << "a second frame compiles nothing";
   PipelineOptions inline_gather;
   inline_gather.deferred_gather = false;
   renderer->update(scene, s, inline_gather);
   renderer->render_frame();
-  EXPECT_EQ(render_kernels(""), 1);
+  EXPECT_EQ(render_kernels("inline"), 1);
   renderer->update(scene, small_settings(scene, GATHER_NONE), {});
   renderer->render_frame();
-  EXPECT_EQ(render_kernels("WITHOUT_CAUSTIC"), 1);
-  EXPECT_EQ(render_kernels("DEFERRED_GATHER"), 1);
+  EXPECT_EQ(render_kernels("plain"), 1);
+  EXPECT_EQ(render_kernels("deferred"), 1);
 }
 
 TEST(CpuRenderer, BuildsNoPrograms) {
