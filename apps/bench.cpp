@@ -175,7 +175,7 @@ struct Bench {
     FrameSamples samples;
     std::vector<double> engine_ms;
     std::vector<double> animate_ms;
-    const size_t built_before = renderer.program_builds().value_or(std::vector<ProgramBuild>{}).size();
+    const std::optional<std::vector<ProgramBuild>> built_before = renderer.program_builds();
     for (unsigned f = 0; f < warmup + frames; ++f) {
       if (!scene.waters.empty()) {
         RenderSettings moved = s;
@@ -192,7 +192,8 @@ struct Bench {
     }
     samples.fill(row);
     if (std::optional<std::vector<ProgramBuild>> built = renderer.program_builds())
-      row.programs.assign(built->begin() + std::ptrdiff_t(built_before), built->end());
+      row.programs.assign(built->begin() + std::ptrdiff_t(built_before ? built_before->size() : 0),
+                          built->end());
     if (!scene.waters.empty()) {
       char text[96];
       std::snprintf(text, sizeof text, "water moved and BVH refitted: %.3f ms", median(animate_ms));
@@ -218,14 +219,12 @@ struct Bench {
     rows.push_back(row);
     double built_ms = 0.0;
     for (const ProgramBuild& b : row.programs) built_ms += b.ms;
-    if (row.programs.empty()) {
-      std::fprintf(stderr, "  %u photons, %s: %.3f ms\n", row.photons, row.method.c_str(),
-                   row.frame_ms);
-    } else {
-      std::fprintf(stderr, "  %u photons, %s: %.3f ms (its warm-up compiled %zu GL programs in %.1f s)\n",
-                   row.photons, row.method.c_str(), row.frame_ms, row.programs.size(),
-                   built_ms / 1000.0);
-    }
+    char built[80] = "";
+    if (!row.programs.empty())
+      std::snprintf(built, sizeof built, " (its warm-up compiled %zu GL programs in %.1f s)",
+                    row.programs.size(), built_ms / 1000.0);
+    std::fprintf(stderr, "  %u photons, %s: %.3f ms%s\n", row.photons, row.method.c_str(),
+                 row.frame_ms, built);
   }
 
   // Brute force only where it finishes: every pixel visits every photon, so the time grows with
