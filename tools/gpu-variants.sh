@@ -34,12 +34,10 @@ for round in $(seq 1 "$rounds"); do
   for v in "${variants[@]}"; do
     if [ $(( $(date +%s) - start )) -ge "$budget" ]; then echo "== $v round $round: skipped (time)" >> "$r"; continue; fi
     echo "== $v round $round ($(( $(date +%s) - start )) s)" >> "$r"
-    if [ "$v" = own ]; then
-      timeout 150 "$bin" bench --backend gl "${args[@]}" --json "$json/$v.r$round.json" >> "$r" 2>&1
-    else
-      CAUSTICS_SHADER_DIR=gpu-bin/var/$v timeout 150 "$bin" bench --backend gl "${args[@]}" \
-        --json "$json/$v.r$round.json" >> "$r" 2>&1
-    fi
+    dir=gpu-bin/var/$v
+    [ "$v" = own ] && dir=  # an empty CAUSTICS_SHADER_DIR: the binary's embedded sources
+    CAUSTICS_SHADER_DIR=$dir timeout 150 "$bin" bench --backend gl "${args[@]}" \
+      --json "$json/$v.r$round.json" >> "$r" 2>&1
     tar -cf "$out/json.tar" -C "$json" .
   done
 done

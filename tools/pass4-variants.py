@@ -345,7 +345,7 @@ def undo(commit, path="shared/intersect.h"):
             target = pathlib.Path(tmp) / "src" / path
             target.parent.mkdir(parents=True)
             target.write_text(files[path])
-            subprocess.run(["git", "apply", "-R", "--unsafe-paths", f"--directory=", "-"],
+            subprocess.run(["git", "apply", "-R", "-"],
                            input=diff, text=True, check=True, cwd=tmp)
             files[path] = target.read_text()
     edit.__doc__ = f"{path} with {commit}'s change undone"
