@@ -16,9 +16,10 @@ rm -rf "$corpus"
 mkdir -p "$corpus" "$findings"
 cp scenes/*.json "$corpus"/
 # -timeout: one input may take 30 s. Most load in well under 0.1 s under the sanitizers, but the
-# shipped wine glass, a seed, builds a BVH of 29K pieces: 39 ms in a release build, 7 s here, and
-# 10.4 s with the builder's comparisons traced (src/core/CMakeLists.txt), at the 10 s limit this
-# had, which a loaded machine goes past. The blowups the limit is for are larger: the fuzzer's
+# shipped wine glass, a seed, builds a BVH of 29K pieces: 39 ms in a release build, 7 s here
+# (build/fuzz/tests/fuzz/scene_fuzzer scenes/wine-glass.json), and 10.4 s at bc63a77^, with the
+# builder's comparisons traced (src/core/CMakeLists.txt), at the 10 s limit this had then, which
+# a loaded machine goes past. The blowups the limit is for are larger: the fuzzer's
 # wine glass of 303K pieces took 277 ms to build in a release build (docs/benchmarks.md);
 # -rss_limit_mb: the memory of a linear loader; -print_final_stats for the log.
 exec build/fuzz/tests/fuzz/scene_fuzzer "$corpus" \
