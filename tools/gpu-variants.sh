@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Shader variants of pass 4 timed on the GPU machine, each in its own bench run, in rounds (the
-# first run of a variant compiles its shaders, about 50 s on NVIDIA, and its first frames are
+# first run of a variant compiles its shaders, about 50 s on NVIDIA (bench's gl_programs), and its first frames are
 # off; the later rounds agree to 0.01-0.03 ms). Made here first:
 #   tools/pass4-variants.py --base 956128a --out gpu-bin/var base plaintree-u3000bb4 ...
 #   tools/gpu-binaries.sh            # gpu-bin/new/caustics, this tree's binary
