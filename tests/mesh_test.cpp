@@ -281,7 +281,8 @@ TEST(BvhTraversal, SameHitsAsEveryPrimitiveInTurn) {
 // and after the vertices move and the BVH is refitted.
 TEST(BvhTraversal, SplitTrianglesGiveTheSameHitsBeforeAndAfterARefit) {
   Scene scene = test_scenes::glass_over_floor(SHAPE_SPHERE, 2.0f, 7.0f, 1.0f, 8);
-  const uint fan = add_mesh(scene, lathe_mesh({vec2(0.0f, 1.0f), vec2(2.0f, 1.0f)}, 128, 30.0f), 0u);
+  const uint fan =
+      add_mesh(scene, lathe_mesh({vec2(0.0f, 1.0f), vec2(2.0f, 1.0f)}, 128, 30.0f), 0u);
   add_mesh(scene, test_scenes::lathe_sphere(vec3(0.0f, 3.0f, 0.0f), 1.0f, 24, 32), 1u);
   finalize_scene(scene);
   ASSERT_FALSE(scene.pieces.empty());

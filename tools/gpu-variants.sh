@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Shader variants of pass 4 timed on the GPU machine, each in its own bench run, in rounds (the
-# first run of a variant compiles its shaders, about 50 s on NVIDIA (bench's gl_programs), and its first frames are
-# off; the later rounds agree to 0.01-0.03 ms). Made here first:
+# first run of a variant compiles its shaders, about 50 s on NVIDIA (bench's gl_programs), and
+# its first frames are off; the later rounds agree to 0.01-0.03 ms). Made here first:
 #   tools/pass4-variants.py --base 956128a --out gpu-bin/var base plaintree-u3000bb4 ...
 #   tools/gpu-binaries.sh            # gpu-bin/new/caustics, this tree's binary
 # Then on the GPU machine, with .gl and gpu-bin carried:
@@ -32,7 +32,10 @@ nvidia-smi --query-gpu=name,driver_version --format=csv,noheader > "$r" 2>&1
 start=$(date +%s)
 for round in $(seq 1 "$rounds"); do
   for v in "${variants[@]}"; do
-    if [ $(( $(date +%s) - start )) -ge "$budget" ]; then echo "== $v round $round: skipped (time)" >> "$r"; continue; fi
+    if [ $(( $(date +%s) - start )) -ge "$budget" ]; then
+      echo "== $v round $round: skipped (time)" >> "$r"
+      continue
+    fi
     echo "== $v round $round ($(( $(date +%s) - start )) s)" >> "$r"
     dir=gpu-bin/var/$v
     [ "$v" = own ] && dir=  # an empty CAUSTICS_SHADER_DIR: the binary's embedded sources
