@@ -25,7 +25,7 @@ args=("$@")
 [ ${#variants[@]} -gt 0 ] || { echo "gpu-variants: name at least one variant" >&2; exit 2; }
 . .gl/prelude.sh
 out=${OUT:-/tmp/gpu-variants}
-json=/tmp/gpu-variants-json
+json=$(mktemp -d /tmp/gpu-variants-json.XXXXXX)  # this run's only
 mkdir -p "$out" "$json"
 r=$out/results.txt
 nvidia-smi --query-gpu=name,driver_version --format=csv,noheader > "$r" 2>&1

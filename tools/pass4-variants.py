@@ -326,6 +326,14 @@ def plain_tree_runs(files):
                    "    return sum;\n  }\n#endif\n  for (uint i = begin; i < end; ++i) sum += run_photon")
 
 
+def polish_not_unrolled(files):
+    """The root polish's loop bound made unknown to the compiler (40 plus a frame flag's top
+    bit, which is 0), so that it cannot unroll the loop."""
+    p = "shared/intersect.h"
+    files[p] = sub(files[p], "  for (int it = 0; it < 40; ++it) {\n",
+                   "  for (int it = 0; it < 40 + int(FRAME.flags >> 31u); ++it) {\n")
+
+
 def nv_option(option):
     """NVIDIA's compiler option (#pragma optionNV, which other compilers ignore) for pass 4."""
     def edit(files):
@@ -427,6 +435,11 @@ VARIANTS = {
                                   midpoint_polish),
     "956128a/u3000bb4": undo("3000bb4"),
     "956128a/udf6a23e": chain(undo("84bc874"), midpoint_polish),
+    # The polish's loop kept rolled (a code-size cliff?), and the walks between a213d40 and HEAD.
+    "956128a/plaintree-dynpolish": chain(plain_tree_runs, polish_not_unrolled),
+    "956128a/dynpolish": polish_not_unrolled,
+    "956128a/plaintree-i84bc874": chain(plain_tree_runs, file_of("shared/intersect.h", "84bc874")),
+    "956128a/plaintree-i8d0eabc": chain(plain_tree_runs, file_of("shared/intersect.h", "8d0eabc")),
     "956128a/nounroll": nv_option("unroll none"),
     "956128a/inlineall": nv_option("inline all"),
 }
