@@ -249,7 +249,11 @@ TEST_F(GlPipelineTest, BoundsGridWithTheFusedHistogramGivesTheSameImage) {
 TEST_F(GlPipelineTest, RasterisedModeGivesTheComputeResult) {
   Scene scene = small_scene();
   Renderer renderer(scene, small_settings(scene, GATHER_VOXEL));
-  FrameResult compute = renderer.render_frame({SortMethod::bitonic, {}, true, true, false});
+  // Against compute pass 4 with its gathers in the ray trees, as render.frag makes them (the
+  // deferred ray-tree kernel walks the metaballs its own way: METABALL_PLAIN_WALK).
+  FrameOptions compute_options{SortMethod::bitonic, {}, true, true, false};
+  compute_options.deferred_gather = false;
+  FrameResult compute = renderer.render_frame(compute_options);
   std::vector<Photon> compute_map = renderer.read_traced_photons();
   FrameResult raster = renderer.render_frame({SortMethod::bitonic, {}, true, true, true});
   std::vector<Photon> raster_map = renderer.read_traced_photons();

@@ -285,7 +285,11 @@ CONST float POLISH_TOLERANCE = 1e-7f;  // in s over [0, 1]: a couple of float ul
 // seldom shrinks that far: each polish then took all 40 iterations.)
 INLINE float poly6_polish_root(Poly6 power, float lo, float hi, float start) {
   float f_lo = poly6_eval(power, lo);
+#ifdef METABALL_PLAIN_WALK
+  float s = 0.5f * (lo + hi);
+#else
   float s = start > lo && start < hi ? start : 0.5f * (lo + hi);
+#endif
   for (int it = 0; it < 40; ++it) {
     PASS4_COUNT(polish_steps, 1u);
     float f = poly6_eval(power, s);
@@ -344,11 +348,17 @@ INLINE float poly6_first_root(Poly6 power) {
     }
     if (b.c[0] == 0.0f) return lo;
     bool ends_differ = (b.c[0] > 0.0f) != (b.c[6] > 0.0f) && b.c[6] != 0.0f;
+#ifdef METABALL_PLAIN_WALK
+    if (ends_differ && bernstein_sign_changes(b) == 1) return poly6_polish_root(power, lo, hi, lo);
+    if (level == BERNSTEIN_MAX_LEVEL) {
+      if (ends_differ) return poly6_polish_root(power, lo, hi, lo);
+#else
     if (ends_differ && (level == BERNSTEIN_MAX_LEVEL || bernstein_sign_changes(b) == 1)) {
       // The polish starts where the chord between the ends crosses zero (false position).
       return poly6_polish_root(power, lo, hi, lo + (hi - lo) * (b.c[0] / (b.c[0] - b.c[6])));
     }
     if (level == BERNSTEIN_MAX_LEVEL) {
+#endif
       if (b.c[6] == 0.0f) return hi;
       return 0.5f * (lo + hi);  // tangent contact: the interval has shrunk to the touching point
     }
@@ -389,6 +399,15 @@ INLINE float metaball_field(SCENE_IN Shape shape, vec3 p, OUT(vec3) gradient) {
 #endif
 #endif
 
+// METABALL_PLAIN_WALK (GL: pass 4's ray-tree kernel with deferred gathers, render.comp) keeps
+// the walk of a213d40 in that kernel: the root polish from the bracket's midpoint (not the
+// false-position start, two call sites), the peak bound from each blob's closest approach, no
+// single-blob segments solved as spheres. With any of the later changes NVIDIA's compile of
+// that kernel alone made it 0.5 ms slower a frame (H100, 1M photons: pass 4 2.94 against 3.45
+// ms), while pass 1 and the kernel of --gather none gained from them, as the CPU did
+// (docs/benchmarks.md, "The voxel pass's regression found"). Both walks find the same first
+// root within the polish's tolerance; the GL tests hold either kernel's image to the CPU's.
+//
 // The first root t of the field along the ray. The hit's normal is left to
 // project_onto_surface, which takes the gradient once, where the hit point is settled.
 OUT_OF_LINE bool intersect_metaballs(SCENE_IN Shape shape, Ray ray, OUT(float) t) {
@@ -427,12 +446,18 @@ OUT_OF_LINE bool intersect_metaballs(SCENE_IN Shape shape, Ray ray, OUT(float) t
     Blob blob = BLOB(shape.first + i);
     if (!blob_interval(blob, ray, t0, t1)) continue;
     if (t1 <= t_cur || t0 >= t_end) continue;
+#ifdef METABALL_PLAIN_WALK
+    vec3 f = ray.origin - blob.center;
+    vec3 m = f + clamp(-dot(f, ray.dir), max(t0, t_cur), min(t1, t_end)) * ray.dir;
+    float q = max(1.0f - dot(m, m) * blob.inv_radius2, 0.0f);
+#else
     // From the interval alone: the line's closest approach lies at its middle, and there
     // 1 - r^2 / R^2 = (half its length)^2 / R^2, less the square of the peak's offset from it.
     float middle = 0.5f * (t0 + t1);
     float half_length = 0.5f * (t1 - t0);
     float offset = clamp(middle, max(t0, t_cur), min(t1, t_end)) - middle;
     float q = max((half_length * half_length - offset * offset) * blob.inv_radius2, 0.0f);
+#endif
     ray_peak += blob.weight * q * q * q;
 #if BLOB_INTERVALS_IN_ARRAYS
     blob_t0[i] = t0;
@@ -490,6 +515,9 @@ OUT_OF_LINE bool intersect_metaballs(SCENE_IN Shape shape, Ray ray, OUT(float) t
       field.c[6] += w * q2 * q2 * q2;
     }
     PASS4_COUNT(metaball_segments, supports > 0u ? 1u : 0u);
+#ifdef METABALL_PLAIN_WALK
+    if (supports > 0u) {
+#else
     if (supports == 1u) {
       PASS4_COUNT(sphere_segments, 1u);
       // One blob alone: the field reaches the threshold on its iso_radius sphere, whose first
@@ -510,6 +538,7 @@ OUT_OF_LINE bool intersect_metaballs(SCENE_IN Shape shape, Ray ray, OUT(float) t
         }
       }
     } else if (supports > 1u) {
+#endif
       // Rescale tau = s * L to s in [0, 1], where the Bernstein bound is taken.
       float len = t_next - t_cur;
       float scale = 1.0f;
