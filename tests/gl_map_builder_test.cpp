@@ -142,13 +142,19 @@ TEST_F(GlMapBuilderTest, EverySortGivesTheCpuVoxelMap) {
     grid.cell = 0.1f;
     grid.dims = c.dims;
     for (SortMethod sort : {SortMethod::counting, SortMethod::radix, SortMethod::bitonic}) {
-      SCOPED_TRACE(std::string(name_of(sort)) + ", " + std::to_string(c.photons) +
-                   " photons, " + std::to_string(grid.cell_count()) + " voxels");
-      MapBuilder builder(c.photons, grid.cell_count());
-      for (uint frame = 0; frame < 2; ++frame) {  // the second frame resets the first's voxels
-        std::vector<Photon> photons = synthetic_photons(c.photons, grid, 17u + frame);
-        GpuMap gpu = build(builder, MapOrder::voxel, sort, photons, grid);
-        expect_voxel_map(gpu, photons, grid, sort);
+      // The counting sort's bucket passes both ways: a group for every bucket of the grid (the
+      // default here), and one for each bucket on the touched list (a grid too big for that).
+      for (uint direct_buckets : {65535u, 0u}) {
+        if (sort != SortMethod::counting && direct_buckets == 0u) continue;
+        SCOPED_TRACE(std::string(name_of(sort)) + ", " + std::to_string(c.photons) +
+                     " photons, " + std::to_string(grid.cell_count()) + " voxels" +
+                     (direct_buckets == 0u ? ", touched buckets" : ""));
+        MapBuilder builder(c.photons, grid.cell_count(), direct_buckets);
+        for (uint frame = 0; frame < 2; ++frame) {  // the second frame resets the first's voxels
+          std::vector<Photon> photons = synthetic_photons(c.photons, grid, 17u + frame);
+          GpuMap gpu = build(builder, MapOrder::voxel, sort, photons, grid);
+          expect_voxel_map(gpu, photons, grid, sort);
+        }
       }
     }
   }

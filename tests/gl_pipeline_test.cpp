@@ -14,7 +14,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
+#include <string>
 
 #include "core/error.h"
 #include "core/scene.h"
@@ -243,6 +245,28 @@ TEST_F(GlPipelineTest, BoundsGridWithTheFusedHistogramGivesTheSameImage) {
     EXPECT_EQ(r.grid.cell_count(), make_voxel_grid(scene, settings.eps, settings.max_voxels).cell_count());
     ImageDiff d = compare(r.image, photons, 1e-4, 1e-6);
     EXPECT_EQ(d.outside_fraction, 0.0) << name_of(sort) << ", max " << d.max_abs;
+  }
+}
+
+// CAUSTICS_BUILD_STEPS=1: each frame's build is timed step by step, printed at the next
+// frame's start, one line with every step of the counting sort; without it, nothing.
+TEST_F(GlPipelineTest, BuildStepsArePrintedWhenAsked) {
+  Scene scene = small_scene();
+  auto two_frames = [&] {
+    Renderer renderer(scene, small_settings(scene, GATHER_VOXEL));
+    ::testing::internal::CaptureStderr();
+    renderer.render_frame();
+    renderer.render_frame();
+    return ::testing::internal::GetCapturedStderr();
+  };
+  EXPECT_EQ(two_frames(), "");
+  ASSERT_EQ(::setenv("CAUSTICS_BUILD_STEPS", "1", 1), 0);
+  const std::string printed = two_frames();
+  ::unsetenv("CAUSTICS_BUILD_STEPS");
+  EXPECT_EQ(std::count(printed.begin(), printed.end(), '\n'), 1) << printed;
+  for (const char* step : {"voxel_reset", "pass_1", "bucket_sums", "scan_0", "scan_1", "scan_2",
+                           "voxel_ranges", "fill"}) {
+    EXPECT_NE(printed.find(std::string(" ") + step + " "), std::string::npos) << step;
   }
 }
 

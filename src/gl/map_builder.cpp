@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <bit>
 #include <cstddef>
+#include <cstdio>
+#include <cstdlib>
 
 #include "core/error.h"
 #include "gl/shaders/layout.h"
@@ -74,12 +76,13 @@ void MapBuilder::check_limits(const DeviceInfo& device, uint32_t photons, uint64
 // ---- Construction
 // --------------------------------------------------------------------------------
 
-MapBuilder::MapBuilder(uint32_t photon_capacity, uint64_t cell_count)
+MapBuilder::MapBuilder(uint32_t photon_capacity, uint64_t cell_count, uint32_t direct_buckets)
     : capacity_(photon_capacity),
       cell_count_(cell_count),
       buckets_(uint32_t((cell_count + BUCKET_CELLS - 1) / BUCKET_CELLS)),
       bitonic_capacity_(bitonic_size(photon_capacity)),
       radix_tiles_(group_count(photon_capacity, RADIX_TILE)),
+      direct_buckets_(std::min(direct_buckets, 65535u)),
       sorted_photons_(size_t(photon_capacity) * sizeof(Photon)),
       sorted_keys_(size_t(photon_capacity) * 4),
       voxels_(size_t(cell_count) * sizeof(VoxelRange)),
@@ -96,6 +99,8 @@ MapBuilder::MapBuilder(uint32_t photon_capacity, uint64_t cell_count)
                         std::max<uint64_t>(uint64_t(radix_tiles_) * RADIX_DIGITS, buckets_))) +
                     1) *
                    4) {
+  const char* steps = std::getenv("CAUSTICS_BUILD_STEPS");
+  marks_on_ = steps != nullptr && std::string(steps) == "1";
   // The states the frames keep: every voxel empty, every count zero, no keys to reset.
   voxels_.fill_u32(0u);  // begin == end: empty
   cell_counts_.fill_u32(0u);
@@ -146,19 +151,58 @@ void MapBuilder::begin(MapOrder order, SortMethod sort, uint32_t photons) {
   sort_ = sort;
   photons_ = photons;
   pairs_swapped_ = false;
+  print_marks();
+  mark("start");
   bind_all();
   if (order == MapOrder::voxel) {
     kernel("gl/shaders/voxel_reset.comp", {}).dispatch(group_count(capacity_, PHOTON_GROUP_SIZE));
     shader_write_barrier();
+    mark("voxel_reset");
   }
   // Restart the per-frame counters (touched_buckets; valid_photons .. voxels_used), not the
   // indirect dispatch's constant y and z, nor keyed_photons.
   counters_.fill_u32(0u, offsetof(BuildCounters, touched_buckets), kCounterWord);
   counters_.fill_u32(0u, offsetof(BuildCounters, valid_photons), 3 * kCounterWord);
+  mark("counter_clears");
   if (sort == SortMethod::counting) {
     bucket_marks_.fill_u32(0u);
     bucket_sums_.fill_u32(0u);
+    mark("bucket_clears");
   }
+}
+
+void MapBuilder::mark(const char* step) {
+  if (!marks_on_) return;
+  if (marks_used_ == mark_queries_.size()) {
+    GLuint id = 0;
+    glCreateQueries(GL_TIMESTAMP, 1, &id);
+    mark_queries_.emplace_back(id);
+    mark_steps_.emplace_back();
+  }
+  glQueryCounter(mark_queries_[marks_used_].id(), GL_TIMESTAMP);
+  mark_steps_[marks_used_] = step;
+  ++marks_used_;
+}
+
+void MapBuilder::print_marks() {
+  if (!marks_on_ || marks_used_ < 2) {
+    marks_used_ = 0;
+    return;
+  }
+  std::string line = "caustics: build steps (ms):";
+  GLuint64 before = 0;
+  for (size_t i = 0; i < marks_used_; ++i) {
+    GLuint64 t = 0;
+    glGetQueryObjectui64v(mark_queries_[i].id(), GL_QUERY_RESULT, &t);
+    if (i > 0) {
+      char value[32];
+      std::snprintf(value, sizeof value, " %.4f", double(t - before) * 1e-6);
+      line += " " + mark_steps_[i] + value;
+    }
+    before = t;
+  }
+  std::fprintf(stderr, "%s\n", line.c_str());
+  marks_used_ = 0;
 }
 
 void MapBuilder::compile(MapOrder order, SortMethod sort) {
@@ -170,8 +214,13 @@ void MapBuilder::compile(MapOrder order, SortMethod sort) {
   switch (sort) {
     case SortMethod::counting:
       kernel("gl/shaders/photon_keys.comp", {{"COUNTING_SORT"}});
-      kernel("gl/shaders/count_buckets.comp", {{"BUCKET_STAGE", "0"}});
-      kernel("gl/shaders/count_buckets.comp", {{"BUCKET_STAGE", "1"}});
+      for (const char* stage : {"0", "1"}) {
+        if (every_bucket()) {
+          kernel("gl/shaders/count_buckets.comp", {{"BUCKET_STAGE", stage}, {"EVERY_BUCKET"}});
+        } else {
+          kernel("gl/shaders/count_buckets.comp", {{"BUCKET_STAGE", stage}});
+        }
+      }
       kernel("gl/shaders/count_scatter.comp", {});
       return;
     case SortMethod::radix:
@@ -202,6 +251,7 @@ void MapBuilder::compute_keys() {
 }
 
 void MapBuilder::sort() {
+  mark("pass_1");  // (and the keys, where a pass of their own made them)
   switch (sort_) {
     case SortMethod::counting: {
       // Photons per touched bucket, their scan over all buckets (a few thousand words), then
@@ -209,17 +259,18 @@ void MapBuilder::sort() {
       DispatchParams grid_cells{};
       grid_cells.count = uint32_t(cell_count_);
       bucket_sums_.bind_storage(BINDING_BUCKET_SUMS);
-      kernel("gl/shaders/count_buckets.comp", {{"BUCKET_STAGE", "0"}})
-          .dispatch_indirect(grid_cells, counters_, offsetof(BuildCounters, touched_buckets));
+      bucket_pass("0", grid_cells);
       shader_write_barrier();
+      mark("bucket_sums");
       exclusive_scan(bucket_sums_, buckets_);
       copy_buffer(scan_blocks_, size_t(scan_block_count(buckets_)) * 4, counters_,
                   offsetof(BuildCounters, valid_photons), kCounterWord);
+      mark("total_copy");
       bind_all();
       bucket_sums_.bind_storage(BINDING_BUCKET_SUMS);
-      kernel("gl/shaders/count_buckets.comp", {{"BUCKET_STAGE", "1"}})
-          .dispatch_indirect(grid_cells, counters_, offsetof(BuildCounters, touched_buckets));
+      bucket_pass("1", grid_cells);
       shader_write_barrier();
+      mark("voxel_ranges");
       break;
     }
     case SortMethod::radix:
@@ -228,6 +279,19 @@ void MapBuilder::sort() {
     case SortMethod::bitonic:
       sort_bitonic();
       break;
+  }
+}
+
+// A pass of count_buckets.comp over the buckets that hold photons: a group for each bucket of
+// the grid where they fit one dispatch (EVERY_BUCKET), else a group for each on the touched
+// list (an indirect dispatch).
+void MapBuilder::bucket_pass(const char* stage, const DispatchParams& params) {
+  if (every_bucket()) {
+    kernel("gl/shaders/count_buckets.comp", {{"BUCKET_STAGE", stage}, {"EVERY_BUCKET"}})
+        .dispatch(params, buckets_);
+  } else {
+    kernel("gl/shaders/count_buckets.comp", {{"BUCKET_STAGE", stage}})
+        .dispatch_indirect(params, counters_, offsetof(BuildCounters, touched_buckets));
   }
 }
 
@@ -291,10 +355,12 @@ void MapBuilder::fill() {
         .dispatch(group_count(photons_, PHOTON_GROUP_SIZE));
   }
   shader_write_barrier();
+  mark("fill");
   if (order_ == MapOrder::voxel) {
     // The next voxel build resets the voxels of these keys.
     copy_buffer(counters_, offsetof(BuildCounters, valid_photons), counters_,
                 offsetof(BuildCounters, keyed_photons), kCounterWord);
+    mark("keys_copy");
   }
 }
 
@@ -325,12 +391,15 @@ void MapBuilder::exclusive_scan(const Buffer& data, uint32_t count) {
   scan_blocks_.bind_storage(BINDING_SCAN_BLOCKS);
   kernel("gl/shaders/scan.comp", {{"SCAN_STAGE", "0"}}).dispatch(elements, blocks);
   shader_write_barrier();
+  mark("scan_0");
   scan_blocks_.bind_storage(BINDING_SCAN_DATA);  // stage 1 scans the block sums themselves
   kernel("gl/shaders/scan.comp", {{"SCAN_STAGE", "1"}}).dispatch(block_sums, 1);
   shader_write_barrier();
+  mark("scan_1");
   data.bind_storage(BINDING_SCAN_DATA);
   kernel("gl/shaders/scan.comp", {{"SCAN_STAGE", "2"}}).dispatch(elements, blocks);
   shader_write_barrier();
+  mark("scan_2");
 }
 
 }  // namespace caustics::gl

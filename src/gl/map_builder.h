@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "core/names.h"
 #include "gl/context.h"
@@ -34,8 +35,10 @@ enum class MapOrder : uint32_t { voxel, lexicographic };
 class MapBuilder {
  public:
   // Buffers for up to `photon_capacity` photons over a grid of `cell_count` voxels. Programs
-  // are compiled on first use. check_limits() first.
-  MapBuilder(uint32_t photon_capacity, uint64_t cell_count);
+  // are compiled on first use. check_limits() first. The counting sort's bucket passes take a
+  // group for every bucket of the grid where it has at most `direct_buckets` (GL guarantees
+  // 65,535 groups in x), else one for each bucket that holds photons (an indirect dispatch).
+  MapBuilder(uint32_t photon_capacity, uint64_t cell_count, uint32_t direct_buckets = 65535u);
 
   // Bytes of GPU memory the builder allocates for these sizes.
   static uint64_t memory_bytes(uint32_t photons, uint64_t cells);
@@ -69,9 +72,18 @@ class MapBuilder {
   uint64_t cell_count() const { return cell_count_; }
   uint32_t photon_capacity() const { return capacity_; }
 
+  // A diagnosis of passes 2 and 3, with CAUSTICS_BUILD_STEPS=1 in the environment: a
+  // GL_TIMESTAMP after each of the build's commands (a dispatch, a clear, a copy), and at the
+  // next frame's begin() one line on stderr with each step's milliseconds since the one before.
+  // Off, it costs nothing.
+
  private:
   ComputeKernel& kernel(const std::string& path, const Defines& defines);
   void exclusive_scan(const Buffer& data, uint32_t count);  // in place; total at scan_total()
+  void bucket_pass(const char* stage, const DispatchParams& params);  // count_buckets.comp
+  bool every_bucket() const { return buckets_ <= direct_buckets_; }
+  void mark(const char* step);  // CAUSTICS_BUILD_STEPS: a time stamp after the commands so far
+  void print_marks();           // ... and the last frame's steps, on stderr
   void sort_radix();
   void sort_bitonic();
   void bind_all() const;
@@ -82,6 +94,7 @@ class MapBuilder {
   uint32_t buckets_;
   uint32_t bitonic_capacity_;  // power of two >= capacity, >= BITONIC_TILE
   uint32_t radix_tiles_;
+  uint32_t direct_buckets_;
 
   MapOrder order_ = MapOrder::voxel;
   SortMethod sort_ = SortMethod::counting;
@@ -103,6 +116,11 @@ class MapBuilder {
   Buffer scan_blocks_;  // per-block sums of a scan, their total after them
 
   std::map<std::string, ComputeKernel> kernels_;  // by path and defines; references stay valid
+
+  bool marks_on_ = false;            // CAUSTICS_BUILD_STEPS
+  std::vector<Query> mark_queries_;  // made as needed, reused each frame
+  std::vector<std::string> mark_steps_;
+  size_t marks_used_ = 0;
 };
 
 }  // namespace caustics::gl

@@ -6,11 +6,18 @@
 //                   plus the bucket's offset, written where the voxel holds photons (the others
 //                   stay {0, 0}, empty); the counts are cleared for the next frame as they are
 //                   read.
+// EVERY_BUCKET: a direct dispatch of one group per bucket of the grid instead, the groups of
+// buckets without photons (bucket_marks 0) returning at once. On NVIDIA the indirect dispatch
+// cost more than the empty groups (docs/benchmarks.md, "Passes 2 and 3 step by step"); the
+// host takes it where the grid's buckets fit one dispatch.
 #define WITHOUT_GEOMETRY
 #define USE_TOUCHED
 #define USE_CELL_COUNTS
 #define USE_BUCKET_SUMS
 #define USE_COUNTERS
+#ifdef EVERY_BUCKET
+#define USE_BUCKET_MARKS
+#endif
 #define VOXEL_ARRAY_ACCESS writeonly
 #include "bindings.glsl"
 #include "build.glsl"
@@ -23,7 +30,12 @@ layout(local_size_x = SCAN_GROUP_SIZE) in;
 shared uint group_voxels_used;
 
 void main() {
+#ifdef EVERY_BUCKET
+  uint bucket = gl_WorkGroupID.x;
+  if (bucket_marks[bucket] == 0u) return;  // the whole group: no barrier is left waiting
+#else
   uint bucket = touched[gl_WorkGroupID.x];
+#endif
   uint first_cell = bucket * BUCKET_CELLS + gl_LocalInvocationID.x * SCAN_ITEMS;
   uint counts[SCAN_ITEMS];
   uint sum = 0u;
