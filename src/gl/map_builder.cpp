@@ -245,13 +245,16 @@ void MapBuilder::compute_keys() {
   const uint32_t invocations = sort_ == SortMethod::counting ? photons_ : pairs;
   DispatchParams params{};
   params.count = pairs;
+  mark("pass_1");
   kernel("gl/shaders/photon_keys.comp", defines)
       .dispatch(params, group_count(invocations, PHOTON_GROUP_SIZE));
   shader_write_barrier();
+  mark("keys");
 }
 
 void MapBuilder::sort() {
-  mark("pass_1");  // (and the keys, where a pass of their own made them)
+  // Pass 1 ends here, unless compute_keys() marked it and the keys after it.
+  if (marks_used_ == 0 || mark_steps_[marks_used_ - 1] != "keys") mark("pass_1");
   switch (sort_) {
     case SortMethod::counting: {
       // Photons per touched bucket, their scan over all buckets (a few thousand words), then
@@ -315,11 +318,13 @@ void MapBuilder::sort_radix() {
     scan_table_.bind_storage(BINDING_SCAN_DATA);
     histogram.dispatch(digit, tiles);
     shader_write_barrier();
+    mark("radix_histogram");
     exclusive_scan(scan_table_, table);
     bind_all();
     scan_table_.bind_storage(BINDING_SCAN_DATA);
     scatter.dispatch(digit, tiles);
     shader_write_barrier();
+    mark("radix_scatter");
     pairs_swapped_ = !pairs_swapped_;
   }
   bind_all();
@@ -343,6 +348,7 @@ void MapBuilder::sort_bitonic() {
     local_merge.dispatch(step, tiles);
     shader_write_barrier();
   }
+  mark("bitonic_sort");
 }
 
 void MapBuilder::fill() {
