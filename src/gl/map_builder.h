@@ -13,6 +13,10 @@
 //
 // Everything stays on the GPU: the gather's photon count is copied into the frame block by the
 // GPU (publish_photon_count), never read back.
+//
+// A diagnosis, with CAUSTICS_BUILD_STEPS=1 in the environment: a GL_TIMESTAMP after each of the
+// build's commands (a dispatch, a clear, a copy), and at the next frame's begin() one line on
+// stderr with each step's milliseconds since the one before. Off, it costs nothing.
 #pragma once
 
 #include <cstdint>
@@ -71,11 +75,6 @@ class MapBuilder {
   BuildCounters read_counters() const;  // synchronising: valid photons, voxels used
   uint64_t cell_count() const { return cell_count_; }
   uint32_t photon_capacity() const { return capacity_; }
-
-  // A diagnosis of passes 2 and 3, with CAUSTICS_BUILD_STEPS=1 in the environment: a
-  // GL_TIMESTAMP after each of the build's commands (a dispatch, a clear, a copy), and at the
-  // next frame's begin() one line on stderr with each step's milliseconds since the one before.
-  // Off, it costs nothing.
 
  private:
   ComputeKernel& kernel(const std::string& path, const Defines& defines);
