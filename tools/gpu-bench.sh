@@ -12,7 +12,7 @@
 # Sections: every binary under gpu-bin/ on the paper's scene at 1M photons and the glass sphere
 # without its gather (the cross-build table); issue 12's frame table with voxels of side eps and
 # 2 eps, and the tiled gather beside each pixel walking its own cells (voxel/pixel); pass 4's
-# counters; the built-in scenes; issue 14's mesh scenes; the hashed grid; dispersion; issue 13's
+# counters; passes 2 and 3 step by step; the built-in scenes; issue 14's mesh scenes; the hashed grid; dispersion; issue 13's
 # progressive error.
 set -uo pipefail
 . .gl/prelude.sh
@@ -49,6 +49,12 @@ for dir in gpu-bin/*/; do
 done
 bench paper 150 "$new" --grids 256 1024 4096 --methods none voxel voxel/pixel voxel/2eps --frames 20
 bench paper-work 90 "$new" --grids 1024 --methods voxel --work --frames 20
+# Passes 2 and 3 command by command (gl/map_builder.h): the last frames' lines.
+if time_left; then
+  echo "== build steps ($new bench --backend gl --grids 1024 --methods voxel, CAUSTICS_BUILD_STEPS=1)" >> "$r"
+  CAUSTICS_BUILD_STEPS=1 timeout 60 "$new" bench --backend gl --grids 1024 --methods voxel \
+    --frames 5 --warmup 10 2>&1 | grep 'build steps' | tail -3 >> "$r"
+fi
 for s in glass-sphere empty-room; do
   bench "$s" 60 "$new" --scene $s --grids 1024 --methods none voxel voxel/pixel voxel/2eps --frames 20
 done
