@@ -12,8 +12,8 @@
 # Sections: every binary under gpu-bin/ on the paper's scene at 1M photons and the glass sphere
 # without its gather (the cross-build table); issue 12's frame table with voxels of side eps and
 # 2 eps, and the tiled gather beside each pixel walking its own cells (voxel/pixel); pass 4's
-# counters; passes 2 and 3 step by step; the built-in scenes; issue 14's mesh scenes; the hashed grid; dispersion; issue 13's
-# progressive error.
+# counters; passes 2 and 3 step by step; the built-in scenes; issue 14's mesh scenes; the hashed
+# grid; dispersion; issue 13's progressive error.
 set -uo pipefail
 . .gl/prelude.sh
 new=gpu-bin/new/caustics
