@@ -51,7 +51,7 @@ bench paper 150 "$new" --grids 256 1024 4096 --methods none voxel voxel/pixel vo
 bench paper-work 90 "$new" --grids 1024 --methods voxel --work --frames 20
 # Passes 2 and 3 command by command (gl/map_builder.h): the last frames' lines.
 if time_left; then
-  echo "== build steps ($new bench --backend gl --grids 1024 --methods voxel, CAUSTICS_BUILD_STEPS=1)" >> "$r"
+  echo "== build steps (CAUSTICS_BUILD_STEPS=1 $new bench --grids 1024 --methods voxel)" >> "$r"
   CAUSTICS_BUILD_STEPS=1 timeout 60 "$new" bench --backend gl --grids 1024 --methods voxel \
     --frames 5 --warmup 10 2>&1 | grep 'build steps' | tail -3 >> "$r"
 fi
