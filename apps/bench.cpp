@@ -217,12 +217,10 @@ struct Bench {
                   work_summary(*row.work, row.render_ms);
     }
     rows.push_back(row);
-    double built_ms = 0.0;
-    for (const ProgramBuild& b : row.programs) built_ms += b.ms;
     char built[80] = "";
     if (!row.programs.empty())
       std::snprintf(built, sizeof built, " (its warm-up compiled %zu GL programs in %.1f s)",
-                    row.programs.size(), built_ms / 1000.0);
+                    row.programs.size(), program_build_ms(row.programs) / 1000.0);
     std::fprintf(stderr, "  %u photons, %s: %.3f ms%s\n", row.photons, row.method.c_str(),
                  row.frame_ms, built);
   }

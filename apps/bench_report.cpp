@@ -109,15 +109,18 @@ void write_bench_json(const std::string& path, const BenchHeader& h,
   write_file(path, j.dump(2) + "\n");
 }
 
-nlohmann::json program_builds_json(const std::vector<ProgramBuild>& builds) {
+double program_build_ms(const std::vector<ProgramBuild>& builds) {
   double ms = 0.0;
+  for (const ProgramBuild& b : builds) ms += b.ms;
+  return ms;
+}
+
+nlohmann::json program_builds_json(const std::vector<ProgramBuild>& builds) {
   const ProgramBuild* slowest = nullptr;
-  for (const ProgramBuild& b : builds) {
-    ms += b.ms;
+  for (const ProgramBuild& b : builds)
     if (slowest == nullptr || b.ms > slowest->ms) slowest = &b;
-  }
   return {{"count", builds.size()},
-          {"build_ms", ms},
+          {"build_ms", program_build_ms(builds)},
           {"slowest", slowest ? nlohmann::json(slowest->what) : nlohmann::json(nullptr)},
           {"slowest_ms", slowest ? slowest->ms : 0.0}};
 }

@@ -29,6 +29,8 @@ struct BenchRow {
   std::vector<ProgramBuild> programs;
 };
 
+// The builds' time in all (ms).
+double program_build_ms(const std::vector<ProgramBuild>& builds);
 // Program builds as JSON: count, build_ms (in all), slowest and slowest_ms (render --stats'
 // gl_programs, the bench's rows).
 nlohmann::json program_builds_json(const std::vector<ProgramBuild>& builds);
