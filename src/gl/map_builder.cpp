@@ -214,13 +214,7 @@ void MapBuilder::compile(MapOrder order, SortMethod sort) {
   switch (sort) {
     case SortMethod::counting:
       kernel("gl/shaders/photon_keys.comp", {{"COUNTING_SORT"}});
-      for (const char* stage : {"0", "1"}) {
-        if (every_bucket()) {
-          kernel("gl/shaders/count_buckets.comp", {{"BUCKET_STAGE", stage}, {"EVERY_BUCKET"}});
-        } else {
-          kernel("gl/shaders/count_buckets.comp", {{"BUCKET_STAGE", stage}});
-        }
-      }
+      for (const char* stage : {"0", "1"}) bucket_kernel(stage);
       kernel("gl/shaders/count_scatter.comp", {});
       return;
     case SortMethod::radix:
@@ -285,16 +279,22 @@ void MapBuilder::sort() {
   }
 }
 
+// count_buckets.comp's stage: over every bucket of the grid where they fit one dispatch
+// (EVERY_BUCKET), else over those on the touched list.
+ComputeKernel& MapBuilder::bucket_kernel(const char* stage) {
+  Defines defines{{"BUCKET_STAGE", stage}};
+  if (every_bucket()) defines.push_back({"EVERY_BUCKET"});
+  return kernel("gl/shaders/count_buckets.comp", defines);
+}
+
 // A pass of count_buckets.comp over the buckets that hold photons: a group for each bucket of
-// the grid where they fit one dispatch (EVERY_BUCKET), else a group for each on the touched
-// list (an indirect dispatch).
+// the grid, or for each on the touched list (an indirect dispatch), as bucket_kernel says.
 void MapBuilder::bucket_pass(const char* stage, const DispatchParams& params) {
   if (every_bucket()) {
-    kernel("gl/shaders/count_buckets.comp", {{"BUCKET_STAGE", stage}, {"EVERY_BUCKET"}})
-        .dispatch(params, buckets_);
+    bucket_kernel(stage).dispatch(params, buckets_);
   } else {
-    kernel("gl/shaders/count_buckets.comp", {{"BUCKET_STAGE", stage}})
-        .dispatch_indirect(params, counters_, offsetof(BuildCounters, touched_buckets));
+    bucket_kernel(stage).dispatch_indirect(params, counters_,
+                                           offsetof(BuildCounters, touched_buckets));
   }
 }
 

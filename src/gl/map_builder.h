@@ -79,7 +79,8 @@ class MapBuilder {
  private:
   ComputeKernel& kernel(const std::string& path, const Defines& defines);
   void exclusive_scan(const Buffer& data, uint32_t count);  // in place; total at scan_total()
-  void bucket_pass(const char* stage, const DispatchParams& params);  // count_buckets.comp
+  ComputeKernel& bucket_kernel(const char* stage);                    // count_buckets.comp's
+  void bucket_pass(const char* stage, const DispatchParams& params);  // ... dispatched
   bool every_bucket() const { return buckets_ <= direct_buckets_; }
   void mark(const char* step);  // CAUSTICS_BUILD_STEPS: a time stamp after the commands so far
   void print_marks();           // ... and the last frame's steps, on stderr

@@ -11,12 +11,13 @@
 // cost more than the empty groups (docs/benchmarks.md, "Passes 2 and 3 step by step"); the
 // host takes it where the grid's buckets fit one dispatch.
 #define WITHOUT_GEOMETRY
-#define USE_TOUCHED
 #define USE_CELL_COUNTS
 #define USE_BUCKET_SUMS
 #define USE_COUNTERS
 #ifdef EVERY_BUCKET
 #define USE_BUCKET_MARKS
+#else
+#define USE_TOUCHED
 #endif
 #define VOXEL_ARRAY_ACCESS writeonly
 #include "bindings.glsl"
