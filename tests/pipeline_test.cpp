@@ -215,6 +215,93 @@ TEST(Gather, ThreeMethodsAgreeOnTheDefaultScene) {
   EXPECT_GT(caustic, 1.0);  // the caustic term is there to agree on
 }
 
+// The CPU's dense-run sum, four photons at a time (gather_dense_simd), against the plain sum of
+// photon_contribution: runs of every length to 13 (the masked last block, and the tail where
+// the map ends), photons inside and outside eps and on its edge, both kernels.
+TEST(Gather, TheCpusFourWideSumIsThePlainSum) {
+#ifndef CAUSTICS_SIMD_GATHER
+  GTEST_SKIP() << "no SSE2 on this target: the plain sum is the only one";
+#else
+  const float eps = 0.04f;
+  const vec3 p(0.3f, 1.0f, -0.2f);
+  std::vector<Photon> map;
+  for (uint i = 0; i < 64; ++i) {
+    uint h = hash_u32(i + 11u);
+    float r = (i % 9u == 0u) ? eps : u01(h) * 1.6f * eps;  // a few exactly on the edge
+    vec3 dir = normalize(vec3(u01(hash_u32(h)) - 0.5f, u01(hash_u32(h + 1u)) - 0.5f, 0.3f));
+    map.push_back(photon_at(p + r * dir, true,
+                            vec3(u01(hash_u32(h + 2u)), 2.0f, 0.5f + float(i))));
+  }
+  for (uint kernel : {KERNEL_LINEAR, KERNEL_SMOOTHSTEP})
+    for (uint begin : {0u, 3u, 50u})
+      for (uint n = 0; n <= 13 && begin + n <= map.size(); ++n) {
+        vec3 want(0.0f);
+        for (uint i = begin; i < begin + n; ++i) want += photon_contribution(map[i], p, kernel, eps);
+        // The whole map readable from `begin` on, then only the run itself.
+        for (uint readable : {uint(map.size()) - begin, n}) {
+          vec3 got = gather_dense_simd(map.data() + begin, n, readable, p, kernel, eps);
+          for (int c = 0; c < 3; ++c)
+            EXPECT_NEAR(got[c], want[c], 1e-5f * std::max(1.0f, want[c]))
+                << names::kernels.name(kernel) << " begin " << begin << " n " << n;
+        }
+      }
+#endif
+}
+
+// The block mask (shared/voxel.h) marks exactly the blocks of 4^3 voxels that hold photons, and
+// a gather that it turns away would have found none: with and without it, every gather's sum
+// is the same, on points all over a grid whose photons lie in a few clusters.
+TEST(Gather, TheBlockMaskTurnsAwayOnlyGathersThatFindNothing) {
+  Scene scene = ball_lens(1.5f, 0.5f, 4);
+  VoxelGrid grid = make_voxel_grid(scene, 0.05f, 1u << 24);
+  std::vector<Photon> map;
+  const vec3 clusters[] = {vec3(0.0f, 0.0f, 0.0f), vec3(-3.9f, 0.02f, 3.9f), vec3(1.3f, 2.6f, -0.7f)};
+  for (uint i = 0; i < 30000; ++i) {
+    uint h = hash_u32(i);
+    vec3 off(u01(h) - 0.5f, u01(hash_u32(h)) - 0.5f, u01(hash_u32(h + 3u)) - 0.5f);
+    map.push_back(photon_at(clusters[i % 3] + 0.6f * off, (h & 7u) != 0u));
+  }
+  cpu::SortedMap sorted = cpu::sort_by_voxel(map, grid, 2);
+  cpu::VoxelArray voxels = cpu::build_voxel_array(sorted.keys, grid.cell_count(), 2);
+  std::vector<uint32_t> blocks;
+  cpu::fill_voxel_blocks(sorted.keys, sorted.valid_count, grid.dims, blocks);
+  const uvec3 bd = voxel_block_dims(grid.dims);
+  ASSERT_EQ(blocks.size(), (size_t(bd.x) * bd.y * bd.z + 31) / 32);
+  std::set<uint> want;
+  for (uint i = 0; i < sorted.valid_count; ++i) {
+    ivec3 v = voxel_coords(sorted.photons[i].position, grid.origin, grid.cell);
+    want.insert(voxel_index(uvec3(v) / 4u, bd));
+  }
+  uint set_bits = 0;
+  for (uint b = 0; b < bd.x * bd.y * bd.z; ++b) {
+    bool bit = (blocks[b / 32] >> (b % 32)) & 1u;
+    set_bits += bit;
+    ASSERT_EQ(bit, want.count(b) == 1u) << "block " << b;
+  }
+  ASSERT_GT(set_bits, 10u);
+  ASSERT_LT(set_bits, bd.x * bd.y * bd.z / 4);
+
+  RenderSettings s = small_settings(GATHER_VOXEL);
+  s.eps = 0.05f;
+  SceneBuffers b = cpu::scene_buffers(scene, make_frame_params(scene, s, grid));
+  b.photons = sorted.photons.data();
+  b.voxels = voxels.data();
+  b.frame.photon_count = sorted.valid_count;
+  SceneBuffers masked = b;
+  masked.voxel_blocks = blocks.data();
+  uint found = 0;
+  for (uint i = 0; i < 40000; ++i) {
+    uint h = hash_u32(i * 7u + 5u);
+    vec3 q = grid.origin + vec3(u01(h), u01(hash_u32(h)), u01(hash_u32(h + 1u))) *
+                               vec3(grid.dims) * grid.cell;
+    if (i % 2u) q = clusters[i % 3u] + 0.7f * (q - grid.origin) / (vec3(grid.dims) * grid.cell) - 0.35f;
+    vec3 plain = caustic_irradiance(b, q);
+    ASSERT_EQ(caustic_irradiance(masked, q), plain) << i;
+    found += plain.x > 0.0f;
+  }
+  EXPECT_GT(found, 1000u);
+}
+
 TEST(Gather, AWorkspaceKeptFromFrameToFrameGivesEachFramesOwnImage) {
   // A renderer keeps its buffers (map, sort, voxel array, image) between frames and empties
   // only the last frame's voxels: every frame must still be the one a fresh frame gives, bit for

@@ -201,6 +201,20 @@ void fill_voxel_array(const std::vector<uint>& keys, unsigned threads, VoxelArra
   });
 }
 
+void fill_voxel_blocks(const std::vector<uint>& keys, uint count, uvec3 dims,
+                       std::vector<uint32_t>& blocks) {
+  uvec3 b = voxel_block_dims(dims);
+  blocks.assign((uint64_t(b.x) * b.y * b.z + 31) / 32, 0u);
+  uint last = VOXEL_KEY_INVALID;
+  for (uint i = 0; i < count && i < keys.size(); ++i) {
+    uint key = keys[i];
+    if (key == last || key == VOXEL_KEY_INVALID) continue;  // a voxel's run: one block
+    last = key;
+    uint block = voxel_block_of_key(key, dims);
+    blocks[block >> 5] |= 1u << (block & 31u);
+  }
+}
+
 Image render(const SceneBuffers& scene, unsigned threads,
              const std::function<void(double)>& progress) {
   Image image;
@@ -266,6 +280,7 @@ void prepare_frame(const Scene& scene, const RenderSettings& settings, unsigned 
   r.emitted = uint(map.size());
   if (settings.gather == GATHER_VOXEL) r.grid = grid;
 
+  const bool hashed = grid.hashed();
   t0 = Clock::now();
   // A sort here replaces f.sorted: first the voxel array loses the runs of its keys.
   const bool sorts_here = (settings.gather == GATHER_VOXEL && !builder) ||
@@ -284,6 +299,12 @@ void prepare_frame(const Scene& scene, const RenderSettings& settings, unsigned 
     buffers.photons = external.photons.data();
     buffers.voxels = external.voxels.data();
     buffers.frame.photon_count = external.valid_count;
+    if (!hashed) {
+      t0 = Clock::now();
+      fill_voxel_blocks(external.keys, external.valid_count, grid.dims, f.voxel_blocks);
+      buffers.voxel_blocks = f.voxel_blocks.data();
+      r.build_ms += ms_since(t0);
+    }
   } else if (settings.gather == GATHER_VOXEL) {
     sort_by_voxel(map, grid, threads, f.sorted, f.sort_scratch);
     r.sort_ms = ms_since(t0);
@@ -291,6 +312,10 @@ void prepare_frame(const Scene& scene, const RenderSettings& settings, unsigned 
     if (f.voxels.size() != grid.cell_count()) f.voxels = VoxelArray(grid.cell_count());
     fill_voxel_array(f.sorted.keys, threads, f.voxels);
     f.voxels_from_sorted = true;
+    if (!hashed) {
+      fill_voxel_blocks(f.sorted.keys, f.sorted.valid_count, grid.dims, f.voxel_blocks);
+      buffers.voxel_blocks = f.voxel_blocks.data();
+    }
     r.build_ms = ms_since(t0);
     for (uint i = 0; i < f.sorted.valid_count; ++i)
       r.voxels_used += voxel_run_first(i, f.sorted.keys[i], i > 0 ? f.sorted.keys[i - 1] : 0u);

@@ -87,6 +87,12 @@ VoxelArray build_voxel_array(const std::vector<uint>& sorted_keys, uint64_t cell
 // The same into `voxels`, whose cells must be empty but for those of sorted_keys.
 void fill_voxel_array(const std::vector<uint>& sorted_keys, unsigned threads, VoxelArray& voxels);
 
+// The block mask of the dense grid `dims` (shared/voxel.h) from the first `count` of the sorted
+// voxel keys: a bit for each block of 4^3 voxels that holds one of their photons. Pass 4 reads
+// it before the voxel array (SceneBuffers::voxel_blocks).
+void fill_voxel_blocks(const std::vector<uint>& sorted_keys, uint count, uvec3 dims,
+                       std::vector<uint32_t>& blocks);
+
 // Pass 4: ray trace the image, gathering the caustic at diffuse hits. `progress` (may be empty)
 // is called with the fraction done.
 Image render(const SceneBuffers& scene, unsigned threads,
@@ -121,6 +127,7 @@ struct PreparedFrame {
   SortScratch sort_scratch;
   VoxelArray voxels{0};
   bool voxels_from_sorted = false;  // voxels holds the runs of sorted.keys (to clear them)
+  std::vector<uint32_t> voxel_blocks;  // the dense grid's block mask (fill_voxel_blocks)
   VoxelBuild external;  // passes 2-3 by the builder
   FrameResult result;
 };

@@ -10,6 +10,10 @@
 #include "types.h"
 #include "voxel.h"
 
+#if defined(CAUSTICS_CPP) && defined(__SSE2__)
+#include <xmmintrin.h>  // gather_dense_simd
+#endif
+
 CAUSTICS_BEGIN
 
 // First index in [0, count) whose photon has position.x >= x (the map is sorted by x first).
@@ -87,6 +91,22 @@ INLINE CellSpan gather_cell_span(SCENE_IN vec3 p) {
   return span;
 }
 
+#ifdef CAUSTICS_CPP
+// Whether a block of the dense grid's voxels lo..hi holds a photon (voxel.h's block mask).
+INLINE bool any_voxel_block(const uint32_t* blocks, CellSpan span, uvec3 dims) {
+  uvec3 bdims = voxel_block_dims(dims);
+  uvec3 lo = uvec3(span.lo) >> VOXEL_BLOCK_SHIFT;
+  uvec3 hi = uvec3(span.hi) >> VOXEL_BLOCK_SHIFT;
+  for (uint x = lo.x; x <= hi.x; ++x)
+    for (uint y = lo.y; y <= hi.y; ++y)
+      for (uint z = lo.z; z <= hi.z; ++z) {
+        uint b = voxel_index(uvec3(x, y, z), bdims);
+        if ((blocks[b >> 5u] >> (b & 31u)) & 1u) return true;
+      }
+  return false;
+}
+#endif
+
 INLINE GatherRuns gather_runs(SCENE_IN vec3 p) {
   GatherRuns runs;
   for (uint r = 0u; r < GATHER_RUNS; ++r) {
@@ -113,6 +133,14 @@ INLINE GatherRuns gather_runs(SCENE_IN vec3 p) {
     // constant: the runs stay in registers on the GPU, not in local memory.)
     CellSpan span = gather_cell_span(SCENE p);
     if (span.empty) return runs;
+#if defined(CAUSTICS_CPP) && defined(CAUSTICS_PASS4_UNCOUNTED)
+    // The CPU reference's block mask (voxel.h), where it has one: no photon in the blocks of
+    // the span, no run. (Not in the counted build, which counts the voxel reads that every
+    // backend makes.)
+    if (scene_.voxel_blocks != nullptr && (FRAME.flags & FRAME_HASHED_GRID) == 0u &&
+        !any_voxel_block(scene_.voxel_blocks, span, FRAME.grid_dims))
+      return runs;
+#endif
     runs.column0 = ivec2(span.lo.x, span.lo.y);
     for (int dx = 0; dx < 3; ++dx) {
       for (int dy = 0; dy < 3; ++dy) {
@@ -191,6 +219,79 @@ INLINE vec3 run_photon_contribution(SCENE_IN uint i, RunColumn column, vec3 p) {
   return photon_contribution(photon, p, FRAME.gather_kernel, FRAME.eps);
 }
 
+#if defined(CAUSTICS_CPP) && defined(__SSE2__) && defined(CAUSTICS_PASS4_UNCOUNTED)
+// The CPU's form of the dense run's sum below: four photons at a time in SSE registers, the
+// same per-photon arithmetic as photon_contribution (r^2 < eps^2, sqrt, the profile), without
+// its branch, which a third of the visits take (`render --stats --work`: within_fraction), so
+// that the CPU predicted it badly. Only the order of the sum's additions differs.
+// (Not in the counted build, pass4_work.cpp, which counts each photon within eps.)
+#define CAUSTICS_SIMD_GATHER 1
+INLINE vec3 gather_dense_simd(const Photon* photons, uint n, uint readable, vec3 p, uint kernel,
+                              float eps) {
+  const __m128 px = _mm_set1_ps(p.x);
+  const __m128 py = _mm_set1_ps(p.y);
+  const __m128 pz = _mm_set1_ps(p.z);
+  const __m128 eps2 = _mm_set1_ps(eps * eps);
+  const __m128 veps = _mm_set1_ps(eps);
+  const __m128 one = _mm_set1_ps(1.0f);
+  const __m128 zero = _mm_setzero_ps();
+  const bool smooth = kernel == KERNEL_SMOOTHSTEP;
+  __m128 sr = zero;
+  __m128 sg = zero;
+  __m128 sb = zero;
+  // The last block of a run may reach past it, into the map's next photons (`readable` of
+  // them may be read from `photons` on): its lanes past the run are masked out.
+  uint blocks = readable >= ((n + 3u) & ~3u) ? (n + 3u) / 4u : n / 4u;
+  uint i = 0u;
+  for (uint block = 0u; block < blocks; ++block, i += 4u) {
+    const float* f = reinterpret_cast<const float*>(photons + i);
+    // Photon: position, flags, power, wavelength: 8 floats; transposed, four photons' x, y, z
+    // (and flags), then their r, g, b (and wavelengths).
+    __m128 x = _mm_loadu_ps(f);
+    __m128 y = _mm_loadu_ps(f + 8);
+    __m128 z = _mm_loadu_ps(f + 16);
+    __m128 unused = _mm_loadu_ps(f + 24);
+    _MM_TRANSPOSE4_PS(x, y, z, unused);
+    __m128 r = _mm_loadu_ps(f + 4);
+    __m128 g = _mm_loadu_ps(f + 12);
+    __m128 b = _mm_loadu_ps(f + 20);
+    __m128 wl = _mm_loadu_ps(f + 28);
+    _MM_TRANSPOSE4_PS(r, g, b, wl);
+    __m128 dx = _mm_sub_ps(px, x);
+    __m128 dy = _mm_sub_ps(py, y);
+    __m128 dz = _mm_sub_ps(pz, z);
+    __m128 r2 = _mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy)), _mm_mul_ps(dz, dz));
+    __m128 within = _mm_cmplt_ps(r2, eps2);
+    if (i + 4u > n) {
+      __m128 lane = _mm_setr_ps(0.0f, 1.0f, 2.0f, 3.0f);
+      within = _mm_and_ps(within, _mm_cmplt_ps(lane, _mm_set1_ps(float(n - i))));
+    }
+    __m128 t = _mm_div_ps(_mm_sqrt_ps(r2), veps);
+    __m128 w;
+    if (smooth) {  // 1 - smoothstep(0, eps, r)
+      t = _mm_min_ps(t, one);
+      w = _mm_sub_ps(one, _mm_mul_ps(_mm_mul_ps(t, t),
+                                     _mm_sub_ps(_mm_set1_ps(3.0f), _mm_add_ps(t, t))));
+    } else {
+      w = _mm_sub_ps(one, t);
+    }
+    w = _mm_and_ps(within, w);
+    sr = _mm_add_ps(sr, _mm_mul_ps(r, w));
+    sg = _mm_add_ps(sg, _mm_mul_ps(g, w));
+    sb = _mm_add_ps(sb, _mm_mul_ps(b, w));
+  }
+  alignas(16) float lanes[3][4];
+  _mm_store_ps(lanes[0], sr);
+  _mm_store_ps(lanes[1], sg);
+  _mm_store_ps(lanes[2], sb);
+  vec3 sum = vec3((lanes[0][0] + lanes[0][1]) + (lanes[0][2] + lanes[0][3]),
+                  (lanes[1][0] + lanes[1][1]) + (lanes[1][2] + lanes[1][3]),
+                  (lanes[2][0] + lanes[2][1]) + (lanes[2][2] + lanes[2][3]));
+  for (; i < n; ++i) sum += photon_contribution(photons[i], p, kernel, eps);
+  return sum;
+}
+#endif
+
 // Sum of power * profile over the photons [begin, end) of a run (its column's) at p.
 INLINE vec3 gather_run(SCENE_IN uint begin, uint end, RunColumn column, vec3 p) {
   vec3 sum = vec3(0.0f);
@@ -204,6 +305,9 @@ INLINE vec3 gather_run(SCENE_IN uint begin, uint end, RunColumn column, vec3 p) 
     // The dense grid's and the lexicographic runs: every photon counts, in place.
     uint kernel = FRAME.gather_kernel;
     float eps = FRAME.eps;
+#ifdef CAUSTICS_SIMD_GATHER
+    return gather_dense_simd(&PHOTON(begin), end - begin, FRAME.photon_count - begin, p, kernel, eps);
+#endif
     for (uint i = begin; i < end; ++i) sum += photon_contribution(PHOTON(i), p, kernel, eps);
     return sum;
   }

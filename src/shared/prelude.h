@@ -136,5 +136,6 @@ typedef uint4 uvec4;
 // includes the shared code.
 #ifndef PASS4_COUNT
 #define PASS4_COUNT(counter, n)
+#define CAUSTICS_PASS4_UNCOUNTED 1
 #endif
   // CAUSTICS_SHARED_PRELUDE_H

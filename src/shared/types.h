@@ -357,6 +357,7 @@ CAUSTICS_END
 
 #ifdef CAUSTICS_CPP
 #include <cstddef>
+#include <cstdint>
 namespace caustics {
 // C++ and GLSL must agree byte for byte (std430; FrameParams also as std140).
 static_assert(sizeof(Material) == 64 && offsetof(Material, dispersion) == 32);
@@ -384,6 +385,9 @@ struct SceneBuffers {
   CAUSTICS_SCENE_ARRAYS(CAUSTICS_ARRAY_POINTER)
   CAUSTICS_FRAME_ARRAYS(CAUSTICS_ARRAY_POINTER)
 #undef CAUSTICS_ARRAY_POINTER
+  // The CPU reference's own: the dense grid's block mask (voxel.h), or null (no mask: every
+  // gather reads the voxel array).
+  const uint32_t* voxel_blocks = nullptr;
 };
 }  // namespace caustics
 

@@ -63,6 +63,24 @@ INLINE bool voxel_run_last(uint i, uint count, uint key, uint next_key) {
   return key != VOXEL_KEY_INVALID && (i + 1u == count || next_key != key);
 }
 
+// The occupancy of the dense grid by blocks of 4 x 4 x 4 voxels, one bit a block (the CPU
+// reference's pass 4 reads it before the voxel array: more than half of its gathers find no
+// photon, and their nine reads of the voxel array missed the cache; a 251^3 grid's blocks fit
+// in 32 KB). Bit b of word b / 32 is the block of index b, numbered as voxel_index numbers
+// voxels. A gather's box spans at most 3 voxels an axis (gather_cell_span), 2 blocks.
+CONST uint VOXEL_BLOCK_SHIFT = 2u;
+INLINE uvec3 voxel_block_dims(uvec3 dims) {
+  return (dims + ((1u << VOXEL_BLOCK_SHIFT) - 1u)) >> VOXEL_BLOCK_SHIFT;
+}
+INLINE uint voxel_block_of_key(uint key, uvec3 dims) {
+  uint z = key % dims.z;
+  uint y = (key / dims.z) % dims.y;
+  uint x = key / dims.z / dims.y;
+  uvec3 blocks = voxel_block_dims(dims);
+  return ((x >> VOXEL_BLOCK_SHIFT) * blocks.y + (y >> VOXEL_BLOCK_SHIFT)) * blocks.z +
+         (z >> VOXEL_BLOCK_SHIFT);
+}
+
 CAUSTICS_END
 
 #endif  // CAUSTICS_SHARED_VOXEL_H
