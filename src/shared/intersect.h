@@ -500,10 +500,11 @@ OUT_OF_LINE bool intersect_metaballs(SCENE_IN Shape shape, Ray ray, OUT(float) t
       t_next = min(t_next, t1);
       supports += 1u;
       lone = i;
-      // q(tau) = 1 - |m + tau d|^2 / R^2 = q0 + q1 tau + q2 tau^2, with m the offset at t_cur.
-      vec3 m = ray.origin + t_cur * ray.dir - blob.center;
-      float q0 = 1.0f - dot(m, m) * blob.inv_radius2;
-      float q1 = -2.0f * dot(m, ray.dir) * blob.inv_radius2;
+      // q(t) = 1 - r(t)^2 / R^2 is the quadratic that vanishes at the support's ends t0 and t1,
+      // with leading coefficient -1 / R^2: q(t) = (t1 - t)(t - t0) / R^2. In tau = t - t_cur,
+      // q0 + q1 tau + q2 tau^2 with these q0 and q1, from the interval alone (no vector work).
+      float q0 = (t1 - t_cur) * (t_cur - t0) * blob.inv_radius2;
+      float q1 = ((t1 - t_cur) - (t_cur - t0)) * blob.inv_radius2;
       float q2 = -blob.inv_radius2;
       float w = blob.weight;
       field.c[0] += w * q0 * q0 * q0;
