@@ -804,14 +804,18 @@ INLINE_ALWAYS bool trace_primitives(SCENE_IN Ray ray, bool any_hit, OUT(uint) be
         float t_near;
         float t_far;
         PASS4_COUNT(node_tests, 2u);
-        bool hit_near = node_interval(NODE(near_child), ray.origin, inv_dir, ray.tmin, best_t, t_near);
-        bool hit_far = node_interval(NODE(far_child), ray.origin, inv_dir, ray.tmin, best_t, t_far);
+        // Both children read once: the one walked next is not read again.
+        BvhNode near_node = NODE(near_child);
+        BvhNode far_node = NODE(far_child);
+        bool hit_near = node_interval(near_node, ray.origin, inv_dir, ray.tmin, best_t, t_near);
+        bool hit_far = node_interval(far_node, ray.origin, inv_dir, ray.tmin, best_t, t_far);
         if (!hit_near && !hit_far) break;
         if (hit_near && hit_far) {
           if (t_far < t_near) {
             uint swap = near_child;
             near_child = far_child;
             far_child = swap;
+            near_node = far_node;
           }
           if (top < BVH_STACK_SIZE) {
             BVH_STACK(top) = far_child;
@@ -819,9 +823,10 @@ INLINE_ALWAYS bool trace_primitives(SCENE_IN Ray ray, bool any_hit, OUT(uint) be
           }
         } else if (hit_far) {
           near_child = far_child;
+          near_node = far_node;
         }
         index = near_child;
-        node = NODE(index);
+        node = near_node;
       }
       if (node.count > 0u) {
         leaf = true;
