@@ -234,7 +234,7 @@ uint closest_by_brute_force(const Scene& scene, const SceneBuffers& b, const Ray
     float t;
     vec3 n;
     vec2 uv;
-    if (intersect_primitive(b, p, make_ray(ray.origin, ray.dir, ray.tmin, best_t), t, n, uv)) {
+    if (intersect_primitive(b, p, make_ray(ray.origin, ray.dir, ray.tmin, best_t), false, t, n, uv)) {
       best_t = t;
       best_shape = scene.prims[p].shape;
     }

@@ -98,7 +98,7 @@ TEST(Metaballs, AgreesWithFineMarchOnRandomRays) {
     if (i % 3 == 0) origin = vec3(u(rng) * 0.7f, 2.3f + u(rng) * 0.7f, u(rng) * 0.7f);
     Ray ray = make_ray(origin, normalize(target - origin + vec3(0.01f, 0.0f, 0.0f)), 0.0f, 1e30f);
     float t;
-    bool hit = intersect_metaballs(s.buffers, s.shape, ray, t);
+    bool hit = intersect_metaballs(s.buffers, s.shape, ray, false, t);
     double t_ref = 0, peak = 0;
     bool ref = s.march(ray, 2e-4, t_ref, peak);
     hits += hit;
@@ -124,7 +124,7 @@ TEST(Metaballs, NormalIsTheFieldGradient) {
   BlobScene s(cluster(), 0.25f);
   Ray ray = make_ray(vec3(0.1f, 8.0f, 0.2f), vec3(0.0f, -1.0f, 0.0f), 0.0f, 1e30f);
   float t;
-  ASSERT_TRUE(intersect_metaballs(s.buffers, s.shape, ray, t));
+  ASSERT_TRUE(intersect_metaballs(s.buffers, s.shape, ray, false, t));
   glm::dvec3 p = glm::dvec3(ray.origin) + double(t) * glm::dvec3(ray.dir);
   EXPECT_NEAR(s.field(p), 0.0, 1e-5);  // on the surface
   const double h = 1e-5;
@@ -150,13 +150,13 @@ TEST(Metaballs, GrazingRaysAtTheSilhouette) {
   for (float offset : {-1e-3f, -1e-4f}) {
     Ray ray = make_ray(vec3(-3.0f, rs + offset, 0.0f), vec3(1.0f, 0.0f, 0.0f), 0.0f, 1e30f);
     float t;
-    EXPECT_TRUE(intersect_metaballs(s.buffers, s.shape, ray, t)) << offset;
+    EXPECT_TRUE(intersect_metaballs(s.buffers, s.shape, ray, false, t)) << offset;
     EXPECT_NEAR(t, 3.0f - std::sqrt(rs * rs - (rs + offset) * (rs + offset)), 2e-3f);
   }
   for (float offset : {1e-4f, 1e-3f}) {
     Ray ray = make_ray(vec3(-3.0f, rs + offset, 0.0f), vec3(1.0f, 0.0f, 0.0f), 0.0f, 1e30f);
     float t;
-    EXPECT_FALSE(intersect_metaballs(s.buffers, s.shape, ray, t)) << offset;
+    EXPECT_FALSE(intersect_metaballs(s.buffers, s.shape, ray, false, t)) << offset;
   }
 }
 
@@ -171,7 +171,7 @@ TEST(Metaballs, ThinNeckIsFound) {
               mid_field * 0.98f);
   Ray ray = make_ray(vec3(0.0f, 3.0f, 0.0f), vec3(0.0f, -1.0f, 0.0f), 0.0f, 1e30f);
   float t;
-  ASSERT_TRUE(intersect_metaballs(s.buffers, s.shape, ray, t));
+  ASSERT_TRUE(intersect_metaballs(s.buffers, s.shape, ray, false, t));
   double t_ref, peak;
   ASSERT_TRUE(s.march(ray, 1e-5, t_ref, peak));
   EXPECT_NEAR(t, t_ref, 1e-4);
@@ -194,7 +194,7 @@ TEST(Metaballs, ABlobWeakerThanTheThresholdOnlyAddsToItsNeighbour) {
     for (float z : {0.0f, 0.3f}) {
       Ray ray = make_ray(vec3(x, 3.0f, z), vec3(0.0f, -1.0f, 0.0f), 0.0f, 1e30f);
       float t;
-      bool hit = intersect_metaballs(s.buffers, s.shape, ray, t);
+      bool hit = intersect_metaballs(s.buffers, s.shape, ray, false, t);
       double t_ref, peak;
       bool ref = s.march(ray, 1e-4, t_ref, peak);
       if (hit != ref && std::abs(peak) < 1e-4) continue;  // grazing: either answer
@@ -211,12 +211,43 @@ TEST(Metaballs, ABlobWeakerThanTheThresholdOnlyAddsToItsNeighbour) {
   EXPECT_GT(hits, 20);
 }
 
+// A shadow ray asks only whether the field crosses the threshold within (tmin, tmax)
+// (any_hit: no polish, the middle of the first interval whose ends differ in sign): the same
+// answer as the closest hit on random segments, short and long, starting outside and inside,
+// with its point inside the segment.
+TEST(Metaballs, AnyHitAnswersWhereTheClosestHitDoes) {
+  BlobScene s(cluster(), 0.25f);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  std::uniform_real_distribution<float> length(0.05f, 9.0f);
+  int hits = 0;
+  const int rays = 4000;
+  for (int i = 0; i < rays; ++i) {
+    vec3 target(u(rng) * 1.8f, 2.3f + u(rng) * 1.6f, u(rng) * 1.8f);
+    vec3 origin = vec3(0.0f, 2.3f, 0.0f) + 6.0f * normalize(vec3(u(rng), u(rng), u(rng)));
+    if (i % 3 == 0) origin = vec3(u(rng) * 0.7f, 2.3f + u(rng) * 0.7f, u(rng) * 0.7f);
+    float tmax = i % 2 == 0 ? 1e30f : length(rng);
+    Ray ray = make_ray(origin, normalize(target - origin), 1e-4f, tmax);
+    float t_closest;
+    float t_any;
+    bool closest = intersect_metaballs(s.buffers, s.shape, ray, false, t_closest);
+    bool any = intersect_metaballs(s.buffers, s.shape, ray, true, t_any);
+    ASSERT_EQ(any, closest) << "ray " << i << " t " << t_closest << " tmax " << tmax;
+    if (!any) continue;
+    hits++;
+    EXPECT_GT(t_any, ray.tmin) << i;
+    EXPECT_LT(t_any, ray.tmax) << i;
+  }
+  EXPECT_GT(hits, rays / 4);
+  EXPECT_LT(hits, rays);
+}
+
 TEST(Metaballs, RayStartingInsideFindsTheExit) {
   BlobScene s({{vec3(0.0f), 1.0f, 1.0f, 0, 0, 0}}, 0.25f);
   float rs = std::sqrt(1.0f - std::cbrt(0.25f));
   Ray ray = make_ray(vec3(0.0f), vec3(0.0f, 0.0f, 1.0f), 0.0f, 1e30f);
   float t;
-  ASSERT_TRUE(intersect_metaballs(s.buffers, s.shape, ray, t));
+  ASSERT_TRUE(intersect_metaballs(s.buffers, s.shape, ray, false, t));
   EXPECT_NEAR(t, rs, 1e-5f);
   // The normal is taken where intersect_scene settles the hit point.
   vec3 hit_point = ray.origin + t * ray.dir;
@@ -228,11 +259,11 @@ TEST(Metaballs, RayStartingInsideFindsTheExit) {
 TEST(Metaballs, BernsteinRootFinderFindsTheFirstOfSeveral) {
   // (s - 0.2)(s - 0.5)(s - 0.9): roots 0.2, 0.5, 0.9; the first is wanted.
   Poly6 p = {{-0.09f, 0.73f, -1.6f, 1.0f, 0.0f, 0.0f, 0.0f}};
-  EXPECT_NEAR(poly6_first_root(p), 0.2f, 1e-5f);
+  EXPECT_NEAR(poly6_first_root(p, false), 0.2f, 1e-5f);
   // A double root (touching zero) at 0.6: (s - 0.6)^2 - nothing below it.
   Poly6 q = {{0.36f, -1.2f, 1.0f, 0.0f, 0.0f, 0.0f, 0.0f}};
-  EXPECT_NEAR(poly6_first_root(q), 0.6f, 1e-3f);
+  EXPECT_NEAR(poly6_first_root(q, false), 0.6f, 1e-3f);
   // No root: s^2 + 0.1.
   Poly6 r = {{0.1f, 0.0f, 1.0f, 0.0f, 0.0f, 0.0f, 0.0f}};
-  EXPECT_LT(poly6_first_root(r), 0.0f);
+  EXPECT_LT(poly6_first_root(r, false), 0.0f);
 }

@@ -320,7 +320,7 @@ CONST uint BERNSTEIN_MAX_LEVEL = 20u;  // halvings of a segment: 2^-20 ~ 1e-6 of
 // the next interval after one without a root is found by climbing while it is a right half,
 // then stepping to the right sibling. (An explicit stack would live in a GPU thread's local
 // memory; two integers live in registers.)
-INLINE float poly6_first_root(Poly6 power) {
+INLINE float poly6_first_root(Poly6 power, bool any_root) {
   Poly6 bern = poly6_to_bernstein(power);
   uint level = 0u;
   uint index = 0u;
@@ -348,6 +348,9 @@ INLINE float poly6_first_root(Poly6 power) {
     }
     if (b.c[0] == 0.0f) return lo;
     bool ends_differ = (b.c[0] > 0.0f) != (b.c[6] > 0.0f) && b.c[6] != 0.0f;
+    // A root lies between ends of opposite signs: where any root will do (a shadow ray), the
+    // interval's middle, without the polish.
+    if (any_root && ends_differ) return 0.5f * (lo + hi);
 #ifdef METABALL_PLAIN_WALK
     if (ends_differ && bernstein_sign_changes(b) == 1) return poly6_polish_root(power, lo, hi, lo);
     if (level == BERNSTEIN_MAX_LEVEL) {
@@ -410,7 +413,8 @@ INLINE float metaball_field(SCENE_IN Shape shape, vec3 p, OUT(vec3) gradient) {
 //
 // The first root t of the field along the ray. The hit's normal is left to
 // project_onto_surface, which takes the gradient once, where the hit point is settled.
-OUT_OF_LINE bool intersect_metaballs(SCENE_IN Shape shape, Ray ray, OUT(float) t) {
+OUT_OF_LINE bool intersect_metaballs(SCENE_IN Shape shape, Ray ray, bool any_hit,
+                                     OUT(float) t) {
   t = 0.0f;
   float box_near;
   float box_far;
@@ -547,7 +551,7 @@ OUT_OF_LINE bool intersect_metaballs(SCENE_IN Shape shape, Ray ray, OUT(float) t
         scale *= len;
         field.c[j] *= scale;
       }
-      float s = poly6_first_root(field);
+      float s = poly6_first_root(field, any_hit);
       if (s >= 0.0f) {
         t = t_cur + s * len;
         return t > ray.tmin && t < ray.tmax;
@@ -560,7 +564,8 @@ OUT_OF_LINE bool intersect_metaballs(SCENE_IN Shape shape, Ray ray, OUT(float) t
 
 // ---- The scene -------------------------------------------------------------------------------------
 
-INLINE bool intersect_shape(SCENE_IN Shape shape, Ray ray, OUT(float) t, OUT(vec3) normal) {
+INLINE bool intersect_shape(SCENE_IN Shape shape, Ray ray, bool any_hit, OUT(float) t,
+                            OUT(vec3) normal) {
   if (HAS_SHAPE_TYPE(SHAPE_PLANE) && shape.type == SHAPE_PLANE)
     return intersect_plane(shape.p0, ray, t, normal);
   if (HAS_SHAPE_TYPE(SHAPE_BOX) && shape.type == SHAPE_BOX)
@@ -571,7 +576,7 @@ INLINE bool intersect_shape(SCENE_IN Shape shape, Ray ray, OUT(float) t, OUT(vec
     return intersect_prism(shape.p0, shape.p1, ray, t, normal);
   normal = vec3(0.0f);  // metaballs: see intersect_metaballs
   if (HAS_SHAPE_TYPE(SHAPE_METABALLS) && shape.type == SHAPE_METABALLS)
-    return intersect_metaballs(SCENE shape, ray, t);
+    return intersect_metaballs(SCENE shape, ray, any_hit, t);
   t = 0.0f;
   return false;
 }
@@ -663,8 +668,8 @@ INLINE bool intersect_triangle(vec3 p0, vec3 p1, vec3 p2, Ray ray, OUT(float) t,
 
 // Primitive `index` along the ray: a triangle (its t and barycentrics in `uvt`), or an analytic
 // shape (t, and its normal).
-INLINE bool intersect_primitive(SCENE_IN uint index, Ray ray, OUT(float) t, OUT(vec3) normal,
-                                       OUT(vec2) uv) {
+INLINE bool intersect_primitive(SCENE_IN uint index, Ray ray, bool any_hit, OUT(float) t,
+                                OUT(vec3) normal, OUT(vec2) uv) {
   Primitive prim = PRIM(index);
   uv = vec2(0.0f);
   if (HAS_SHAPE_TYPE(SHAPE_MESH) && prim.v0 != PRIM_SHAPE) {
@@ -676,7 +681,7 @@ INLINE bool intersect_primitive(SCENE_IN uint index, Ray ray, OUT(float) t, OUT(
     uv = vec2(u, v);
     return hit;
   }
-  return intersect_shape(SCENE SHAPE(prim.shape), ray, t, normal);
+  return intersect_shape(SCENE SHAPE(prim.shape), ray, any_hit, t, normal);
 }
 
 // The ray's parameter interval inside a node's box, or false where it misses it or enters it
@@ -695,14 +700,15 @@ INLINE bool node_interval(BvhNode node, vec3 origin, vec3 inv_dir, float tmin, f
 
 // Primitive p along the ray, where it lies before best_t: best, best_t, best_normal and best_uv
 // become p's hit.
-INLINE_ALWAYS bool closer_primitive(SCENE_IN uint p, Ray ray, INOUT(uint) best,
+INLINE_ALWAYS bool closer_primitive(SCENE_IN uint p, Ray ray, bool any_hit, INOUT(uint) best,
                                     INOUT(float) best_t, INOUT(vec3) best_normal,
                                     INOUT(vec2) best_uv) {
   float t;
   vec3 n;
   vec2 uv;
   PASS4_COUNT(primitive_tests, 1u);
-  if (!intersect_primitive(SCENE p, make_ray(ray.origin, ray.dir, ray.tmin, best_t), t, n, uv))
+  if (!intersect_primitive(SCENE p, make_ray(ray.origin, ray.dir, ray.tmin, best_t), any_hit, t,
+                           n, uv))
     return false;
   best = p;
   best_t = t;
@@ -777,7 +783,7 @@ INLINE_ALWAYS bool trace_primitives(SCENE_IN Ray ray, bool any_hit, OUT(uint) be
   }
 #ifdef SCENE_FLAT_PRIMITIVES
   for (uint p = FRAME.unbounded_count; p < FRAME.unbounded_count + SCENE_FLAT_PRIMITIVES; ++p) {
-    if (closer_primitive(SCENE p, ray, best, best_t, best_normal, best_uv)) {
+    if (closer_primitive(SCENE p, ray, any_hit, best, best_t, best_normal, best_uv)) {
       found = true;
       if (any_hit) return true;
     }
@@ -787,7 +793,7 @@ INLINE_ALWAYS bool trace_primitives(SCENE_IN Ray ray, bool any_hit, OUT(uint) be
   uint end = 0u;
   for (;;) {
     for (; p < end; ++p) {
-      if (closer_primitive(SCENE p, ray, best, best_t, best_normal, best_uv)) {
+      if (closer_primitive(SCENE p, ray, any_hit, best, best_t, best_normal, best_uv)) {
         found = true;
         if (any_hit) return true;
       }
