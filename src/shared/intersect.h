@@ -866,12 +866,9 @@ INLINE void primitive_bounds(SCENE_IN uint index, OUT(vec3) lo, OUT(vec3) hi) {
 // Closest hit along the ray within (tmin, tmax). A triangle's hit point is its barycentric
 // combination of the vertices (pbrt-v4: its error is that of the vertices, not of the ray's
 // length), its normal the face's, its shading normal the vertex normals interpolated.
-INLINE_ALWAYS bool intersect_scene(SCENE_IN Ray ray, OUT(Hit) hit) {
-  uint best;
-  float t;
-  vec3 n;
-  vec2 uv;
-  bool found = trace_primitives(SCENE ray, false, best, t, n, uv);
+// The hit that trace_primitives found (`found`; else its fields are the ray's end): the point
+// moved onto the surface, its normals and material.
+INLINE_ALWAYS Hit scene_hit(SCENE_IN Ray ray, bool found, uint best, float t, vec3 n, vec2 uv) {
   Hit h = {ray.origin + t * ray.dir, t, n, 0u, n, 0u};
   if (found) {
     Primitive prim = PRIM(best);
@@ -894,7 +891,17 @@ INLINE_ALWAYS bool intersect_scene(SCENE_IN Ray ray, OUT(Hit) hit) {
       h.shading = h.normal;
     }
   }
-  hit = h;
+  return h;
+}
+
+// The closest hit along the ray.
+INLINE_ALWAYS bool intersect_scene(SCENE_IN Ray ray, OUT(Hit) hit) {
+  uint best;
+  float t;
+  vec3 n;
+  vec2 uv;
+  bool found = trace_primitives(SCENE ray, false, best, t, n, uv);
+  hit = scene_hit(SCENE ray, found, best, t, n, uv);
   return found;
 }
 

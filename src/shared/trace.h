@@ -143,59 +143,86 @@ INLINE Photon trace_photon(SCENE_IN uint index) {
 
 // ---- Pass 4: direct light ------------------------------------------------------------------
 
-// Irradiance at p (unit normal n facing the viewer) from the lights, with shadow rays. Glass
-// and mirrors cast shadows here; the light they redirect arrives as the caustic term.
-INLINE vec3 direct_irradiance(SCENE_IN vec3 p, vec3 n) {
-  vec3 irradiance = vec3(0.0f);
-  for (uint l = 0u; l < FRAME.light_count; ++l) {
-    Light light = LIGHT(l);
-    if (light.type == LIGHT_RECT) {
-      vec3 area_normal = cross(light.edge_u, light.edge_v);
-      vec3 ln = normalize(area_normal);
-      uint s = max(light.shadow_samples, 1u);
-      // Stratified samples, jittered by a hash of the point and the seed (a new pattern each
-      // progressive pass): noise instead of banding.
-      uint h = hash_u32(floatBitsToUint(p.x) ^ hash_u32(floatBitsToUint(p.y) ^
-                                                        hash_u32(floatBitsToUint(p.z) ^ FRAME.seed)));
-      for (uint a = 0u; a < s; ++a) {
-        for (uint b = 0u; b < s; ++b) {
-          h = hash_u32(h);
-          float u = (float(a) + u01(h)) / float(s);
-          float v = (float(b) + u01(hash_u32(h + 1u))) / float(s);
-          vec3 target = light.corner + u * light.edge_u + v * light.edge_v;
-          vec3 to = target - p;
-          float dist2 = dot(to, to);
-          vec3 dir = to * inversesqrt(dist2);
-          float cos_surface = dot(n, dir);
-          float cos_light = -dot(ln, dir);
-          if (cos_surface <= 0.0f || cos_light <= 0.0f) continue;
-          PASS4_COUNT(shadow_rays, 1u);
-          if (occluded(SCENE shadow_ray(p, n, target, FRAME.scene_scale))) continue;
-          // Radiance power / (pi A) times the sample's solid angle A cos_light / (s^2 dist2).
-          irradiance += light.power * (cos_surface * cos_light / (PI * float(s * s) * dist2));
-        }
-      }
-    } else {
-      vec3 to = light.position - p;
-      float dist2 = dot(to, to);
-      vec3 dir = to * inversesqrt(dist2);
-      float cos_surface = dot(n, dir);
-      if (cos_surface <= 0.0f) continue;
-      PASS4_COUNT(shadow_rays, 1u);
-      if (occluded(SCENE shadow_ray(p, n, light.position, FRAME.scene_scale))) continue;
-      irradiance += light.power * (cos_surface / (4.0f * PI * dist2));
-    }
-  }
-  return irradiance;
+// The shadow rays of a diffuse point p (unit normal n facing the viewer), one at a time
+// (next_shadow_ray): its lights in order, a rect light's s x s stratified samples each, and the
+// radiance each adds to the pixel where nothing blocks it: `weight` (the path's weight times
+// albedo / pi) times the irradiance it brings. Glass and mirrors cast shadows here; the light
+// they redirect arrives as the caustic term. The ray tree traces them through the one call of
+// the traversal it makes for its own rays (trace_radiance): on the GPU every call is a copy of
+// the traversal and the metaball walk, and the shadow rays' own two made pass 4 without the
+// gather 0.5 ms slower (docs/benchmarks.md, "One traversal a ray tree").
+struct ShadowRays {
+  VEC3(p);
+  uint light;  // the next light to take (none left from FRAME.light_count on)
+  VEC3(n);
+  uint sample_index;  // the next sample of that light ("sample" is reserved in GLSL)
+  VEC3(weight);
+  uint hash;  // a rect light's jitter, hashed on from sample to sample
+};
+
+INLINE ShadowRays shadow_rays_of(vec3 p, vec3 n, vec3 weight) {
+  ShadowRays s = {p, 0u, n, 0u, weight, 0u};
+  return s;
+}
+INLINE ShadowRays no_shadow_rays() {
+  ShadowRays s = {vec3(0.0f), 0xffffffffu, vec3(0.0f), 0u, vec3(0.0f), 0u};
+  return s;
 }
 
-// Outgoing radiance of a diffuse hit towards `wo`: albedo / pi times the direct and caustic
-// irradiance, plus the scene's ambient term; without the caustic where `caustic_deferred`.
-INLINE vec3 diffuse_radiance(SCENE_IN Hit hit, Material m, vec3 wo, bool caustic_deferred) {
-  vec3 n = dot(hit.normal, wo) < 0.0f ? -hit.shading : hit.shading;
-  vec3 irradiance = direct_irradiance(SCENE hit.position, n);
-  if (!caustic_deferred) irradiance += caustic_irradiance(SCENE hit.position);
-  return m.color * (irradiance / PI + FRAME.ambient);
+// The point's next shadow ray towards a light that faces it, and the radiance it adds where
+// nothing blocks it; false where none is left.
+INLINE bool next_shadow_ray(SCENE_IN INOUT(ShadowRays) s, OUT(Ray) ray, OUT(vec3) adds) {
+  ray = make_ray(vec3(0.0f), vec3(0.0f, 0.0f, 1.0f), 0.0f, 0.0f);
+  adds = vec3(0.0f);
+  while (s.light < FRAME.light_count) {
+    Light light = LIGHT(s.light);
+    if (light.type == LIGHT_RECT) {
+      vec3 ln = normalize(cross(light.edge_u, light.edge_v));
+      uint side = max(light.shadow_samples, 1u);
+      // Stratified samples, jittered by a hash of the point and the seed (a new pattern each
+      // progressive pass): noise instead of banding.
+      if (s.sample_index == 0u) {
+        s.hash = hash_u32(floatBitsToUint(s.p.x) ^
+                          hash_u32(floatBitsToUint(s.p.y) ^
+                                   hash_u32(floatBitsToUint(s.p.z) ^ FRAME.seed)));
+      }
+      while (s.sample_index < side * side) {
+        uint a = s.sample_index / side;
+        uint b = s.sample_index % side;
+        s.sample_index++;
+        s.hash = hash_u32(s.hash);
+        float u = (float(a) + u01(s.hash)) / float(side);
+        float v = (float(b) + u01(hash_u32(s.hash + 1u))) / float(side);
+        vec3 target = light.corner + u * light.edge_u + v * light.edge_v;
+        vec3 to = target - s.p;
+        float dist2 = dot(to, to);
+        vec3 dir = to * inversesqrt(dist2);
+        float cos_surface = dot(s.n, dir);
+        float cos_light = -dot(ln, dir);
+        if (cos_surface <= 0.0f || cos_light <= 0.0f) continue;
+        PASS4_COUNT(shadow_rays, 1u);
+        ray = shadow_ray(s.p, s.n, target, FRAME.scene_scale);
+        // Radiance power / (pi A) times the sample's solid angle A cos_light / (s^2 dist2).
+        adds = s.weight * light.power *
+               (cos_surface * cos_light / (PI * float(side * side) * dist2));
+        return true;
+      }
+    } else if (s.sample_index == 0u) {
+      s.sample_index = 1u;
+      vec3 to = light.position - s.p;
+      float dist2 = dot(to, to);
+      float cos_surface = dot(s.n, to * inversesqrt(dist2));
+      if (cos_surface > 0.0f) {
+        PASS4_COUNT(shadow_rays, 1u);
+        ray = shadow_ray(s.p, s.n, light.position, FRAME.scene_scale);
+        adds = s.weight * light.power * (cos_surface / (4.0f * PI * dist2));
+        return true;
+      }
+    }
+    s.light++;
+    s.sample_index = 0u;
+  }
+  return false;
 }
 
 // DEFER_GATHER(p, weight): a pass 4 that gathers in a pass of its own (the GL backend's
@@ -257,24 +284,52 @@ INLINE vec3 trace_radiance(SCENE_IN Ray primary, float spectral_u) {
   int top = 0;
   PUSH_BRANCH(stack, top, primary, vec3(1.0f), 0u, 0.0f);
   vec3 radiance = vec3(0.0f);
-  while (top > 0) {
-    --top;
-    Ray ray = make_ray(vec3(stack.origin_depth[top]), vec3(stack.dir_wavelength[top]), 0.0f,
-                       T_INFINITY);
-    vec3 weight = stack.weight[top];
-    uint depth = uint(stack.origin_depth[top].w) + 1u;  // with this ray's segment
-    float wavelength = stack.dir_wavelength[top].w;
-    Hit hit;
-    PASS4_COUNT(rays, 1u);
-    if (!intersect_scene(SCENE ray, hit)) {
+  ShadowRays shadows = no_shadow_rays();  // those of the last diffuse point, still to trace
+  for (;;) {
+    // The next ray: the last diffuse point's next shadow ray, else the next pending branch.
+    Ray ray;
+    vec3 shadow_adds;
+    bool shadow = next_shadow_ray(SCENE shadows, ray, shadow_adds);
+    vec3 weight = vec3(0.0f);
+    uint depth = 0u;
+    float wavelength = 0.0f;
+    if (!shadow) {
+      if (top == 0) break;
+      --top;
+      ray = make_ray(vec3(stack.origin_depth[top]), vec3(stack.dir_wavelength[top]), 0.0f,
+                     T_INFINITY);
+      weight = stack.weight[top];
+      depth = uint(stack.origin_depth[top].w) + 1u;  // with this ray's segment
+      wavelength = stack.dir_wavelength[top].w;
+      PASS4_COUNT(rays, 1u);
+    }
+    // The ray tree's one traversal, for its own rays and the shadow rays alike.
+    uint best;
+    float t;
+    vec3 n;
+    vec2 uv;
+    bool found = trace_primitives(SCENE ray, shadow, best, t, n, uv);
+    if (shadow) {
+      if (!found) radiance += shadow_adds;
+      continue;
+    }
+    if (!found) {
       radiance += weight * FRAME.background;
       continue;
     }
+    Hit hit = scene_hit(SCENE ray, found, best, t, n, uv);
     Material m = MATERIAL(hit.material);
     if (m.type == MATERIAL_DIFFUSE ||
         !(HAS_MATERIAL_TYPE(MATERIAL_MIRROR) || HAS_MATERIAL_TYPE(MATERIAL_GLASS))) {
-      bool deferred = DEFER_GATHER(hit.position, weight * m.color * (1.0f / PI));
-      radiance += weight * diffuse_radiance(SCENE hit, m, -ray.dir, deferred);
+      // albedo / pi times the direct and caustic irradiance, plus the scene's ambient term: the
+      // caustic here or in a pass of its own (DEFER_GATHER), the direct light by the shadow
+      // rays that the next iterations trace.
+      vec3 albedo_weight = weight * m.color;
+      bool deferred = DEFER_GATHER(hit.position, albedo_weight * (1.0f / PI));
+      vec3 caustic = deferred ? vec3(0.0f) : caustic_irradiance(SCENE hit.position);
+      radiance += albedo_weight * (caustic / PI + FRAME.ambient);
+      vec3 facing = dot(hit.normal, -ray.dir) < 0.0f ? -hit.shading : hit.shading;
+      shadows = shadow_rays_of(hit.position, facing, albedo_weight / PI);
       continue;
     }
     if (depth >= FRAME.max_depth || top + 2 > TRACE_STACK_SIZE) continue;
