@@ -273,8 +273,7 @@ TEST_F(GlPipelineTest, BuildStepsArePrintedWhenAsked) {
 TEST_F(GlPipelineTest, RasterisedModeGivesTheComputeResult) {
   Scene scene = small_scene();
   Renderer renderer(scene, small_settings(scene, GATHER_VOXEL));
-  // Against compute pass 4 with its gathers in the ray trees, as render.frag makes them (the
-  // deferred ray-tree kernel walks the metaballs its own way: METABALL_PLAIN_WALK).
+  // Against compute pass 4 with its gathers in the ray trees, as render.frag makes them.
   FrameOptions compute_options{SortMethod::bitonic, {}, true, true, false};
   compute_options.deferred_gather = false;
   FrameResult compute = renderer.render_frame(compute_options);

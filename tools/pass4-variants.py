@@ -375,6 +375,22 @@ def chain(*edits):
     return edit
 
 
+def unpacked_pass4_stack(files):
+    """Pass 4's BVH stack with one entry a slot (no BVH_STACK_PACKED in render.comp)."""
+    files["gl/shaders/render.comp"] = sub(
+        files["gl/shaders/render.comp"],
+        "#define BVH_STACK_PACKED  // shared/intersect.h: three traversals share the stack\n", "")
+
+
+def plain_walk_everywhere(files):
+    """METABALL_PLAIN_WALK in every pass-4 kernel (render.comp), not only the deferred one."""
+    files["gl/shaders/render.comp"] = sub(
+        files["gl/shaders/render.comp"],
+        "#ifdef DEFERRED_GATHER\n#define METABALL_PLAIN_WALK  // shared/intersect.h: the walk NVIDIA "
+        "compiles well here\n#endif\n",
+        "#define METABALL_PLAIN_WALK\n")
+
+
 def none(files):
     """The base commit's sources as they are."""
 
@@ -442,6 +458,24 @@ VARIANTS = {
     "956128a/plaintree-i8d0eabc": chain(plain_tree_runs, file_of("shared/intersect.h", "8d0eabc")),
     "956128a/nounroll": nv_option("unroll none"),
     "956128a/inlineall": nv_option("inline all"),
+    # 2026-12-22, sixth session: the shared changes of the CPU's work, timed on the GPU's
+    # kernels with 82d9592's binary: before them, the segments' kernels from the support
+    # interval (bc9623a), and with the BVH walk that keeps the child it read (82d9592: "own").
+    "6b01a7d/pre": none,
+    "bc9623a/q": none,
+    # Pass 4's BVH stack one entry a slot, as pass 1's (which the walk above made twice as fast
+    # on the room with the vase while pass 4 gained 3%).
+    "82d9592/unpacked": unpacked_pass4_stack,
+    # A diagnosis: what pass 4's ray trees cost without their shadow rays.
+    "82d9592/noshadow": no_shadows,
+    # The shadow rays' walk without the polish (920f2f6), and the deferred kernel's plain walk
+    # in the kernel of --gather none too, before and after it.
+    "82d9592/plain": plain_walk_everywhere,
+    "920f2f6/any": none,
+    "920f2f6/anyplain": plain_walk_everywhere,
+    # One traversal a ray tree (the shadow rays through the tree's own call).
+    "5ad15db/onesite": none,
+    "5ad15db/onesiteplain": plain_walk_everywhere,
 }
 
 

@@ -402,14 +402,15 @@ INLINE float metaball_field(SCENE_IN Shape shape, vec3 p, OUT(vec3) gradient) {
 #endif
 #endif
 
-// METABALL_PLAIN_WALK (GL: pass 4's ray-tree kernel with deferred gathers, render.comp) keeps
-// the walk of a213d40 in that kernel: the root polish from the bracket's midpoint (not the
-// false-position start, two call sites), the peak bound from each blob's closest approach, no
-// single-blob segments solved as spheres. With any of the later changes NVIDIA's compile of
-// that kernel alone made it 0.5 ms slower a frame (H100, 1M photons: pass 4 2.94 against 3.45
-// ms), while pass 1 and the kernel of --gather none gained from them, as the CPU did
-// (docs/benchmarks.md, "The voxel pass's regression found"). Both walks find the same first
-// root within the polish's tolerance; the GL tests hold either kernel's image to the CPU's.
+// METABALL_PLAIN_WALK (GL: pass 4's kernels, render.comp and render.frag) keeps the walk of
+// a213d40 there: the root polish from the bracket's midpoint (not the false-position start, two
+// call sites), the peak bound from each blob's closest approach, no single-blob segments solved
+// as spheres. With any of the later changes NVIDIA's compile of the deferred ray-tree kernel
+// made it 0.5 ms slower a frame (H100, 1M photons: pass 4 2.94 against 3.45 ms), while pass 1
+// gained from them, as the CPU did (docs/benchmarks.md, "The voxel pass's regression found");
+// the kernel of --gather none took 0.737 ms with it against 0.793 without (H100, "One traversal
+// a ray tree"). Both walks find the same first root within the polish's tolerance; the GL
+// tests hold either kernel's image to the CPU's.
 //
 // The first root t of the field along the ray. The hit's normal is left to
 // project_onto_surface, which takes the gradient once, where the hit point is settled.
@@ -687,7 +688,7 @@ INLINE bool intersect_primitive(SCENE_IN uint index, Ray ray, bool any_hit, OUT(
 // The ray's parameter interval inside a node's box, or false where it misses it or enters it
 // beyond tmax. `inv_dir` = 1 / dir. The far end is widened by 2 gamma(3) (pbrt-v4), so that
 // rounding never loses a box the ray touches.
-INLINE bool node_interval(BvhNode node, vec3 origin, vec3 inv_dir, float tmin, float tmax,
+INLINE_ALWAYS bool node_interval(BvhNode node, vec3 origin, vec3 inv_dir, float tmin, float tmax,
                           OUT(float) t_near) {
   vec3 a = (node.lo - origin) * inv_dir;
   vec3 b = (node.hi - origin) * inv_dir;
@@ -731,12 +732,14 @@ INLINE_ALWAYS bool closer_primitive(SCENE_IN uint p, Ray ray, bool any_hit, INOU
 // (docs/benchmarks.md, "The GPU regression found").
 //
 // The traversal's stack, BVH_STACK(i): on the CPU an array of each call. In GLSL one array of
-// the invocation's, which every inlined copy of the traversal shares (pass 4 has three: the
-// closest hit and two kinds of shadow ray; they never nest): a GPU keeps a dynamically indexed
-// array in local memory, a 16-byte slot per element, and three stacks of 64 uints there made
-// pass 4 of the room with the vase 3.5 times slower. Pass 4 (BVH_STACK_PACKED) keeps four
-// entries to a uvec4, which made it faster again; pass 1, with one traversal, is faster with
-// one entry a slot (H200: 11.8 against 13.7 ms for the room with the vase; docs/benchmarks.md).
+// the invocation's, which every inlined copy of the traversal would share (pass 4 had three,
+// the closest hit and two kinds of shadow ray, before its ray tree traced every ray through one
+// call: shared/trace.h): a GPU keeps a dynamically indexed array in local memory, a 16-byte
+// slot per element, and three stacks of 64 uints there made pass 4 of the room with the vase
+// 3.5 times slower. Pass 4 (BVH_STACK_PACKED) keeps four entries to a uvec4, which made it
+// faster again (and is still: one entry a slot, 23.4 against 14.9 ms for the vase's pass 4 on
+// the H100, 2026-12-22); pass 1 is faster with one entry a slot (H200: 11.8 against 13.7 ms
+// for the room with the vase; docs/benchmarks.md).
 #if defined(GLSL) && defined(BVH_STACK_PACKED)
 uvec4 bvh_stack_[BVH_STACK_SIZE / 4u];
 #define BVH_STACK_DECLARE

@@ -147,10 +147,11 @@ INLINE Photon trace_photon(SCENE_IN uint index) {
 // (next_shadow_ray): its lights in order, a rect light's s x s stratified samples each, and the
 // radiance each adds to the pixel where nothing blocks it: `weight` (the path's weight times
 // albedo / pi) times the irradiance it brings. Glass and mirrors cast shadows here; the light
-// they redirect arrives as the caustic term. The ray tree traces them through the one call of
-// the traversal it makes for its own rays (trace_radiance): on the GPU every call is a copy of
-// the traversal and the metaball walk, and the shadow rays' own two made pass 4 without the
-// gather 0.5 ms slower (docs/benchmarks.md, "One traversal a ray tree").
+// they redirect arrives as the caustic term. On the GPU the ray tree traces them through the
+// one call of the traversal it makes for its own rays (trace_radiance): there every call is a
+// copy of the traversal and the metaball walk in the kernel, and the shadow rays' own two made
+// pass 4 without the gather 0.39 ms slower on the H100 (1.18 against 0.79 ms: docs/
+// benchmarks.md, "One traversal a ray tree"). The CPU traces them where their point is met.
 struct ShadowRays {
   VEC3(p);
   uint light;  // the next light to take (none left from FRAME.light_count on)
@@ -288,8 +289,12 @@ INLINE vec3 trace_radiance(SCENE_IN Ray primary, float spectral_u) {
   for (;;) {
     // The next ray: the last diffuse point's next shadow ray, else the next pending branch.
     Ray ray;
-    vec3 shadow_adds;
+    vec3 shadow_adds = vec3(0.0f);
+#ifdef CAUSTICS_CPP
+    const bool shadow = false;  // the CPU traces them where their point is met (below)
+#else
     bool shadow = next_shadow_ray(SCENE shadows, ray, shadow_adds);
+#endif
     vec3 weight = vec3(0.0f);
     uint depth = 0u;
     float wavelength = 0.0f;
@@ -330,6 +335,16 @@ INLINE vec3 trace_radiance(SCENE_IN Ray primary, float spectral_u) {
       radiance += albedo_weight * (caustic / PI + FRAME.ambient);
       vec3 facing = dot(hit.normal, -ray.dir) < 0.0f ? -hit.shading : hit.shading;
       shadows = shadow_rays_of(hit.position, facing, albedo_weight / PI);
+#ifdef CAUSTICS_CPP
+      // The CPU traces them here, in the same order, through occluded(): its compiler keeps
+      // that call out of line, specialised for shadow rays (through the loop's own call they
+      // made the CPU reference's pass 4 6-8% slower).
+      Ray to_light;
+      vec3 adds;
+      while (next_shadow_ray(SCENE shadows, to_light, adds)) {
+        if (!occluded(SCENE to_light)) radiance += adds;
+      }
+#endif
       continue;
     }
     if (depth >= FRAME.max_depth || top + 2 > TRACE_STACK_SIZE) continue;

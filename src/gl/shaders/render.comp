@@ -8,10 +8,8 @@
 //
 // WITHOUT_CAUSTIC: the frames of --gather none, compiled without any gather code (a gather
 // that the frame's FRAME.gather merely skips still takes its registers and local memory).
-#define BVH_STACK_PACKED  // shared/intersect.h: three traversals share the stack
-#ifdef DEFERRED_GATHER
-#define METABALL_PLAIN_WALK  // shared/intersect.h: the walk NVIDIA compiles well here
-#endif
+#define BVH_STACK_PACKED     // shared/intersect.h: the traversal's stack, four entries a slot
+#define METABALL_PLAIN_WALK  // shared/intersect.h: the walk NVIDIA compiles well in pass 4
 #include "bindings.glsl"
 #include "layout.h"
 

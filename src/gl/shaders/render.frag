@@ -1,7 +1,8 @@
 // Pass 4 as the paper ran it: a W x H rectangle, one fragment per pixel, with the same
 // shade_pixel() as render.comp. Row r of the target holds image row r (y = 0 at the top), as
 // the compute pass writes it.
-#define BVH_STACK_PACKED  // shared/intersect.h: three traversals share the stack
+#define BVH_STACK_PACKED     // as render.comp
+#define METABALL_PLAIN_WALK  // as render.comp
 #include "bindings.glsl"
 #include "shared/trace.h"
 
