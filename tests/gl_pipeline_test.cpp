@@ -314,8 +314,9 @@ TEST_F(GlPipelineTest, SharedGathersBeyondTheListAreMadeOneInvocationEach) {
 
 // A pixel's diffuse points past GATHER_SLOTS go to the overflow, chained, and reach gather.comp
 // and gather_shared.comp like the others (the glass sphere's pixels that see the floor through
-// it meet three or more); past the overflow's places they are gathered in the ray trees. Each
-// way, the inline frame.
+// it meet three or more); a pixel with one past the overflow's places is traced again with its
+// gathers inline (render.comp's RETRACE_LIST), over what the deferred passes made. Each way,
+// the inline frame.
 TEST_F(GlPipelineTest, GatherPointsPastTheSlotsGoToTheOverflowOrAreGatheredInline) {
   Scene scene = load_scene("glass-sphere");
   set_photon_grid(scene, 64, 64);

@@ -458,15 +458,17 @@ TEST_F(GlRendererTest, ProgramsAreBuiltByTheFramesThatRunThem) {
   const RenderSettings s = small_settings(scene);
   std::unique_ptr<Renderer> renderer = device->make_renderer(scene, s, {});
   // The pass-4 programs built so far of one kind: "deferred" (the default's ray trees),
-  // "plain" (--gather none) or "inline" (the gathers inside the ray trees).
+  // "retrace" (the default's pixels traced again), "plain" (--gather none) or "inline" (the
+  // gathers inside the ray trees).
   auto render_kernels = [&](const std::string& kind) {
     int n = 0;
     for (const ProgramBuild& b : renderer->program_builds().value_or(std::vector<ProgramBuild>{})) {
       EXPECT_GT(b.ms, 0.0) << b.what << ": its time recorded";
       if (b.what.rfind("gl/shaders/render.comp", 0) != 0) continue;
       const bool deferred = b.what.find("DEFERRED_GATHER") != std::string::npos;
+      const bool retrace = b.what.find("RETRACE_LIST") != std::string::npos;
       const bool plain = b.what.find("WITHOUT_CAUSTIC") != std::string::npos;
-      n += kind == (deferred ? "deferred" : plain ? "plain" : "inline");
+      n += kind == (deferred ? "deferred" : retrace ? "retrace" : plain ? "plain" : "inline");
     }
     return n;
   };
@@ -476,6 +478,7 @@ TEST_F(GlRendererTest, ProgramsAreBuiltByTheFramesThatRunThem) {
   const size_t built = renderer->program_builds()->size();
   EXPECT_GT(built, 3u) << "pass 1, pass 4, the sort and the gather";
   EXPECT_EQ(render_kernels("deferred"), 1);
+  EXPECT_EQ(render_kernels("retrace"), 1);
   EXPECT_EQ(render_kernels("inline"), 0) << "the ray trees with their gathers inside are not run";
   EXPECT_EQ(render_kernels("plain"), 0);
   renderer->render_frame();

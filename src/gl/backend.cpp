@@ -46,9 +46,10 @@ uint64_t gather_point_bytes(uint64_t pixels) {
 }  // namespace
 
 uint64_t Renderer::memory_bytes(uint32_t photons, uint64_t cells, uint32_t width, uint32_t height) {
-  // The image (rgba32f) and the deferred gather's points, counts and list of shared gathers.
+  // The image (rgba32f) and the deferred gather's points, counts, list of shared gathers and
+  // list of pixels to trace again.
   const uint64_t pixels = uint64_t(width) * height;
-  return uint64_t(photons) * sizeof(Photon) + pixels * (16 + 2 * sizeof(uint32_t)) +
+  return uint64_t(photons) * sizeof(Photon) + pixels * (16 + 3 * sizeof(uint32_t)) +
          gather_point_bytes(pixels) + MapBuilder::memory_bytes(photons, cells);
 }
 
@@ -100,7 +101,7 @@ struct Renderer::Gpu {
   ComputeKernel render_plain;  // --gather none: without gather code (compiled on first use)
   // The deferred gather (made on first use): the ray trees that record their diffuse points,
   // the gathers one pixel per invocation, those a work group shares; and their buffers.
-  ComputeKernel render_deferred, gather, gather_shared;
+  ComputeKernel render_deferred, gather, gather_shared, render_retrace;
   Buffer gather_points;   // GatherPoint, (GATHER_SLOTS + GATHER_OVERFLOW_PLANES) x W x H
   Buffer gather_counts;   // uint per pixel
   Buffer shared_gathers;  // SharedGathersHeader, then a pixel index per pixel at most
@@ -349,12 +350,14 @@ void Renderer::prepare_deferred_gather() {
     gpu.render_deferred = ComputeKernel("gl/shaders/render.comp", scene_defines({{"DEFERRED_GATHER"}}));
     gpu.gather = ComputeKernel("gl/shaders/gather.comp");
     gpu.gather_shared = ComputeKernel("gl/shaders/gather_shared.comp");
+    gpu.render_retrace = ComputeKernel("gl/shaders/render.comp", scene_defines({{"RETRACE_LIST"}}));
   }
   const size_t pixels = size_t(frame_.image_size.x) * frame_.image_size.y;
   if (gpu.gather_counts.size() < pixels * sizeof(uint32_t)) {
     gpu.gather_points = Buffer(gather_point_bytes(pixels));
     gpu.gather_counts = Buffer(pixels * sizeof(uint32_t));
-    gpu.shared_gathers = Buffer(sizeof(SharedGathersHeader) + pixels * sizeof(uint32_t));
+    // The header, the list of shared gathers, the list of pixels to trace again.
+    gpu.shared_gathers = Buffer(sizeof(SharedGathersHeader) + 2 * pixels * sizeof(uint32_t));
   }
   throw_gl_errors("preparing the deferred gather");
 }
@@ -547,11 +550,12 @@ void Renderer::submit_frame(const FrameOptions& options) {
       gpu.gather_points.bind_storage(BINDING_GATHER_POINTS);
       gpu.gather_counts.bind_storage(BINDING_GATHER_COUNTS);
       gpu.shared_gathers.bind_storage(BINDING_SHARED_GATHERS);
-      // An empty list: no group in x, one in y and z, no pixel wanted; an empty overflow.
+      // An empty list: no group in x, one in y and z, no pixel wanted; an empty overflow; no
+      // tile slot counted yet; no pixel to trace again.
       const uint32_t pixels = frame.image_size.x * frame.image_size.y;
       const SharedGathersHeader empty{
           0u, 1u, 1u, 0u, 0u, std::min(GATHER_OVERFLOW_PLANES * pixels, options.gather_overflow),
-          0u, 0u};  // no tile slot counted yet
+          0u, 0u, 0u, 1u, 1u, 0u};
       gpu.shared_gathers.upload(&empty, sizeof empty);
       gpu.render_deferred.dispatch(tiles_x, tiles_y);
       shader_write_barrier();
@@ -566,6 +570,10 @@ void Renderer::submit_frame(const FrameOptions& options) {
       gpu.gather.dispatch(params, tiles_x, tiles_y);
       shader_write_barrier();
       gpu.gather_shared.dispatch_indirect(gpu.shared_gathers, 0);
+      shader_write_barrier();
+      // The pixels past the overflow's capacity, traced again with their gathers inline.
+      gpu.render_retrace.dispatch_indirect(gpu.shared_gathers,
+                                           offsetof(SharedGathersHeader, retrace_groups_x));
     } else {
       (plain ? gpu.render_plain : gpu.render).dispatch(tiles_x, tiles_y);
     }

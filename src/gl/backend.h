@@ -73,7 +73,7 @@ struct FrameOptions {
   // each (0: the device's limit on work groups, which is what a frame needs). For tests.
   uint32_t shared_gather_list = 0;
   // At most this many gather points in the overflow (a pixel's points past GATHER_SLOTS), the
-  // rest gathered inside the ray trees (the default: GATHER_OVERFLOW_PLANES per pixel). For
+  // pixels of the rest traced again (the default: GATHER_OVERFLOW_PLANES per pixel). For
   // tests.
   uint32_t gather_overflow = UINT32_MAX;
 };
@@ -118,8 +118,8 @@ class Renderer {
   std::vector<Photon> read_traced_photons() const;  // pass 1's map, in emission order
   std::vector<Photon> read_gather_map() const;      // the map pass 4 read, in its order
   // The last deferred gather's points past its pixels' GATHER_SLOTS that asked for a place in
-  // the overflow (those past FrameOptions::gather_overflow gathered in the ray trees); 0 where
-  // no frame deferred its gathers.
+  // the overflow (a pixel with one past FrameOptions::gather_overflow is traced again, with its
+  // gathers inline: render.comp's RETRACE_LIST); 0 where no frame deferred its gathers.
   uint32_t read_gather_overflow() const;
   // The last frame's tiled gather (TileGatherCounts); empty where it had no tiles: no deferred
   // voxel gather, a hashed grid, or FrameOptions::tile_gather_visits 0.

@@ -296,22 +296,17 @@ INLINE vec3 gather_dense_simd(const Photon* photons, uint n, uint readable, vec3
 INLINE vec3 gather_run(SCENE_IN uint begin, uint end, RunColumn column, vec3 p) {
   vec3 sum = vec3(0.0f);
   PASS4_COUNT(visited, end - begin);
-#ifndef DEFERRED_GATHER
-  // Not in pass 4's ray-tree kernel (render.comp's DEFERRED_GATHER), whose own gathers are the
-  // rare ones past a pixel's recorded points: there this second loop made NVIDIA's compile of
-  // the whole kernel 0.5 ms slower a frame (docs/benchmarks.md, "The voxel pass's regression
-  // bisected"), and the general loop below gives the same sum.
   if (!column.check && FRAME.gather != GATHER_BRUTE) {
     // The dense grid's and the lexicographic runs: every photon counts, in place.
     uint kernel = FRAME.gather_kernel;
     float eps = FRAME.eps;
 #ifdef CAUSTICS_SIMD_GATHER
-    return gather_dense_simd(&PHOTON(begin), end - begin, FRAME.photon_count - begin, p, kernel, eps);
+    return gather_dense_simd(&PHOTON(begin), end - begin, FRAME.photon_count - begin, p, kernel,
+                             eps);
 #endif
     for (uint i = begin; i < end; ++i) sum += photon_contribution(PHOTON(i), p, kernel, eps);
     return sum;
   }
-#endif
   for (uint i = begin; i < end; ++i) sum += run_photon_contribution(SCENE i, column, p);
   return sum;
 }

@@ -116,17 +116,27 @@ struct GatherPoint {
 // The pixels whose gathers are shared by a work group: gather.comp appends them, and
 // gather_shared.comp runs one group for each, an indirect dispatch of these first three words.
 // The list holds at most DispatchParams::count pixels (the device's limit on groups): gather.comp
-// makes the gathers of those beyond itself.
+// makes the gathers of those beyond itself. After that list (a place per pixel) comes the list
+// of pixels to trace again (render.comp's RETRACE_LIST, an indirect dispatch of the
+// retrace_groups words): those with a point past the overflow's capacity, whose ray trees the
+// deferred kernel therefore left without their caustic. The deferred kernel has no gather code
+// at all (docs/benchmarks.md, "One traversal a ray tree": its in-tree gathers for such points
+// cost the frame 0.13 ms at 1M photons, 1 ms in the room with the vase, on the H100).
 struct SharedGathersHeader {
   uint groups_x;  // pixels listed: min(wanted, the list's capacity)
   uint groups_y;  // 1
   uint groups_z;  // 1
   uint wanted;    // pixels that asked for a place
   uint overflow_wanted;    // gather points that asked for a place in the overflow (render.comp)
-  uint overflow_capacity;  // its places: a point beyond them is gathered where it is met
+  uint overflow_capacity;  // its places: a pixel with a point beyond them is traced again
   uint tiled_slots;   // gather.comp: tiles' slots with cells to walk that the tile gathered
   uint walked_slots;  // ... and those whose gathers each pixel walked (box too large or full)
+  uint retrace_groups_x;  // groups of RETRACE_GROUP pixels to trace again
+  uint retrace_groups_y;  // 1
+  uint retrace_groups_z;  // 1
+  uint retraced;          // pixels to trace again (from shared_pixels[W x H] on)
 };
+CONST uint RETRACE_GROUP = RENDER_TILE * RENDER_TILE;  // render.comp's work group
 
 // What pass 1 counts as it traces, and how the frame's grid was laid (grid.comp).
 struct FrameStats {
@@ -174,7 +184,7 @@ CAUSTICS_END
 namespace caustics {
 static_assert(sizeof(BuildCounters) == 32 && sizeof(FrameStats) == 32);
 static_assert(sizeof(GatherPoint) == 32 && offsetof(GatherPoint, weight) == 16);
-static_assert(sizeof(SharedGathersHeader) == 32);
+static_assert(sizeof(SharedGathersHeader) == 48);
 static_assert(sizeof(DispatchParams) == 80 && offsetof(DispatchParams, bounds_lo) == 16 &&
               offsetof(DispatchParams, bounds_hi) == 32 &&
               offsetof(DispatchParams, raster_width) == 48);
