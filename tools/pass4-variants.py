@@ -391,6 +391,15 @@ def plain_walk_everywhere(files):
         "#define METABALL_PLAIN_WALK\n")
 
 
+def no_tree_gather_at_all(files):
+    """A diagnosis, not an image: a point past the overflow list's capacity is dropped, not
+    gathered in the ray tree, so the deferred kernel has no gather code."""
+    files["gl/shaders/render.comp"] = sub(
+        files["gl/shaders/render.comp"],
+        "if (place >= shared_header.overflow_capacity) return false;",
+        "if (place >= shared_header.overflow_capacity) return true;")
+
+
 def none(files):
     """The base commit's sources as they are."""
 
@@ -476,6 +485,10 @@ VARIANTS = {
     # One traversal a ray tree (the shadow rays through the tree's own call).
     "5ad15db/onesite": none,
     "5ad15db/onesiteplain": plain_walk_everywhere,
+    # A diagnosis: the deferred kernel without its in-tree gathers (a point past the overflow
+    # list's capacity is dropped), which then compiles without any gather code.
+    "46ad959/base": none,
+    "46ad959/notreegather": no_tree_gather_at_all,
 }
 
 
