@@ -400,6 +400,36 @@ def no_tree_gather_at_all(files):
         "if (place >= shared_header.overflow_capacity) return true;")
 
 
+def no_point_records(files):
+    """A diagnosis, not an image: the deferred kernel records no point (defer_gather only
+    returns true) and writes no count."""
+    p = "gl/shaders/render.comp"
+    files[p] = sub(files[p], "bool defer_gather(vec3 p, vec3 weight) {\n",
+                   "bool defer_gather(vec3 p, vec3 weight) {\n  return true;\n")
+    files[p] = sub(files[p], "  gather_counts[deferred_pixel] = deferred_points;\n", "")
+
+
+def whole_point_write(files):
+    """The deferred kernel writes each point whole (its next 0 until a later point links it):
+    two 16-byte stores, not a field at a time."""
+    p = "gl/shaders/render.comp"
+    files[p] = sub(files[p], "  gather_points[at].position = p;\n  gather_points[at].weight = weight;\n",
+                   "  gather_points[at] = GatherPoint(p, 0u, weight, 0u);\n")
+
+
+def no_point_count(files):
+    """A diagnosis, not an image: the deferred kernel writes no count of points per pixel."""
+    p = "gl/shaders/render.comp"
+    files[p] = sub(files[p], "  gather_counts[deferred_pixel] = deferred_points;\n", "")
+
+
+def slots_only(files):
+    """A diagnosis, not an image: points past a pixel's GATHER_SLOTS are dropped, no overflow."""
+    p = "gl/shaders/render.comp"
+    files[p] = sub(files[p], "  } else {\n    if (deferred_retrace) return true;\n",
+                   "  } else {\n    return true;\n    if (deferred_retrace) return true;\n")
+
+
 def none(files):
     """The base commit's sources as they are."""
 
@@ -489,6 +519,13 @@ VARIANTS = {
     # list's capacity is dropped), which then compiles without any gather code.
     "46ad959/base": none,
     "46ad959/notreegather": no_tree_gather_at_all,
+    # Diagnoses of what the deferred ray trees cost beyond the kernel of --gather none: no point
+    # recorded at all, and no count per pixel written.
+    "d21f6f0/base": none,
+    "d21f6f0/norecord": no_point_records,
+    "d21f6f0/whole": whole_point_write,
+    "d21f6f0/nocount": no_point_count,
+    "d21f6f0/slotsonly": slots_only,
 }
 
 
