@@ -430,6 +430,30 @@ def slots_only(files):
                    "  } else {\n    return true;\n    if (deferred_retrace) return true;\n")
 
 
+def third_point_in_place(files):
+    """A pixel's third point in its own place of the overflow (plane GATHER_SLOTS, no atomic, no
+    capacity), a fourth lists the pixel to be traced again."""
+    p = "gl/shaders/render.comp"
+    files[p] = sub(files[p], """  } else {
+    if (deferred_retrace) return true;
+    uint place = atomicAdd(shared_header.overflow_wanted, 1u);
+    if (place >= shared_header.overflow_capacity) {
+      deferred_retrace = true;""", """  } else if (deferred_points == GATHER_SLOTS) {
+    at = GATHER_SLOTS * pixels + deferred_pixel;
+    gather_points[deferred_last].next = at;
+  } else {
+    if (deferred_retrace) return true;
+    {
+      deferred_retrace = true;""")
+    files[p] = sub(files[p], """      return true;
+    }
+    at = GATHER_SLOTS * pixels + place;
+    gather_points[deferred_last].next = at;
+  }""", """      return true;
+    }
+  }""")
+
+
 def none(files):
     """The base commit's sources as they are."""
 
@@ -526,6 +550,8 @@ VARIANTS = {
     "d21f6f0/whole": whole_point_write,
     "d21f6f0/nocount": no_point_count,
     "d21f6f0/slotsonly": slots_only,
+    # Not yet timed (no device time was left): the third point without the overflow's atomic.
+    "d21f6f0/third": third_point_in_place,
 }
 
 
