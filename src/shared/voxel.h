@@ -9,7 +9,7 @@
 CAUSTICS_BEGIN
 
 // Formula (4): integer voxel coordinates of point p (may fall outside the grid).
-INLINE ivec3 voxel_coords(vec3 p, vec3 origin, float cell) {
+INLINE_ALWAYS ivec3 voxel_coords(vec3 p, vec3 origin, float cell) {
   // Clamped (beyond the grid either way) before the conversion, which has no value out of range.
   return ivec3(clamp(floor((p - origin) / cell), -1.0f, 2147483520.0f));
 }
