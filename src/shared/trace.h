@@ -172,7 +172,8 @@ INLINE ShadowRays no_shadow_rays() {
 
 // The point's next shadow ray towards a light that faces it, and the radiance it adds where
 // nothing blocks it; false where none is left.
-INLINE bool next_shadow_ray(SCENE_IN INOUT(ShadowRays) s, OUT(Ray) ray, OUT(vec3) adds) {
+INLINE_ALWAYS bool next_shadow_ray(SCENE_IN INOUT(ShadowRays) s, OUT(Ray) ray,
+                                   OUT(vec3) adds) {
   ray = make_ray(vec3(0.0f), vec3(0.0f, 0.0f, 1.0f), 0.0f, 0.0f);
   adds = vec3(0.0f);
   while (s.light < FRAME.light_count) {
