@@ -226,19 +226,38 @@ INLINE vec3 run_photon_contribution(SCENE_IN uint i, RunColumn column, vec3 p) {
 // that the CPU predicted it badly. Only the order of the sum's additions differs.
 // (Not in the counted build, pass4_work.cpp, which counts each photon within eps.)
 #define CAUSTICS_SIMD_GATHER 1
-INLINE vec3 gather_dense_simd(const Photon* photons, uint n, uint readable, vec3 p, uint kernel,
-                              float eps) {
+struct SimdGatherSum {  // four lanes of r, g and b, and what the runs' tails added one at a time
+  __m128 r;
+  __m128 g;
+  __m128 b;
+  vec3 tail;
+};
+INLINE SimdGatherSum simd_gather_sum() {
+  return SimdGatherSum{_mm_setzero_ps(), _mm_setzero_ps(), _mm_setzero_ps(), vec3(0.0f)};
+}
+INLINE vec3 simd_gather_total(const SimdGatherSum& s) {
+  alignas(16) float lanes[3][4];
+  _mm_store_ps(lanes[0], s.r);
+  _mm_store_ps(lanes[1], s.g);
+  _mm_store_ps(lanes[2], s.b);
+  return vec3((lanes[0][0] + lanes[0][1]) + (lanes[0][2] + lanes[0][3]),
+              (lanes[1][0] + lanes[1][1]) + (lanes[1][2] + lanes[1][3]),
+              (lanes[2][0] + lanes[2][1]) + (lanes[2][2] + lanes[2][3])) +
+         s.tail;
+}
+// Adds the run of photons [0, n) to `sum`.
+INLINE void gather_dense_simd_add(SimdGatherSum& sum, const Photon* photons, uint n,
+                                  uint readable, vec3 p, uint kernel, float eps) {
   const __m128 px = _mm_set1_ps(p.x);
   const __m128 py = _mm_set1_ps(p.y);
   const __m128 pz = _mm_set1_ps(p.z);
   const __m128 eps2 = _mm_set1_ps(eps * eps);
   const __m128 veps = _mm_set1_ps(eps);
   const __m128 one = _mm_set1_ps(1.0f);
-  const __m128 zero = _mm_setzero_ps();
   const bool smooth = kernel == KERNEL_SMOOTHSTEP;
-  __m128 sr = zero;
-  __m128 sg = zero;
-  __m128 sb = zero;
+  __m128 sr = sum.r;
+  __m128 sg = sum.g;
+  __m128 sb = sum.b;
   // The last block of a run may reach past it, into the map's next photons (`readable` of
   // them may be read from `photons` on): its lanes past the run are masked out.
   uint blocks = readable >= ((n + 3u) & ~3u) ? (n + 3u) / 4u : n / 4u;
@@ -280,15 +299,17 @@ INLINE vec3 gather_dense_simd(const Photon* photons, uint n, uint readable, vec3
     sg = _mm_add_ps(sg, _mm_mul_ps(g, w));
     sb = _mm_add_ps(sb, _mm_mul_ps(b, w));
   }
-  alignas(16) float lanes[3][4];
-  _mm_store_ps(lanes[0], sr);
-  _mm_store_ps(lanes[1], sg);
-  _mm_store_ps(lanes[2], sb);
-  vec3 sum = vec3((lanes[0][0] + lanes[0][1]) + (lanes[0][2] + lanes[0][3]),
-                  (lanes[1][0] + lanes[1][1]) + (lanes[1][2] + lanes[1][3]),
-                  (lanes[2][0] + lanes[2][1]) + (lanes[2][2] + lanes[2][3]));
-  for (; i < n; ++i) sum += photon_contribution(photons[i], p, kernel, eps);
-  return sum;
+  sum.r = sr;
+  sum.g = sg;
+  sum.b = sb;
+  for (; i < n; ++i) sum.tail += photon_contribution(photons[i], p, kernel, eps);
+}
+// The run's sum.
+INLINE vec3 gather_dense_simd(const Photon* photons, uint n, uint readable, vec3 p, uint kernel,
+                              float eps) {
+  SimdGatherSum sum = simd_gather_sum();
+  gather_dense_simd_add(sum, photons, n, readable, p, kernel, eps);
+  return simd_gather_total(sum);
 }
 #endif
 
@@ -314,6 +335,19 @@ INLINE vec3 gather_run(SCENE_IN uint begin, uint end, RunColumn column, vec3 p) 
 // Caustic irradiance at p from the photons of `runs`: sum_i power_i K(|p - p_i|) over those
 // within eps (the three gathers give the same sum up to float rounding).
 INLINE vec3 caustic_irradiance_of(SCENE_IN GatherRuns runs, vec3 p) {
+#ifdef CAUSTICS_SIMD_GATHER
+  // The CPU: every dense run into the same four lanes, their sum taken once.
+  if (!run_column(SCENE runs, 0u).check && FRAME.gather != GATHER_BRUTE) {
+    SimdGatherSum lanes = simd_gather_sum();
+    for (uint r = 0u; r < GATHER_RUNS; ++r) {
+      if (runs.begin[r] < runs.end[r])
+        gather_dense_simd_add(lanes, &PHOTON(runs.begin[r]), runs.end[r] - runs.begin[r],
+                              FRAME.photon_count - runs.begin[r], p, FRAME.gather_kernel,
+                              FRAME.eps);
+    }
+    return simd_gather_total(lanes) * kernel_normalization(FRAME.gather_kernel, FRAME.eps);
+  }
+#endif
   vec3 sum = vec3(0.0f);
   for (uint r = 0u; r < GATHER_RUNS; ++r) {
     if (runs.begin[r] < runs.end[r])
