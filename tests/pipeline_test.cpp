@@ -215,9 +215,10 @@ TEST(Gather, ThreeMethodsAgreeOnTheDefaultScene) {
   EXPECT_GT(caustic, 1.0);  // the caustic term is there to agree on
 }
 
-// The CPU's dense-run sum, four photons at a time (gather_dense_simd), against the plain sum of
-// photon_contribution: runs of every length to 13 (the masked last block, and the tail where
-// the map ends), photons inside and outside eps and on its edge, both kernels.
+// The CPU's dense-run sum, four photons at a time (gather_dense_simd_add), against the plain
+// sum of photon_contribution: runs of every length to 13 (the masked last block, and the tail
+// where the map ends), photons inside and outside eps and on its edge, both kernels; each run
+// alone, and after another run in the same lanes (as a gather's runs are summed).
 TEST(Gather, TheCpusFourWideSumIsThePlainSum) {
 #ifndef CAUSTICS_SIMD_GATHER
   GTEST_SKIP() << "no SSE2 on this target: the plain sum is the only one";
@@ -239,9 +240,22 @@ TEST(Gather, TheCpusFourWideSumIsThePlainSum) {
         for (uint i = begin; i < begin + n; ++i) want += photon_contribution(map[i], p, kernel, eps);
         // The whole map readable from `begin` on, then only the run itself.
         for (uint readable : {uint(map.size()) - begin, n}) {
-          vec3 got = gather_dense_simd(map.data() + begin, n, readable, p, kernel, eps);
+          SimdGatherSum lanes = simd_gather_sum();
+          gather_dense_simd_add(lanes, map.data() + begin, n, readable, p, kernel, eps);
+          vec3 got = simd_gather_total(lanes);
           for (int c = 0; c < 3; ++c)
             EXPECT_NEAR(got[c], want[c], 1e-5f * std::max(1.0f, want[c]))
+                << names::kernels.name(kernel) << " begin " << begin << " n " << n;
+          // After a first run of 5 photons in the same lanes: both runs' sum.
+          vec3 first(0.0f);
+          for (uint i = 40; i < 45; ++i) first += photon_contribution(map[i], p, kernel, eps);
+          SimdGatherSum both = simd_gather_sum();
+          gather_dense_simd_add(both, map.data() + 40, 5, uint(map.size()) - 40, p, kernel, eps);
+          gather_dense_simd_add(both, map.data() + begin, n, readable, p, kernel, eps);
+          vec3 got_both = simd_gather_total(both);
+          for (int c = 0; c < 3; ++c)
+            EXPECT_NEAR(got_both[c], first[c] + want[c],
+                        1e-5f * std::max(1.0f, first[c] + want[c]))
                 << names::kernels.name(kernel) << " begin " << begin << " n " << n;
         }
       }

@@ -11,7 +11,7 @@
 #include "voxel.h"
 
 #if defined(CAUSTICS_CPP) && defined(__SSE2__)
-#include <xmmintrin.h>  // gather_dense_simd
+#include <xmmintrin.h>  // gather_dense_simd_add
 #endif
 
 CAUSTICS_BEGIN
@@ -220,11 +220,12 @@ INLINE vec3 run_photon_contribution(SCENE_IN uint i, RunColumn column, vec3 p) {
 }
 
 #if defined(CAUSTICS_CPP) && defined(__SSE2__) && defined(CAUSTICS_PASS4_UNCOUNTED)
-// The CPU's form of the dense run's sum below: four photons at a time in SSE registers, the
-// same per-photon arithmetic as photon_contribution (r^2 < eps^2, sqrt, the profile), without
-// its branch, which a third of the visits take (`render --stats --work`: within_fraction), so
-// that the CPU predicted it badly. Only the order of the sum's additions differs.
-// (Not in the counted build, pass4_work.cpp, which counts each photon within eps.)
+// The CPU's form of gather_run's dense loop, taken by caustic_irradiance_of for all of a
+// gather's runs at once: four photons at a time in SSE registers, the same per-photon
+// arithmetic as photon_contribution (r^2 < eps^2, sqrt, the profile), without its branch,
+// which a third of the visits take (`render --stats --work`: within_fraction), so that the CPU
+// predicted it badly. Only the order of the sum's additions differs. (Not in the counted
+// build, pass4_work.cpp, which counts each photon within eps: it and the GPU take the loop.)
 #define CAUSTICS_SIMD_GATHER 1
 struct SimdGatherSum {  // four lanes of r, g and b, and what the runs' tails added one at a time
   __m128 r;
@@ -304,13 +305,6 @@ INLINE void gather_dense_simd_add(SimdGatherSum& sum, const Photon* photons, uin
   sum.b = sb;
   for (; i < n; ++i) sum.tail += photon_contribution(photons[i], p, kernel, eps);
 }
-// The run's sum.
-INLINE vec3 gather_dense_simd(const Photon* photons, uint n, uint readable, vec3 p, uint kernel,
-                              float eps) {
-  SimdGatherSum sum = simd_gather_sum();
-  gather_dense_simd_add(sum, photons, n, readable, p, kernel, eps);
-  return simd_gather_total(sum);
-}
 #endif
 
 // Sum of power * profile over the photons [begin, end) of a run (its column's) at p.
@@ -321,10 +315,6 @@ INLINE vec3 gather_run(SCENE_IN uint begin, uint end, RunColumn column, vec3 p) 
     // The dense grid's and the lexicographic runs: every photon counts, in place.
     uint kernel = FRAME.gather_kernel;
     float eps = FRAME.eps;
-#ifdef CAUSTICS_SIMD_GATHER
-    return gather_dense_simd(&PHOTON(begin), end - begin, FRAME.photon_count - begin, p, kernel,
-                             eps);
-#endif
     for (uint i = begin; i < end; ++i) sum += photon_contribution(PHOTON(i), p, kernel, eps);
     return sum;
   }
