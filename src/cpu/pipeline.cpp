@@ -205,12 +205,9 @@ void fill_voxel_blocks(const std::vector<uint>& keys, uint count, uvec3 dims,
                        std::vector<uint32_t>& blocks) {
   uvec3 b = voxel_block_dims(dims);
   blocks.assign((uint64_t(b.x) * b.y * b.z + 31) / 32, 0u);
-  uint last = VOXEL_KEY_INVALID;
   for (uint i = 0; i < count && i < keys.size(); ++i) {
-    uint key = keys[i];
-    if (key == last || key == VOXEL_KEY_INVALID) continue;  // a voxel's run: one block
-    last = key;
-    uint block = voxel_block_of_key(key, dims);
+    if (!voxel_run_first(i, keys[i], i > 0 ? keys[i - 1] : keys[i])) continue;  // a voxel once
+    uint block = voxel_block_of_key(keys[i], dims);
     blocks[block >> 5] |= 1u << (block & 31u);
   }
 }
@@ -280,7 +277,6 @@ void prepare_frame(const Scene& scene, const RenderSettings& settings, unsigned 
   r.emitted = uint(map.size());
   if (settings.gather == GATHER_VOXEL) r.grid = grid;
 
-  const bool hashed = grid.hashed();
   t0 = Clock::now();
   // A sort here replaces f.sorted: first the voxel array loses the runs of its keys.
   const bool sorts_here = (settings.gather == GATHER_VOXEL && !builder) ||
@@ -299,12 +295,6 @@ void prepare_frame(const Scene& scene, const RenderSettings& settings, unsigned 
     buffers.photons = external.photons.data();
     buffers.voxels = external.voxels.data();
     buffers.frame.photon_count = external.valid_count;
-    if (!hashed) {
-      t0 = Clock::now();
-      fill_voxel_blocks(external.keys, external.valid_count, grid.dims, f.voxel_blocks);
-      buffers.voxel_blocks = f.voxel_blocks.data();
-      r.build_ms += ms_since(t0);
-    }
   } else if (settings.gather == GATHER_VOXEL) {
     sort_by_voxel(map, grid, threads, f.sorted, f.sort_scratch);
     r.sort_ms = ms_since(t0);
@@ -312,10 +302,6 @@ void prepare_frame(const Scene& scene, const RenderSettings& settings, unsigned 
     if (f.voxels.size() != grid.cell_count()) f.voxels = VoxelArray(grid.cell_count());
     fill_voxel_array(f.sorted.keys, threads, f.voxels);
     f.voxels_from_sorted = true;
-    if (!hashed) {
-      fill_voxel_blocks(f.sorted.keys, f.sorted.valid_count, grid.dims, f.voxel_blocks);
-      buffers.voxel_blocks = f.voxel_blocks.data();
-    }
     r.build_ms = ms_since(t0);
     for (uint i = 0; i < f.sorted.valid_count; ++i)
       r.voxels_used += voxel_run_first(i, f.sorted.keys[i], i > 0 ? f.sorted.keys[i - 1] : 0u);
@@ -330,6 +316,14 @@ void prepare_frame(const Scene& scene, const RenderSettings& settings, unsigned 
   } else {
     buffers.photons = map.data();
     buffers.frame.photon_count = uint(map.size());
+  }
+  // The dense grid's block mask, from the sorted keys (in the build's time).
+  if (settings.gather == GATHER_VOXEL && !grid.hashed()) {
+    t0 = Clock::now();
+    fill_voxel_blocks(builder ? f.external.keys : f.sorted.keys, buffers.frame.photon_count,
+                      grid.dims, f.voxel_blocks);
+    buffers.voxel_blocks = f.voxel_blocks.data();
+    r.build_ms += ms_since(t0);
   }
   r.gathered = buffers.frame.photon_count;
   r.stored = uint(std::count_if(map.begin(), map.end(),
