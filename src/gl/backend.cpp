@@ -553,9 +553,10 @@ void Renderer::submit_frame(const FrameOptions& options) {
       // An empty list: no group in x, one in y and z, no pixel wanted; an empty overflow; no
       // tile slot counted yet; no pixel to trace again.
       const uint32_t pixels = frame.image_size.x * frame.image_size.y;
-      const SharedGathersHeader empty{
-          0u, 1u, 1u, 0u, 0u, std::min(GATHER_OVERFLOW_PLANES * pixels, options.gather_overflow),
-          0u, 0u, 0u, 1u, 1u, 0u};
+      SharedGathersHeader empty{};
+      empty.groups_y = empty.groups_z = 1u;
+      empty.overflow_capacity = std::min(GATHER_OVERFLOW_PLANES * pixels, options.gather_overflow);
+      empty.retrace_groups_y = empty.retrace_groups_z = 1u;
       gpu.shared_gathers.upload(&empty, sizeof empty);
       gpu.render_deferred.dispatch(tiles_x, tiles_y);
       shader_write_barrier();

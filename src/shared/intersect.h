@@ -689,7 +689,7 @@ INLINE bool intersect_primitive(SCENE_IN uint index, Ray ray, bool any_hit, OUT(
 // beyond tmax. `inv_dir` = 1 / dir. The far end is widened by 2 gamma(3) (pbrt-v4), so that
 // rounding never loses a box the ray touches.
 INLINE_ALWAYS bool node_interval(BvhNode node, vec3 origin, vec3 inv_dir, float tmin, float tmax,
-                          OUT(float) t_near) {
+                                 OUT(float) t_near) {
   vec3 a = (node.lo - origin) * inv_dir;
   vec3 b = (node.hi - origin) * inv_dir;
   vec3 near3 = min(a, b);
@@ -866,11 +866,11 @@ INLINE void primitive_bounds(SCENE_IN uint index, OUT(vec3) lo, OUT(vec3) hi) {
   hi = max(max(a, b), c);
 }
 
-// Closest hit along the ray within (tmin, tmax). A triangle's hit point is its barycentric
-// combination of the vertices (pbrt-v4: its error is that of the vertices, not of the ray's
-// length), its normal the face's, its shading normal the vertex normals interpolated.
-// The hit that trace_primitives found (`found`; else its fields are the ray's end): the point
-// moved onto the surface, its normals and material.
+// The hit that trace_primitives found (`found`; else its fields are the ray's end), its normals
+// and material. A triangle's hit point is its barycentric combination of the vertices (pbrt-v4:
+// its error is that of the vertices, not of the ray's length), its normal the face's, its
+// shading normal the vertex normals interpolated; an analytic shape's point is moved onto its
+// surface.
 INLINE_ALWAYS Hit scene_hit(SCENE_IN Ray ray, bool found, uint best, float t, vec3 n, vec2 uv) {
   Hit h = {ray.origin + t * ray.dir, t, n, 0u, n, 0u};
   if (found) {
@@ -897,7 +897,7 @@ INLINE_ALWAYS Hit scene_hit(SCENE_IN Ray ray, bool found, uint best, float t, ve
   return h;
 }
 
-// The closest hit along the ray.
+// Closest hit along the ray within (tmin, tmax).
 INLINE_ALWAYS bool intersect_scene(SCENE_IN Ray ray, OUT(Hit) hit) {
   uint best;
   float t;

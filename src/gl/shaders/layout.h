@@ -120,8 +120,9 @@ struct GatherPoint {
 // of pixels to trace again (render.comp's RETRACE_LIST, an indirect dispatch of the
 // retrace_groups words): those with a point past the overflow's capacity, whose ray trees the
 // deferred kernel therefore left without their caustic. The deferred kernel has no gather code
-// at all (docs/benchmarks.md, "One traversal a ray tree": its in-tree gathers for such points
-// cost the frame 0.13 ms at 1M photons, 1 ms in the room with the vase, on the H100).
+// at all (docs/benchmarks.md, "One traversal a ray tree": with its in-tree gathers for such
+// points its ray trees took 14.22 against 12.82 ms in the room with the vase, 2.11 against 1.76
+// in the pool, and the same in the paper's scene, on the H100).
 struct SharedGathersHeader {
   uint groups_x;  // pixels listed: min(wanted, the list's capacity)
   uint groups_y;  // 1
