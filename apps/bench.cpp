@@ -53,11 +53,6 @@ PipelineOptions gathered_inline() {
   p.deferred_gather = false;
   return p;
 }
-PipelineOptions untiled() {
-  PipelineOptions p;
-  p.tile_gather_visits = 0;
-  return p;
-}
 PipelineOptions rasterised() {
   PipelineOptions p = sorted_by(SortMethod::bitonic);
   p.raster = true;
@@ -83,8 +78,6 @@ const std::vector<Method>& all_methods() {
       {"voxel/unfused", GATHER_VOXEL, sorted_by(SortMethod::counting, false)},
       // Pass 4's gathers made inside its ray trees, as before the deferred gather (GL).
       {"voxel/inline", GATHER_VOXEL, gathered_inline(), false, true},
-      // The deferred gather with every pixel walking its own cells (--tile-gather 0).
-      {"voxel/pixel", GATHER_VOXEL, untiled(), false, true},
       // Voxels of side 2 eps, each gather walking 2 x 2 x 2 of them (--voxel-side 2).
       {"voxel/2eps", GATHER_VOXEL, {}, true, true, 2.0f},
       // The paper's structure: passes 1 and 4 as fragment shaders, its bitonic sort.
@@ -199,11 +192,11 @@ struct Bench {
       std::snprintf(text, sizeof text, "water moved and BVH refitted: %.3f ms", median(animate_ms));
       row.note += text;
     }
-    if (std::optional<TileGatherCounts> t = renderer.tile_gathers();
-        t && t->tiled + t->walked > 0) {
+    if (std::optional<SharedGatherCounts> g = renderer.shared_gathers();
+        g && g->narrow + g->wide > 0) {
       char text[96];
-      std::snprintf(text, sizeof text, "%stiles gathered %u of %u slots",
-                    row.note.empty() ? "" : "; ", t->tiled, t->tiled + t->walked);
+      std::snprintf(text, sizeof text, "%spixels shared: %u narrow, %u wide",
+                    row.note.empty() ? "" : "; ", g->narrow, g->wide);
       row.note += text;
     }
     if (!note.empty()) {
@@ -306,7 +299,7 @@ struct Bench {
       BenchRow row = row_of(grid, method.name);
       PipelineOptions pipeline = method.pipeline;
       pipeline.shared_gather_visits = o.shared_gather_visits;
-      if (pipeline.tile_gather_visits > 0) pipeline.tile_gather_visits = o.tile_gather_visits;
+      pipeline.wide_gather_visits = o.wide_gather_visits;
       renderer->update(scene, s, pipeline);
       if (method.gather == GATHER_BRUTE && !brute_fits(*renderer, s, pipeline, row)) {
         rows.push_back(row);

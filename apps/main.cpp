@@ -210,8 +210,8 @@ int run_render(RenderOptions& o) {
                           {"gather", r.gather_ms},
                           {"total", r.total_ms}}},
                         {"output", o.output}};
-    if (std::optional<TileGatherCounts> t = renderer->tile_gathers())
-      j["tile_gather"] = {{"tiled_slots", t->tiled}, {"walked_slots", t->walked}};
+    if (std::optional<SharedGatherCounts> g = renderer->shared_gathers())
+      j["shared_gather"] = {{"narrow_pixels", g->narrow}, {"wide_pixels", g->wide}};
     if (std::optional<std::vector<ProgramBuild>> b = renderer->program_builds())
       j["gl_programs"] = program_builds_json(*b);
     if (passes) {
@@ -286,7 +286,7 @@ int run(int argc, char** argv) {
                        " (auto: every path that runs here)")
       ->check(CLI::IsMember(names::handovers.names()))
       ->capture_default_str();
-  cli::add_deferred_gather_options(*bench, bo.shared_gather_visits, bo.tile_gather_visits);
+  cli::add_deferred_gather_options(*bench, bo.shared_gather_visits, bo.wide_gather_visits);
   bench->add_flag("--work", bo.work,
                   "count pass 4's work per row (rays, photons visited, bytes read; on the CPU "
                   "reference's frame) and the bandwidth its time implies");

@@ -295,21 +295,27 @@ TEST_F(GlPipelineTest, RasterisedModeGivesTheComputeResult) {
 }
 
 // The deferred gather lists its heavy pixels for gather_shared.comp up to the device's limit on
-// work groups (65,535 on llvmpipe); gather.comp makes the gathers of those beyond it. With a
-// list of 7 nearly every heavy pixel is beyond it, and the frame is still the inline one.
+// work groups (65,535 on llvmpipe); gather.comp makes the gathers of those beyond it. With
+// lists of 7 nearly every heavy pixel is beyond them, and the frame is still the inline one.
 TEST_F(GlPipelineTest, SharedGathersBeyondTheListAreMadeOneInvocationEach) {
   Scene scene = small_scene();
   Renderer renderer(scene, small_settings(scene, GATHER_VOXEL));
   FrameOptions inline_gather;
   inline_gather.deferred_gather = false;
   const Image reference = renderer.render_frame(inline_gather).image;
-  FrameOptions short_list;
-  short_list.shared_gather_visits = 0;
-  short_list.shared_gather_list = 7;
-  const Image image = renderer.render_frame(short_list).image;
-  const ImageDiff d = compare(image, reference, 1e-4, 1e-6);
-  EXPECT_EQ(d.outside_fraction, 0.0) << "max " << d.max_abs;
-  EXPECT_GT(d.mean, 0.0);
+  for (uint32_t wide : {UINT32_MAX, 0u}) {  // the narrow groups' list, the wide groups'
+    SCOPED_TRACE("wide above " + std::to_string(wide));
+    FrameOptions short_list;
+    short_list.shared_gather_visits = 0;
+    short_list.wide_gather_visits = wide;
+    short_list.shared_gather_list = 7;
+    const Image image = renderer.render_frame(short_list).image;
+    const ImageDiff d = compare(image, reference, 1e-4, 1e-6);
+    EXPECT_EQ(d.outside_fraction, 0.0) << "max " << d.max_abs;
+    EXPECT_GT(d.mean, 0.0);
+    const SharedGatherCounts counts = renderer.read_shared_gathers().value();
+    EXPECT_EQ(counts.narrow + counts.wide, 7u);
+  }
 }
 
 // A pixel's diffuse points past GATHER_SLOTS go to the overflow, chained, and reach gather.comp
@@ -327,12 +333,13 @@ TEST_F(GlPipelineTest, GatherPointsPastTheSlotsGoToTheOverflowOrAreGatheredInlin
   EXPECT_EQ(renderer.read_gather_overflow(), 0u);
   uint32_t overflowed = 0;
   for (uint32_t capacity : {UINT32_MAX, 3u, 0u}) {
-    for (uint32_t shared : {UINT32_MAX, 0u}) {
+    for (uint32_t shared : {UINT32_MAX, 0u, 1u}) {  // 1: every shared pixel's groups wide
       SCOPED_TRACE("overflow " + std::to_string(capacity) + ", shared above " +
                    std::to_string(shared));
       FrameOptions deferred;
       deferred.gather_overflow = capacity;
       deferred.shared_gather_visits = shared;
+      if (shared == 1u) deferred.wide_gather_visits = 0;
       const Image image = renderer.render_frame(deferred).image;
       const ImageDiff d = compare(image, reference, 1e-4, 1e-6);
       EXPECT_EQ(d.outside_fraction, 0.0) << "max " << d.max_abs;
@@ -342,12 +349,12 @@ TEST_F(GlPipelineTest, GatherPointsPastTheSlotsGoToTheOverflowOrAreGatheredInlin
   EXPECT_GT(overflowed, 3u) << "pixels with more points than the slots";
 }
 
-// The tiled gather (gather.comp) makes the same sums as each pixel walking its own cells: each
-// invocation adds the box's columns in its own walk's order, and photons outside its cells add
-// exactly zero. On the paper's scene (smooth caustics on the floor) and the glass sphere
-// (points through the glass, a focused caustic), with voxels of side eps and 2 eps, the tiles
-// gathering most slots; with a photon limit of 1 nearly every slot falls back.
-TEST_F(GlPipelineTest, TiledGatherMakesThePerPixelSums) {
+// A pixel's gathers made by one invocation (gather.comp), by a narrow work group or by a wide
+// one (gather_shared.comp, compiled twice) give the same sums up to their order: on the paper's
+// scene (smooth caustics on the floor) and the glass sphere (points through the glass, a
+// focused caustic), with voxels of side eps and 2 eps, and thresholds that send some pixels
+// each way. The counts say which groups ran.
+TEST_F(GlPipelineTest, NarrowAndWideGroupsMakeTheOneInvocationSums) {
   for (const char* name : {"metaballs", "glass-sphere"}) {
     for (float side : {1.0f, 2.0f}) {
       SCOPED_TRACE(std::string(name) + ", voxel side " + std::to_string(side));
@@ -355,24 +362,29 @@ TEST_F(GlPipelineTest, TiledGatherMakesThePerPixelSums) {
       set_photon_grid(scene, 128, 128);
       RenderSettings settings = small_settings(scene, GATHER_VOXEL, 96, 54);
       settings.voxel_side = side;
-      settings.eps *= 6.0f;  // cells about as wide as a tile's view, as at 1920 x 1080
+      settings.eps *= 6.0f;  // gathers of hundreds of photons, as at 1920 x 1080 with 1M
       Renderer renderer(scene, settings);
-      FrameOptions per_pixel;
-      per_pixel.tile_gather_visits = 0;
-      const Image reference = renderer.render_frame(per_pixel).image;
-      EXPECT_FALSE(renderer.read_tile_gathers().has_value());  // no tiles at all
-      const Image tiled = renderer.render_frame(FrameOptions{}).image;
-      const TileGatherCounts counts = renderer.read_tile_gathers().value();
-      EXPECT_GT(counts.tiled, 20u) << counts.walked << " walked";
-      ImageDiff d = compare(tiled, reference, 1e-6, 1e-7);
-      EXPECT_EQ(d.outside_fraction, 0.0) << "max " << d.max_abs;
-      EXPECT_GT(d.mean, 0.0);
-      FrameOptions full;
-      full.tile_gather_visits = 1;
-      d = compare(renderer.render_frame(full).image, reference, 1e-6, 1e-7);
-      EXPECT_EQ(d.outside_fraction, 0.0) << "max " << d.max_abs;
-      // (a box of one photon is still tiled)
-      EXPECT_GT(renderer.read_tile_gathers()->walked, counts.walked + counts.tiled / 2u);
+      FrameOptions alone;
+      alone.shared_gather_visits = UINT32_MAX;
+      const Image reference = renderer.render_frame(alone).image;
+      SharedGatherCounts counts = renderer.read_shared_gathers().value();
+      EXPECT_EQ(counts.narrow + counts.wide, 0u);
+      struct Case {
+        uint32_t shared, wide;
+      };
+      for (Case c : {Case{0u, UINT32_MAX}, Case{0u, 0u}, Case{16u, 256u}}) {
+        SCOPED_TRACE("shared above " + std::to_string(c.shared) + ", wide above " +
+                     std::to_string(c.wide));
+        FrameOptions o;
+        o.shared_gather_visits = c.shared;
+        o.wide_gather_visits = c.wide;
+        const ImageDiff d = compare(renderer.render_frame(o).image, reference, 1e-5, 1e-6);
+        EXPECT_EQ(d.outside_fraction, 0.0) << "max " << d.max_abs;
+        EXPECT_GT(d.mean, 0.0);
+        counts = renderer.read_shared_gathers().value();
+        EXPECT_EQ(counts.narrow > 0u, c.wide > 0u) << counts.narrow << " narrow";
+        EXPECT_EQ(counts.wide > 0u, c.wide < UINT32_MAX) << counts.wide << " wide";
+      }
     }
   }
 }

@@ -14,6 +14,7 @@
 #include <cstdlib>
 #include <string>
 #include <thread>
+#include <utility>
 
 #include "cli/options.h"
 #include "core/error.h"
@@ -439,10 +440,14 @@ TEST_F(GlRendererTest, TheDeferredGatherGivesTheInlineFrameWhicheverGathersAreSh
       EXPECT_GT(compare(reference, cpu::render_frame(scene, direct, 2).image, 0.0, 0.0).mean_abs,
                 1e-4)
           << "a caustic to agree on";
-      for (uint32_t shared : {UINT32_MAX, 0u, 16u}) {
-        SCOPED_TRACE("shared above " + std::to_string(shared) + " photons");
+      // Gathers by one invocation each, by narrow groups, by wide groups, and some each way.
+      for (auto [shared, wide] : {std::pair{UINT32_MAX, 0u}, std::pair{0u, UINT32_MAX},
+                                  std::pair{0u, 0u}, std::pair{16u, 64u}}) {
+        SCOPED_TRACE("shared above " + std::to_string(shared) + " photons, wide above " +
+                     std::to_string(wide));
         PipelineOptions deferred;
         deferred.shared_gather_visits = shared;
+        deferred.wide_gather_visits = wide;
         renderer->update(scene, s, deferred);
         expect_same_frame(renderer->render_frame().image, reference);
       }

@@ -133,17 +133,17 @@ void add_pass_options(CLI::App& cmd, RawOptions& raw) {
   cmd.add_flag("--inline-gather", raw.inline_gather,
                "GL: make each gather inside pass 4's ray trees, where the diffuse point is met, "
                "instead of in passes of its own");
-  add_deferred_gather_options(cmd, raw.shared_gather_visits, raw.tile_gather_visits);
+  add_deferred_gather_options(cmd, raw.shared_gather_visits, raw.wide_gather_visits);
 }
 
-void add_deferred_gather_options(CLI::App& cmd, uint32_t& shared_visits, uint32_t& tile_visits) {
+void add_deferred_gather_options(CLI::App& cmd, uint32_t& shared_visits, uint32_t& wide_visits) {
   cmd.add_option("--shared-gather", shared_visits,
-                 "GL: a gather that visits more than this many photons is shared by a work "
-                 "group (0: every gather)")
+                 "GL: a pixel with a gather that visits more than this many photons has its "
+                 "gathers shared by a work group of 32 (0: every pixel)")
       ->capture_default_str();
-  cmd.add_option("--tile-gather", tile_visits,
-                 "GL voxel gather: an 8 x 8 tile of pixels whose gathers walk a few cells "
-                 "holding at most this many photons reads them once for all (0: never)")
+  cmd.add_option("--wide-gather", wide_visits,
+                 "GL: ... and by a work group of 256 where one visits more than this many "
+                 "(0: every shared pixel)")
       ->capture_default_str();
 }
 
@@ -198,7 +198,7 @@ PipelineOptions resolve_pipeline(const RawOptions& raw, const SortEngineOptions&
   p.raster = raw.raster;
   p.deferred_gather = !raw.inline_gather;
   p.shared_gather_visits = raw.shared_gather_visits;
-  p.tile_gather_visits = raw.tile_gather_visits;
+  p.wide_gather_visits = raw.wide_gather_visits;
   p.sort_engine = names::sort_engines.parse(engine.engine);
   p.opencl_platform = engine.cl_platform;
   p.opencl_device = engine.cl_device;

@@ -37,10 +37,10 @@ struct RawOptions {
   std::string sort;     // names::sorts ("" = the gather's default)
   bool raster = false;  // GL: passes 1 and 4 as fragment shaders
   bool inline_gather = false;           // GL: the gathers inside pass 4's ray trees
-  // GL: a deferred gather over this many photons is shared; a tile's gathers up to this many
-  // are tiled (PipelineOptions' defaults)
+  // GL: a pixel with a deferred gather over this many photons is shared by a narrow work
+  // group, over the second by a wide one (PipelineOptions' defaults)
   uint32_t shared_gather_visits = PipelineOptions{}.shared_gather_visits;
-  uint32_t tile_gather_visits = PipelineOptions{}.tile_gather_visits;
+  uint32_t wide_gather_visits = PipelineOptions{}.wide_gather_visits;
 };
 
 // "256x256" or "256" (square) into a grid; "1920x1080" into an image size. False when malformed.
@@ -64,11 +64,11 @@ void add_scene_option(CLI::App& cmd, CommonOptions& common);
 void add_settings_options(CLI::App& cmd, RawOptions& raw);
 // The positional SCENE, --photons, --size, --gather, --exposure (render and view).
 void add_frame_options(CLI::App& cmd, CommonOptions& common, RawOptions& raw);
-// --sort, --raster, --inline-gather, --shared-gather and --tile-gather, the GL pipeline's
+// --sort, --raster, --inline-gather, --shared-gather and --wide-gather, the GL pipeline's
 // choices (render and view).
 void add_pass_options(CLI::App& cmd, RawOptions& raw);
-// --shared-gather and --tile-gather alone (the bench, whose methods make the other choices).
-void add_deferred_gather_options(CLI::App& cmd, uint32_t& shared_visits, uint32_t& tile_visits);
+// --shared-gather and --wide-gather alone (the bench, whose methods make the other choices).
+void add_deferred_gather_options(CLI::App& cmd, uint32_t& shared_visits, uint32_t& wide_visits);
 
 // Progressive passes (render/progressive.h), as render and bench take them: until `passes` or
 // `seconds`, whichever comes first (0: no such limit), with the radius schedule's alpha.

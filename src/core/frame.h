@@ -34,20 +34,18 @@ struct FrameResult : PassTimes {
 };
 
 // The GL pass 4's gather thresholds by default, for PipelineOptions and gl::FrameOptions alike:
-// a gather visiting more photons than the first is shared by a work group; a tile of pixels
-// whose cells hold at most the second reads them once for all its gathers. The second keeps a
-// tile's loops within llvmpipe's limit on the iterations of all the loops of an invocation
-// (65,535: beyond it every loop ends at once, and the image is wrong): a tiled slot loops about
-// twice per photon of its box.
-inline constexpr uint32_t kDefaultSharedGatherVisits = 1024;
-inline constexpr uint32_t kDefaultTileGatherVisits = 8192;
+// a pixel with a gather visiting more photons than the first is shared by a narrow work group
+// (32 invocations), one visiting more than the second by a wide one (256). Measured on an H100
+// (docs/benchmarks.md, "Gathers shared by a warp").
+inline constexpr uint32_t kDefaultSharedGatherVisits = 128;
+inline constexpr uint32_t kDefaultWideGatherVisits = 16384;
 
-// The GL backend's tiled gather in the last frame: the tiles' slots (a tile's points of one of
-// the GATHER_SLOTS, one per pixel) whose box of cells held photons that the tile gathered at
-// once, and the slots whose pixels each walked their own cells (the box too large or too full).
-struct TileGatherCounts {
-  uint32_t tiled = 0;
-  uint32_t walked = 0;
+// The GL backend's deferred gather in the last frame: the pixels whose gathers narrow and wide
+// work groups shared (listed; those past a full list are not counted), and the rest, whose
+// gathers one invocation each made.
+struct SharedGatherCounts {
+  uint32_t narrow = 0;
+  uint32_t wide = 0;
 };
 
 // A GL program compiled and linked (gl/shader_loader.h): its source (the path, or both stages',

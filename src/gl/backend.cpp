@@ -101,10 +101,10 @@ struct Renderer::Gpu {
   ComputeKernel render_plain;  // --gather none: without gather code (compiled on first use)
   // The deferred gather (made on first use): the ray trees that record their diffuse points,
   // the gathers one pixel per invocation, those a work group shares; and their buffers.
-  ComputeKernel render_deferred, gather, gather_shared, render_retrace;
+  ComputeKernel render_deferred, gather, gather_narrow, gather_wide, render_retrace;
   Buffer gather_points;   // GatherPoint, (GATHER_SLOTS + GATHER_OVERFLOW_PLANES) x W x H
   Buffer gather_counts;   // uint per pixel
-  Buffer shared_gathers;  // SharedGathersHeader, then a pixel index per pixel at most
+  Buffer shared_gathers;  // SharedGathersHeader, then its three lists of a place per pixel
   // Pass-boundary stamps of the last kTimedFrames frames, a ring indexed by frame number, so
   // that a frame's times can be read once the GPU is done with it, without waiting.
   Query stamps[Renderer::kTimedFrames][kStamps];
@@ -349,15 +349,16 @@ void Renderer::prepare_deferred_gather() {
   if (!gpu.render_deferred) {
     gpu.render_deferred = ComputeKernel("gl/shaders/render.comp", scene_defines({{"DEFERRED_GATHER"}}));
     gpu.gather = ComputeKernel("gl/shaders/gather.comp");
-    gpu.gather_shared = ComputeKernel("gl/shaders/gather_shared.comp");
+    gpu.gather_narrow = ComputeKernel("gl/shaders/gather_shared.comp");
+    gpu.gather_wide = ComputeKernel("gl/shaders/gather_shared.comp", {{"WIDE_GATHER"}});
     gpu.render_retrace = ComputeKernel("gl/shaders/render.comp", scene_defines({{"RETRACE_LIST"}}));
   }
   const size_t pixels = size_t(frame_.image_size.x) * frame_.image_size.y;
   if (gpu.gather_counts.size() < pixels * sizeof(uint32_t)) {
     gpu.gather_points = Buffer(gather_point_bytes(pixels));
     gpu.gather_counts = Buffer(pixels * sizeof(uint32_t));
-    // The header, the list of shared gathers, the list of pixels to trace again.
-    gpu.shared_gathers = Buffer(sizeof(SharedGathersHeader) + 2 * pixels * sizeof(uint32_t));
+    // The header, then the narrow groups' pixels, the pixels to trace again, the wide groups'.
+    gpu.shared_gathers = Buffer(sizeof(SharedGathersHeader) + 3 * pixels * sizeof(uint32_t));
   }
   throw_gl_errors("preparing the deferred gather");
 }
@@ -456,9 +457,6 @@ void Renderer::submit_frame(const FrameOptions& options) {
                         point_bytes <= uint64_t(device_.max_storage_block_size);
   if (deferred) prepare_deferred_gather();
   last_deferred_ = deferred;
-  // gather.comp's tiles: the dense grid's voxel gather, where they may take photons at all.
-  last_tiled_ = deferred && voxel && options.tile_gather_visits > 0 &&
-                (frame.flags & FRAME_HASHED_GRID) == 0u;
   const bool plain = !options.raster && frame.gather == GATHER_NONE;
   if (plain && !gpu.render_plain)
     gpu.render_plain =
@@ -550,11 +548,12 @@ void Renderer::submit_frame(const FrameOptions& options) {
       gpu.gather_points.bind_storage(BINDING_GATHER_POINTS);
       gpu.gather_counts.bind_storage(BINDING_GATHER_COUNTS);
       gpu.shared_gathers.bind_storage(BINDING_SHARED_GATHERS);
-      // An empty list: no group in x, one in y and z, no pixel wanted; an empty overflow; no
-      // tile slot counted yet; no pixel to trace again.
+      // Empty lists: no group in x, one in y and z, no pixel wanted; an empty overflow; no
+      // pixel to trace again.
       const uint32_t pixels = frame.image_size.x * frame.image_size.y;
       SharedGathersHeader empty{};
       empty.groups_y = empty.groups_z = 1u;
+      empty.wide_groups_y = empty.wide_groups_z = 1u;
       empty.overflow_capacity = std::min(GATHER_OVERFLOW_PLANES * pixels, options.gather_overflow);
       empty.retrace_groups_y = empty.retrace_groups_z = 1u;
       gpu.shared_gathers.upload(&empty, sizeof empty);
@@ -563,14 +562,16 @@ void Renderer::submit_frame(const FrameOptions& options) {
       stamp(6);
       DispatchParams params{};
       params.shared_visits = options.shared_gather_visits;
-      params.tile_visits = options.tile_gather_visits;
+      params.wide_visits = options.wide_gather_visits;
       params.count = uint32_t(std::min<uint64_t>(uint64_t(frame.image_size.x) * frame.image_size.y,
                                                  uint64_t(device_.max_group_count[0])));
       if (options.shared_gather_list > 0)
         params.count = std::min(params.count, options.shared_gather_list);
       gpu.gather.dispatch(params, tiles_x, tiles_y);
       shader_write_barrier();
-      gpu.gather_shared.dispatch_indirect(gpu.shared_gathers, 0);
+      gpu.gather_narrow.dispatch_indirect(gpu.shared_gathers, 0);
+      gpu.gather_wide.dispatch_indirect(gpu.shared_gathers,
+                                        offsetof(SharedGathersHeader, wide_groups_x));
       shader_write_barrier();
       // The pixels past the overflow's capacity, traced again with their gathers inline.
       gpu.render_retrace.dispatch_indirect(gpu.shared_gathers,
@@ -593,10 +594,10 @@ uint32_t Renderer::read_gather_overflow() const {
   return gpu_->shared_gathers.read<SharedGathersHeader>(1)[0].overflow_wanted;
 }
 
-std::optional<TileGatherCounts> Renderer::read_tile_gathers() const {
-  if (!last_tiled_) return std::nullopt;
+std::optional<SharedGatherCounts> Renderer::read_shared_gathers() const {
+  if (!last_deferred_) return std::nullopt;
   const SharedGathersHeader h = gpu_->shared_gathers.read<SharedGathersHeader>(1)[0];
-  return TileGatherCounts{h.tiled_slots, h.walked_slots};
+  return SharedGatherCounts{h.groups_x, h.wide_groups_x};
 }
 
 std::vector<Photon> Renderer::read_traced_photons() const {

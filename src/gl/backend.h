@@ -60,15 +60,14 @@ struct FrameOptions {
   // renderer's photons and grid(). Not owned.
   ExternalBuilder* external = nullptr;
   // Compute pass 4: the gathers in passes of their own after the ray trees (render.comp's
-  // DEFERRED_GATHER), where a gather visiting more than `shared_gather_visits` photons is
-  // shared by a work group (0: every gather is; UINT32_MAX: none). False: each gather is made
-  // where its ray tree meets the diffuse surface, in the ray-tree pass.
+  // DEFERRED_GATHER), where a pixel with a gather visiting more than `shared_gather_visits`
+  // photons has its gathers shared by a work group (0: every pixel's are; UINT32_MAX: none's):
+  // a wide group (gl/shaders/layout.h) where one visits more than `wide_gather_visits` too
+  // (0: every shared pixel's), else a narrow one. False: each gather is made where its ray
+  // tree meets the diffuse surface, in the ray-tree pass.
   bool deferred_gather = true;
   uint32_t shared_gather_visits = kDefaultSharedGatherVisits;
-  // The voxel gather of a dense grid: a tile's gathers of one slot are made by its whole group,
-  // the photons of the cells they walk read once into shared memory, where those cells are few
-  // and hold at most this many photons (gather.comp; 0: never, each pixel walks its own).
-  uint32_t tile_gather_visits = kDefaultTileGatherVisits;
+  uint32_t wide_gather_visits = kDefaultWideGatherVisits;
   // At most this many pixels listed for shared gathers, the rest gathered by one invocation
   // each (0: the device's limit on work groups, which is what a frame needs). For tests.
   uint32_t shared_gather_list = 0;
@@ -121,9 +120,9 @@ class Renderer {
   // the overflow (a pixel with one past FrameOptions::gather_overflow is traced again, with its
   // gathers inline: render.comp's RETRACE_LIST); 0 where no frame deferred its gathers.
   uint32_t read_gather_overflow() const;
-  // The last frame's tiled gather (TileGatherCounts); empty where it had no tiles: no deferred
-  // voxel gather, a hashed grid, or FrameOptions::tile_gather_visits 0.
-  std::optional<TileGatherCounts> read_tile_gathers() const;
+  // The last frame's shared gathers (SharedGatherCounts); empty where it did not defer its
+  // gathers.
+  std::optional<SharedGatherCounts> read_shared_gathers() const;
   std::vector<VoxelRange> read_voxels() const;      // the voxel array over frame_grid()
   Image read_image() const;
 
@@ -185,7 +184,6 @@ class Renderer {
   uint32_t last_gather_ = GATHER_NONE;
   ExternalBuilder* last_external_ = nullptr;  // the last frame's, for read_gather_map/voxels
   bool last_deferred_ = false;                // the last frame deferred its gathers
-  bool last_tiled_ = false;                   // and its tiles could gather them
   FrameParams frame_{};
   std::unique_ptr<Gpu> gpu_;
 };

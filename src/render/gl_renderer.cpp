@@ -92,7 +92,9 @@ class GlRenderer : public Renderer {
     return std::nullopt;
 #endif
   }
-  std::optional<TileGatherCounts> tile_gathers() override { return renderer_.read_tile_gathers(); }
+  std::optional<SharedGatherCounts> shared_gathers() override {
+    return renderer_.read_shared_gathers();
+  }
   std::optional<std::vector<ProgramBuild>> program_builds() const override {
     const std::vector<ProgramBuild>& all = gl::program_builds();
     return std::vector<ProgramBuild>(all.begin() + std::ptrdiff_t(first_build_), all.end());
@@ -129,7 +131,7 @@ class GlRenderer : public Renderer {
     o.raster = pipeline_.raster;
     o.deferred_gather = pipeline_.deferred_gather;
     o.shared_gather_visits = pipeline_.shared_gather_visits;
-    o.tile_gather_visits = pipeline_.tile_gather_visits;
+    o.wide_gather_visits = pipeline_.wide_gather_visits;
     o.external = builder_.get();
     return o;
   }

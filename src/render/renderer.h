@@ -39,15 +39,13 @@ struct PipelineOptions {
   std::optional<SortMethod> sort;
   bool raster = false;         // GL: passes 1 and 4 as fragment shaders, the paper's structure
   bool fuse_histogram = true;  // GL counting sort: pass 1 builds the histogram as it traces
-  // GL compute pass 4: the gathers in passes of their own after the ray trees, a gather that
-  // visits more than `shared_gather_visits` photons shared by a work group; false: each made
-  // where its ray tree meets the diffuse surface (the CPU reference's way; it takes neither).
+  // GL compute pass 4: the gathers in passes of their own after the ray trees, a pixel with a
+  // gather that visits more than `shared_gather_visits` photons shared by a narrow work group,
+  // more than `wide_gather_visits` by a wide one (the defaults: core/frame.h); false: each made
+  // where its ray tree meets the diffuse surface (the CPU reference's way; it takes none).
   bool deferred_gather = true;
   uint32_t shared_gather_visits = kDefaultSharedGatherVisits;
-  // GL deferred voxel gather: a tile of pixels whose gathers walk a small box of cells holding
-  // at most this many photons reads them once for all its gathers (0: each pixel walks its own;
-  // the default: core/frame.h).
-  uint32_t tile_gather_visits = kDefaultTileGatherVisits;
+  uint32_t wide_gather_visits = kDefaultWideGatherVisits;
   SortEngine sort_engine = SortEngine::native;  // who runs passes 2 and 3
   // The OpenCL engine's device (index or part of the name; "": the first GPU, else the first
   // device), and with the GL backend how the map passes between the two APIs.
@@ -101,8 +99,8 @@ class Renderer {
   virtual std::string sort_description() const = 0;
   // Passes 2-3 by the OpenCL engine: what the last frame did there (may wait for it).
   virtual std::optional<EngineReport> engine_report() { return std::nullopt; }
-  // The GL deferred voxel gather's tiles in the last frame (synchronising); empty elsewhere.
-  virtual std::optional<TileGatherCounts> tile_gathers() { return std::nullopt; }
+  // The GL deferred gather's shared pixels in the last frame (synchronising); empty elsewhere.
+  virtual std::optional<SharedGatherCounts> shared_gathers() { return std::nullopt; }
   // The GL programs built since this renderer was made, in order: its own (pass 1's when it was
   // made, each other kernel on the first frame that runs it) and any other made on the context
   // meanwhile; empty for the CPU.

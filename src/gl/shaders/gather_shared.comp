@@ -1,13 +1,21 @@
 // Pass 4's deferred gather, the heavy part: one work group for each pixel gather.comp listed,
 // each of its gathers shared by the group's SHARED_GATHER_SIZE invocations (invocation i takes
-// photons i, i + SIZE, ... of each run) and summed in shared memory. (Not persistent groups that
-// fetch pixel after pixel: llvmpipe ends any invocation's loops after 65,535 iterations in all.)
+// photons i, i + SIZE, ... of each run) and summed in shared memory. Compiled twice: the narrow
+// groups (SHARED_GATHER_NARROW invocations, a warp on NVIDIA) for the list's pixels, and with
+// WIDE_GATHER the wide groups (SHARED_GATHER_WIDE) for the wide list's. (Not persistent groups
+// that fetch pixel after pixel: llvmpipe ends any invocation's loops after 65,535 iterations in
+// all.)
 #define WITHOUT_GEOMETRY
 #include "bindings.glsl"
 #include "group_sync.glsl"
 #include "layout.h"
 #include "shared/gather.h"
 
+#ifdef WIDE_GATHER
+#define SHARED_GATHER_SIZE SHARED_GATHER_WIDE
+#else
+#define SHARED_GATHER_SIZE SHARED_GATHER_NARROW
+#endif
 layout(local_size_x = SHARED_GATHER_SIZE) in;
 layout(rgba32f, binding = BINDING_IMAGE) uniform image2D image;
 #include "gather_points.glsl"
@@ -22,7 +30,11 @@ void main() {
   uint lane = gl_LocalInvocationID.x;
   uint pixels = FRAME.image_size.x * FRAME.image_size.y;
   float normalization = kernel_normalization(FRAME.gather_kernel, FRAME.eps);
+#ifdef WIDE_GATHER
+  uint index = shared_pixels[2u * pixels + gl_WorkGroupID.x];  // the third list (layout.h)
+#else
   uint index = shared_pixels[gl_WorkGroupID.x];
+#endif
   uint n = gather_counts[index];
   vec3 total = vec3(0.0f);
   uint point_at = index;  // point 0, in plane 0

@@ -54,19 +54,16 @@ CONST uint SCAN_BLOCK = SCAN_GROUP_SIZE * SCAN_ITEMS;  // elements one group sca
 
 // Pass 4's deferred gather (render.comp, gather.comp, gather_shared.comp): the ray trees record
 // up to GATHER_SLOTS diffuse points per pixel (more are gathered where they are met); one
-// invocation per pixel gathers them, unless one of them visits more photons than the
-// threshold: then a group of SHARED_GATHER_SIZE invocations, one group per such pixel, shares
-// each of its gathers.
+// invocation per pixel gathers them, unless one of them visits more photons than a threshold
+// (DispatchParams::shared_visits): then a work group for the pixel shares each of its gathers,
+// SHARED_GATHER_NARROW invocations, or SHARED_GATHER_WIDE where one of its gathers visits more
+// than DispatchParams::wide_visits (a focused caustic's 100,000 photons). A group's invocations
+// each repeat the gather's fixed work (its voxel reads, the sum's reduction), so the group is as
+// small as the gather allows (docs/benchmarks.md, "Gathers shared by a warp").
 CONST uint GATHER_SLOTS = 2u;
 CONST uint GATHER_OVERFLOW_PLANES = 1u;  // places for further points: this many per pixel
-CONST uint SHARED_GATHER_SIZE = 256u;
-// The tiled gather (gather.comp): a tile's slot is gathered by the whole group where its box of
-// cells has at most TILE_GATHER_COLUMNS columns (x, y) and TILE_GATHER_CELLS cells (and holds
-// at most DispatchParams::tile_visits photons); the group reads the photons TILE_GATHER_CHUNK
-// at a time into shared memory (32 bytes each), and the cells' runs (8 bytes each).
-CONST uint TILE_GATHER_COLUMNS = 64u;  // RENDER_TILE^2: one invocation per column
-CONST uint TILE_GATHER_CELLS = 192u;
-CONST uint TILE_GATHER_CHUNK = 128u;
+CONST uint SHARED_GATHER_NARROW = 32u;
+CONST uint SHARED_GATHER_WIDE = 256u;
 
 // Counting sort: the voxels are grouped in buckets of BUCKET_CELLS consecutive keys. Only the
 // buckets that photons fall in are scanned, so that the cost follows the photons, not the grid.
@@ -113,29 +110,35 @@ struct GatherPoint {
   uint pad1;
 };
 
-// The pixels whose gathers are shared by a work group: gather.comp appends them, and
-// gather_shared.comp runs one group for each, an indirect dispatch of these first three words.
-// The list holds at most DispatchParams::count pixels (the device's limit on groups): gather.comp
-// makes the gathers of those beyond itself. After that list (a place per pixel) comes the list
-// of pixels to trace again (render.comp's RETRACE_LIST, an indirect dispatch of the
-// retrace_groups words): those with a point past the overflow's capacity, whose ray trees the
-// deferred kernel therefore left without their caustic. The deferred kernel has no gather code
-// at all (docs/benchmarks.md, "One traversal a ray tree": with its in-tree gathers for such
-// points its ray trees took 14.22 against 12.82 ms in the room with the vase, 2.11 against 1.76
-// in the pool, and the same in the paper's scene, on the H100).
+// The pixels whose gathers are shared by a work group: gather.comp appends them to one of two
+// lists, the narrow groups' and the wide groups', and gather_shared.comp runs one group for each
+// listed pixel, an indirect dispatch of the list's first three words. Each list holds at most
+// DispatchParams::count pixels (the device's limit on groups): gather.comp makes the gathers of
+// those beyond itself. The buffer holds, after this header, three lists of a place per pixel:
+// the narrow groups' pixels, the pixels to trace again (render.comp's RETRACE_LIST, an indirect
+// dispatch of the retrace_groups words: those with a point past the overflow's capacity, whose
+// ray trees the deferred kernel therefore left without their caustic), the wide groups' pixels.
+// The deferred kernel has no gather code at all (docs/benchmarks.md, "One traversal a ray
+// tree": with its in-tree gathers for such points its ray trees took 14.22 against 12.82 ms in
+// the room with the vase, 2.11 against 1.76 in the pool, and the same in the paper's scene, on
+// the H100).
 struct SharedGathersHeader {
-  uint groups_x;  // pixels listed: min(wanted, the list's capacity)
+  uint groups_x;  // narrow groups: pixels listed, min(wanted, the list's capacity)
   uint groups_y;  // 1
   uint groups_z;  // 1
-  uint wanted;    // pixels that asked for a place
+  uint wanted;    // pixels that asked for a place in the narrow groups' list
+  uint wide_groups_x;  // the same for the wide groups' list
+  uint wide_groups_y;
+  uint wide_groups_z;
+  uint wide_wanted;
   uint overflow_wanted;    // gather points that asked for a place in the overflow (render.comp)
   uint overflow_capacity;  // its places: a pixel with a point beyond them is traced again
-  uint tiled_slots;   // gather.comp: tiles' slots with cells to walk that the tile gathered
-  uint walked_slots;  // ... and those whose gathers each pixel walked (box too large or full)
+  uint retraced;          // pixels to trace again (from shared_pixels[W x H] on)
+  uint pad0;
   uint retrace_groups_x;  // groups of RETRACE_GROUP pixels to trace again
   uint retrace_groups_y;  // 1
   uint retrace_groups_z;  // 1
-  uint retraced;          // pixels to trace again (from shared_pixels[W x H] on)
+  uint pad1;
 };
 CONST uint RETRACE_GROUP = RENDER_TILE * RENDER_TILE;  // render.comp's work group
 
@@ -168,12 +171,11 @@ struct DispatchParams {
   float exposure;     // tonemap.comp: factor on the linear image before the sRGB curve
   uint raster_width;  // trace.frag: fragments per row of the photon rectangle
   uint shared_visits; // gather.comp: a pixel one of whose gathers visits more photons than
-                      // this goes to gather_shared.comp
+                      // this goes to gather_shared.comp's narrow groups
   float keep;         // accumulate.comp: factor on the running sum before the image is added
   uint first;         // water.comp: the water surface; refit.comp: the level's first entry in
                       // the refit order
-  uint tile_visits;   // gather.comp: a tile's slot whose box of cells holds more photons than
-                      // this is gathered per pixel (0: every slot is)
+  uint wide_visits;   // gather.comp: ... and more than this, to its wide groups
   uint pad0;
   uint pad1;
   uint pad2;
@@ -185,7 +187,7 @@ CAUSTICS_END
 namespace caustics {
 static_assert(sizeof(BuildCounters) == 32 && sizeof(FrameStats) == 32);
 static_assert(sizeof(GatherPoint) == 32 && offsetof(GatherPoint, weight) == 16);
-static_assert(sizeof(SharedGathersHeader) == 48);
+static_assert(sizeof(SharedGathersHeader) == 64);
 static_assert(sizeof(DispatchParams) == 80 && offsetof(DispatchParams, bounds_lo) == 16 &&
               offsetof(DispatchParams, bounds_hi) == 32 &&
               offsetof(DispatchParams, raster_width) == 48);
