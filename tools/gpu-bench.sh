@@ -11,8 +11,7 @@
 # timed after compiling came out slow, up to 5 times, on 2026-12-21 (docs/benchmarks.md).
 # Sections: every binary under gpu-bin/ on the paper's scene at 1M photons and the glass sphere
 # without its gather (the cross-build table); issue 12's frame table with voxels of side eps and
-# 2 eps, and the tiled gather beside each pixel walking its own cells (voxel/pixel); pass 4's
-# counters; passes 2 and 3 step by step; the built-in scenes; issue 14's mesh scenes; the hashed
+# 2 eps; pass 4's counters; passes 2 and 3 step by step; the built-in scenes; issue 14's mesh scenes; the hashed
 # grid; dispersion; issue 13's progressive error.
 set -uo pipefail
 . .gl/prelude.sh
@@ -47,7 +46,7 @@ for dir in gpu-bin/*/; do
   bench "sphere-none-$v" 60 "$dir/caustics" --scene scenes/glass-sphere.json --grids 1024 \
     --methods none --frames 20
 done
-bench paper 150 "$new" --grids 256 1024 4096 --methods none voxel voxel/pixel voxel/2eps --frames 20
+bench paper 150 "$new" --grids 256 1024 4096 --methods none voxel voxel/2eps --frames 20
 bench paper-work 90 "$new" --grids 1024 --methods voxel --work --frames 20
 # Passes 2 and 3 command by command (gl/map_builder.h): the last frames' lines.
 if time_left; then
@@ -56,12 +55,12 @@ if time_left; then
     --frames 5 --warmup 10 2>&1 | grep 'build steps' | tail -3 >> "$r"
 fi
 for s in glass-sphere empty-room; do
-  bench "$s" 60 "$new" --scene $s --grids 1024 --methods none voxel voxel/pixel voxel/2eps --frames 20
+  bench "$s" 60 "$new" --scene $s --grids 1024 --methods none voxel voxel/2eps --frames 20
 done
 # Issue 14: the million-triangle glass in the paper's room, the pool's 524K-triangle water moving
 # (its move and refit in the row's note), the ring.
 for s in room-vase pool ring; do
-  bench "$s" 90 "$new" --scene scenes/$s.json --grids 1024 --methods none voxel voxel/pixel --depth 5 \
+  bench "$s" 90 "$new" --scene scenes/$s.json --grids 1024 --methods none voxel --depth 5 \
     --frames 20
 done
 bench hashed 60 "$new" --grids 1024 4096 --methods voxel --grid hashed --frames 20

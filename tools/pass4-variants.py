@@ -454,6 +454,67 @@ def third_point_in_place(files):
   }""")
 
 
+def shared_group_size(size):
+    """gather_shared.comp's work group of `size` invocations a listed pixel, not 256."""
+    def edit(files):
+        p = "gl/shaders/layout.h"
+        files[p] = sub(files[p], "CONST uint SHARED_GATHER_SIZE = 256u;",
+                       f"CONST uint SHARED_GATHER_SIZE = {size}u;")
+    return edit
+
+
+def shared_flat(size):
+    """gather_shared.comp's invocations stride over the gather's runs laid end to end (lane i
+    takes its i-th photon, then i + SIZE, ...), not over each run in turn: a gather of nine
+    short runs is one step for the group, not nine. Group of `size`."""
+    def edit(files):
+        shared_group_size(size)(files)
+        p = "gl/shaders/gather_shared.comp"
+        files[p] = sub(files[p], """    for (uint r = 0u; r < GATHER_RUNS; ++r) {
+      RunColumn column = run_column(runs, r);
+      for (uint i = runs.begin[r] + lane; i < runs.end[r]; i += SHARED_GATHER_SIZE)
+        sum += run_photon_contribution(i, column, point.position);
+    }
+""", """    uint first[GATHER_RUNS];  // each run's place in the gather's sequence
+    uint visits = 0u;
+    for (uint r = 0u; r < GATHER_RUNS; ++r) {
+      first[r] = visits;
+      visits += runs.end[r] - runs.begin[r];
+    }
+    for (uint i = lane; i < visits; i += SHARED_GATHER_SIZE) {
+      uint photon = 0u;
+      uint run = 0u;
+      for (uint r = 0u; r < GATHER_RUNS; ++r) {
+        if (i >= first[r]) {
+          photon = runs.begin[r] + (i - first[r]);
+          run = r;
+        }
+      }
+      sum += run_photon_contribution(photon, run_column(runs, run), point.position);
+    }
+""")
+    return edit
+
+
+def no_tiles(size):
+    """gather.comp without its tiled gather (compiled out), gather_shared.comp's group of
+    `size`."""
+    def edit(files):
+        shared_group_size(size)(files)
+        p = "gl/shaders/gather.comp"
+        files[p] = sub(files[p], "bool tiles = dispatch.tile_visits > 0u &&", "bool tiles = false &&")
+    return edit
+
+
+def narrow_group_size(size):
+    """gather_shared.comp's narrow groups of `size` invocations, not 32."""
+    def edit(files):
+        p = "gl/shaders/layout.h"
+        files[p] = sub(files[p], "CONST uint SHARED_GATHER_NARROW = 32u;",
+                       f"CONST uint SHARED_GATHER_NARROW = {size}u;")
+    return edit
+
+
 def none(files):
     """The base commit's sources as they are."""
 
@@ -552,6 +613,19 @@ VARIANTS = {
     "d21f6f0/slotsonly": slots_only,
     # Not yet timed (no device time was left): the third point without the overflow's atomic.
     "d21f6f0/third": third_point_in_place,
+    # gather_shared.comp's group size and how it strides (timed with --tile-gather and
+    # --shared-gather swept: 2026-12-22, seventh session).
+    "b3cc22a/base": none,
+    "b3cc22a/sg64": shared_group_size(64),
+    "b3cc22a/sg128": shared_group_size(128),
+    "b3cc22a/flat": shared_flat(256),
+    "b3cc22a/flat64": shared_flat(64),
+    "b3cc22a/flat128": shared_flat(128),
+    "b3cc22a/sg32": shared_group_size(32),
+    "b3cc22a/notile64": no_tiles(64),
+    # The narrow and wide groups (ee51652 is the commit of the session's narrow groups).
+    "ee51652/base": none,
+    "ee51652/n64": narrow_group_size(64),
 }
 
 
