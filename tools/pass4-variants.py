@@ -623,9 +623,10 @@ VARIANTS = {
     "b3cc22a/flat128": shared_flat(128),
     "b3cc22a/sg32": shared_group_size(32),
     "b3cc22a/notile64": no_tiles(64),
-    # The narrow and wide groups (ee51652 is the commit of the session's narrow groups).
-    "ee51652/base": none,
-    "ee51652/n64": narrow_group_size(64),
+    # The narrow and wide groups (086881b: the session's narrow groups; timed from the same
+    # shaders with --wide-gather 4096, the default they were first built with).
+    "086881b/base": none,
+    "086881b/n64": narrow_group_size(64),
 }
 
 
