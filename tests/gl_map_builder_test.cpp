@@ -91,7 +91,12 @@ class GlMapBuilderTest : public testing::GlTest {
     cpu::SortedMap cpu_map = cpu::sort_by_voxel(photons, grid, 1);
     cpu::VoxelArray cpu_voxels = cpu::build_voxel_array(cpu_map.keys, grid.cell_count(), 1);
     EXPECT_EQ(gpu.valid, cpu_map.valid_count) << name;
-    EXPECT_EQ(gpu.keys, cpu_map.keys) << name;
+    // The counting sort writes the valid photons only (count_scatter.comp): its map and keys end
+    // there; the other sorts order every photon, the invalid ones last.
+    const size_t written = sort == SortMethod::counting ? cpu_map.valid_count : photons.size();
+    EXPECT_TRUE(std::equal(gpu.keys.begin(), gpu.keys.begin() + ptrdiff_t(written),
+                           cpu_map.keys.begin()))
+        << name;
     ASSERT_EQ(gpu.voxels.size(), cpu_voxels.size());
     size_t voxel_mismatches = 0;
     for (size_t c = 0; c < cpu_voxels.size(); ++c) {
@@ -118,7 +123,6 @@ class GlMapBuilderTest : public testing::GlTest {
         if (r.begin != r.end) bad_runs += !runs_equal(r.begin, r.end);
       }
       EXPECT_EQ(bad_runs, 0u) << name;
-      EXPECT_TRUE(runs_equal(cpu_map.valid_count, photons.size())) << name << ": invalid tail";
     } else {
       EXPECT_TRUE(
           std::equal(gpu.photons.begin(), gpu.photons.end(), cpu_map.photons.begin(), photon_equal))

@@ -515,6 +515,52 @@ def narrow_group_size(size):
     return edit
 
 
+def scatter_valid_only(files):
+    """count_scatter.comp writes only the valid photons and their keys: the tail past them
+    (invalid photons, each placed by an atomic on one counter) is never read by a gather."""
+    p = "gl/shaders/count_scatter.comp"
+    files[p] = sub(files[p], """  uint key = photon_sort_key(photon);
+""", """  uint key = photon_sort_key(photon);
+  if (key == VOXEL_KEY_INVALID) return;
+""")
+
+
+def overflow_chunks(files):
+    """render.comp's overflow places taken four at a time by a pixel (one atomic for up to four
+    points), not one atomic a point."""
+    p = "gl/shaders/render.comp"
+    files[p] = sub(files[p], "bool deferred_retrace = false;  // the pixel is listed to be traced again\n",
+                   "bool deferred_retrace = false;  // the pixel is listed to be traced again\n"
+                   "uint deferred_next = 0u;  // the pixel's overflow places [next, end)\n"
+                   "uint deferred_end = 0u;\n")
+    files[p] = sub(files[p], """    uint place = atomicAdd(shared_header.overflow_wanted, 1u);
+    if (place >= shared_header.overflow_capacity) {""", """    if (deferred_next == deferred_end) {
+      deferred_next = atomicAdd(shared_header.overflow_wanted, 4u);
+      deferred_end = min(deferred_next + 4u, max(shared_header.overflow_capacity, deferred_next));
+    }
+    uint place = deferred_next;
+    if (place >= deferred_end) {""")
+    files[p] = sub(files[p], """    at = GATHER_SLOTS * pixels + place;
+""", """    deferred_next++;
+    at = GATHER_SLOTS * pixels + place;
+""")
+
+
+def overflow_dropped_past_third(files):
+    """A diagnosis, not an image: a pixel's third point in its own place (plane GATHER_SLOTS, no
+    atomic), its fourth and later dropped."""
+    third_point_in_place(files)
+    p = "gl/shaders/render.comp"
+    files[p] = sub(files[p], """  } else {
+    if (deferred_retrace) return true;
+    {
+      deferred_retrace = true;""", """  } else {
+    return true;
+    if (deferred_retrace) return true;
+    {
+      deferred_retrace = true;""")
+
+
 def none(files):
     """The base commit's sources as they are."""
 
@@ -627,6 +673,11 @@ VARIANTS = {
     # shaders with --wide-gather 4096, the default they were first built with).
     "086881b/base": none,
     "086881b/n64": narrow_group_size(64),
+    # Passes 3 and 4's atomics on one counter: the counting sort's invalid photons, the
+    # overflow's places.
+    "086881b/validonly": scatter_valid_only,
+    "086881b/ovfchunk": overflow_chunks,
+    "086881b/ovfdrop": overflow_dropped_past_third,
 }
 
 

@@ -353,7 +353,9 @@ void MapBuilder::sort_bitonic() {
 
 void MapBuilder::fill() {
   if (sort_ == SortMethod::counting) {
-    kernel("gl/shaders/count_scatter.comp", {}).dispatch(group_count(photons_, PHOTON_GROUP_SIZE));
+    // (At least one group: its first invocation sets the keys' count for the next reset.)
+    kernel("gl/shaders/count_scatter.comp", {})
+        .dispatch(group_count(std::max(photons_, 1u), PHOTON_GROUP_SIZE));
   } else {
     Defines defines;
     if (order_ == MapOrder::lexicographic) defines.push_back({"LEXICOGRAPHIC"});
@@ -362,8 +364,9 @@ void MapBuilder::fill() {
   }
   shader_write_barrier();
   mark("fill");
-  if (order_ == MapOrder::voxel) {
-    // The next voxel build resets the voxels of these keys.
+  if (order_ == MapOrder::voxel && sort_ != SortMethod::counting) {
+    // The next voxel build resets the voxels of these keys (count_scatter.comp sets the count
+    // itself: a copy after a barrier took 0.02 ms on the H100).
     copy_buffer(counters_, offsetof(BuildCounters, valid_photons), counters_,
                 offsetof(BuildCounters, keyed_photons), kCounterWord);
     mark("keys_copy");

@@ -1,6 +1,8 @@
-// Counting sort, last step (pass 3): every photon to its place, its voxel's begin plus
-// its rank within the voxel (from the histogram); invalid photons after the valid ones, in no
-// particular order. Also writes the sorted keys, which the next frame's reset reads.
+// Counting sort, last step (pass 3): every valid photon to its place, its voxel's begin plus its
+// rank within the voxel (from the histogram), and its key beside it, which the next frame's
+// reset reads. The invalid photons (not stored: 73% of the paper's scene at 1M photons) are not
+// written at all: no gather reads the map past the valid ones, and placing each there took an
+// atomic on one counter, half of this pass (docs/benchmarks.md, "Gathers shared by a warp").
 #define WITHOUT_GEOMETRY
 #define USE_SORTED_PHOTONS
 #define USE_SORTED_KEYS
@@ -13,12 +15,13 @@ layout(local_size_x = PHOTON_GROUP_SIZE) in;
 
 void main() {
   uint i = gl_GlobalInvocationID.x;
+  // The next voxel build resets the voxels of the sorted keys written here.
+  if (i == 0u) counters.keyed_photons = counters.valid_photons;
   if (i >= FRAME.emitted_photons) return;
   Photon photon = PHOTON(i);
   uint key = photon_sort_key(photon);
-  uint slot = key != VOXEL_KEY_INVALID
-                  ? VOXEL(key).begin + ranks[i]
-                  : counters.valid_photons + atomicAdd(counters.invalid_cursor, 1u);
+  if (key == VOXEL_KEY_INVALID) return;
+  uint slot = VOXEL(key).begin + ranks[i];
   sorted_photons[slot] = photon;
   sorted_keys[slot] = key;
 }

@@ -88,11 +88,11 @@ struct BuildCounters {
   uint groups_y;         // 1
   uint groups_z;         // 1
   uint valid_photons;    // photons with a voxel key: FrameParams.photon_count of the gather
-  uint invalid_cursor;   // counting sort: next slot after the valid photons
+  uint pad0;
   uint voxels_used;      // voxels holding photons
   uint keyed_photons;    // valid entries of the sorted keys: what the next voxel build resets
                          // (kept across frames; the other counters restart every frame)
-  uint pad0;
+  uint pad1;
 };
 
 // A diffuse point of pass 4's ray tree whose gather is deferred: the caustic irradiance at
