@@ -561,6 +561,16 @@ def overflow_dropped_past_third(files):
       deferred_retrace = true;""")
 
 
+def skip_zero_sums(files):
+    """gather.comp leaves a pixel whose gathers found no photon within eps alone: no read and
+    write of its image texel."""
+    p = "gl/shaders/gather.comp"
+    files[p] = sub(files[p], """  ivec2 at = ivec2(pixel);
+  imageStore(""", """  if (sum == vec3(0.0f)) return;
+  ivec2 at = ivec2(pixel);
+  imageStore(""")
+
+
 def none(files):
     """The base commit's sources as they are."""
 
@@ -678,6 +688,9 @@ VARIANTS = {
     "086881b/validonly": scatter_valid_only,
     "086881b/ovfchunk": overflow_chunks,
     "086881b/ovfdrop": overflow_dropped_past_third,
+    # The image left alone where a pixel's gathers add nothing.
+    "f2ab1b3/base": none,
+    "f2ab1b3/zeroskip": skip_zero_sums,
 }
 
 

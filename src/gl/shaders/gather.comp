@@ -76,6 +76,7 @@ void main() {
       sum += point.weight * caustic_irradiance_of(gather_runs(point.position), point.position);
     }
   }
+  if (sum == vec3(0.0f)) return;  // no photon within eps: the texel stays as it is
   ivec2 at = ivec2(pixel);
   imageStore(image, at, imageLoad(image, at) + vec4(sum, 0.0f));
 }
