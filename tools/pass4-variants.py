@@ -571,6 +571,45 @@ def skip_zero_sums(files):
   imageStore(""")
 
 
+def retrace_flagged(files):
+    """render.comp marks a pixel with a point past the overflow's places in its count (the top
+    bit) instead of listing it; gather.comp lists the marked pixels to be traced again, and
+    makes none of their gathers (the retrace overwrites the pixel)."""
+    p = "gl/shaders/render.comp"
+    files[p] = sub(files[p], """      deferred_retrace = true;
+      uint k = atomicAdd(shared_header.retraced, 1u);
+      shared_pixels[pixels + k] = deferred_pixel;
+      if (k % RETRACE_GROUP == 0u) atomicAdd(shared_header.retrace_groups_x, 1u);
+      return true;""", """      deferred_retrace = true;
+      return true;""")
+    files[p] = sub(files[p], "  gather_counts[deferred_pixel] = deferred_points;\n",
+                   "  gather_counts[deferred_pixel] = deferred_points | (deferred_retrace ? 0x80000000u : 0u);\n")
+    p = "gl/shaders/gather.comp"
+    files[p] = sub(files[p], """  uint n = gather_counts[index];
+  if (n == 0u) return;
+""", """  uint n = gather_counts[index];
+  if ((n & 0x80000000u) != 0u) {
+    uint k = atomicAdd(shared_header.retraced, 1u);
+    shared_pixels[pixels + k] = index;
+    if (k % RETRACE_GROUP == 0u) atomicAdd(shared_header.retrace_groups_x, 1u);
+    return;
+  }
+  if (n == 0u) return;
+""")
+
+
+def no_retrace(files):
+    """A diagnosis, not an image where the overflow fills: a point past the overflow's places is
+    dropped, the pixel not listed to be traced again."""
+    p = "gl/shaders/render.comp"
+    files[p] = sub(files[p], """      deferred_retrace = true;
+      uint k = atomicAdd(shared_header.retraced, 1u);
+      shared_pixels[pixels + k] = deferred_pixel;
+      if (k % RETRACE_GROUP == 0u) atomicAdd(shared_header.retrace_groups_x, 1u);
+      return true;""", """      deferred_retrace = true;
+      return true;""")
+
+
 def none(files):
     """The base commit's sources as they are."""
 
@@ -691,6 +730,10 @@ VARIANTS = {
     # The image left alone where a pixel's gathers add nothing.
     "f2ab1b3/base": none,
     "f2ab1b3/zeroskip": skip_zero_sums,
+    # The deferred ray trees without the retrace list's atomics.
+    "0dddd91/base": none,
+    "0dddd91/retraceflag": retrace_flagged,
+    "0dddd91/noretrace": no_retrace,
 }
 
 
