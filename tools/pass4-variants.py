@@ -454,13 +454,17 @@ def third_point_in_place(files):
   }""")
 
 
-def shared_group_size(size):
-    """gather_shared.comp's work group of `size` invocations a listed pixel, not 256."""
+def layout_constant(name, old, new):
+    """gl/shaders/layout.h's constant `name` set to `new` (from `old`)."""
     def edit(files):
         p = "gl/shaders/layout.h"
-        files[p] = sub(files[p], "CONST uint SHARED_GATHER_SIZE = 256u;",
-                       f"CONST uint SHARED_GATHER_SIZE = {size}u;")
+        files[p] = sub(files[p], f"CONST uint {name} = {old}u;", f"CONST uint {name} = {new}u;")
     return edit
+
+
+def shared_group_size(size):
+    """gather_shared.comp's work group of `size` invocations a listed pixel, not 256."""
+    return layout_constant("SHARED_GATHER_SIZE", 256, size)
 
 
 def shared_flat(size):
@@ -508,11 +512,7 @@ def no_tiles(size):
 
 def narrow_group_size(size):
     """gather_shared.comp's narrow groups of `size` invocations, not 32."""
-    def edit(files):
-        p = "gl/shaders/layout.h"
-        files[p] = sub(files[p], "CONST uint SHARED_GATHER_NARROW = 32u;",
-                       f"CONST uint SHARED_GATHER_NARROW = {size}u;")
-    return edit
+    return layout_constant("SHARED_GATHER_NARROW", 32, size)
 
 
 def scatter_valid_only(files):
@@ -571,10 +571,9 @@ def skip_zero_sums(files):
   imageStore(""")
 
 
-def retrace_flagged(files):
-    """render.comp marks a pixel with a point past the overflow's places in its count (the top
-    bit) instead of listing it; gather.comp lists the marked pixels to be traced again, and
-    makes none of their gathers (the retrace overwrites the pixel)."""
+def no_retrace(files):
+    """A diagnosis, not an image where the overflow fills: a point past the overflow's places is
+    dropped, the pixel not listed to be traced again."""
     p = "gl/shaders/render.comp"
     files[p] = sub(files[p], """      deferred_retrace = true;
       uint k = atomicAdd(shared_header.retraced, 1u);
@@ -582,6 +581,14 @@ def retrace_flagged(files):
       if (k % RETRACE_GROUP == 0u) atomicAdd(shared_header.retrace_groups_x, 1u);
       return true;""", """      deferred_retrace = true;
       return true;""")
+
+
+def retrace_flagged(files):
+    """render.comp marks a pixel with a point past the overflow's places in its count (the top
+    bit) instead of listing it; gather.comp lists the marked pixels to be traced again, and
+    makes none of their gathers (the retrace overwrites the pixel)."""
+    no_retrace(files)
+    p = "gl/shaders/render.comp"
     files[p] = sub(files[p], "  gather_counts[deferred_pixel] = deferred_points;\n",
                    "  gather_counts[deferred_pixel] = deferred_points | (deferred_retrace ? 0x80000000u : 0u);\n")
     p = "gl/shaders/gather.comp"
@@ -596,18 +603,6 @@ def retrace_flagged(files):
   }
   if (n == 0u) return;
 """)
-
-
-def no_retrace(files):
-    """A diagnosis, not an image where the overflow fills: a point past the overflow's places is
-    dropped, the pixel not listed to be traced again."""
-    p = "gl/shaders/render.comp"
-    files[p] = sub(files[p], """      deferred_retrace = true;
-      uint k = atomicAdd(shared_header.retraced, 1u);
-      shared_pixels[pixels + k] = deferred_pixel;
-      if (k % RETRACE_GROUP == 0u) atomicAdd(shared_header.retrace_groups_x, 1u);
-      return true;""", """      deferred_retrace = true;
-      return true;""")
 
 
 def none(files):
