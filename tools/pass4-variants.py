@@ -605,6 +605,28 @@ def retrace_flagged(files):
 """)
 
 
+def lazy_power(files):
+    """The dense runs' photons read a field at a time: the position, then the power only where
+    the photon is within eps (a third of the visits), 16 bytes of the others, not 32."""
+    p = "shared/gather.h"
+    files[p] = sub(files[p], """    for (uint i = begin; i < end; ++i) sum += photon_contribution(PHOTON(i), p, kernel, eps);
+    return sum;""", """    for (uint i = begin; i < end; ++i) {
+      vec3 d = p - PHOTON(i).position;
+      float r2 = dot(d, d);
+      if (r2 < eps * eps) sum += PHOTON(i).power * kernel_profile(kernel, sqrt(r2), eps);
+    }
+    return sum;""")
+    files[p] = sub(files[p], """INLINE vec3 run_photon_contribution(SCENE_IN uint i, RunColumn column, vec3 p) {
+""", """INLINE vec3 run_photon_contribution(SCENE_IN uint i, RunColumn column, vec3 p) {
+  if (!column.check && FRAME.gather != GATHER_BRUTE) {
+    vec3 d = p - PHOTON(i).position;
+    float r2 = dot(d, d);
+    if (r2 >= FRAME.eps * FRAME.eps) return vec3(0.0f);
+    return PHOTON(i).power * kernel_profile(FRAME.gather_kernel, sqrt(r2), FRAME.eps);
+  }
+""")
+
+
 def none(files):
     """The base commit's sources as they are."""
 
@@ -729,6 +751,9 @@ VARIANTS = {
     "0dddd91/base": none,
     "0dddd91/retraceflag": retrace_flagged,
     "0dddd91/noretrace": no_retrace,
+    # The dense runs' photons' power read only where they count.
+    "463b19f/base": none,
+    "463b19f/lazypower": lazy_power,
 }
 
 

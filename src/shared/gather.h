@@ -44,6 +44,16 @@ INLINE vec3 power_within_eps(vec3 position, vec3 power, vec3 p, uint kernel, flo
 INLINE vec3 photon_contribution(Photon photon, vec3 p, uint kernel, float eps) {
   return power_within_eps(photon.position, photon.power, p, kernel, eps);
 }
+// The same for photon i of the map, read a field at a time: its power only where it is within
+// eps (a third of the visits), so that a GPU reads 16 bytes of the others, not 32 (H100, the
+// gathers at 16M photons 3.51 -> 3.32 ms; docs/benchmarks.md, "One counter's atomics").
+INLINE vec3 map_photon_within_eps(SCENE_IN uint i, vec3 p, uint kernel, float eps) {
+  vec3 d = p - PHOTON(i).position;
+  float r2 = dot(d, d);
+  if (r2 >= eps * eps) return vec3(0.0f);
+  PASS4_COUNT(within, 1u);
+  return PHOTON(i).power * kernel_profile(kernel, sqrt(r2), eps);
+}
 
 // Extends the run [begin, end) of consecutive cells by the next cell's photons `range`: a run
 // reaches from the first of its cells that holds photons to the last (empty cells leave it).
@@ -210,6 +220,8 @@ INLINE RunColumn run_column(SCENE_IN GatherRuns runs, uint r) {
 // brute-force map (in emission order) holds the unstored photons too; a hashed grid's run may
 // hold other columns' photons, and indexes the map as if written twice over.
 INLINE vec3 run_photon_contribution(SCENE_IN uint i, RunColumn column, vec3 p) {
+  if (!column.check && FRAME.gather != GATHER_BRUTE)  // every photon of the run counts
+    return map_photon_within_eps(SCENE i, p, FRAME.gather_kernel, FRAME.eps);
   Photon photon = PHOTON(column.check && i >= FRAME.photon_count ? i - FRAME.photon_count : i);
   if (FRAME.gather == GATHER_BRUTE && (photon.flags & PHOTON_VALID) == 0u) return vec3(0.0f);
   if (column.check) {
@@ -315,7 +327,7 @@ INLINE vec3 gather_run(SCENE_IN uint begin, uint end, RunColumn column, vec3 p) 
     // The dense grid's and the lexicographic runs: every photon counts, in place.
     uint kernel = FRAME.gather_kernel;
     float eps = FRAME.eps;
-    for (uint i = begin; i < end; ++i) sum += photon_contribution(PHOTON(i), p, kernel, eps);
+    for (uint i = begin; i < end; ++i) sum += map_photon_within_eps(SCENE i, p, kernel, eps);
     return sum;
   }
   for (uint i = begin; i < end; ++i) sum += run_photon_contribution(SCENE i, column, p);
