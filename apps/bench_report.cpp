@@ -7,6 +7,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <utility>
+#include <vector>
 
 #include "core/error.h"
 #include "core/names.h"
@@ -157,6 +158,8 @@ nlohmann::json work_json(const Pass4Work& w, double render_ms) {
                         {"polish_steps", w.polish_steps}}},
                       {"late_gathers", w.late_gathers},
                       {"late_visited_max", w.late_visited_max},
+                      {"pixels_by_points", std::vector<uint64_t>(std::begin(w.pixels_by_points),
+                                                                 std::end(w.pixels_by_points))},
                       {"within_fraction", per(w.within, w.visited)}};
   if (seconds > 0) {
     j["gather_gb_per_s"] = double(w.gather_bytes()) / seconds * 1e-9;

@@ -540,4 +540,19 @@ TEST(Pass4Work, EachRayCountsTheBoxesAndPrimitivesItTests) {
   EXPECT_EQ((m.node_tests - traversals) % 2u, 0u) << "the root once, then children in pairs";
   EXPECT_GT(m.primitive_tests, 0u);
   EXPECT_GT(m.late_gathers, 0u) << "pixels that see the floor through the glass and beside it";
+  // Every pixel in one bin of the points it met; the gathers past a pixel's second are those of
+  // the pixels with three or more.
+  for (const Pass4Work& work : {w, m}) {
+    uint64_t pixels = 0, gathers = 0, late = 0;
+    for (size_t k = 0; k < Pass4Work::kPointBins; ++k) {
+      pixels += work.pixels_by_points[k];
+      gathers += k * work.pixels_by_points[k];
+      if (k > 2) late += (k - 2) * work.pixels_by_points[k];
+    }
+    EXPECT_EQ(pixels, work.pixels);
+    EXPECT_EQ(work.pixels_by_points[Pass4Work::kPointBins - 1], 0u) << "no pixel meets eight";
+    EXPECT_EQ(gathers, work.gathers);
+    EXPECT_EQ(late, work.late_gathers);
+  }
+  EXPECT_GT(m.pixels_by_points[3], 0u);
 }

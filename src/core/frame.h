@@ -91,6 +91,11 @@ struct Pass4Work {
   // the heaviest of them visits.
   uint64_t late_gathers = 0;
   uint64_t late_visited_max = 0;
+  // Pixels by the diffuse points their ray trees meet (the gathers they make): [k] counts the
+  // pixels with k points, the last entry those with kPointBins - 1 or more. What the deferred
+  // gather's planes of one point a pixel must hold, and how many pixels go past them.
+  static constexpr size_t kPointBins = 9;
+  uint64_t pixels_by_points[kPointBins] = {};
 
   // Bytes the gathers read, as laid out (32-byte Photon, 8-byte VoxelRange): the traffic a
   // perfect cache would leave, not what a GPU's caches actually move.

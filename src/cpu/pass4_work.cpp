@@ -43,6 +43,10 @@ struct Counting {
     end_gather();
     pixel_gathers = 0;
   }
+  void end_pixel() {
+    end_gather();
+    ++work.pixels_by_points[std::min<size_t>(pixel_gathers, Pass4Work::kPointBins - 1)];
+  }
 };
 thread_local Counting* counting = nullptr;
 
@@ -96,8 +100,8 @@ Pass4Work count_pass4_work(const SceneBuffers& scene, unsigned threads) {
       for (uint x = 0; x < w; ++x) {
         c.start_pixel();
         counted::shade_pixel(scene, uvec2(x, uint(y)));
+        c.end_pixel();
       }
-    c.end_gather();
     counting = nullptr;
     std::lock_guard<std::mutex> lock(mutex);
 #define CAUSTICS_ADD_COUNT(name) total.name += c.work.name;
@@ -107,6 +111,8 @@ Pass4Work count_pass4_work(const SceneBuffers& scene, unsigned threads) {
     total.visited += c.work.visited;
     total.late_gathers += c.work.late_gathers;
     total.late_visited_max = std::max(total.late_visited_max, c.work.late_visited_max);
+    for (size_t k = 0; k < Pass4Work::kPointBins; ++k)
+      total.pixels_by_points[k] += c.work.pixels_by_points[k];
     per_gather.insert(per_gather.end(), c.per_gather.begin(), c.per_gather.end());
   });
   total.pixels = uint64_t(w) * h;
