@@ -84,7 +84,7 @@ struct CellSpan {
   ivec3 hi;
   bool empty;
 };
-INLINE CellSpan gather_cell_span(SCENE_IN vec3 p) {
+INLINE_ALWAYS CellSpan gather_cell_span(SCENE_IN vec3 p) {
   CellSpan span;
   vec3 reach = vec3(FRAME.eps);
   span.empty = false;
@@ -336,7 +336,7 @@ INLINE vec3 gather_run(SCENE_IN uint begin, uint end, RunColumn column, vec3 p) 
 
 // Caustic irradiance at p from the photons of `runs`: sum_i power_i K(|p - p_i|) over those
 // within eps (the three gathers give the same sum up to float rounding).
-INLINE vec3 caustic_irradiance_of(SCENE_IN GatherRuns runs, vec3 p) {
+INLINE_ALWAYS vec3 caustic_irradiance_of(SCENE_IN GatherRuns runs, vec3 p) {
 #ifdef CAUSTICS_SIMD_GATHER
   // The CPU: every dense run into the same four lanes, their sum taken once.
   if (!run_column(SCENE runs, 0u).check && FRAME.gather != GATHER_BRUTE) {

@@ -909,7 +909,7 @@ INLINE_ALWAYS bool intersect_scene(SCENE_IN Ray ray, OUT(Hit) hit) {
 }
 
 // Whether anything blocks the ray within (tmin, tmax): shadow rays.
-INLINE bool occluded(SCENE_IN Ray ray) {
+INLINE_ALWAYS bool occluded(SCENE_IN Ray ray) {
   uint best;
   float t;
   vec3 n;
