@@ -337,9 +337,9 @@ INLINE vec3 trace_radiance(SCENE_IN Ray primary, float spectral_u) {
       vec3 facing = dot(hit.normal, -ray.dir) < 0.0f ? -hit.shading : hit.shading;
       shadows = shadow_rays_of(hit.position, facing, albedo_weight / PI);
 #ifdef CAUSTICS_CPP
-      // The CPU traces them here, in the same order, through occluded(): its compiler keeps
-      // that call out of line, specialised for shadow rays (through the loop's own call they
-      // made the CPU reference's pass 4 6-8% slower).
+      // The CPU traces them here, in the same order, through occluded(): a copy of the
+      // traversal of its own, specialised for shadow rays and inlined (through the loop's own
+      // call they made the CPU reference's pass 4 6-8% slower; occluded() out of line, 4%).
       Ray to_light;
       vec3 adds;
       while (next_shadow_ray(SCENE shadows, to_light, adds)) {
