@@ -1,6 +1,7 @@
 // The exact metaball intersection against a very fine brute-force march (double precision).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -17,13 +18,17 @@ struct BlobScene {
   Shape shape{};
   SceneBuffers buffers;
 
+  vec3 support_lo{1e30f}, support_hi{-1e30f};  // the supports' box: where the march walks
+
   BlobScene(std::vector<Blob> b, float threshold) : blobs(std::move(b)) {
-    vec3 lo(1e30f), hi(-1e30f);
     for (Blob& blob : blobs) {
       derive_blob(blob, threshold);
-      lo = min(lo, blob.center - vec3(blob.radius));
-      hi = max(hi, blob.center + vec3(blob.radius));
+      support_lo = min(support_lo, blob.center - vec3(blob.radius));
+      support_hi = max(support_hi, blob.center + vec3(blob.radius));
     }
+    vec3 lo;
+    vec3 hi;
+    metaball_box(blobs.data(), uint(blobs.size()), threshold, lo, hi);  // the intersector's
     shape.type = SHAPE_METABALLS;
     shape.first = 0;
     shape.count = uint(blobs.size());
@@ -49,7 +54,7 @@ struct BlobScene {
     double t_near = 0, t_far = 0;
     float tn, tf;
     peak = -1e30;
-    if (!box_interval(vec3(shape.p0), vec3(shape.p1), ray, tn, tf)) return false;
+    if (!box_interval(support_lo, support_hi, ray, tn, tf)) return false;
     t_near = std::max<double>(ray.tmin, tn);
     t_far = std::min<double>(ray.tmax, tf);
     double f0 = field(o + t_near * d);
@@ -118,6 +123,39 @@ TEST(Metaballs, AgreesWithFineMarchOnRandomRays) {
   EXPECT_EQ(disagreements, 0);
   EXPECT_GT(hits, rays / 3);  // the test exercises hits, not only misses
   EXPECT_LT(grazing, rays / 100);
+}
+
+// The shape's box (metaball_box: the spheres where a blob's kernel reaches T / n) holds every
+// point where the field reaches the threshold, and is smaller than the supports' box: points
+// drawn in the supports' box, a million of them, and the field in double.
+TEST(Metaballs, TheBoxHoldsEveryPointWhereTheFieldReachesTheThreshold) {
+  for (float threshold : {0.25f, 0.05f, 0.9f}) {
+    SCOPED_TRACE("threshold " + std::to_string(threshold));
+    BlobScene s(cluster(), threshold);
+    const vec3 lo = vec3(s.shape.p0);
+    const vec3 hi = vec3(s.shape.p1);
+    EXPECT_TRUE(all(greaterThan(lo, s.support_lo)));
+    EXPECT_TRUE(all(lessThan(hi, s.support_hi)));
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    int inside = 0;
+    // How near the faces a point above the threshold came: of this box, of the supports'.
+    double closest = 1e30, closest_support = 1e30;
+    for (int i = 0; i < 1000000; ++i) {
+      const vec3 p = s.support_lo + vec3(u(rng), u(rng), u(rng)) * (s.support_hi - s.support_lo);
+      if (s.field(glm::dvec3(p)) < 0.0) continue;
+      ++inside;
+      EXPECT_TRUE(all(greaterThanEqual(p, lo)) && all(lessThanEqual(p, hi)))
+          << p.x << " " << p.y << " " << p.z;
+      const vec3 margin = min(p - lo, hi - p);
+      const vec3 support_margin = min(p - s.support_lo, s.support_hi - p);
+      closest = std::min<double>(closest, std::min({margin.x, margin.y, margin.z}));
+      closest_support = std::min<double>(
+          closest_support, std::min({support_margin.x, support_margin.y, support_margin.z}));
+    }
+    EXPECT_GT(inside, 10000);
+    EXPECT_LT(closest, 0.6 * closest_support) << "the surface is much nearer this box's faces";
+  }
 }
 
 TEST(Metaballs, NormalIsTheFieldGradient) {

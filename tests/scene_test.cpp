@@ -324,19 +324,27 @@ TEST(SceneModel, FinalizeFillsDerivedFields) {
   // Blobs.
   EXPECT_FLOAT_EQ(s.blobs[0].inv_radius2, 0.25f);
   EXPECT_FLOAT_EQ(s.blobs[1].inv_radius2, 1.0f);
-  // Metaballs: union of the support spheres' boxes, threshold kept in p0.w.
+  // Metaballs: the union of the boxes of the spheres where each of the n = 2 blobs' kernels
+  // reaches T / n (radius R sqrt(1 - (T / (n w))^(1/3)), widened by 1e-4), threshold kept in
+  // p0.w. Blob 0: T / (n w) = 1/8, radius 2 sqrt(1/2); blob 1: 1/4, radius sqrt(1 - 4^(-1/3)).
   const Shape& m = s.shapes[2];
-  EXPECT_TRUE(same_vec(vec3(m.p0), vec3(-2.0f, -1.0f, -2.0f)));
-  EXPECT_TRUE(same_vec(vec3(m.p1), vec3(2.0f, 3.0f, 2.0f)));
+  const float r0 = float(2.0 * std::sqrt(0.5) * 1.0001);
+  const float r1 = float(std::sqrt(1.0 - std::cbrt(0.25)) * 1.0001);
+  EXPECT_NEAR(m.p0.x, -r0, 1e-6f);
+  EXPECT_NEAR(m.p0.y, 1.0f - r0, 1e-6f);
+  EXPECT_NEAR(m.p0.z, -1.0f - r1, 1e-6f);
+  EXPECT_NEAR(m.p1.x, 1.0f + r1, 1e-6f);
+  EXPECT_NEAR(m.p1.y, 2.0f + r1, 1e-6f);
+  EXPECT_NEAR(m.p1.z, r0, 1e-6f);
   EXPECT_FLOAT_EQ(m.p0.w, 0.25f);
   // Lights: running sum of the grids.
   EXPECT_EQ(s.lights[0].first_photon, 0u);
   EXPECT_EQ(s.lights[1].first_photon, 128u);
   EXPECT_EQ(s.lights[2].first_photon, 144u);
   EXPECT_EQ(emitted_photon_count(s), 272u);
-  // Bounds: the sphere and the metaballs, not the plane.
-  EXPECT_TRUE(same_vec(s.bounds_min, vec3(-2.0f, -1.0f, -2.0f)));
-  EXPECT_TRUE(same_vec(s.bounds_max, vec3(3.5f, 3.0f, 2.0f)));
+  // Bounds: the sphere's box (3, 1, 0) +- 0.5 and the metaballs', not the plane.
+  EXPECT_LT(distance(s.bounds_min, vec3(-r0, 1.0f - r0, -1.0f - r1)), 1e-6f);
+  EXPECT_LT(distance(s.bounds_max, vec3(3.5f, 2.0f + r1, r0)), 1e-6f);
   EXPECT_FALSE(s.has_bounds);
 
   // Idempotent.

@@ -96,10 +96,13 @@ TEST(BlobAnimation, TheMetaballsBoxFollowsTheBlobs) {
   animation.apply(7.0f, scene);
   const Shape& metaballs = scene.shapes.back();
   ASSERT_EQ(metaballs.type, SHAPE_METABALLS);
-  for (const Blob& blob : scene.blobs) {
-    EXPECT_LE(metaballs.p0.x, blob.center.x - blob.radius + 1e-5f);
-    EXPECT_GE(metaballs.p1.y, blob.center.y + blob.radius - 1e-5f);
-  }
+  vec3 lo;
+  vec3 hi;
+  metaball_box(scene.blobs.data() + metaballs.first, metaballs.count, metaballs.p0.w, lo, hi);
+  EXPECT_EQ(vec3(metaballs.p0), lo);
+  EXPECT_EQ(vec3(metaballs.p1), hi);
+  Scene still = load_scene("metaballs");
+  EXPECT_NE(vec3(still.shapes.back().p0), lo) << "the blobs moved, and their box with them";
 }
 
 TEST(BlobAnimation, FreezeBoundsGrowsDerivedBoundsOnly) {

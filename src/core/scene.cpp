@@ -132,8 +132,8 @@ void finalize_shape(Scene& scene, size_t i) {
       if (!(threshold > 0.0f) || !std::isfinite(threshold))
         fail(scene, shape_label(scene, i) + ": threshold must be > 0 (got " +
                         std::to_string(threshold) + ")");
-      vec3 lo(std::numeric_limits<float>::infinity());
-      vec3 hi(-std::numeric_limits<float>::infinity());
+      vec3 lo;
+      vec3 hi;
       float total_weight = 0.0f;
       for (uint b = s.first; b < s.first + s.count; ++b) {
         Blob& blob = scene.blobs[b];
@@ -146,22 +146,7 @@ void finalize_shape(Scene& scene, size_t i) {
         derive_blob(blob, threshold);
         total_weight += blob.weight;
       }
-      // Where the field reaches the threshold T, one of the n blobs' kernels reaches T / n at
-      // least: w (1 - r^2 / R^2)^3 >= T / n within r = R sqrt(1 - (T / (n w))^(1/3)), a sphere
-      // inside the blob's support. So the union of those spheres' boxes bounds the surface, and
-      // the intersector clips rays to it before its walk: in the paper's scene (n = 6, T / w =
-      // 0.25) the spheres have 0.81 of the supports' radii, and fewer rays reach the walk
-      // (docs/benchmarks.md, "The CPU frame"). A blob with n w < T lies outside the union.
-      // The radius is widened by 1e-4 of itself against the rounding of the walk's floats.
-      for (uint b = s.first; b < s.first + s.count; ++b) {
-        const Blob& blob = scene.blobs[b];
-        const double share = double(threshold) / (double(s.count) * double(blob.weight));
-        if (share > 1.0) continue;
-        const float reach = std::min(
-            blob.radius, float(double(blob.radius) * std::sqrt(1.0 - std::cbrt(share)) * 1.0001));
-        lo = min(lo, blob.center - vec3(reach));
-        hi = max(hi, blob.center + vec3(reach));
-      }
+      metaball_box(scene.blobs.data() + s.first, s.count, threshold, lo, hi);
       // The field never exceeds the sum of the weights, so a threshold at or above it leaves no
       // surface at all: almost certainly a mistake, not an intent.
       if (threshold >= total_weight)
@@ -458,6 +443,20 @@ void finalize_lights(Scene& scene) {
 }
 
 }  // namespace
+
+void metaball_box(const Blob* blobs, uint count, float threshold, vec3& lo, vec3& hi) {
+  lo = vec3(std::numeric_limits<float>::infinity());
+  hi = vec3(-std::numeric_limits<float>::infinity());
+  for (uint b = 0; b < count; ++b) {
+    const Blob& blob = blobs[b];
+    const double share = double(threshold) / (double(count) * double(blob.weight));
+    if (share > 1.0) continue;
+    const float reach = std::min(
+        blob.radius, float(double(blob.radius) * std::sqrt(1.0 - std::cbrt(share)) * 1.0001));
+    lo = min(lo, blob.center - vec3(reach));
+    hi = max(hi, blob.center + vec3(reach));
+  }
+}
 
 void derive_blob(Blob& blob, float threshold) {
   blob.inv_radius2 = 1.0f / (blob.radius * blob.radius);

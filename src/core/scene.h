@@ -114,6 +114,14 @@ void blobs_moved(Scene& scene);
 // and iso_radius.
 void derive_blob(Blob& blob, float threshold);
 
+// The box of a metaball shape's surface, the `count` blobs from `blobs` on at `threshold` T:
+// where the field meets T, one of the n = count kernels reaches T / n at least, which a blob
+// does only inside the sphere of radius R sqrt(1 - (T / (n w))^(1/3)) (none where n w < T), so
+// the union of those spheres' boxes holds the surface. It is tighter than the supports' (0.81
+// of their radii in the paper's scene), and the intersector clips rays to it before its walk.
+// Each radius is widened by 1e-4 of itself against the rounding of the walk's floats.
+void metaball_box(const Blob* blobs, uint count, float threshold, vec3& lo, vec3& hi);
+
 // Fills derived fields (derive_blob's, metaball bounding boxes, lights' first_photon, the
 // bounds when not given) and checks what the loader cannot check field by field. Throws
 // InputError. Idempotent: call again after changing the lights' grids.
