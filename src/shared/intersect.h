@@ -588,12 +588,13 @@ INLINE bool intersect_shape(SCENE_IN Shape shape, Ray ray, bool any_hit, OUT(flo
 // 1e-3 off the surface it lands within 1e-6), only where p can be off by more than a quarter of
 // the ray offset: where the ray came from further than 16 times |p| (origin + t > 16 |p|,
 // max norms; a float sum errs by 2^-23 of its magnitude, the offset is 256 ulps of |p|).
-INLINE void project_onto_surface(SCENE_IN Shape shape, Ray ray, float t, INOUT(vec3) p,
-                                 INOUT(vec3) normal) {
-  if (HAS_SHAPE_TYPE(SHAPE_PLANE) && shape.type == SHAPE_PLANE) {
-    vec3 n = vec3(shape.p0);
-    p -= (dot(n, p) - shape.p0.w) * n;
-  } else if (HAS_SHAPE_TYPE(SHAPE_BOX) && shape.type == SHAPE_BOX) {
+//
+// Two functions: the plane's case inline, the others in a call of their own (on the CPU a call
+// that passes the shape and the ray by value: for the room's walls, most hits, that call was
+// the costliest part of the room's ray tree; all of it inlined made pass 1 slower).
+INLINE void project_onto_curved_surface(SCENE_IN Shape shape, Ray ray, float t, INOUT(vec3) p,
+                                        INOUT(vec3) normal) {
+  if (HAS_SHAPE_TYPE(SHAPE_BOX) && shape.type == SHAPE_BOX) {
     if (normal.x != 0.0f) p.x = normal.x > 0.0f ? shape.p1.x : shape.p0.x;
     if (normal.y != 0.0f) p.y = normal.y > 0.0f ? shape.p1.y : shape.p0.y;
     if (normal.z != 0.0f) p.z = normal.z > 0.0f ? shape.p1.z : shape.p0.z;
@@ -618,6 +619,16 @@ INLINE void project_onto_surface(SCENE_IN Shape shape, Ray ray, float t, INOUT(v
       g2 = dot(gradient, gradient);
     }
     normal = g2 > 0.0f ? -gradient * inversesqrt(g2) : -ray.dir;  // the field falls outwards
+  }
+}
+
+INLINE_ALWAYS void project_onto_surface(SCENE_IN Shape shape, Ray ray, float t, INOUT(vec3) p,
+                                        INOUT(vec3) normal) {
+  if (HAS_SHAPE_TYPE(SHAPE_PLANE) && shape.type == SHAPE_PLANE) {
+    vec3 n = vec3(shape.p0);
+    p -= (dot(n, p) - shape.p0.w) * n;
+  } else {
+    project_onto_curved_surface(SCENE shape, ray, t, p, normal);
   }
 }
 
