@@ -1,5 +1,12 @@
 // A minimal parallel-for over [0, n) in chunks, on fresh std::threads (one per core). Passes are
 // long enough (milliseconds) that starting threads per pass costs nothing worth a pool.
+//
+// The calling thread only waits: work on it ran at a speed that depended on where the process's
+// stack happened to start (address space layout randomisation): in every other run of the same
+// binary pass 1 of the paper's 1M-photon frame took 196-204 ms instead of 164-168 on the
+// development machine, and never with randomisation off (setarch -R). A new thread's stack is
+// page-aligned, the same in every run (docs/benchmarks.md, "The CPU frame"). The results never
+// depended on it: an item's work is the same on whichever thread it runs.
 #pragma once
 
 #include <algorithm>
@@ -33,9 +40,8 @@ void parallel_for(size_t n, size_t chunk, unsigned threads, const Body& body) {
     return;
   }
   std::vector<std::thread> pool;
-  pool.reserve(workers - 1);
-  for (unsigned t = 1; t < workers; ++t) pool.emplace_back(run);
-  run();
+  pool.reserve(workers);
+  for (unsigned t = 0; t < workers; ++t) pool.emplace_back(run);
   for (auto& t : pool) t.join();
 }
 
@@ -43,10 +49,13 @@ void parallel_for(size_t n, size_t chunk, unsigned threads, const Body& body) {
 // each on its own thread (for passes whose phases need per-thread state, like the radix sort).
 template <class Body>
 void parallel_parts(size_t n, unsigned parts, const Body& body) {
+  if (parts <= 1) {
+    body(0u, size_t(0), n);
+    return;
+  }
   std::vector<std::thread> pool;
-  for (unsigned p = 1; p < parts; ++p)
+  for (unsigned p = 0; p < parts; ++p)
     pool.emplace_back([&, p] { body(p, n * p / parts, n * (p + 1) / parts); });
-  body(0u, size_t(0), n / parts);
   for (auto& t : pool) t.join();
 }
 
