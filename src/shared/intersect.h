@@ -13,6 +13,10 @@
 
 #include "types.h"
 
+#if defined(CAUSTICS_CPP) && defined(__SSE2__)
+#include <xmmintrin.h>  // blob_intervals_sse
+#endif
+
 CAUSTICS_BEGIN
 
 CONST float T_INFINITY = 1e30f;
@@ -402,6 +406,76 @@ INLINE float metaball_field(SCENE_IN Shape shape, vec3 p, OUT(vec3) gradient) {
 #endif
 #endif
 
+#if BLOB_INTERVALS_IN_ARRAYS && defined(__SSE2__) && !defined(METABALL_PLAIN_WALK)
+// The CPU's form of intersect_metaballs' first loop: each blob's support interval along the ray
+// (blob_interval), whether it reaches into [t_cur, t_end) (the `live` bits) and its kernel's peak
+// there, four blobs at a time in SSE registers, with the scalar loop's arithmetic in its order
+// (so the same floats), the peaks summed lane by lane in blob order. The lanes past the shape's
+// last blob repeat it and are masked off.
+INLINE_ALWAYS void blob_intervals_sse(SCENE_IN Shape shape, Ray ray, float t_cur, float t_end,
+                                      float* t0_out, float* t1_out, INOUT(uint) live,
+                                      INOUT(float) peak) {
+  const __m128 ox = _mm_set1_ps(ray.origin.x), oy = _mm_set1_ps(ray.origin.y),
+               oz = _mm_set1_ps(ray.origin.z);
+  const __m128 dx = _mm_set1_ps(ray.dir.x), dy = _mm_set1_ps(ray.dir.y),
+               dz = _mm_set1_ps(ray.dir.z);
+  const __m128 cur = _mm_set1_ps(t_cur), end = _mm_set1_ps(t_end);
+  const __m128 zero = _mm_setzero_ps(), half = _mm_set1_ps(0.5f);
+  for (uint g = 0u; g < shape.count; g += 4u) {
+    // Rows (centre, radius) and (weight, 1 / radius^2, iso_radius, pad) of four blobs, as
+    // columns.
+    __m128 c[4];
+    __m128 w[4];
+    for (uint k = 0u; k < 4u; ++k) {
+      const float* blob = &BLOB(shape.first + min(g + k, shape.count - 1u)).center.x;
+      c[k] = _mm_loadu_ps(blob);
+      w[k] = _mm_loadu_ps(blob + 4);
+    }
+    _MM_TRANSPOSE4_PS(c[0], c[1], c[2], c[3]);
+    _MM_TRANSPOSE4_PS(w[0], w[1], w[2], w[3]);
+    // sphere_roots: f = origin - centre, b = -f.d, l = f + b d, disc = radius^2 - l.l.
+    const __m128 fx = _mm_sub_ps(ox, c[0]), fy = _mm_sub_ps(oy, c[1]), fz = _mm_sub_ps(oz, c[2]);
+    const __m128 fd = _mm_add_ps(_mm_add_ps(_mm_mul_ps(fx, dx), _mm_mul_ps(fy, dy)),
+                                 _mm_mul_ps(fz, dz));
+    const __m128 b = _mm_xor_ps(fd, _mm_set1_ps(-0.0f));  // -fd, as the scalar negation
+    const __m128 lx = _mm_add_ps(fx, _mm_mul_ps(b, dx)), ly = _mm_add_ps(fy, _mm_mul_ps(b, dy)),
+                 lz = _mm_add_ps(fz, _mm_mul_ps(b, dz));
+    const __m128 ll = _mm_add_ps(_mm_add_ps(_mm_mul_ps(lx, lx), _mm_mul_ps(ly, ly)),
+                                 _mm_mul_ps(lz, lz));
+    const __m128 disc = _mm_sub_ps(_mm_mul_ps(c[3], c[3]), ll);
+    const __m128 root = _mm_sqrt_ps(_mm_max_ps(disc, zero));
+    const __m128 t0 = _mm_sub_ps(b, root), t1 = _mm_add_ps(b, root);
+    // Live: disc >= 0, t0 < t1, and not (t1 <= t_cur or t0 >= t_end).
+    const __m128 in = _mm_and_ps(_mm_and_ps(_mm_cmpge_ps(disc, zero), _mm_cmplt_ps(t0, t1)),
+                                 _mm_and_ps(_mm_cmpgt_ps(t1, cur), _mm_cmplt_ps(t0, end)));
+    // The peak from the interval alone (the non-plain walk's form).
+    const __m128 middle = _mm_mul_ps(half, _mm_add_ps(t0, t1));
+    const __m128 half_length = _mm_mul_ps(half, _mm_sub_ps(t1, t0));
+    const __m128 clamped =
+        _mm_min_ps(_mm_max_ps(middle, _mm_max_ps(t0, cur)), _mm_min_ps(t1, end));
+    const __m128 offset = _mm_sub_ps(clamped, middle);
+    const __m128 q = _mm_max_ps(
+        _mm_mul_ps(_mm_sub_ps(_mm_mul_ps(half_length, half_length), _mm_mul_ps(offset, offset)),
+                   w[1]),
+        zero);
+    const __m128 kernel = _mm_mul_ps(_mm_mul_ps(_mm_mul_ps(w[0], q), q), q);
+    alignas(16) float t0s[4], t1s[4], peaks[4];
+    _mm_store_ps(t0s, t0);
+    _mm_store_ps(t1s, t1);
+    _mm_store_ps(peaks, kernel);
+    const uint valid = shape.count - g >= 4u ? 15u : (1u << (shape.count - g)) - 1u;
+    const uint lanes = uint(_mm_movemask_ps(in)) & valid;
+    for (uint k = 0u; k < 4u; ++k) {
+      if ((lanes & (1u << k)) == 0u) continue;
+      t0_out[g + k] = t0s[k];
+      t1_out[g + k] = t1s[k];
+      peak += peaks[k];
+    }
+    live |= lanes << g;
+  }
+}
+#endif
+
 // METABALL_PLAIN_WALK (GL: pass 4's kernels, render.comp and render.frag) keeps the walk of
 // a213d40 there: the root polish from the bracket's midpoint (not the false-position start, two
 // call sites), the peak bound from each blob's closest approach, no single-blob segments solved
@@ -445,6 +519,9 @@ OUT_OF_LINE bool intersect_metaballs(SCENE_IN Shape shape, Ray ray, bool any_hit
   // (docs/benchmarks.md, "The CPU frame").
   float ray_peak = 0.0f;
   uint live = 0u;
+#if BLOB_INTERVALS_IN_ARRAYS && defined(__SSE2__) && !defined(METABALL_PLAIN_WALK)
+  blob_intervals_sse(SCENE shape, ray, t_cur, t_end, blob_t0, blob_t1, live, ray_peak);
+#else
   for (uint i = 0u; i < shape.count; ++i) {
     float t0;
     float t1;
@@ -470,6 +547,7 @@ OUT_OF_LINE bool intersect_metaballs(SCENE_IN Shape shape, Ray ray, bool any_hit
 #endif
     live |= 1u << i;
   }
+#endif
   if (ray_peak < 0.999f * threshold) {
     PASS4_COUNT(metaball_culled, 1u);
     return false;
