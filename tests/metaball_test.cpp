@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -157,6 +158,57 @@ TEST(Metaballs, TheBoxHoldsEveryPointWhereTheFieldReachesTheThreshold) {
     EXPECT_LT(closest, 0.6 * closest_support) << "the surface is much nearer this box's faces";
   }
 }
+
+#if BLOB_INTERVALS_IN_ARRAYS && defined(__SSE2__) && !defined(METABALL_PLAIN_WALK)
+// The CPU's SSE loop over the blobs (blob_intervals_sse) gives the scalar loop's intervals, live
+// bits and peak sum bit for bit: shapes of 1 to 9 blobs (partial groups of four), rays from
+// outside and inside, walks clipped at either end.
+TEST(Metaballs, TheSseBlobLoopIsTheScalarOne) {
+  std::vector<Blob> all = cluster();
+  const std::vector<Blob> more = cluster();
+  for (const Blob& b : more)
+    all.push_back(Blob{b.center + vec3(0.7f, -0.4f, 0.5f), b.radius, b.weight, 0, 0, 0});
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  int live_seen = 0;
+  for (uint count = 1; count <= 9; ++count) {
+    BlobScene s(std::vector<Blob>(all.begin(), all.begin() + count), 0.25f);
+    for (int i = 0; i < 2000; ++i) {
+      const vec3 origin =
+          i % 2 == 0 ? vec3(0.0f, 2.3f, 0.0f) + 6.0f * normalize(vec3(u(rng), u(rng), u(rng)))
+                     : vec3(u(rng), 2.3f + u(rng), u(rng));
+      const vec3 target(u(rng) * 1.8f, 2.3f + u(rng) * 1.6f, u(rng) * 1.8f);
+      const Ray ray = make_ray(origin, normalize(target - origin), 0.0f, 1e30f);
+      const float t_cur = 0.5f * u(rng) + 1.0f;
+      const float t_end = t_cur + 4.0f + 2.0f * u(rng);
+      float t0s[MAX_BLOBS_PER_SHAPE] = {};
+      float t1s[MAX_BLOBS_PER_SHAPE] = {};
+      uint live = 0;
+      float peak = 0.0f;
+      blob_intervals_sse(s.buffers, s.shape, ray, t_cur, t_end, t0s, t1s, live, peak);
+      uint want_live = 0;
+      float want_peak = 0.0f;
+      for (uint k = 0; k < count; ++k) {
+        float t0, t1;
+        if (!blob_interval(s.blobs[k], ray, t0, t1) || t1 <= t_cur || t0 >= t_end) continue;
+        const float middle = 0.5f * (t0 + t1);
+        const float half_length = 0.5f * (t1 - t0);
+        const float offset = clamp(middle, max(t0, t_cur), min(t1, t_end)) - middle;
+        const float q =
+            max((half_length * half_length - offset * offset) * s.blobs[k].inv_radius2, 0.0f);
+        want_peak += s.blobs[k].weight * q * q * q;
+        want_live |= 1u << k;
+        EXPECT_EQ(t0s[k], t0);
+        EXPECT_EQ(t1s[k], t1);
+      }
+      ASSERT_EQ(live, want_live) << count << " blobs, ray " << i;
+      ASSERT_EQ(peak, want_peak) << count << " blobs, ray " << i;
+      live_seen += std::popcount(live);
+    }
+  }
+  EXPECT_GT(live_seen, 20000);
+}
+#endif
 
 TEST(Metaballs, NormalIsTheFieldGradient) {
   BlobScene s(cluster(), 0.25f);
