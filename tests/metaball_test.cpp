@@ -210,6 +210,42 @@ TEST(Metaballs, TheSseBlobLoopIsTheScalarOne) {
 }
 #endif
 
+// metaball_field (the CPU's SSE form) gives the scalar sum's field and gradient bit for bit, on
+// shapes of 1 to 9 blobs, at points inside and around them.
+TEST(Metaballs, TheFieldIsTheScalarSum) {
+  std::vector<Blob> all = cluster();
+  const std::vector<Blob> more = cluster();
+  for (const Blob& b : more)
+    all.push_back(Blob{b.center + vec3(0.7f, -0.4f, 0.5f), b.radius, b.weight, 0, 0, 0});
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  int nonzero = 0;
+  for (uint count = 1; count <= 9; ++count) {
+    BlobScene s(std::vector<Blob>(all.begin(), all.begin() + count), 0.25f);
+    for (int i = 0; i < 2000; ++i) {
+      const vec3 p(2.5f * u(rng), 2.3f + 2.0f * u(rng), 2.5f * u(rng));
+      vec3 gradient;
+      const float f = metaball_field(s.buffers, s.shape, p, gradient);
+      float want = 0.0f;
+      vec3 want_gradient(0.0f);
+      for (uint k = 0; k < count; ++k) {
+        const Blob& b = s.blobs[k];
+        const vec3 d = p - b.center;
+        const float q = 1.0f - dot(d, d) * b.inv_radius2;
+        if (q <= 0.0f) continue;
+        want += b.weight * q * q * q;
+        want_gradient += b.weight * 3.0f * q * q * (-2.0f * b.inv_radius2) * d;
+      }
+      ASSERT_EQ(f, want) << count << " blobs, point " << i;
+      ASSERT_EQ(gradient.x, want_gradient.x);
+      ASSERT_EQ(gradient.y, want_gradient.y);
+      ASSERT_EQ(gradient.z, want_gradient.z);
+      nonzero += f > 0.0f;
+    }
+  }
+  EXPECT_GT(nonzero, 3000);
+}
+
 TEST(Metaballs, NormalIsTheFieldGradient) {
   BlobScene s(cluster(), 0.25f);
   Ray ray = make_ray(vec3(0.1f, 8.0f, 0.2f), vec3(0.0f, -1.0f, 0.0f), 0.0f, 1e30f);

@@ -387,6 +387,41 @@ INLINE bool blob_interval(Blob blob, Ray ray, OUT(float) t0, OUT(float) t1) {
 INLINE float metaball_field(SCENE_IN Shape shape, vec3 p, OUT(vec3) gradient) {
   float f = 0.0f;
   gradient = vec3(0.0f);
+#if defined(CAUSTICS_CPP) && defined(__SSE2__)
+  // The CPU: four blobs' terms at a time, added lane by lane in blob order (the same floats).
+  const __m128 px = _mm_set1_ps(p.x), py = _mm_set1_ps(p.y), pz = _mm_set1_ps(p.z);
+  const __m128 one = _mm_set1_ps(1.0f), three = _mm_set1_ps(3.0f), minus2 = _mm_set1_ps(-2.0f);
+  for (uint g = 0u; g < shape.count; g += 4u) {
+    __m128 c[4];
+    __m128 w[4];
+    for (uint k = 0u; k < 4u; ++k) {
+      const float* blob = &BLOB(shape.first + min(g + k, shape.count - 1u)).center.x;
+      c[k] = _mm_loadu_ps(blob);
+      w[k] = _mm_loadu_ps(blob + 4);
+    }
+    _MM_TRANSPOSE4_PS(c[0], c[1], c[2], c[3]);
+    _MM_TRANSPOSE4_PS(w[0], w[1], w[2], w[3]);
+    const __m128 dx = _mm_sub_ps(px, c[0]), dy = _mm_sub_ps(py, c[1]), dz = _mm_sub_ps(pz, c[2]);
+    const __m128 dd =
+        _mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy)), _mm_mul_ps(dz, dz));
+    const __m128 q = _mm_sub_ps(one, _mm_mul_ps(dd, w[1]));
+    const __m128 wq = _mm_mul_ps(w[0], q);
+    alignas(16) float qs[4], fs[4], gs[4], xs[4], ys[4], zs[4];
+    _mm_store_ps(qs, q);
+    _mm_store_ps(fs, _mm_mul_ps(_mm_mul_ps(wq, q), q));
+    _mm_store_ps(gs, _mm_mul_ps(_mm_mul_ps(_mm_mul_ps(_mm_mul_ps(w[0], three), q), q),
+                                _mm_mul_ps(minus2, w[1])));
+    _mm_store_ps(xs, dx);
+    _mm_store_ps(ys, dy);
+    _mm_store_ps(zs, dz);
+    const uint lanes = min(4u, shape.count - g);
+    for (uint k = 0u; k < lanes; ++k) {
+      if (qs[k] <= 0.0f) continue;
+      f += fs[k];
+      gradient += gs[k] * vec3(xs[k], ys[k], zs[k]);
+    }
+  }
+#else
   for (uint i = 0u; i < shape.count; ++i) {
     Blob blob = BLOB(shape.first + i);
     vec3 d = p - blob.center;
@@ -395,6 +430,7 @@ INLINE float metaball_field(SCENE_IN Shape shape, vec3 p, OUT(vec3) gradient) {
     f += blob.weight * q * q * q;
     gradient += blob.weight * 3.0f * q * q * (-2.0f * blob.inv_radius2) * d;
   }
+#endif
   return f;
 }
 
