@@ -88,6 +88,15 @@ std::vector<Blob> cluster() {
           {vec3(0.5f, 2.6f, -0.9f), 1.15f, 1.2f, 0, 0, 0}};
 }
 
+// The cluster and a copy of it moved by (0.7, -0.4, 0.5): shapes of up to 12 blobs, more than
+// two groups of the CPU's four SSE lanes.
+std::vector<Blob> twelve_blobs() {
+  std::vector<Blob> all = cluster();
+  for (const Blob& b : cluster())
+    all.push_back(Blob{b.center + vec3(0.7f, -0.4f, 0.5f), b.radius, b.weight, 0, 0, 0});
+  return all;
+}
+
 }  // namespace
 
 TEST(Metaballs, AgreesWithFineMarchOnRandomRays) {
@@ -164,10 +173,7 @@ TEST(Metaballs, TheBoxHoldsEveryPointWhereTheFieldReachesTheThreshold) {
 // bits and peak sum bit for bit: shapes of 1 to 9 blobs (partial groups of four), rays from
 // outside and inside, walks clipped at either end.
 TEST(Metaballs, TheSseBlobLoopIsTheScalarOne) {
-  std::vector<Blob> all = cluster();
-  const std::vector<Blob> more = cluster();
-  for (const Blob& b : more)
-    all.push_back(Blob{b.center + vec3(0.7f, -0.4f, 0.5f), b.radius, b.weight, 0, 0, 0});
+  const std::vector<Blob> all = twelve_blobs();
   std::mt19937 rng(5);
   std::uniform_real_distribution<float> u(-1.0f, 1.0f);
   int live_seen = 0;
@@ -213,10 +219,7 @@ TEST(Metaballs, TheSseBlobLoopIsTheScalarOne) {
 // metaball_field (the CPU's SSE form) gives the scalar sum's field and gradient bit for bit, on
 // shapes of 1 to 9 blobs, at points inside and around them.
 TEST(Metaballs, TheFieldIsTheScalarSum) {
-  std::vector<Blob> all = cluster();
-  const std::vector<Blob> more = cluster();
-  for (const Blob& b : more)
-    all.push_back(Blob{b.center + vec3(0.7f, -0.4f, 0.5f), b.radius, b.weight, 0, 0, 0});
+  const std::vector<Blob> all = twelve_blobs();
   std::mt19937 rng(9);
   std::uniform_real_distribution<float> u(-1.0f, 1.0f);
   int nonzero = 0;

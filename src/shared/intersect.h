@@ -14,7 +14,7 @@
 #include "types.h"
 
 #if defined(CAUSTICS_CPP) && defined(__SSE2__)
-#include <xmmintrin.h>  // blob_intervals_sse
+#include <xmmintrin.h>  // load_four_blobs and its callers
 #endif
 
 CAUSTICS_BEGIN
@@ -383,6 +383,20 @@ INLINE bool blob_interval(Blob blob, Ray ray, OUT(float) t0, OUT(float) t1) {
   return sphere_roots(blob.center, blob.radius, ray, t0, t1) && t0 < t1;
 }
 
+#if defined(CAUSTICS_CPP) && defined(__SSE2__)
+// The CPU's SSE loops over a shape's blobs: blobs g .. g + 3 (those past the last repeat it), as
+// columns: c = centre x, y, z and radius; w = weight, 1 / radius^2, iso_radius and pad.
+INLINE_ALWAYS void load_four_blobs(SCENE_IN Shape shape, uint g, __m128* c, __m128* w) {
+  for (uint k = 0u; k < 4u; ++k) {
+    const float* blob = &BLOB(shape.first + min(g + k, shape.count - 1u)).center.x;
+    c[k] = _mm_loadu_ps(blob);
+    w[k] = _mm_loadu_ps(blob + 4);
+  }
+  _MM_TRANSPOSE4_PS(c[0], c[1], c[2], c[3]);
+  _MM_TRANSPOSE4_PS(w[0], w[1], w[2], w[3]);
+}
+#endif
+
 // Field value sum_i w_i (1 - r_i^2 / R_i^2)^3 of a metaball shape at p, and its gradient.
 INLINE float metaball_field(SCENE_IN Shape shape, vec3 p, OUT(vec3) gradient) {
   float f = 0.0f;
@@ -394,13 +408,7 @@ INLINE float metaball_field(SCENE_IN Shape shape, vec3 p, OUT(vec3) gradient) {
   for (uint g = 0u; g < shape.count; g += 4u) {
     __m128 c[4];
     __m128 w[4];
-    for (uint k = 0u; k < 4u; ++k) {
-      const float* blob = &BLOB(shape.first + min(g + k, shape.count - 1u)).center.x;
-      c[k] = _mm_loadu_ps(blob);
-      w[k] = _mm_loadu_ps(blob + 4);
-    }
-    _MM_TRANSPOSE4_PS(c[0], c[1], c[2], c[3]);
-    _MM_TRANSPOSE4_PS(w[0], w[1], w[2], w[3]);
+    load_four_blobs(SCENE shape, g, c, w);
     const __m128 dx = _mm_sub_ps(px, c[0]), dy = _mm_sub_ps(py, c[1]), dz = _mm_sub_ps(pz, c[2]);
     const __m128 dd =
         _mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy)), _mm_mul_ps(dz, dz));
@@ -458,17 +466,9 @@ INLINE_ALWAYS void blob_intervals_sse(SCENE_IN Shape shape, Ray ray, float t_cur
   const __m128 cur = _mm_set1_ps(t_cur), end = _mm_set1_ps(t_end);
   const __m128 zero = _mm_setzero_ps(), half = _mm_set1_ps(0.5f);
   for (uint g = 0u; g < shape.count; g += 4u) {
-    // Rows (centre, radius) and (weight, 1 / radius^2, iso_radius, pad) of four blobs, as
-    // columns.
     __m128 c[4];
     __m128 w[4];
-    for (uint k = 0u; k < 4u; ++k) {
-      const float* blob = &BLOB(shape.first + min(g + k, shape.count - 1u)).center.x;
-      c[k] = _mm_loadu_ps(blob);
-      w[k] = _mm_loadu_ps(blob + 4);
-    }
-    _MM_TRANSPOSE4_PS(c[0], c[1], c[2], c[3]);
-    _MM_TRANSPOSE4_PS(w[0], w[1], w[2], w[3]);
+    load_four_blobs(SCENE shape, g, c, w);
     // sphere_roots: f = origin - centre, b = -f.d, l = f + b d, disc = radius^2 - l.l.
     const __m128 fx = _mm_sub_ps(ox, c[0]), fy = _mm_sub_ps(oy, c[1]), fz = _mm_sub_ps(oz, c[2]);
     const __m128 fd = _mm_add_ps(_mm_add_ps(_mm_mul_ps(fx, dx), _mm_mul_ps(fy, dy)),
