@@ -132,8 +132,6 @@ void finalize_shape(Scene& scene, size_t i) {
       if (!(threshold > 0.0f) || !std::isfinite(threshold))
         fail(scene, shape_label(scene, i) + ": threshold must be > 0 (got " +
                         std::to_string(threshold) + ")");
-      vec3 lo;
-      vec3 hi;
       float total_weight = 0.0f;
       for (uint b = s.first; b < s.first + s.count; ++b) {
         Blob& blob = scene.blobs[b];
@@ -146,6 +144,8 @@ void finalize_shape(Scene& scene, size_t i) {
         derive_blob(blob, threshold);
         total_weight += blob.weight;
       }
+      vec3 lo;
+      vec3 hi;
       metaball_box(scene.blobs.data() + s.first, s.count, threshold, lo, hi);
       // The field never exceeds the sum of the weights, so a threshold at or above it leaves no
       // surface at all: almost certainly a mistake, not an intent.
@@ -444,6 +444,14 @@ void finalize_lights(Scene& scene) {
 
 }  // namespace
 
+namespace {
+// Where a blob's kernel w (1 - r^2 / R^2)^3 equals `ratio` w (ratio <= 1): r^2 = R^2 (1 -
+// ratio^(1/3)), in double, for the one root.
+double kernel_reach(float radius, double ratio) {
+  return double(radius) * std::sqrt(1.0 - std::cbrt(ratio));
+}
+}  // namespace
+
 void metaball_box(const Blob* blobs, uint count, float threshold, vec3& lo, vec3& hi) {
   lo = vec3(std::numeric_limits<float>::infinity());
   hi = vec3(-std::numeric_limits<float>::infinity());
@@ -451,8 +459,7 @@ void metaball_box(const Blob* blobs, uint count, float threshold, vec3& lo, vec3
     const Blob& blob = blobs[b];
     const double share = double(threshold) / (double(count) * double(blob.weight));
     if (share > 1.0) continue;
-    const float reach = std::min(
-        blob.radius, float(double(blob.radius) * std::sqrt(1.0 - std::cbrt(share)) * 1.0001));
+    const float reach = std::min(blob.radius, float(kernel_reach(blob.radius, share) * 1.0001));
     lo = min(lo, blob.center - vec3(reach));
     hi = max(hi, blob.center + vec3(reach));
   }
@@ -460,10 +467,9 @@ void metaball_box(const Blob* blobs, uint count, float threshold, vec3& lo, vec3
 
 void derive_blob(Blob& blob, float threshold) {
   blob.inv_radius2 = 1.0f / (blob.radius * blob.radius);
-  // w (1 - r^2 / R^2)^3 = T where r^2 = R^2 (1 - (T / w)^(1/3)): in double, for the one root.
+  // Where the kernel alone equals T.
   double ratio = double(threshold) / double(blob.weight);
-  blob.iso_radius =
-      ratio < 1.0 ? float(double(blob.radius) * std::sqrt(1.0 - std::cbrt(ratio))) : 0.0f;
+  blob.iso_radius = ratio < 1.0 ? float(kernel_reach(blob.radius, ratio)) : 0.0f;
 }
 
 void finalize_scene(Scene& scene) {

@@ -39,10 +39,7 @@ struct Counting {
     in_gather = false;
     gather_visits = 0;
   }
-  void start_pixel() {
-    end_gather();
-    pixel_gathers = 0;
-  }
+  void start_pixel() { pixel_gathers = 0; }  // the last pixel's gather ended with it
   void end_pixel() {
     end_gather();
     ++work.pixels_by_points[std::min<size_t>(pixel_gathers, Pass4Work::kPointBins - 1)];

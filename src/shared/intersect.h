@@ -481,8 +481,9 @@ INLINE_ALWAYS void blob_intervals_sse(SCENE_IN Shape shape, Ray ray, float t_cur
     const __m128 disc = _mm_sub_ps(_mm_mul_ps(c[3], c[3]), ll);
     const __m128 root = _mm_sqrt_ps(_mm_max_ps(disc, zero));
     const __m128 t0 = _mm_sub_ps(b, root), t1 = _mm_add_ps(b, root);
-    // Live: disc >= 0, t0 < t1, and not (t1 <= t_cur or t0 >= t_end).
-    const __m128 in = _mm_and_ps(_mm_and_ps(_mm_cmpge_ps(disc, zero), _mm_cmplt_ps(t0, t1)),
+    // Live: t0 < t1 (false where disc < 0, whose root was taken as 0), and not (t1 <= t_cur
+    // or t0 >= t_end).
+    const __m128 in = _mm_and_ps(_mm_cmplt_ps(t0, t1),
                                  _mm_and_ps(_mm_cmpgt_ps(t1, cur), _mm_cmplt_ps(t0, end)));
     // The peak from the interval alone (the non-plain walk's form).
     const __m128 middle = _mm_mul_ps(half, _mm_add_ps(t0, t1));
