@@ -333,7 +333,11 @@ INLINE float poly6_first_root(Poly6 power, bool any_root) {
     float width = 1.0f / float(1u << level);
     float lo = float(index) * width;
     float hi = lo + width;
-    Poly6 b = level == 0u ? bern : bernstein_restrict(bern, lo, hi);
+    // Not `level == 0u ? bern : ...`: GCC made that select a copy through the stack whose
+    // 16-byte load spans the scalar stores of `bern`, a store-forwarding stall in every
+    // segment's first step (most segments' only one): the CPU's frame 2-3% slower.
+    Poly6 b = bern;
+    if (level != 0u) b = bernstein_restrict(bern, lo, hi);
     float bmin = b.c[0];
     float bmax = b.c[0];
     for (int k = 1; k <= 6; ++k) {
