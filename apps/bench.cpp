@@ -199,6 +199,20 @@ struct Bench {
                     row.note.empty() ? "" : "; ", g->narrow, g->wide);
       row.note += text;
     }
+    if (std::optional<SharedGatherCounts> g = renderer.shared_gathers()) {
+      char text[128];
+      if (g->chained)
+        std::snprintf(text, sizeof text, "%spoints: %u planes, the rest chained",
+                      row.note.empty() ? "" : "; ", g->planes);
+      else
+        std::snprintf(text, sizeof text, "%spoints: %u planes (%u pixels past them)",
+                      row.note.empty() ? "" : "; ", g->planes, g->past_planes);
+      row.note += text;
+      if (g->retraced > 0) {
+        std::snprintf(text, sizeof text, "; %u pixels traced again inline", g->retraced);
+        row.note += text;
+      }
+    }
     if (!note.empty()) {
       char text[96];
       std::snprintf(text, sizeof text, "; OpenCL device %.3f ms", median(engine_ms));
@@ -300,6 +314,7 @@ struct Bench {
       PipelineOptions pipeline = method.pipeline;
       pipeline.shared_gather_visits = o.shared_gather_visits;
       pipeline.wide_gather_visits = o.wide_gather_visits;
+      pipeline.gather_planes = o.gather_planes;
       renderer->update(scene, s, pipeline);
       if (method.gather == GATHER_BRUTE && !brute_fits(*renderer, s, pipeline, row)) {
         rows.push_back(row);

@@ -25,9 +25,10 @@ struct BenchOptions {
   std::string chart_path;             // write an SVG chart ("" = no)
   double brute_budget_s = 60.0;       // skip brute force where its estimate exceeds this
   bool work = false;                  // count pass 4's work per row (the CPU reference's frame)
-  // GL: --shared-gather and --wide-gather for every method
+  // GL: --shared-gather, --wide-gather and --gather-planes for every method
   uint32_t shared_gather_visits = PipelineOptions{}.shared_gather_visits;
   uint32_t wide_gather_visits = PipelineOptions{}.wide_gather_visits;
+  uint32_t gather_planes = PipelineOptions{}.gather_planes;
   // GL: the OpenCL rows' device and handover paths (--handover auto: every path that runs).
   cli::SortEngineOptions engine;
   // The progressive bench (bench_progressive): passes per grid until `passes` or `seconds`

@@ -211,7 +211,12 @@ int run_render(RenderOptions& o) {
                           {"total", r.total_ms}}},
                         {"output", o.output}};
     if (std::optional<SharedGatherCounts> g = renderer->shared_gathers())
-      j["shared_gather"] = {{"narrow_pixels", g->narrow}, {"wide_pixels", g->wide}};
+      j["shared_gather"] = {{"narrow_pixels", g->narrow},
+                            {"wide_pixels", g->wide},
+                            {"point_planes", g->planes},
+                            {"points_chained", g->chained},
+                            {"past_planes_pixels", g->past_planes},
+                            {"retraced_pixels", g->retraced}};
     if (std::optional<std::vector<ProgramBuild>> b = renderer->program_builds())
       j["gl_programs"] = program_builds_json(*b);
     if (passes) {
@@ -286,7 +291,8 @@ int run(int argc, char** argv) {
                        " (auto: every path that runs here)")
       ->check(CLI::IsMember(names::handovers.names()))
       ->capture_default_str();
-  cli::add_deferred_gather_options(*bench, bo.shared_gather_visits, bo.wide_gather_visits);
+  cli::add_deferred_gather_options(*bench, bo.shared_gather_visits, bo.wide_gather_visits,
+                                   bo.gather_planes);
   bench->add_flag("--work", bo.work,
                   "count pass 4's work per row (rays, photons visited, bytes read; on the CPU "
                   "reference's frame) and the bandwidth its time implies");

@@ -318,12 +318,13 @@ TEST_F(GlPipelineTest, SharedGathersBeyondTheListAreMadeOneInvocationEach) {
   }
 }
 
-// A pixel's diffuse points past GATHER_SLOTS go to the overflow, chained, and reach gather.comp
-// and gather_shared.comp like the others (the glass sphere's pixels that see the floor through
-// it meet three or more); a pixel with one past the overflow's places is traced again with its
-// gathers inline (render.comp's RETRACE_LIST), over what the deferred passes made. Each way,
+// A pixel's diffuse points past GATHER_SLOTS (the glass sphere's pixels that see the floor
+// through it meet four) are chained in the overflow by the ray trees of DEFERRED_GATHER (where
+// FrameOptions::gather_planes allows no more planes) and reach gather.comp and
+// gather_shared.comp like the others; a pixel with one past the overflow's places is traced
+// again with its gathers inline (RETRACE_LIST), over what the deferred passes made. Each way,
 // the inline frame.
-TEST_F(GlPipelineTest, GatherPointsPastTheSlotsGoToTheOverflowOrAreGatheredInline) {
+TEST_F(GlPipelineTest, ChainedGatherPointsGoToTheOverflowOrAreGatheredInline) {
   Scene scene = load_scene("glass-sphere");
   set_photon_grid(scene, 64, 64);
   Renderer renderer(scene, small_settings(scene, GATHER_VOXEL, 64, 36));
@@ -331,22 +332,98 @@ TEST_F(GlPipelineTest, GatherPointsPastTheSlotsGoToTheOverflowOrAreGatheredInlin
   inline_gather.deferred_gather = false;
   const Image reference = renderer.render_frame(inline_gather).image;
   EXPECT_EQ(renderer.read_gather_overflow(), 0u);
-  uint32_t overflowed = 0;
   for (uint32_t capacity : {UINT32_MAX, 3u, 0u}) {
     for (uint32_t shared : {UINT32_MAX, 0u, 1u}) {  // 1: every shared pixel's groups wide
       SCOPED_TRACE("overflow " + std::to_string(capacity) + ", shared above " +
                    std::to_string(shared));
       FrameOptions deferred;
+      deferred.gather_planes = GATHER_SLOTS;
       deferred.gather_overflow = capacity;
       deferred.shared_gather_visits = shared;
       if (shared == 1u) deferred.wide_gather_visits = 0;
       const Image image = renderer.render_frame(deferred).image;
       const ImageDiff d = compare(image, reference, 1e-4, 1e-6);
       EXPECT_EQ(d.outside_fraction, 0.0) << "max " << d.max_abs;
-      if (capacity == UINT32_MAX) overflowed = renderer.read_gather_overflow();
+      const SharedGatherCounts counts = renderer.read_shared_gathers().value();
+      EXPECT_TRUE(counts.chained);
+      EXPECT_EQ(counts.planes, GATHER_SLOTS);
+      EXPECT_GT(renderer.read_gather_overflow(), 3u) << "points past the slots";
+      if (capacity == UINT32_MAX) {
+        EXPECT_EQ(counts.retraced, 0u);
+      } else {
+        EXPECT_GT(counts.retraced, 0u);
+      }
     }
   }
-  EXPECT_GT(overflowed, 3u) << "pixels with more points than the slots";
+}
+
+// By default every point of a pixel goes to a plane of its own (DEFERRED_PLANES), as many
+// planes as the most points a pixel had in the frames before: the first frame has
+// GATHER_SLOTS + GATHER_OVERFLOW_PLANES, and its pixels with more are traced again for their
+// later points (DEFERRED_TAIL), chained in the overflow, or gathered inline where that is full;
+// the next frame has planes for them all. Where the most a pixel had is more than
+// FrameOptions::gather_planes allows, the ray trees chain them instead. Each frame, the inline
+// frame.
+TEST_F(GlPipelineTest, GatherPointsGoToPlanesAsManyAsThePixelsNeed) {
+  Scene scene = load_scene("glass-sphere");
+  set_photon_grid(scene, 64, 64);
+  const RenderSettings settings = small_settings(scene, GATHER_VOXEL, 64, 36);
+  Image reference;
+  {
+    Renderer renderer(scene, settings);
+    FrameOptions inline_gather;
+    inline_gather.deferred_gather = false;
+    reference = renderer.render_frame(inline_gather).image;
+  }
+  auto matches = [&](const Image& image) {
+    const ImageDiff d = compare(image, reference, 1e-4, 1e-6);
+    EXPECT_EQ(d.outside_fraction, 0.0) << "max " << d.max_abs;
+  };
+  const uint32_t first_planes = GATHER_SLOTS + GATHER_OVERFLOW_PLANES;
+  {
+    SCOPED_TRACE("the planes learnt");
+    Renderer renderer(scene, settings);
+    matches(renderer.render_frame().image);
+    SharedGatherCounts counts = renderer.read_shared_gathers().value();
+    EXPECT_FALSE(counts.chained);
+    EXPECT_EQ(counts.planes, first_planes);
+    EXPECT_GT(counts.past_planes, 3u) << "pixels that see the floor through the sphere";
+    EXPECT_EQ(counts.retraced, 0u);
+    EXPECT_GE(renderer.read_gather_overflow(), counts.past_planes) << "a point each at least";
+    for (int frame = 2; frame <= 3; ++frame) {
+      SCOPED_TRACE("frame " + std::to_string(frame));
+      matches(renderer.render_frame().image);
+      counts = renderer.read_shared_gathers().value();
+      EXPECT_FALSE(counts.chained);
+      EXPECT_GT(counts.planes, first_planes);
+      EXPECT_LE(counts.planes, kDefaultGatherPlanes);
+      EXPECT_EQ(counts.past_planes, 0u) << "planes for every point";
+      EXPECT_EQ(renderer.read_gather_overflow(), 0u);
+    }
+  }
+  {
+    SCOPED_TRACE("the tail's overflow full");
+    Renderer renderer(scene, settings);
+    FrameOptions full;
+    full.gather_overflow = 0;
+    matches(renderer.render_frame(full).image);
+    const SharedGatherCounts counts = renderer.read_shared_gathers().value();
+    EXPECT_GT(counts.past_planes, 3u);
+    EXPECT_EQ(counts.retraced, counts.past_planes) << "every one finds the overflow full";
+  }
+  {
+    SCOPED_TRACE("fewer planes allowed than a pixel needs");
+    Renderer renderer(scene, settings);
+    FrameOptions few;
+    few.gather_planes = first_planes;
+    matches(renderer.render_frame(few).image);
+    EXPECT_FALSE(renderer.read_shared_gathers().value().chained);
+    matches(renderer.render_frame(few).image);
+    const SharedGatherCounts counts = renderer.read_shared_gathers().value();
+    EXPECT_TRUE(counts.chained);
+    EXPECT_EQ(counts.planes, GATHER_SLOTS);
+    EXPECT_GT(renderer.read_gather_overflow(), 3u);
+  }
 }
 
 // A pixel's gathers made by one invocation (gather.comp), by a narrow work group or by a wide

@@ -462,18 +462,27 @@ TEST_F(GlRendererTest, ProgramsAreBuiltByTheFramesThatRunThem) {
   const Scene scene = small_scene();
   const RenderSettings s = small_settings(scene);
   std::unique_ptr<Renderer> renderer = device->make_renderer(scene, s, {});
-  // The pass-4 programs built so far of one kind: "deferred" (the default's ray trees),
-  // "retrace" (the default's pixels traced again), "plain" (--gather none) or "inline" (the
-  // gathers inside the ray trees).
+  // The pass-4 programs built so far of one kind: "deferred" (the default's ray trees, their
+  // points in planes), "tail" (its pixels past the planes traced again), "chained" (the ray
+  // trees that chain a pixel's later points, where the planes cannot hold them), "retrace"
+  // (those past the overflow traced again, gathering inline), "plain" (--gather none) or
+  // "inline" (the gathers inside the ray trees).
   auto render_kernels = [&](const std::string& kind) {
     int n = 0;
     for (const ProgramBuild& b : renderer->program_builds().value_or(std::vector<ProgramBuild>{})) {
       EXPECT_GT(b.ms, 0.0) << b.what << ": its time recorded";
       if (b.what.rfind("gl/shaders/render.comp", 0) != 0) continue;
-      const bool deferred = b.what.find("DEFERRED_GATHER") != std::string::npos;
+      const bool deferred = b.what.find("DEFERRED_PLANES") != std::string::npos;
+      const bool tail = b.what.find("DEFERRED_TAIL") != std::string::npos;
+      const bool chained = b.what.find("DEFERRED_GATHER") != std::string::npos;
       const bool retrace = b.what.find("RETRACE_LIST") != std::string::npos;
       const bool plain = b.what.find("WITHOUT_CAUSTIC") != std::string::npos;
-      n += kind == (deferred ? "deferred" : retrace ? "retrace" : plain ? "plain" : "inline");
+      n += kind == (deferred  ? "deferred"
+                    : tail    ? "tail"
+                    : chained ? "chained"
+                    : retrace ? "retrace"
+                    : plain   ? "plain"
+                              : "inline");
     }
     return n;
   };
@@ -483,11 +492,19 @@ TEST_F(GlRendererTest, ProgramsAreBuiltByTheFramesThatRunThem) {
   const size_t built = renderer->program_builds()->size();
   EXPECT_GT(built, 3u) << "pass 1, pass 4, the sort and the gather";
   EXPECT_EQ(render_kernels("deferred"), 1);
+  EXPECT_EQ(render_kernels("tail"), 1);
+  EXPECT_EQ(render_kernels("chained"), 0) << "the planes hold every point of a pixel here";
   EXPECT_EQ(render_kernels("retrace"), 1);
   EXPECT_EQ(render_kernels("inline"), 0) << "the ray trees with their gathers inside are not run";
   EXPECT_EQ(render_kernels("plain"), 0);
+  // The second frame has planes for the most points a pixel had in the first, its own kernel
+  // (compiled for that count); the third compiles nothing.
   renderer->render_frame();
-  EXPECT_EQ(renderer->program_builds()->size(), built) << "a second frame compiles nothing";
+  const size_t learnt = renderer->program_builds()->size();
+  EXPECT_LE(learnt, built + 1);
+  EXPECT_EQ(render_kernels("deferred"), int(learnt - built) + 1);
+  renderer->render_frame();
+  EXPECT_EQ(renderer->program_builds()->size(), learnt) << "a third frame compiles nothing";
   PipelineOptions inline_gather;
   inline_gather.deferred_gather = false;
   renderer->update(scene, s, inline_gather);
@@ -496,7 +513,7 @@ TEST_F(GlRendererTest, ProgramsAreBuiltByTheFramesThatRunThem) {
   renderer->update(scene, small_settings(scene, GATHER_NONE), {});
   renderer->render_frame();
   EXPECT_EQ(render_kernels("plain"), 1);
-  EXPECT_EQ(render_kernels("deferred"), 1);
+  EXPECT_EQ(render_kernels("deferred"), int(learnt - built) + 1);
 }
 
 TEST(CpuRenderer, BuildsNoPrograms) {

@@ -133,10 +133,12 @@ void add_pass_options(CLI::App& cmd, RawOptions& raw) {
   cmd.add_flag("--inline-gather", raw.inline_gather,
                "GL: make each gather inside pass 4's ray trees, where the diffuse point is met, "
                "instead of in passes of its own");
-  add_deferred_gather_options(cmd, raw.shared_gather_visits, raw.wide_gather_visits);
+  add_deferred_gather_options(cmd, raw.shared_gather_visits, raw.wide_gather_visits,
+                              raw.gather_planes);
 }
 
-void add_deferred_gather_options(CLI::App& cmd, uint32_t& shared_visits, uint32_t& wide_visits) {
+void add_deferred_gather_options(CLI::App& cmd, uint32_t& shared_visits, uint32_t& wide_visits,
+                                 uint32_t& planes) {
   cmd.add_option("--shared-gather", shared_visits,
                  "GL: a pixel with a gather that visits more than this many photons has its "
                  "gathers shared by a work group of 32 (0: every pixel)")
@@ -144,6 +146,12 @@ void add_deferred_gather_options(CLI::App& cmd, uint32_t& shared_visits, uint32_
   cmd.add_option("--wide-gather", wide_visits,
                  "GL: ... and by a work group of 256 where one visits more than this many "
                  "(0: every shared pixel)")
+      ->capture_default_str();
+  cmd.add_option("--gather-planes", planes,
+                 "GL: at most this many planes of one diffuse point per pixel (32 bytes a pixel "
+                 "each), as many as the pixels need; where they need more, or at 2, pass 4's ray "
+                 "trees chain the later points, a slower kernel")
+      ->check(CLI::Range(1u, 64u))
       ->capture_default_str();
 }
 
@@ -199,6 +207,7 @@ PipelineOptions resolve_pipeline(const RawOptions& raw, const SortEngineOptions&
   p.deferred_gather = !raw.inline_gather;
   p.shared_gather_visits = raw.shared_gather_visits;
   p.wide_gather_visits = raw.wide_gather_visits;
+  p.gather_planes = raw.gather_planes;
   p.sort_engine = names::sort_engines.parse(engine.engine);
   p.opencl_platform = engine.cl_platform;
   p.opencl_device = engine.cl_device;

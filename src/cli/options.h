@@ -41,6 +41,7 @@ struct RawOptions {
   // group, over the second by a wide one (PipelineOptions' defaults)
   uint32_t shared_gather_visits = PipelineOptions{}.shared_gather_visits;
   uint32_t wide_gather_visits = PipelineOptions{}.wide_gather_visits;
+  uint32_t gather_planes = PipelineOptions{}.gather_planes;  // GL: the most planes of points
 };
 
 // "256x256" or "256" (square) into a grid; "1920x1080" into an image size. False when malformed.
@@ -68,7 +69,8 @@ void add_frame_options(CLI::App& cmd, CommonOptions& common, RawOptions& raw);
 // choices (render and view).
 void add_pass_options(CLI::App& cmd, RawOptions& raw);
 // --shared-gather and --wide-gather alone (the bench, whose methods make the other choices).
-void add_deferred_gather_options(CLI::App& cmd, uint32_t& shared_visits, uint32_t& wide_visits);
+void add_deferred_gather_options(CLI::App& cmd, uint32_t& shared_visits, uint32_t& wide_visits,
+                                 uint32_t& planes);
 
 // Progressive passes (render/progressive.h), as render and bench take them: until `passes` or
 // `seconds`, whichever comes first (0: no such limit), with the radius schedule's alpha.

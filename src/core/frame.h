@@ -39,13 +39,24 @@ struct FrameResult : PassTimes {
 // (docs/benchmarks.md, "Gathers shared by a warp").
 inline constexpr uint32_t kDefaultSharedGatherVisits = 128;
 inline constexpr uint32_t kDefaultWideGatherVisits = 16384;
+// The most planes of one point per pixel the GL pass 4 keeps for its deferred gathers
+// (gl::FrameOptions::gather_planes): 8 x 32 bytes a pixel, 530 MB at 1920 x 1080.
+inline constexpr uint32_t kDefaultGatherPlanes = 8;
 
 // The GL backend's deferred gather in the last frame: the pixels whose gathers narrow and wide
 // work groups shared (listed; those past a full list are not counted), and the rest, whose
-// gathers one invocation each made.
+// gathers one invocation each made; the planes of one point per pixel that held each pixel's
+// first points, and whether the ray trees chained the later ones (render.comp's DEFERRED_GATHER)
+// or counted them (DEFERRED_PLANES); with planes only, the pixels whose ray trees met more
+// points than the planes hold (traced a second time for the others, DEFERRED_TAIL); and the
+// pixels with a point that found the overflow full (traced again, gathering inline).
 struct SharedGatherCounts {
   uint32_t narrow = 0;
   uint32_t wide = 0;
+  uint32_t planes = 0;
+  bool chained = false;
+  uint32_t past_planes = 0;
+  uint32_t retraced = 0;
 };
 
 // A GL program compiled and linked (gl/shader_loader.h): its source (the path, or both stages',

@@ -39,17 +39,18 @@ Availability probe() {
 // ---- Limits ------------------------------------------------------------------------------------
 
 namespace {
-// The deferred gather's points for an image of `pixels`: its planes, then the overflow.
-uint64_t gather_point_bytes(uint64_t pixels) {
-  return (GATHER_SLOTS + GATHER_OVERFLOW_PLANES) * pixels * sizeof(GatherPoint);
+// The deferred gather's points for an image of `pixels`: its planes (GATHER_SLOTS, or more
+// for DEFERRED_PLANES), then the overflow.
+uint64_t gather_point_bytes(uint64_t pixels, uint32_t planes = GATHER_SLOTS) {
+  return (planes + GATHER_OVERFLOW_PLANES) * pixels * sizeof(GatherPoint);
 }
 }  // namespace
 
 uint64_t Renderer::memory_bytes(uint32_t photons, uint64_t cells, uint32_t width, uint32_t height) {
-  // The image (rgba32f) and the deferred gather's points, counts, list of shared gathers and
-  // list of pixels to trace again.
+  // The image (rgba32f) and the deferred gather's points, counts, and four lists of pixels
+  // (shared gathers narrow and wide, pixels to trace again, pixels past the planes).
   const uint64_t pixels = uint64_t(width) * height;
-  return uint64_t(photons) * sizeof(Photon) + pixels * (16 + 3 * sizeof(uint32_t)) +
+  return uint64_t(photons) * sizeof(Photon) + pixels * (16 + 5 * sizeof(uint32_t)) +
          gather_point_bytes(pixels) + MapBuilder::memory_bytes(photons, cells);
 }
 
@@ -101,10 +102,23 @@ struct Renderer::Gpu {
   ComputeKernel render_plain;  // --gather none: without gather code (compiled on first use)
   // The deferred gather (made on first use): the ray trees that record their diffuse points,
   // the gathers one pixel per invocation, those a work group shares; and their buffers.
-  ComputeKernel render_deferred, gather, gather_narrow, gather_wide, render_retrace;
-  Buffer gather_points;   // GatherPoint, (GATHER_SLOTS + GATHER_OVERFLOW_PLANES) x W x H
+  // DEFERRED_GATHER's ray trees chain a pixel's later points, DEFERRED_PLANES' keep them all
+  // in planes and DEFERRED_TAIL's trace the pixels with more again (render.comp).
+  ComputeKernel render_deferred, render_planes, render_tail, gather, gather_narrow, gather_wide,
+      render_retrace;
+  uint32_t render_planes_count = 0;  // the planes render_planes was compiled for
+  Buffer gather_points;   // GatherPoint, (planes + GATHER_OVERFLOW_PLANES) x W x H
   Buffer gather_counts;   // uint per pixel
-  Buffer shared_gathers;  // SharedGathersHeader, then its three lists of a place per pixel
+  Buffer shared_gathers;  // SharedGathersHeader, then its four lists of a place per pixel
+  // DEFERRED_PLANES frames' headers, copied after their tails, and the fences that say when a
+  // copy can be read without waiting: a ring indexed by frame number, as the stamps.
+  Buffer plane_headers;
+  GLsync plane_fences[Renderer::kTimedFrames] = {};
+  uint32_t planes_wanted = GATHER_SLOTS + GATHER_OVERFLOW_PLANES;  // the most points seen
+  ~Gpu() {
+    for (GLsync fence : plane_fences)
+      if (fence) glDeleteSync(fence);
+  }
   // Pass-boundary stamps of the last kTimedFrames frames, a ring indexed by frame number, so
   // that a frame's times can be read once the GPU is done with it, without waiting.
   Query stamps[Renderer::kTimedFrames][kStamps];
@@ -344,21 +358,37 @@ void Renderer::prepare_raster() {
   throw_gl_errors("preparing the rasterised mode");
 }
 
-void Renderer::prepare_deferred_gather() {
+void Renderer::prepare_deferred_gather(uint32_t planes) {
   Gpu& gpu = *gpu_;
-  if (!gpu.render_deferred) {
-    gpu.render_deferred = ComputeKernel("gl/shaders/render.comp", scene_defines({{"DEFERRED_GATHER"}}));
+  // The planes kernel is compiled for its count (a bound known to the compiler: the same
+  // kernel with the count read at run time made the pool's ray trees 1.88 ms instead of 1.36 on
+  // the H100, the vase's 13.1 instead of 11.8), again where a frame needs more.
+  if (planes > GATHER_SLOTS && gpu.render_planes_count != planes) {
+    const Define count{"DEFERRED_PLANES", std::to_string(planes) + "u"};
+    gpu.render_planes = ComputeKernel("gl/shaders/render.comp", scene_defines({count}));
+    gpu.render_planes_count = planes;
+  }
+  if (planes > GATHER_SLOTS && !gpu.render_tail) {
+    gpu.render_tail = ComputeKernel("gl/shaders/render.comp", scene_defines({{"DEFERRED_TAIL"}}));
+    gpu.plane_headers = Buffer(kTimedFrames * sizeof(SharedGathersHeader));
+  }
+  if (planes <= GATHER_SLOTS && !gpu.render_deferred)
+    gpu.render_deferred =
+        ComputeKernel("gl/shaders/render.comp", scene_defines({{"DEFERRED_GATHER"}}));
+  if (!gpu.gather) {
     gpu.gather = ComputeKernel("gl/shaders/gather.comp");
     gpu.gather_narrow = ComputeKernel("gl/shaders/gather_shared.comp");
     gpu.gather_wide = ComputeKernel("gl/shaders/gather_shared.comp", {{"WIDE_GATHER"}});
     gpu.render_retrace = ComputeKernel("gl/shaders/render.comp", scene_defines({{"RETRACE_LIST"}}));
   }
   const size_t pixels = size_t(frame_.image_size.x) * frame_.image_size.y;
+  if (gpu.gather_points.size() < gather_point_bytes(pixels, planes))
+    gpu.gather_points = Buffer(gather_point_bytes(pixels, planes));
   if (gpu.gather_counts.size() < pixels * sizeof(uint32_t)) {
-    gpu.gather_points = Buffer(gather_point_bytes(pixels));
     gpu.gather_counts = Buffer(pixels * sizeof(uint32_t));
-    // The header, then the narrow groups' pixels, the pixels to trace again, the wide groups'.
-    gpu.shared_gathers = Buffer(sizeof(SharedGathersHeader) + 3 * pixels * sizeof(uint32_t));
+    // The header, then the narrow groups' pixels, the pixels to trace again, the wide groups',
+    // the pixels with points past the planes.
+    gpu.shared_gathers = Buffer(sizeof(SharedGathersHeader) + 4 * pixels * sizeof(uint32_t));
   }
   throw_gl_errors("preparing the deferred gather");
 }
@@ -451,11 +481,21 @@ void Renderer::submit_frame(const FrameOptions& options) {
   if (options.raster) prepare_raster();
   // The deferred gather's points in one storage block: a device whose blocks cannot hold them
   // all (llvmpipe's 128 MiB, beyond 1080p) gathers inside the ray trees.
-  const uint64_t point_bytes = gather_point_bytes(uint64_t(frame.image_size.x) * frame.image_size.y);
+  const uint64_t pixels = uint64_t(frame.image_size.x) * frame.image_size.y;
+  const uint64_t block = uint64_t(device_.max_storage_block_size);
   const bool deferred = !options.raster && options.deferred_gather &&
-                        frame.gather != GATHER_NONE &&
-                        point_bytes <= uint64_t(device_.max_storage_block_size);
-  if (deferred) prepare_deferred_gather();
+                        frame.gather != GATHER_NONE && gather_point_bytes(pixels) <= block;
+  // The planes of a pixel's points: as many as the most points a pixel had in the frames
+  // whose counts are back (DEFERRED_PLANES), or GATHER_SLOTS and the chain (DEFERRED_GATHER)
+  // where that is more than the options or the storage block allow.
+  uint32_t planes = GATHER_SLOTS;
+  if (deferred && options.gather_planes > GATHER_SLOTS) {
+    learn_planes();
+    const uint32_t wanted = gpu.planes_wanted;
+    if (wanted <= options.gather_planes && gather_point_bytes(pixels, wanted) <= block)
+      planes = wanted;
+  }
+  if (deferred) prepare_deferred_gather(planes);
   last_deferred_ = deferred;
   const bool plain = !options.raster && frame.gather == GATHER_NONE;
   if (plain && !gpu.render_plain)
@@ -549,15 +589,32 @@ void Renderer::submit_frame(const FrameOptions& options) {
       gpu.gather_counts.bind_storage(BINDING_GATHER_COUNTS);
       gpu.shared_gathers.bind_storage(BINDING_SHARED_GATHERS);
       // Empty lists: no group in x, one in y and z, no pixel wanted; an empty overflow; no
-      // pixel to trace again.
-      const uint32_t pixels = frame.image_size.x * frame.image_size.y;
+      // pixel to trace again, none with points past the planes.
       SharedGathersHeader empty{};
       empty.groups_y = empty.groups_z = 1u;
       empty.wide_groups_y = empty.wide_groups_z = 1u;
-      empty.overflow_capacity = std::min(GATHER_OVERFLOW_PLANES * pixels, options.gather_overflow);
+      empty.overflow_capacity =
+          std::min(GATHER_OVERFLOW_PLANES * uint32_t(pixels), options.gather_overflow);
       empty.retrace_groups_y = empty.retrace_groups_z = 1u;
+      empty.tail_groups_y = empty.tail_groups_z = 1u;
+      empty.planes = planes;
       gpu.shared_gathers.upload(&empty, sizeof empty);
-      gpu.render_deferred.dispatch(tiles_x, tiles_y);
+      if (planes > GATHER_SLOTS) {
+        gpu.render_planes.dispatch(tiles_x, tiles_y);
+        shader_write_barrier();
+        // The pixels with points past the planes, traced again for those points; their counts
+        // kept for the next frames' planes.
+        gpu.render_tail.dispatch_indirect(gpu.shared_gathers,
+                                          offsetof(SharedGathersHeader, tail_groups_x));
+        shader_write_barrier();
+        const int ring = int(submitted_ % kTimedFrames);
+        if (gpu.plane_fences[ring]) glDeleteSync(gpu.plane_fences[ring]);  // not read in time
+        copy_buffer(gpu.shared_gathers, 0, gpu.plane_headers, ring * sizeof(SharedGathersHeader),
+                    sizeof(SharedGathersHeader));
+        gpu.plane_fences[ring] = glFenceSync(GL_SYNC_GPU_COMMANDS_COMPLETE, 0);
+      } else {
+        gpu.render_deferred.dispatch(tiles_x, tiles_y);
+      }
       shader_write_barrier();
       stamp(6);
       DispatchParams params{};
@@ -597,7 +654,20 @@ uint32_t Renderer::read_gather_overflow() const {
 std::optional<SharedGatherCounts> Renderer::read_shared_gathers() const {
   if (!last_deferred_) return std::nullopt;
   const SharedGathersHeader h = gpu_->shared_gathers.read<SharedGathersHeader>(1)[0];
-  return SharedGatherCounts{h.groups_x, h.wide_groups_x};
+  return SharedGatherCounts{h.groups_x, h.wide_groups_x, h.planes, h.planes <= GATHER_SLOTS,
+                            h.tailed,   h.retraced};
+}
+
+void Renderer::learn_planes() {
+  Gpu& gpu = *gpu_;
+  for (int ring = 0; ring < kTimedFrames; ++ring) {
+    GLsync& fence = gpu.plane_fences[ring];
+    if (!fence || glClientWaitSync(fence, 0, 0) == GL_TIMEOUT_EXPIRED) continue;
+    glDeleteSync(fence);
+    fence = nullptr;
+    const SharedGathersHeader h = gpu.plane_headers.read<SharedGathersHeader>(1, ring)[0];
+    gpu.planes_wanted = std::max(gpu.planes_wanted, h.tail_points);
+  }
 }
 
 std::vector<Photon> Renderer::read_traced_photons() const {

@@ -75,6 +75,13 @@ struct FrameOptions {
   // pixels of the rest traced again (the default: GATHER_OVERFLOW_PLANES per pixel). For
   // tests.
   uint32_t gather_overflow = UINT32_MAX;
+  // At most this many planes of one point per pixel for the deferred gather's points
+  // (render.comp's DEFERRED_PLANES): the renderer keeps as many as the most points a pixel had
+  // in the frames before, GATHER_SLOTS + GATHER_OVERFLOW_PLANES at first, within the device's
+  // storage-block limit. Where a pixel needs more, or at GATHER_SLOTS or fewer, the ray trees
+  // chain a pixel's points past GATHER_SLOTS in the overflow (DEFERRED_GATHER), a kernel whose
+  // code for the chain slows every ray tree (docs/benchmarks.md, "Planes for every point").
+  uint32_t gather_planes = kDefaultGatherPlanes;
 };
 
 // FrameResult (core/frame.h): its image is empty unless FrameOptions::read_image, and with an
@@ -169,7 +176,8 @@ class Renderer {
   void prepare_builder(uint32_t gather);
   void prepare_raster();
   Defines scene_defines(Defines defines = {}) const;  // `defines` and the scene's types
-  void prepare_deferred_gather();
+  void prepare_deferred_gather(uint32_t planes);  // for DEFERRED_PLANES, or the chain
+  void learn_planes();  // the most points a pixel had, from the frames whose counts are back
   void allocate_image(uint32_t width, uint32_t height);
   void animate(const FrameParams& frame);  // animated geometry to the frame's time
   PassTimes read_times(int slot, bool wait) const;  // of timed frame `slot`

@@ -132,6 +132,7 @@ class GlRenderer : public Renderer {
     o.deferred_gather = pipeline_.deferred_gather;
     o.shared_gather_visits = pipeline_.shared_gather_visits;
     o.wide_gather_visits = pipeline_.wide_gather_visits;
+    o.gather_planes = pipeline_.gather_planes;
     o.external = builder_.get();
     return o;
   }

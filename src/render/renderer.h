@@ -46,6 +46,8 @@ struct PipelineOptions {
   bool deferred_gather = true;
   uint32_t shared_gather_visits = kDefaultSharedGatherVisits;
   uint32_t wide_gather_visits = kDefaultWideGatherVisits;
+  // ... a pixel's diffuse points in at most this many planes (gl::FrameOptions::gather_planes).
+  uint32_t gather_planes = kDefaultGatherPlanes;
   SortEngine sort_engine = SortEngine::native;  // who runs passes 2 and 3
   // The OpenCL engine's device (index or part of the name; "": the first GPU, else the first
   // device), and with the GL backend how the map passes between the two APIs.

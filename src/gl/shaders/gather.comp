@@ -49,6 +49,7 @@ void main() {
   uint pixels = FRAME.image_size.x * FRAME.image_size.y;
   uint index = pixel.y * FRAME.image_size.x + pixel.x;
   uint n = gather_counts[index];
+  uint planes = shared_header.planes;  // where the pixel's points are (render.comp)
   if (n == 0u) return;
   // The pixel's gathers in order, summed while each visits at most shared_visits photons; past
   // the first that visits more, only their counts, until one visits more than `wide` (a shared
@@ -59,7 +60,7 @@ void main() {
   uint point_at = index;  // point 0, in plane 0
   for (uint j = 0u; j < n && heaviest <= wide; ++j) {
     GatherPoint point = gather_points[point_at];
-    point_at = next_gather_point(j, index, pixels, point);
+    point_at = next_gather_point(j, index, pixels, planes, point);
     GatherRuns runs = gather_runs(point.position);
     heaviest = max(heaviest, gather_visits(runs));
     if (heaviest <= dispatch.shared_visits)
@@ -72,7 +73,7 @@ void main() {
     point_at = index;
     for (uint j = 0u; j < n; ++j) {
       GatherPoint point = gather_points[point_at];
-      point_at = next_gather_point(j, index, pixels, point);
+      point_at = next_gather_point(j, index, pixels, planes, point);
       sum += point.weight * caustic_irradiance_of(gather_runs(point.position), point.position);
     }
   }

@@ -16,9 +16,10 @@ layout(std430, binding = BINDING_GATHER_COUNTS) GATHER_POINTS_ACCESS buffer Gath
 };
 
 // Where pixel `pixel`'s point j + 1 is, after its point j (`point`): plane j + 1 up to
-// GATHER_SLOTS, then the chain that starts at the last plane's point. Point 0 is at `pixel`.
-uint next_gather_point(uint j, uint pixel, uint pixels, GatherPoint point) {
-  return j + 1u < GATHER_SLOTS ? (j + 1u) * pixels + pixel : point.next;
+// `planes` (SharedGathersHeader's), then the chain that starts at the last plane's point. Point
+// 0 is at `pixel`.
+uint next_gather_point(uint j, uint pixel, uint pixels, uint planes, GatherPoint point) {
+  return j + 1u < planes ? (j + 1u) * pixels + pixel : point.next;
 }
 
 #endif  // CAUSTICS_GL_GATHER_POINTS_GLSL

@@ -36,11 +36,12 @@ void main() {
   uint index = shared_pixels[gl_WorkGroupID.x];
 #endif
   uint n = gather_counts[index];
+  uint planes = shared_header.planes;  // where the pixel's points are (render.comp)
   vec3 total = vec3(0.0f);
   uint point_at = index;  // point 0, in plane 0
   for (uint j = 0u; j < n; ++j) {
     GatherPoint point = gather_points[point_at];
-    point_at = next_gather_point(j, index, pixels, point);
+    point_at = next_gather_point(j, index, pixels, planes, point);
     GatherRuns runs = gather_runs(point.position);
     vec3 sum = vec3(0.0f);
     for (uint r = 0u; r < GATHER_RUNS; ++r) {

@@ -53,14 +53,14 @@ CONST uint SCAN_ITEMS = 4u;
 CONST uint SCAN_BLOCK = SCAN_GROUP_SIZE * SCAN_ITEMS;  // elements one group scans
 
 // Pass 4's deferred gather (render.comp, gather.comp, gather_shared.comp): the ray trees record
-// up to GATHER_SLOTS diffuse points per pixel (more are gathered where they are met); one
+// a pixel's diffuse points, in planes of one point per pixel and an overflow (GatherPoint); one
 // invocation per pixel gathers them, unless one of them visits more photons than a threshold
 // (DispatchParams::shared_visits): then a work group for the pixel shares each of its gathers,
 // SHARED_GATHER_NARROW invocations, or SHARED_GATHER_WIDE where one of its gathers visits more
 // than DispatchParams::wide_visits (a focused caustic's 100,000 photons). A group's invocations
 // each repeat the gather's fixed work (its voxel reads, the sum's reduction), so the group is as
 // small as the gather allows (docs/benchmarks.md, "Gathers shared by a warp").
-CONST uint GATHER_SLOTS = 2u;
+CONST uint GATHER_SLOTS = 2u;  // planes before the chain of DEFERRED_GATHER's ray trees
 CONST uint GATHER_OVERFLOW_PLANES = 1u;  // places for further points: this many per pixel
 CONST uint SHARED_GATHER_NARROW = 32u;
 CONST uint SHARED_GATHER_WIDE = 256u;
@@ -97,12 +97,14 @@ struct BuildCounters {
 
 // A diffuse point of pass 4's ray tree whose gather is deferred: the caustic irradiance at
 // `position` adds to its pixel times `weight` (the path's weight times albedo / pi). A pixel's
-// first GATHER_SLOTS points are in planes of one point per pixel; its further points go to the
-// overflow after the planes (GATHER_OVERFLOW_PLANES x W x H places, taken in the order the ray
-// trees ask), each linked from the one before by `next`: the ray tree of a pixel that sees a
-// focused caustic through glass may meet it as its third or fourth diffuse point, and that
-// gather, of 100,000 photons in the glass sphere, must reach the work groups of
-// gather_shared.comp too (docs/benchmarks.md, "The GPU regression found").
+// first points are in planes of one point per pixel (SharedGathersHeader's `planes`: as many as
+// the most points a pixel had, render.comp's DEFERRED_PLANES, or GATHER_SLOTS, its
+// DEFERRED_GATHER); its further points go to the overflow after the planes
+// (GATHER_OVERFLOW_PLANES x W x H places, taken in the order the ray trees ask), each linked
+// from the one before by `next`: the ray tree of a pixel that sees a focused caustic through
+// glass may meet it as its third or fourth diffuse point, and that gather, of 100,000 photons in
+// the glass sphere, must reach the work groups of gather_shared.comp too (docs/benchmarks.md,
+// "The GPU regression found").
 struct GatherPoint {
   VEC3(position);
   uint next;  // where this is the pixel's last slot or in the overflow: its next point's index
@@ -114,14 +116,15 @@ struct GatherPoint {
 // lists, the narrow groups' and the wide groups', and gather_shared.comp runs one group for each
 // listed pixel, an indirect dispatch of the list's first three words. Each list holds at most
 // DispatchParams::count pixels (the device's limit on groups): gather.comp makes the gathers of
-// those beyond itself. The buffer holds, after this header, three lists of a place per pixel:
-// the narrow groups' pixels, the pixels to trace again (render.comp's RETRACE_LIST, an indirect
-// dispatch of the retrace_groups words: those with a point past the overflow's capacity, whose
-// ray trees the deferred kernel therefore left without their caustic), the wide groups' pixels.
-// The deferred kernel has no gather code at all (docs/benchmarks.md, "One traversal a ray
-// tree": with its in-tree gathers for such points its ray trees took 14.22 against 12.82 ms in
-// the room with the vase, 2.11 against 1.76 in the pool, and the same in the paper's scene, on
-// the H100).
+// those beyond itself. The buffer holds, after this header, four lists of a place per pixel:
+// the narrow groups' pixels, the pixels to trace again with their gathers inline (render.comp's
+// RETRACE_LIST, an indirect dispatch of the retrace_groups words: those with a point past the
+// overflow's capacity, whose ray trees the deferred kernels therefore left without their
+// caustic), the wide groups' pixels, and the pixels with points past their planes (render.comp's
+// DEFERRED_TAIL, the tail_groups words), which DEFERRED_PLANES lists. The deferred kernels have
+// no gather code at all (docs/benchmarks.md, "One traversal a ray tree": with its in-tree
+// gathers for such points its ray trees took 14.22 against 12.82 ms in the room with the vase,
+// 2.11 against 1.76 in the pool, and the same in the paper's scene, on the H100).
 struct SharedGathersHeader {
   uint groups_x;  // narrow groups: pixels listed, min(wanted, the list's capacity)
   uint groups_y;  // 1
@@ -131,14 +134,18 @@ struct SharedGathersHeader {
   uint wide_groups_y;
   uint wide_groups_z;
   uint wide_wanted;
-  uint overflow_wanted;    // gather points that asked for a place in the overflow (render.comp)
+  uint overflow_wanted;    // gather points that asked for a place in the overflow
   uint overflow_capacity;  // its places: a pixel with a point beyond them is traced again
   uint retraced;          // pixels to trace again (from shared_pixels[W x H] on)
-  uint pad0;
+  uint tailed;            // pixels with points past the planes (from shared_pixels[3 W x H] on)
   uint retrace_groups_x;  // groups of RETRACE_GROUP pixels to trace again
   uint retrace_groups_y;  // 1
   uint retrace_groups_z;  // 1
-  uint pad1;
+  uint planes;            // planes of a pixel's points: GATHER_SLOTS, or DEFERRED_PLANES' more
+  uint tail_groups_x;  // groups of RETRACE_GROUP pixels whose later points DEFERRED_TAIL records
+  uint tail_groups_y;  // 1
+  uint tail_groups_z;  // 1
+  uint tail_points;    // the most points of a pixel DEFERRED_TAIL traced (0: none)
 };
 CONST uint RETRACE_GROUP = RENDER_TILE * RENDER_TILE;  // render.comp's work group
 
@@ -187,7 +194,7 @@ CAUSTICS_END
 namespace caustics {
 static_assert(sizeof(BuildCounters) == 32 && sizeof(FrameStats) == 32);
 static_assert(sizeof(GatherPoint) == 32 && offsetof(GatherPoint, weight) == 16);
-static_assert(sizeof(SharedGathersHeader) == 64);
+static_assert(sizeof(SharedGathersHeader) == 80);
 static_assert(sizeof(DispatchParams) == 80 && offsetof(DispatchParams, bounds_lo) == 16 &&
               offsetof(DispatchParams, bounds_hi) == 32 &&
               offsetof(DispatchParams, raster_width) == 48);
