@@ -77,8 +77,9 @@ struct FrameOptions {
   uint32_t gather_overflow = UINT32_MAX;
   // At most this many planes of one point per pixel for the deferred gather's points
   // (render.comp's DEFERRED_PLANES): the renderer keeps as many as the most points a pixel had
-  // in the frames before, GATHER_SLOTS + GATHER_OVERFLOW_PLANES at first, within the device's
-  // storage-block limit. Where a pixel needs more, or at GATHER_SLOTS or fewer, the ray trees
+  // in its frames so far (GATHER_SLOTS + GATHER_OVERFLOW_PLANES at first; a frame whose pixels
+  // have more traces those again, DEFERRED_TAIL), within the device's storage-block limit.
+  // Where a pixel needed more, or at GATHER_SLOTS or fewer, the ray trees
   // chain a pixel's points past GATHER_SLOTS in the overflow (DEFERRED_GATHER), a kernel whose
   // code for the chain slows every ray tree (docs/benchmarks.md, "Planes for every point").
   uint32_t gather_planes = kDefaultGatherPlanes;
