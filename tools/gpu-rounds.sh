@@ -16,13 +16,8 @@ while getopts "r:s:q" opt; do
 done
 shift $((OPTIND - 1))
 [ $# -gt 0 ] || { echo "gpu-rounds: name at least one binary" >&2; exit 2; }
-. .gl/prelude.sh
-out=${OUT:-/tmp/gpu-rounds}
-json=$(mktemp -d /tmp/gpu-rounds-json.XXXXXX)
-mkdir -p "$out"
-r=$out/results.txt
-nvidia-smi --query-gpu=name,driver_version --format=csv,noheader > "$r" 2>&1
-start=$(date +%s)
+. "$(dirname "$0")/gpu-setup.sh"
+gpu_setup gpu-rounds
 scenes=(
   "paper|--grids 256 1024 4096 --methods none voxel"
   "pool|--scene scenes/pool.json --grids 1024 --methods voxel"

@@ -11,13 +11,8 @@
 # binary's place in the list).
 set -uo pipefail
 [ $# -gt 0 ] || { echo "gpu-table: name at least one binary" >&2; exit 2; }
-. .gl/prelude.sh
-out=${OUT:-/tmp/gpu-table}
-json=$(mktemp -d /tmp/gpu-table-json.XXXXXX)
-mkdir -p "$out"
-r=$out/results.txt
-nvidia-smi --query-gpu=name,driver_version --format=csv,noheader > "$r" 2>&1
-start=$(date +%s)
+. "$(dirname "$0")/gpu-setup.sh"
+gpu_setup gpu-table
 bench() {  # NAME LIMIT BINARY ARGS...
   local name=$1 limit=$2 bin=$3
   shift 3

@@ -23,13 +23,8 @@ while [ $# -gt 0 ] && [ "$1" != "--" ]; do variants+=("$1"); shift; done
 args=("$@")
 [ ${#args[@]} -gt 0 ] || args=(--grids 1024 --methods voxel --frames 20 --warmup 10)
 [ ${#variants[@]} -gt 0 ] || { echo "gpu-variants: name at least one variant" >&2; exit 2; }
-. .gl/prelude.sh
-out=${OUT:-/tmp/gpu-variants}
-json=$(mktemp -d /tmp/gpu-variants-json.XXXXXX)  # this run's only
-mkdir -p "$out" "$json"
-r=$out/results.txt
-nvidia-smi --query-gpu=name,driver_version --format=csv,noheader > "$r" 2>&1
-start=$(date +%s)
+. "$(dirname "$0")/gpu-setup.sh"
+gpu_setup gpu-variants
 for round in $(seq 1 "$rounds"); do
   for v in "${variants[@]}"; do
     if [ $(( $(date +%s) - start )) -ge "$budget" ]; then
