@@ -48,7 +48,9 @@ uint64_t gather_point_bytes(uint64_t pixels, uint32_t planes = GATHER_SLOTS) {
 
 uint64_t Renderer::memory_bytes(uint32_t photons, uint64_t cells, uint32_t width, uint32_t height) {
   // The image (rgba32f) and the deferred gather's points, counts, and four lists of pixels
-  // (shared gathers narrow and wide, pixels to trace again, pixels past the planes).
+  // (shared gathers narrow and wide, pixels to trace again, pixels past the planes). The points
+  // as the chained kernel keeps them; the planes kernel's take more (up to
+  // FrameOptions::gather_planes planes), where the storage block allows.
   const uint64_t pixels = uint64_t(width) * height;
   return uint64_t(photons) * sizeof(Photon) + pixels * (16 + 5 * sizeof(uint32_t)) +
          gather_point_bytes(pixels) + MapBuilder::memory_bytes(photons, cells);
