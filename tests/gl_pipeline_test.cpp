@@ -402,6 +402,15 @@ TEST_F(GlPipelineTest, GatherPointsGoToPlanesAsManyAsThePixelsNeed) {
     }
   }
   {
+    SCOPED_TRACE("frames submitted without waiting (a viewer's)");
+    Renderer renderer(scene, settings);
+    for (int frame = 0; frame < 4; ++frame) renderer.submit_frame();
+    matches(renderer.render_frame().image);
+    const SharedGatherCounts counts = renderer.read_shared_gathers().value();
+    EXPECT_GT(counts.planes, first_planes) << "learnt from the frames whose counts came back";
+    EXPECT_EQ(counts.past_planes, 0u);
+  }
+  {
     SCOPED_TRACE("the tail's overflow full");
     Renderer renderer(scene, settings);
     FrameOptions full;
