@@ -627,6 +627,31 @@ def lazy_power(files):
 """)
 
 
+def core_shadow_rays(files):
+    """A shadow ray whose segment passes where one blob's kernel alone exceeds 1.01 T crosses
+    the surface (the weights are positive, and the field is below T where a ray end lies outside
+    the box): occluded() answers without the walk. Tried on the CPU on 2026-12-24 (pass 4 within
+    the machine's spread), not yet on the GPU, whose shadow rays walk the segments per blob."""
+    p = "shared/intersect.h"
+    s = files[p]
+    s = sub(s, "  float ray_peak = 0.0f;\n", "  float ray_peak = 0.0f;\n  bool core = false;\n")
+    s = sub(s, "    ray_peak += blob.weight * q * q * q;\n",
+            "    float kernel = blob.weight * q * q * q;\n    ray_peak += kernel;\n"
+            "    core = core || kernel > 1.01f * threshold;\n")
+    s = sub(s, """    PASS4_COUNT(metaball_culled, 1u);
+    return false;
+  }
+""", """    PASS4_COUNT(metaball_culled, 1u);
+    return false;
+  }
+  if (any_hit && core && (box_near > ray.tmin || box_far < ray.tmax)) {
+    t = 0.5f * (t_cur + t_end);
+    return true;
+  }
+""")
+    files[p] = s
+
+
 def none(files):
     """The base commit's sources as they are."""
 
@@ -751,6 +776,9 @@ VARIANTS = {
     "0dddd91/base": none,
     "0dddd91/retraceflag": retrace_flagged,
     "0dddd91/noretrace": no_retrace,
+    # The planes kernel's base (2026-12-24), and what to time next on it.
+    "97f2c4e/base": none,
+    "97f2c4e/core": core_shadow_rays,
     # The dense runs' photons' power read only where they count.
     "463b19f/base": none,
     "463b19f/lazypower": lazy_power,
