@@ -652,6 +652,29 @@ def core_shadow_rays(files):
     files[p] = s
 
 
+def fma_slabs(files):
+    """The BVH's slab tests as one fused multiply-add a slab, lo * inv_dir - origin * inv_dir
+    with the second product taken once a ray (Aila and Laine 2009), not (lo - origin) *
+    inv_dir (passes 1 and 4 alike). A diagnosis of what the slabs cost: the product's rounding
+    is relative to origin * inv_dir, not to the box's t, so far from the scene's origin (a light
+    10^3 units away) the far end's widening of 4 ulps no longer covers it, and landing it needs
+    a wider bound. GLSL only (the CPU build has no FMA: fma() would be a call). For the room
+    with the vase, whose rays test 33 boxes each."""
+    p = "shared/intersect.h"
+    s = files[p]
+    s = sub(s, """  vec3 a = (node.lo - origin) * inv_dir;
+  vec3 b = (node.hi - origin) * inv_dir;
+  vec3 near3 = min(a, b);""", """  vec3 a = fma(node.lo, inv_dir, -origin);  // origin: the ray's origin times inv_dir
+  vec3 b = fma(node.hi, inv_dir, -origin);
+  vec3 near3 = min(a, b);""")
+    s = sub(s, "  vec3 inv_dir = vec3(1.0f) / ray.dir;\n",
+            "  vec3 inv_dir = vec3(1.0f) / ray.dir;\n  vec3 origin_inv = ray.origin * inv_dir;\n")
+    s = sub(s, "node_interval(NODE(0u), ray.origin, inv_dir,", "node_interval(NODE(0u), origin_inv, inv_dir,")
+    s = sub(s, "node_interval(near_node, ray.origin, inv_dir,", "node_interval(near_node, origin_inv, inv_dir,")
+    s = sub(s, "node_interval(far_node, ray.origin, inv_dir,", "node_interval(far_node, origin_inv, inv_dir,")
+    files[p] = s
+
+
 def none(files):
     """The base commit's sources as they are."""
 
@@ -779,6 +802,7 @@ VARIANTS = {
     # The planes kernel's base (2026-12-24), and what to time next on it.
     "97f2c4e/base": none,
     "97f2c4e/core": core_shadow_rays,
+    "97f2c4e/fmaslab": fma_slabs,
     # The dense runs' photons' power read only where they count.
     "463b19f/base": none,
     "463b19f/lazypower": lazy_power,
