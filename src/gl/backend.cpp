@@ -117,10 +117,6 @@ struct Renderer::Gpu {
   Buffer plane_headers;
   GLsync plane_fences[Renderer::kTimedFrames] = {};
   uint32_t planes_wanted = GATHER_SLOTS + GATHER_OVERFLOW_PLANES;  // the most points seen
-  ~Gpu() {
-    for (GLsync fence : plane_fences)
-      if (fence) glDeleteSync(fence);
-  }
   // Pass-boundary stamps of the last kTimedFrames frames, a ring indexed by frame number, so
   // that a frame's times can be read once the GPU is done with it, without waiting.
   Query stamps[Renderer::kTimedFrames][kStamps];
@@ -149,6 +145,10 @@ struct Renderer::Gpu {
     BvhLevels levels = bvh_levels(s.nodes);
     refit_order = Buffer::from_vector(levels.nodes);
     refit_levels = levels.level_offsets;
+  }
+  ~Gpu() {
+    for (GLsync fence : plane_fences)
+      if (fence) glDeleteSync(fence);
   }
 };
 
