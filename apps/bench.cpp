@@ -192,15 +192,13 @@ struct Bench {
       std::snprintf(text, sizeof text, "water moved and BVH refitted: %.3f ms", median(animate_ms));
       row.note += text;
     }
-    if (std::optional<SharedGatherCounts> g = renderer.shared_gathers();
-        g && g->narrow + g->wide > 0) {
-      char text[96];
-      std::snprintf(text, sizeof text, "%spixels shared: %u narrow, %u wide",
-                    row.note.empty() ? "" : "; ", g->narrow, g->wide);
-      row.note += text;
-    }
-    if (std::optional<SharedGatherCounts> g = renderer.shared_gathers()) {
+    if (std::optional<SharedGatherCounts> g = renderer.shared_gathers()) {  // one readback
       char text[128];
+      if (g->narrow + g->wide > 0) {
+        std::snprintf(text, sizeof text, "%spixels shared: %u narrow, %u wide",
+                      row.note.empty() ? "" : "; ", g->narrow, g->wide);
+        row.note += text;
+      }
       if (g->chained)
         std::snprintf(text, sizeof text, "%spoints: %u planes, the rest chained",
                       row.note.empty() ? "" : "; ", g->planes);

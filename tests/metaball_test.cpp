@@ -168,7 +168,7 @@ TEST(Metaballs, TheBoxHoldsEveryPointWhereTheFieldReachesTheThreshold) {
   }
 }
 
-#if BLOB_INTERVALS_IN_ARRAYS && defined(__SSE2__) && !defined(METABALL_PLAIN_WALK)
+#if BLOB_INTERVALS_SSE
 // The CPU's SSE loop over the blobs (blob_intervals_sse) gives the scalar loop's intervals, live
 // bits and peak sum bit for bit: shapes of 1 to 9 blobs (partial groups of four), rays from
 // outside and inside, walks clipped at either end.

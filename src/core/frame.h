@@ -40,7 +40,8 @@ struct FrameResult : PassTimes {
 inline constexpr uint32_t kDefaultSharedGatherVisits = 128;
 inline constexpr uint32_t kDefaultWideGatherVisits = 16384;
 // The most planes of one point per pixel the GL pass 4 keeps for its deferred gathers
-// (gl::FrameOptions::gather_planes): 8 x 32 bytes a pixel, 530 MB at 1920 x 1080.
+// (gl::FrameOptions::gather_planes): with the overflow's plane 9 x 32 bytes a pixel, 600 MB at
+// 1920 x 1080.
 inline constexpr uint32_t kDefaultGatherPlanes = 8;
 
 // The GL backend's deferred gather in the last frame: the pixels whose gathers narrow and wide

@@ -453,8 +453,15 @@ INLINE float metaball_field(SCENE_IN Shape shape, vec3 p, OUT(vec3) gradient) {
 #define BLOB_INTERVALS_IN_ARRAYS 1
 #endif
 #endif
-
+// The CPU's SSE form of the walk's first loop (blob_intervals_sse): with the arrays, and the
+// non-plain walk's peak bound.
 #if BLOB_INTERVALS_IN_ARRAYS && defined(__SSE2__) && !defined(METABALL_PLAIN_WALK)
+#define BLOB_INTERVALS_SSE 1
+#else
+#define BLOB_INTERVALS_SSE 0
+#endif
+
+#if BLOB_INTERVALS_SSE
 // The CPU's form of intersect_metaballs' first loop: each blob's support interval along the ray
 // (blob_interval), whether it reaches into [t_cur, t_end) (the `live` bits) and its kernel's peak
 // there, four blobs at a time in SSE registers, with the scalar loop's arithmetic in its order
@@ -560,7 +567,7 @@ OUT_OF_LINE bool intersect_metaballs(SCENE_IN Shape shape, Ray ray, bool any_hit
   // (docs/benchmarks.md, "The CPU frame").
   float ray_peak = 0.0f;
   uint live = 0u;
-#if BLOB_INTERVALS_IN_ARRAYS && defined(__SSE2__) && !defined(METABALL_PLAIN_WALK)
+#if BLOB_INTERVALS_SSE
   blob_intervals_sse(SCENE shape, ray, t_cur, t_end, blob_t0, blob_t1, live, ray_peak);
 #else
   for (uint i = 0u; i < shape.count; ++i) {

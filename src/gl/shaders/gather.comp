@@ -49,8 +49,8 @@ void main() {
   uint pixels = FRAME.image_size.x * FRAME.image_size.y;
   uint index = pixel.y * FRAME.image_size.x + pixel.x;
   uint n = gather_counts[index];
-  uint planes = shared_header.planes;  // where the pixel's points are (render.comp)
   if (n == 0u) return;
+  uint planes = shared_header.planes;  // where the pixel's points are (render.comp)
   // The pixel's gathers in order, summed while each visits at most shared_visits photons; past
   // the first that visits more, only their counts, until one visits more than `wide` (a shared
   // pixel's threshold for the wide groups).

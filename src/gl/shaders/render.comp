@@ -161,8 +161,6 @@ void main() {
 #endif
 #ifdef DEFERRED_TAIL
   deferred_planes = shared_header.planes;
-#endif
-#ifdef DEFERRED_TAIL
   // The first point past the planes is chained from the last plane's. The colour is the one
   // DEFERRED_PLANES wrote; only the points are wanted.
   deferred_last = (deferred_planes - 1u) * pixels + deferred_pixel;
